@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Set up (with the dev tools) and run every check: ruff, mypy, the test suite and the docs build.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh dev
+export MUJOCO_GL="${MUJOCO_GL:-egl}" MPLBACKEND=Agg DMP_TOOLBOX_SMOKE=1
+.venv/bin/ruff check .
+.venv/bin/ruff format --check .
+.venv/bin/mypy
+.venv/bin/python -m pytest -n 2 -q "$@"
+if [ -f docs/conf.py ]; then
+  .venv/bin/python -m sphinx -W --keep-going -q -b html docs docs/_build/html
+fi

@@ -1,0 +1,66 @@
+"""dmp-toolbox: teach a robot a skill by showing it once.
+
+The data flow, one subpackage a stage::
+
+    capture (video)  or  Demonstration.from_csv  ->  Demonstration        toolbox.demonstration
+    analyze_pattern: discrete or rhythmic, per dimension                  toolbox.analysis
+    DiscreteDMP / RhythmicDMP, epsilon (Eq. 9-12)                         toolbox.dmp
+    optimize: BoTorch search of (alpha_z, nfs)                            toolbox.tuning
+    learn -> Skill (verified by virtual generalisation, Eq. 13)           toolbox.learning, toolbox.skill
+    Skill.generalize -> Cartesian path -> IK -> MuJoCo check -> export    toolbox.robot
+
+Public names are imported lazily, so ``import toolbox`` stays fast and the command line starts
+quickly; ``toolbox.<name>`` loads its module on first use.
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+__version__ = "0.1.0"
+
+#: public name -> module that defines it
+_EXPORTS: dict[str, str] = {
+    "Demonstration": "toolbox.demonstration",
+    "DiscreteDMP": "toolbox.dmp",
+    "RhythmicDMP": "toolbox.dmp",
+    "epsilon": "toolbox.dmp",
+    "analyze_pattern": "toolbox.analysis",
+    "PatternAnalysis": "toolbox.analysis",
+    "recognition": "toolbox.analysis",
+    "optimize": "toolbox.tuning",
+    "OptimizationResult": "toolbox.tuning",
+    "learn": "toolbox.learning",
+    "Skill": "toolbox.skill",
+    "DimensionSkill": "toolbox.skill",
+    "load_skill": "toolbox.skill",
+    "SkillLibrary": "toolbox.library",
+    "ToolboxError": "toolbox.exceptions",
+    "ToolboxWarning": "toolbox.exceptions",
+}
+
+__all__ = ["__version__", *sorted(_EXPORTS)]
+
+if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
+    from .analysis import PatternAnalysis, analyze_pattern, recognition
+    from .demonstration import Demonstration
+    from .dmp import DiscreteDMP, RhythmicDMP, epsilon
+    from .exceptions import ToolboxError, ToolboxWarning
+    from .learning import learn
+    from .library import SkillLibrary
+    from .skill import DimensionSkill, Skill, load_skill
+    from .tuning import OptimizationResult, optimize
+
+
+def __getattr__(name: str) -> Any:
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'toolbox' has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_EXPORTS))

@@ -1,0 +1,108 @@
+"""Checks shared by every stage that accepts time series from a user."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..exceptions import (
+    NamesMismatchError,
+    NonFiniteError,
+    ShapeMismatchError,
+    TimeNotIncreasingError,
+    TooFewSamplesError,
+)
+
+__all__ = ["as_signal", "as_time", "check_names"]
+
+
+def _as_float_array(value: ArrayLike, what: str) -> NDArray[np.float64]:
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ShapeMismatchError(f"{what} must be numeric: {exc}") from exc
+    if not np.all(np.isfinite(arr)):
+        bad = int(np.size(arr) - np.count_nonzero(np.isfinite(arr)))
+        raise NonFiniteError(f"{what} holds {bad} NaN or infinite value(s); all must be finite")
+    return arr
+
+
+def as_time(t: ArrayLike, *, min_samples: int = 2) -> NDArray[np.float64]:
+    """Validate a time base.
+
+    Args:
+        t: time stamps, shape (T,) [s].
+        min_samples: the fewest samples accepted.
+
+    Returns:
+        ``t`` as a float array of shape (T,).
+
+    Raises:
+        ShapeMismatchError: ``t`` is not one-dimensional.
+        NonFiniteError: NaN or inf in ``t``.
+        TooFewSamplesError: fewer than ``min_samples`` samples.
+        TimeNotIncreasingError: the stamps do not strictly increase.
+    """
+    arr = _as_float_array(t, "time t")
+    if arr.ndim != 1:
+        raise ShapeMismatchError(f"time t must have shape (T,), got {arr.shape}")
+    if arr.size < min_samples:
+        raise TooFewSamplesError(f"need at least {min_samples} samples, got {arr.size}")
+    steps = np.diff(arr)
+    if np.any(steps <= 0):
+        k = int(np.argmax(steps <= 0))
+        raise TimeNotIncreasingError(
+            f"time must increase strictly; t[{k + 1}] = {arr[k + 1]:g} s follows t[{k}] = {arr[k]:g} s"
+        )
+    return arr
+
+
+def as_signal(y: ArrayLike, n_samples: int, *, what: str = "Y") -> NDArray[np.float64]:
+    """Validate a signal against a time base of ``n_samples`` samples.
+
+    Args:
+        y: values, shape (T,) or (T, D).
+        n_samples: T, the length of the time base.
+        what: the argument's name, for messages.
+
+    Returns:
+        The values as a float array of shape (T, D).
+    """
+    arr = _as_float_array(y, what)
+    if arr.ndim == 1:
+        arr = arr[:, None]
+    if arr.ndim != 2:
+        raise ShapeMismatchError(f"{what} must have shape (T,) or (T, D), got {arr.shape}")
+    if arr.shape[0] != n_samples:
+        raise ShapeMismatchError(
+            f"{what} has {arr.shape[0]} samples but the time base t has {n_samples}; "
+            "they must agree (time-major arrays: (T,) or (T, D))"
+        )
+    if arr.shape[1] == 0:
+        raise ShapeMismatchError(f"{what} has no dimensions (shape {arr.shape})")
+    return arr
+
+
+def check_names(names: Sequence[str] | None, n_dims: int) -> tuple[str, ...]:
+    """Validate dimension names, or make the defaults ``y0, y1, ...``.
+
+    Raises:
+        NamesMismatchError: wrong count, empty, duplicated or non-string names.
+    """
+    if names is None:
+        return tuple(f"y{i}" for i in range(n_dims)) if n_dims > 1 else ("y",)
+    if isinstance(names, str):
+        names = (names,)
+    out = tuple(names)
+    if len(out) != n_dims:
+        raise NamesMismatchError(f"{len(out)} name(s) {list(out)} given for {n_dims} column(s)")
+    for name in out:
+        if not isinstance(name, str) or not name.strip():
+            raise NamesMismatchError(f"names must be non-empty strings, got {name!r}")
+        if name == "t":
+            raise NamesMismatchError("'t' is reserved for the time column")
+    if len(set(out)) != len(out):
+        raise NamesMismatchError(f"names must be unique, got {list(out)}")
+    return out
