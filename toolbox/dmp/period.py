@@ -1,0 +1,351 @@
+r"""Period, anchor and amplitude of an oscillating demonstration.
+
+A rhythmic DMP needs the period of the demonstrated motion; the toolbox never asks the user for
+it. :func:`estimate_period` works on raw recordings (30 Hz camera samples with millimetre noise, a
+ramp-in from rest, a slowly drifting anchor, a few percent of period jitter) in four steps:
+
+1. **Coarse estimate.** The signal is put on a uniform grid, a quadratic trend is removed and the
+   normalised autocorrelation
+
+   .. math:: \rho(k) = \frac{\sum_i x_i x_{i+k}}{\sqrt{\sum_i x_i^2 \sum_i x_{i+k}^2}}
+
+   (sums over the overlap) is searched for its peaks at lags up to 2/3 of the duration. The first
+   peak within 85 % of the highest one is the coarse period (this avoids both the sub-harmonic at
+   twice the period and the spurious peaks of higher harmonics). A highest peak below
+   ``min_correlation`` means there is no repetition (noise, a discrete motion).
+2. **Active span.** The moving RMS over one coarse period marks where the signal really
+   oscillates; samples before the ramp-in (rest) and after a ramp-out are left out.
+3. **Refinement.** On the active span a linear trend plus a Fourier series of ``harmonics`` terms
+   with the frequency free,
+
+   .. math:: y(t) \approx c_0 + c_1 t + \sum_{k=1}^{K} a_k \cos(k\omega t) + b_k \sin(k\omega t),
+
+   is fitted by variable projection: for each :math:`\omega` the coefficients are linear least
+   squares, and :math:`\omega` minimises the residual (a grid over :math:`\pm 10\,\%` of the
+   coarse value, then :func:`scipy.optimize.minimize_scalar`).
+4. **Mean period.** With period jitter the cycles differ; the period returned is their mean: the
+   time from the first to the last crossing of the fitted trend (with hysteresis of half the
+   fundamental's amplitude, so that noise does not add crossings) divided by the number of
+   cycles between them, upward and downward crossings pooled. If the crossings are too few (less
+   than one cycle each way) or disagree with the fit by more than 5 %, the fitted period is kept.
+
+Definitions of the outputs (the conventions the rhythmic DMP uses):
+
+- ``period`` :math:`P` [s]: the mean period of step 4.
+- ``anchor`` :math:`g`: the centre of oscillation, the mean of the signal over the largest whole
+  number of periods of the active span, from its start.
+- ``amplitude`` :math:`r`: half the peak-to-peak of the fitted periodic component (the Fourier
+  series over one period, trend excluded). For a noise-free, strictly periodic signal this is half
+  of the signal's own peak-to-peak; for noisy data it is not inflated by the noise.
+
+This module depends only on numpy, scipy and :mod:`toolbox.exceptions` /
+:mod:`toolbox.demonstration.validation`.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy import ndimage, optimize, signal
+
+from ..demonstration.validation import as_signal, as_time
+from ..exceptions import ConstantSignalError, InvalidParameterError, ShapeMismatchError
+
+__all__ = ["NoPeriodError", "PeriodEstimate", "estimate_period"]
+
+#: Fewest samples accepted.
+MIN_SAMPLES = 12
+#: Autocorrelation peaks are searched at lags up to this fraction of the duration (>= 1.5 periods).
+MAX_LAG_FRACTION = 2.0 / 3.0
+#: A peak within this fraction of the highest autocorrelation peak is taken if it comes earlier.
+PEAK_FRACTION = 0.85
+#: Samples whose moving RMS is below this fraction of its 90th percentile are inactive (rest).
+ACTIVE_FRACTION = 0.5
+
+
+class NoPeriodError(ConstantSignalError):
+    """The signal shows no repetition from which a period could be estimated."""
+
+
+class PeriodEstimate(NamedTuple):
+    """The result of :func:`estimate_period`.
+
+    Attributes:
+        period: mean period of the oscillation [s].
+        anchor: centre of oscillation g, the mean over whole periods [units of y].
+        amplitude: half the peak-to-peak of the fitted periodic component r [units of y].
+        n_periods: number of periods in the active span (evidence; at least 1.5 when accepted).
+        correlation: normalised autocorrelation at the coarse period, in [-1, 1] (evidence: near 1
+            for a clean repetition).
+        r_squared: fraction of the active span's variance the trend + Fourier fit explains.
+        coarse_period: the autocorrelation estimate before refinement [s].
+        active_start: start of the active span (after the ramp-in from rest) [s].
+        active_end: end of the active span [s].
+        phase: phase of the fundamental at ``active_start`` [rad], in [0, 2 pi): the fitted
+            fundamental is ``cos(2 pi (t - active_start) / period - phase)`` up to its amplitude.
+    """
+
+    period: float
+    anchor: float
+    amplitude: float
+    n_periods: float
+    correlation: float
+    r_squared: float
+    coarse_period: float
+    active_start: float
+    active_end: float
+    phase: float
+
+
+def _as_series(t: ArrayLike, y: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    tt = as_time(t, min_samples=MIN_SAMPLES)
+    yy = as_signal(y, tt.size, what="y")
+    if yy.shape[1] != 1:
+        raise ShapeMismatchError(
+            f"estimate_period takes one dimension, shape (T,) or (T, 1); got y of shape {yy.shape}"
+        )
+    return tt, yy[:, 0]
+
+
+def _uniform(
+    t: NDArray[np.float64], y: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The signal on a uniform grid of the median step (unchanged if already uniform)."""
+    steps = np.diff(t)
+    dt = float(np.median(steps))
+    if np.max(np.abs(steps - dt)) <= 1e-3 * dt:
+        return t, y
+    n = int(np.floor((t[-1] - t[0]) / dt)) + 1
+    tu = t[0] + dt * np.arange(n)
+    return tu, np.interp(tu, t, y)
+
+
+def _detrend(t: NDArray[np.float64], y: NDArray[np.float64]) -> NDArray[np.float64]:
+    s = (t - t.mean()) / max(float(np.ptp(t)), 1e-12)
+    coeffs = np.polynomial.polynomial.polyfit(s, y, 2)
+    return y - np.polynomial.polynomial.polyval(s, coeffs)
+
+
+def _normalized_autocorrelation(x: NDArray[np.float64], max_lag: int) -> NDArray[np.float64]:
+    """rho(k) for k = 0..max_lag, normalised by the energies of the two overlapping parts."""
+    n = x.size
+    nfft = 1 << int(np.ceil(np.log2(2 * n)))
+    spec = np.fft.rfft(x, nfft)
+    acf = np.fft.irfft(spec * np.conj(spec), nfft)[: max_lag + 1]
+    energy = np.concatenate(([0.0], np.cumsum(x * x)))
+    lags = np.arange(max_lag + 1)
+    head = energy[n - lags]  # sum of x[0 : n-k]^2
+    tail = energy[n] - energy[lags]  # sum of x[k : n]^2
+    denom = np.sqrt(np.maximum(head * tail, 1e-300))
+    return np.asarray(acf / denom, dtype=float)
+
+
+def _coarse_lag(rho: NDArray[np.float64], min_lag: int) -> tuple[float, float]:
+    """The period as a (fractional) lag in samples, and the correlation there."""
+    peaks, _ = signal.find_peaks(rho)
+    peaks = peaks[peaks >= min_lag]
+    peaks = peaks[rho[peaks] > 0.0]
+    if peaks.size == 0:
+        raise NoPeriodError(
+            "no repetition found in the signal (its autocorrelation has no positive peak within "
+            "2/3 of the duration); a period needs at least 1.5 cycles of an oscillation"
+        )
+    best = float(np.max(rho[peaks]))
+    k = int(peaks[np.argmax(rho[peaks] >= PEAK_FRACTION * best)])
+    lag = float(k)
+    if 0 < k < rho.size - 1:  # parabolic interpolation of the peak
+        a, b, c = rho[k - 1], rho[k], rho[k + 1]
+        den = a - 2.0 * b + c
+        if den < 0.0:
+            lag += float(np.clip(0.5 * (a - c) / den, -0.5, 0.5))
+    return lag, float(rho[k])
+
+
+def _active_span(x: NDArray[np.float64], window: int) -> tuple[int, int]:
+    """First and last index (inclusive) where the moving RMS shows real oscillation."""
+    rms = np.sqrt(ndimage.uniform_filter1d(x * x, size=max(window, 1), mode="nearest"))
+    ref = float(np.percentile(rms, 90))
+    active = np.flatnonzero(rms >= ACTIVE_FRACTION * ref)
+    return int(active[0]), int(active[-1])
+
+
+def _design(s: NDArray[np.float64], omega: float, harmonics: int) -> NDArray[np.float64]:
+    """Columns: linear trend, then per harmonic cos and sin.
+
+    ``s`` is the time on the active span scaled to [-0.5, 0.5]; ``omega`` is in rad per unit of s.
+    """
+    cols = [np.ones_like(s), s]
+    for k in range(1, harmonics + 1):
+        cols += [np.cos(k * omega * s), np.sin(k * omega * s)]
+    return np.column_stack(cols)
+
+
+def _crossings(x: NDArray[np.float64], t: NDArray[np.float64], level: float) -> NDArray[np.float64]:
+    """Times of the upward zero crossings of ``x``, with hysteresis: re-armed below ``-level``."""
+    times: list[float] = []
+    armed = False
+    for i in range(1, x.size):
+        if x[i - 1] < -level:
+            armed = True
+        if armed and x[i - 1] < 0.0 <= x[i]:
+            frac = -x[i - 1] / (x[i] - x[i - 1])
+            times.append(float(t[i - 1] + frac * (t[i] - t[i - 1])))
+            armed = False
+    return np.asarray(times)
+
+
+def _crossing_period(
+    x: NDArray[np.float64], t: NDArray[np.float64], level: float, guess: float
+) -> tuple[float, int]:
+    """Mean period from the first to the last crossing (up and down averaged), and the cycles."""
+    total, cycles = 0.0, 0
+    for sign in (1.0, -1.0):
+        times = _crossings(sign * x, t, level)
+        if times.size < 2:
+            return guess, 0
+        span = float(times[-1] - times[0])
+        n = round(span / guess)
+        if n < 1:
+            return guess, 0
+        total += span
+        cycles += n
+    return total / cycles, cycles // 2
+
+
+def estimate_period(
+    t: ArrayLike,
+    y: ArrayLike,
+    *,
+    harmonics: int = 4,
+    min_periods: float = 1.5,
+    min_correlation: float = 0.5,
+) -> PeriodEstimate:
+    """Estimate the period, anchor and amplitude of a one-dimensional oscillation.
+
+    See the module docstring for the method and the exact definitions of the outputs. This is not
+    a classifier: a discrete motion can show a spurious "period" of about 2/3 of its duration; use
+    :func:`toolbox.analyze_pattern` to decide whether a signal is rhythmic.
+
+    Args:
+        t: time stamps, shape (T,), strictly increasing [s]; need not be uniform.
+        y: values, shape (T,) or (T, 1) [m or rad].
+        harmonics: number of Fourier terms K of the refinement (1 to 20); limited further so that
+            the K-th harmonic stays below half the Nyquist frequency.
+        min_periods: fewest periods the active span must hold (at least 1.0).
+        min_correlation: lowest autocorrelation peak accepted as a repetition, in (0, 1).
+
+    Returns:
+        A :class:`PeriodEstimate` (period [s], anchor, amplitude and the evidence).
+
+    Raises:
+        DemonstrationError: (a subclass) bad ``t`` or ``y``: non-finite values, fewer than 12
+            samples, time not increasing, shapes that disagree or more than one dimension.
+        ConstantSignalError: ``y`` does not move.
+        NoPeriodError: no repetition (autocorrelation peak below ``min_correlation``), or fewer
+            than ``min_periods`` periods in the signal.
+        InvalidParameterError: ``harmonics``, ``min_periods`` or ``min_correlation`` out of range.
+    """
+    if not isinstance(harmonics, int | np.integer) or not 1 <= int(harmonics) <= 20:
+        raise InvalidParameterError(f"harmonics must be an integer in [1, 20], got {harmonics!r}")
+    if not np.isfinite(min_periods) or min_periods < 1.0:
+        raise InvalidParameterError(f"min_periods must be a number >= 1.0, got {min_periods!r}")
+    if not 0.0 < min_correlation < 1.0:
+        raise InvalidParameterError(
+            f"min_correlation must be a number in (0, 1), got {min_correlation!r}"
+        )
+    t_in, y_in = _as_series(t, y)
+    scale = float(np.ptp(y_in))
+    if scale <= 1e-12 * max(1.0, float(np.max(np.abs(y_in)))):
+        raise ConstantSignalError("y is constant; a period needs an oscillating signal")
+    tu, yu = _uniform(t_in, y_in)
+    dt = float(tu[1] - tu[0])
+    n = tu.size
+
+    # 1. coarse estimate from the normalised autocorrelation of the detrended signal
+    x = _detrend(tu, yu)
+    max_lag = int(np.floor(MAX_LAG_FRACTION * (n - 1)))
+    rho = _normalized_autocorrelation(x, max_lag)
+    lag, corr = _coarse_lag(rho, min_lag=2)
+    coarse = lag * dt
+    if corr < min_correlation:
+        raise NoPeriodError(
+            f"no clear repetition in the signal: its best autocorrelation peak is {corr:.2f} "
+            f"(at {coarse:.3g} s), below min_correlation = {min_correlation:g}"
+        )
+
+    # 2. active span: leave out rest before the ramp-in and after the ramp-out
+    i0, i1 = _active_span(x, round(lag))
+    if (i1 - i0) * dt < min_periods * coarse:
+        i0, i1 = 0, n - 1
+
+    # 3. refinement: trend + Fourier series with the frequency free (variable projection)
+    ts, ys = tu[i0 : i1 + 1], yu[i0 : i1 + 1]
+    span = float(ts[-1] - ts[0])
+    s = ts - ts[0]
+    nyquist_k = int(np.floor(0.25 * coarse / dt))  # K-th harmonic below half the Nyquist frequency
+    k_max = max(1, min(int(harmonics), nyquist_k))
+    centred = s / max(span, 1e-12) - 0.5  # time on [-0.5, 0.5], well conditioned
+
+    def fit(omega: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        design = _design(centred, omega * span, k_max)
+        coef, *_ = np.linalg.lstsq(design, ys, rcond=None)
+        return coef, ys - design @ coef
+
+    def cost(omega: float) -> float:
+        r = fit(omega)[1]
+        return float(r @ r)
+
+    w0 = 2.0 * np.pi / coarse
+    cycles = max(span / coarse, 1.0)
+    grid = w0 * (1.0 + np.arange(-0.1, 0.1 + 1e-12, 1.0 / (16.0 * cycles)))
+    costs = np.array([cost(float(w)) for w in grid])
+    j = int(np.argmin(costs))
+    lo, hi = float(grid[max(j - 1, 0)]), float(grid[min(j + 1, grid.size - 1)])
+    res = optimize.minimize_scalar(cost, bounds=(lo, hi), method="bounded")
+    omega = float(res.x) if float(res.fun) <= costs[j] else float(grid[j])
+    period = 2.0 * np.pi / omega
+    coef, resid = fit(omega)
+    # 4. mean period over whole cycles: from the first to the last crossing of the trend
+    wave_x = ys - coef[0] - coef[1] * centred
+    level = 0.5 * float(np.hypot(coef[2], coef[3]))
+    p_cross, n_cross = _crossing_period(wave_x, ts, level, period)
+    if n_cross >= 1 and abs(p_cross - period) <= 0.05 * period:
+        period = p_cross
+
+    n_periods = span / period
+    if n_periods < min_periods:
+        raise NoPeriodError(
+            f"the signal holds only {n_periods:.2f} period(s) of {period:.3g} s in its active "
+            f"part; at least {min_periods:g} are needed to estimate a period"
+        )
+
+    total = float(np.sum((ys - ys.mean()) ** 2))
+    r_squared = 1.0 - float(resid @ resid) / total if total > 0 else 0.0
+
+    # anchor: mean over the largest whole number of periods of the active span
+    whole = max(int(np.floor(n_periods)), 1)
+    anchor = float(np.mean(ys[s <= whole * period]))
+
+    # amplitude: half peak-to-peak of the fitted periodic component (at mid-span) over one period
+    phi = np.linspace(0.0, 2.0 * np.pi, 2048, endpoint=False)
+    wave = np.zeros_like(phi)
+    for k in range(1, k_max + 1):
+        wave += coef[2 * k] * np.cos(k * phi) + coef[2 * k + 1] * np.sin(k * phi)
+    amplitude = 0.5 * float(np.ptp(wave))
+    phase_mid = float(np.arctan2(coef[3], coef[2]))
+    phase = float(np.mod(phase_mid + 0.5 * omega * span, 2.0 * np.pi))
+
+    return PeriodEstimate(
+        period=float(period),
+        anchor=anchor,
+        amplitude=amplitude,
+        n_periods=float(n_periods),
+        correlation=corr,
+        r_squared=float(r_squared),
+        coarse_period=float(coarse),
+        active_start=float(ts[0]),
+        active_end=float(ts[-1]),
+        phase=phase,
+    )
