@@ -291,7 +291,7 @@ def estimate_period(
     def fit(omega: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         design = _design(centred, omega * span, k_max)
         coef, *_ = np.linalg.lstsq(design, ys, rcond=None)
-        return coef, ys - design @ coef
+        return np.asarray(coef, dtype=float), ys - design @ coef
 
     def cost(omega: float) -> float:
         r = fit(omega)[1]
