@@ -1,0 +1,316 @@
+"""capture_video: an AprilTag on the tool seen by a calibrated camera -> a Demonstration."""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..demonstration import Demonstration
+from .camera import CameraModel, load_camera
+from .detection import Refinement, TagDetector
+from .exceptions import CameraFileError, CaptureParameterError, GapTooLongError, TagNotFoundError
+from .gaps import Gap, fill_gaps, find_gaps, segments
+from .pose import PoseCandidates, quaternions_wxyz, resolve_flips, tag_pose_candidates
+from .reference import ReferencePose, average_pose, to_task_frame
+from .source import open_frames
+
+__all__ = [
+    "DEFAULT_MAX_GAP_S",
+    "POSITION_NAMES",
+    "QUATERNION_NAMES",
+    "CaptureResult",
+    "capture_video",
+]
+
+#: Longest gap filled by default [s] (6 frames at 30 Hz).
+DEFAULT_MAX_GAP_S = 0.2
+POSITION_NAMES = ("x", "y", "z")
+QUATERNION_NAMES = ("qw", "qx", "qy", "qz")
+
+Progress = Callable[[int, int], None]
+
+
+@dataclass(frozen=True)
+class CaptureResult:
+    """What :func:`capture_video` found.
+
+    Attributes:
+        demonstration: the tool's path, columns x, y, z [m] (and qw, qx, qy, qz with
+            ``orientation=True``), time from 0 at the first detection [s]. With
+            ``long_gaps="split"`` the longest segment.
+        segments: every segment between gaps longer than ``max_gap_s`` (one without such gaps).
+        frame: ``"camera"`` (x right, y down, z forward) or ``"reference"`` (the reference tag's).
+        n_frames: frames decoded.
+        times: time stamp of every frame in the video [s], shape (n_frames,).
+        detected: whether the tool tag was seen in each frame, shape (n_frames,).
+        missing_frames: frames without the tool tag (including before its first and after its last
+            detection, which are trimmed).
+        filled_gaps: the gaps filled by the spline.
+        long_gaps: the gaps longer than ``max_gap_s`` the path was split at.
+        flips_resolved: frames where continuity chose the solver's second pose (see
+            :func:`toolbox.capture.pose.resolve_flips`).
+        reprojection_error: RMS corner reprojection error of the chosen pose per frame [px],
+            NaN where the tag was not seen, shape (n_frames,).
+        reference: the averaged reference tag pose, or ``None`` in the camera frame.
+        start_time: video time of the demonstration's t = 0 [s].
+    """
+
+    demonstration: Demonstration
+    segments: tuple[Demonstration, ...]
+    frame: Literal["camera", "reference"]
+    n_frames: int
+    times: NDArray[np.float64]
+    detected: NDArray[np.bool_]
+    missing_frames: tuple[int, ...]
+    filled_gaps: tuple[Gap, ...]
+    long_gaps: tuple[Gap, ...]
+    flips_resolved: tuple[int, ...]
+    reprojection_error: NDArray[np.float64]
+    reference: ReferencePose | None
+    start_time: float
+
+    def summary(self) -> str:
+        """One line for a log: frames, detections, filled gaps, flips."""
+        seen = int(self.detected.sum())
+        text = (
+            f"{self.n_frames} frames, tag seen in {seen}, {len(self.missing_frames)} missing, "
+            f"{len(self.filled_gaps)} gap(s) filled, {len(self.flips_resolved)} flip(s) resolved"
+        )
+        if self.long_gaps:
+            text += f", split at {len(self.long_gaps)} long gap(s)"
+        return text
+
+
+def _check_size(value: float, what: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        raise CaptureParameterError(f"{what} must be a number of metres, got {value!r}")
+    if not 0 < value <= 10:
+        raise CaptureParameterError(
+            f"{what} must be in (0, 10] m (the black square edge), got {value}"
+        )
+    return float(value)
+
+
+def _check_id(value: int, what: str) -> int:
+    if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < 0:
+        raise CaptureParameterError(f"{what} must be a non-negative integer, got {value!r}")
+    return int(value)
+
+
+def capture_video(
+    video: str | os.PathLike[str],
+    camera: CameraModel | str | os.PathLike[str],
+    *,
+    tag_size: float,
+    tag_id: int = 0,
+    reference_tag_id: int | None = None,
+    reference_tag_size: float | None = None,
+    reference_origin: ArrayLike = (0.0, 0.0, 0.0),
+    fps: float | None = None,
+    max_gap_s: float = DEFAULT_MAX_GAP_S,
+    long_gaps: Literal["fail", "split"] = "fail",
+    orientation: bool = False,
+    refinement: Refinement = "apriltag",
+    family: str = "36h11",
+    progress: Progress | None = None,
+) -> CaptureResult:
+    """Track an AprilTag through a video and return its path as a demonstration.
+
+    Args:
+        video: a video file or a folder of images (see :func:`toolbox.capture.open_frames`).
+        camera: the intrinsics, or a camera file for :func:`toolbox.capture.load_camera`.
+        tag_size: edge of the tool tag's black square [m].
+        tag_id: id of the tool tag.
+        reference_tag_id: id of a fixed tag defining the task frame; ``None`` for the camera frame.
+        reference_tag_size: its black square edge [m]; defaults to ``tag_size``.
+        reference_origin: the task frame's origin in the reference tag's frame, shape (3,) [m].
+        fps: frame rate [Hz]; needed for an image folder, overrides a video's time stamps.
+        max_gap_s: longest gap (time between detections around it) filled by the spline [s].
+        long_gaps: ``"fail"`` raises :class:`GapTooLongError` on a longer gap, ``"split"`` cuts the
+            path into :attr:`CaptureResult.segments` there.
+        orientation: add the tag's orientation as quaternion columns qw, qx, qy, qz.
+        refinement: corner refinement (see :class:`toolbox.capture.TagDetector`).
+        family: AprilTag family.
+        progress: called as ``progress(frames_done, frames_expected)`` after each frame.
+
+    Returns:
+        The demonstration and what was found on the way (:class:`CaptureResult`).
+
+    Raises:
+        VideoReadError: the video or folder cannot be read.
+        CameraFileError: bad camera file, or a calibration made for another image size.
+        CaptureParameterError: a parameter out of range.
+        TagNotFoundError: the tool (or reference) tag is in no frame, or in fewer than 2.
+        GapTooLongError: a gap longer than ``max_gap_s`` with ``long_gaps="fail"``.
+    """
+    size = _check_size(tag_size, "tag_size")
+    tool_id = _check_id(tag_id, "tag_id")
+    ref_id = None if reference_tag_id is None else _check_id(reference_tag_id, "reference_tag_id")
+    ref_size = (
+        size
+        if reference_tag_size is None
+        else _check_size(reference_tag_size, "reference_tag_size")
+    )
+    if ref_id is not None and ref_id == tool_id:
+        raise CaptureParameterError(f"the reference tag id must differ from the tool's ({tool_id})")
+    origin = np.asarray(reference_origin, dtype=float)
+    if origin.shape != (3,) or not np.all(np.isfinite(origin)):
+        raise CaptureParameterError(
+            f"reference_origin must be 3 finite numbers [m], got {reference_origin!r}"
+        )
+    if not math.isfinite(max_gap_s) or max_gap_s < 0:
+        raise CaptureParameterError(f"max_gap_s must be a non-negative time [s], got {max_gap_s!r}")
+    if long_gaps not in ("fail", "split"):
+        raise CaptureParameterError(f"long_gaps must be 'fail' or 'split', got {long_gaps!r}")
+    cam = camera if isinstance(camera, CameraModel) else load_camera(camera)
+    detector = TagDetector(family=family, refinement=refinement)
+    source = open_frames(video, fps=fps)
+
+    times: list[float] = []
+    tool: list[PoseCandidates | None] = []
+    ref: list[PoseCandidates | None] = []
+    seen_ids: set[int] = set()
+    for frame in source:
+        if frame.number == 0:
+            _check_image_size(cam, frame.image.shape)
+        tags = detector.detect(frame.image)
+        seen_ids.update(tags)
+        times.append(frame.time)
+        tool.append(None if tool_id not in tags else tag_pose_candidates(tags[tool_id], cam, size))
+        if ref_id is not None:
+            ref.append(
+                None if ref_id not in tags else tag_pose_candidates(tags[ref_id], cam, ref_size)
+            )
+        if progress is not None:
+            progress(frame.number + 1, max(source.n_frames, frame.number + 1))
+    t_all = np.asarray(times)
+    return _assemble(
+        t_all, tool, ref if ref_id is not None else None, seen_ids,
+        tool_id=tool_id, ref_id=ref_id, origin=origin, max_gap_s=float(max_gap_s),
+        long_gaps=long_gaps, orientation=orientation,
+    )  # fmt: skip
+
+
+def _check_image_size(cam: CameraModel, shape: Sequence[int]) -> None:
+    if cam.width is None or cam.height is None:
+        return
+    if (cam.width, cam.height) != (shape[1], shape[0]):
+        raise CameraFileError(
+            f"the camera was calibrated for {cam.width}x{cam.height} images, the video is "
+            f"{shape[1]}x{shape[0]}; use the calibration of this resolution"
+        )
+
+
+def _chosen(
+    cands: list[PoseCandidates | None],
+) -> tuple[NDArray[np.int64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """Choice per frame, rotations (T, 3, 3), translations (T, 3), errors (T,); NaN if unseen."""
+    choice = resolve_flips(cands)
+    n = len(cands)
+    R = np.tile(np.eye(3), (n, 1, 1))
+    p = np.full((n, 3), np.nan)
+    err = np.full(n, np.nan)
+    for k, c in enumerate(cands):
+        if c is not None:
+            R[k], p[k], err[k] = (
+                c.rotations[choice[k]],
+                c.translations[choice[k]],
+                c.errors[choice[k]],
+            )
+    return choice, R, p, err
+
+
+def _assemble(
+    t_all: NDArray[np.float64],
+    tool: list[PoseCandidates | None],
+    ref: list[PoseCandidates | None] | None,
+    seen_ids: set[int],
+    *,
+    tool_id: int,
+    ref_id: int | None,
+    origin: NDArray[np.float64],
+    max_gap_s: float,
+    long_gaps: Literal["fail", "split"],
+    orientation: bool,
+) -> CaptureResult:
+    n = len(tool)
+    detected = np.array([c is not None for c in tool], dtype=bool)
+    if detected.sum() < 2:
+        where = "any" if not detected.any() else "more than one"
+        raise TagNotFoundError(
+            f"tag id {tool_id} was not seen in {where} of the {n} frame(s); "
+            f"ids seen: {sorted(seen_ids) or 'none'} (is the tag size, id and family right?)",
+            tool_id,
+            seen_ids,
+        )
+    choice, R, p, err = _chosen(tool)
+    reference = None
+    if ref is not None and ref_id is not None:
+        ref_seen = np.array([c is not None for c in ref], dtype=bool)
+        if not ref_seen.any():
+            raise TagNotFoundError(
+                f"reference tag id {ref_id} was not seen in any of the {n} frame(s); "
+                f"ids seen: {sorted(seen_ids)}",
+                ref_id,
+                seen_ids,
+            )
+        _, R_ref, p_ref, _ = _chosen(ref)
+        reference = average_pose(R_ref[ref_seen], p_ref[ref_seen])
+        R[detected], p[detected] = to_task_frame(reference, R[detected], p[detected], origin)
+    values = p
+    names: tuple[str, ...] = POSITION_NAMES
+    if orientation:
+        q = np.full((n, 4), np.nan)
+        q[detected] = quaternions_wxyz(R[detected])
+        values = np.hstack([p, q])
+        names = POSITION_NAMES + QUATERNION_NAMES
+    gaps = find_gaps(t_all, detected)
+    too_long = [g for g in gaps if g.duration > max_gap_s + 1e-9]
+    if too_long and long_gaps == "fail":
+        listed = ", ".join(
+            f"frames {g.start}-{g.stop - 1} ({g.duration:.3g} s)" for g in too_long[:5]
+        )
+        raise GapTooLongError(
+            f"the tag was lost for longer than max_gap_s = {max_gap_s:g} s: {listed}"
+            f"{' ...' if len(too_long) > 5 else ''}; raise the limit or split the path there",
+            [(g.start, g.stop, g.duration) for g in too_long],
+            max_gap_s,
+        )
+    t0 = float(t_all[detected][0])
+    parts: list[Demonstration] = []
+    for a, b in segments(detected, too_long):
+        if detected[a:b].sum() < 2:
+            continue
+        seg = fill_gaps(t_all[a:b], values[a:b], detected[a:b])
+        if orientation:
+            seg[:, 3:] /= np.linalg.norm(seg[:, 3:], axis=1, keepdims=True)
+        parts.append(Demonstration(t_all[a:b] - t0, seg, names))
+    if not parts:
+        raise TagNotFoundError(
+            f"tag id {tool_id}: no stretch of 2 or more detections between gaps longer than "
+            f"{max_gap_s:g} s",
+            tool_id,
+            seen_ids,
+        )
+    longest = max(parts, key=lambda d: d.n_samples)
+    return CaptureResult(
+        demonstration=longest,
+        segments=tuple(parts),
+        frame="camera" if reference is None else "reference",
+        n_frames=n,
+        times=t_all,
+        detected=detected,
+        missing_frames=tuple(int(k) for k in np.flatnonzero(~detected)),
+        filled_gaps=tuple(g for g in gaps if g not in too_long),
+        long_gaps=tuple(too_long),
+        flips_resolved=tuple(int(k) for k in np.flatnonzero(choice == 1)),
+        reprojection_error=err,
+        reference=reference,
+        start_time=t0,
+    )
