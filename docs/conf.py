@@ -1,0 +1,75 @@
+"""Sphinx configuration of the dmp-toolbox documentation.
+
+Build (warnings are errors, as scripts/test.sh does)::
+
+    .venv/bin/python -m sphinx -W --keep-going -b html docs docs/_build/html
+
+No extension reaches the network: intersphinx is off, and MathJax is loaded by the reader's
+browser only.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+os.environ.setdefault("MPLBACKEND", "Agg")
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+import toolbox  # noqa: E402
+
+project = "dmp-toolbox"
+author = "dmp-toolbox developers"
+copyright = "2026, dmp-toolbox developers"
+release = toolbox.__version__
+version = ".".join(release.split(".")[:2])
+
+extensions = [
+    "sphinx.ext.autodoc",
+    "sphinx.ext.napoleon",
+    "sphinx.ext.mathjax",
+    "sphinx.ext.viewcode",
+]
+
+templates_path: list[str] = []
+exclude_patterns = ["_build", "Thumbs.db", ".DS_Store"]
+source_suffix = {".rst": "restructuredtext"}
+root_doc = "index"
+nitpicky = False
+default_role = "py:obj"
+
+# --- autodoc: every module documents only what it defines itself ---------------------------------
+# ``ignore-module-all`` keeps re-exports (a subpackage's ``__all__``) from being documented twice;
+# the package pages show the package docstring and the modules' pages show the members.
+autodoc_default_options = {
+    "members": True,
+    "show-inheritance": True,
+    "ignore-module-all": True,
+}
+autodoc_member_order = "bysource"
+autodoc_typehints = "description"
+autodoc_typehints_description_target = "documented_params"
+autodoc_preserve_defaults = True
+autoclass_content = "class"
+
+# --- napoleon: Google style docstrings ----------------------------------------------------------
+napoleon_google_docstring = True
+napoleon_numpy_docstring = False
+napoleon_use_ivar = True  # "Attributes:" as fields, not as duplicate attribute entries
+napoleon_use_rtype = False
+napoleon_attr_annotations = True
+
+# --- HTML ---------------------------------------------------------------------------------------
+html_theme = "alabaster"
+html_title = f"dmp-toolbox {release}"
+html_static_path: list[str] = []
+html_theme_options = {
+    "description": "Teach a robot a skill by showing it once.",
+    "fixed_sidebar": True,
+    "page_width": "1100px",
+    "sidebar_width": "240px",
+}
+html_sidebars = {"**": ["about.html", "navigation.html", "relations.html", "searchbox.html"]}

@@ -1,0 +1,163 @@
+"""The documentation covers the package: every module in the API pages, every tutorial on a page.
+
+The Sphinx build itself (warnings as errors) runs in scripts/test.sh; these checks are the ones the
+build cannot make: a module nobody listed is simply absent from the site, not a warning.
+"""
+
+from __future__ import annotations
+
+import ast
+import importlib.util
+import pkgutil
+import re
+from pathlib import Path
+
+import pytest
+
+import toolbox
+
+ROOT = Path(__file__).resolve().parent.parent
+DOCS = ROOT / "docs"
+#: modules that are not documented, and why
+NOT_DOCUMENTED = {
+    "toolbox.__main__": "runs the console script when imported (python -m toolbox)",
+}
+AUTOMODULE = re.compile(r"^\.\. automodule:: +(\S+)\s*$", re.MULTILINE)
+
+
+def package_modules() -> set[str]:
+    """Every module and subpackage of ``toolbox``, found on disk by pkgutil (none imported)."""
+
+    def walk(path: Path, prefix: str) -> set[str]:
+        names = set()
+        for info in pkgutil.iter_modules([str(path)], prefix):
+            names.add(info.name)
+            if info.ispkg:
+                names |= walk(path / info.name.rsplit(".", 1)[-1], info.name + ".")
+        return names
+
+    return ({"toolbox"} | walk(Path(toolbox.__file__).parent, "toolbox.")) - set(NOT_DOCUMENTED)
+
+
+def documented_modules() -> dict[str, Path]:
+    """Module name -> API page, for every ``.. automodule::`` in docs/api/."""
+    found: dict[str, Path] = {}
+    for page in sorted((DOCS / "api").glob("*.rst")):
+        for name in AUTOMODULE.findall(page.read_text()):
+            found[name] = page
+    return found
+
+
+def test_every_module_is_in_the_api_reference() -> None:
+    missing = sorted(package_modules() - set(documented_modules()))
+    assert not missing, (
+        "modules missing from the API reference (add '.. automodule:: NAME' to the page of its "
+        "subpackage in docs/api/): " + ", ".join(missing)
+    )
+
+
+def test_api_reference_lists_no_stale_module() -> None:
+    stale = sorted(set(documented_modules()) - package_modules())
+    assert not stale, f"docs/api/ documents modules that do not exist: {stale}"
+
+
+def test_every_api_page_is_in_the_toctree() -> None:
+    index = (DOCS / "api" / "index.rst").read_text()
+    pages = {p.stem for p in (DOCS / "api").glob("*.rst")} - {"index"}
+    listed = set(re.findall(r"^   (\w+)\s*$", index, re.MULTILINE))
+    assert pages <= listed, (
+        f"API pages not in docs/api/index.rst's toctree: {sorted(pages - listed)}"
+    )
+
+
+def test_every_tutorial_script_is_shown_on_a_page() -> None:
+    tutorials = DOCS / "tutorials"
+    index = (tutorials / "index.rst").read_text()
+    problems = []
+    for script in sorted(tutorials.glob("*.py")):
+        page = script.with_suffix(".rst")
+        if not page.exists():
+            problems.append(f"{script.name}: no page {page.name}")
+            continue
+        if f".. literalinclude:: {script.name}" not in page.read_text():
+            problems.append(f"{page.name} does not literalinclude {script.name}")
+        if not re.search(rf"^   {script.stem}\s*$", index, re.MULTILINE):
+            problems.append(f"{page.name} is not in tutorials/index.rst's toctree")
+    assert not problems, problems
+
+
+def test_tutorial_pages_cite_existing_cells() -> None:
+    """Every ``:start-after:`` / ``:end-before:`` marker of a page is a line of its script."""
+    problems = []
+    for page in sorted((DOCS / "tutorials").glob("*.rst")):
+        script = page.with_suffix(".py")
+        if not script.exists():
+            continue
+        lines = {line.strip() for line in script.read_text().splitlines()}
+        for marker in re.findall(r":(?:start-after|end-before): (.+)$", page.read_text(), re.M):
+            if marker.strip() not in lines:
+                problems.append(f"{page.name}: {marker.strip()!r} is not a line of {script.name}")
+    assert not problems, problems
+
+
+def test_index_shows_the_readme_commands() -> None:
+    readme = (ROOT / "README.md").read_text()
+    blocks = re.findall(r"```bash\n(.*?)```", readme, re.S)
+    commands = [line.strip() for block in blocks for line in block.splitlines() if line.strip()]
+    assert commands, "README.md has no bash commands"
+    index = (DOCS / "index.rst").read_text()
+    missing = [c for c in commands if c not in index]
+    assert not missing, f"README commands missing from docs/index.rst: {missing}"
+
+
+def test_benchmark_pages_have_titles() -> None:
+    pages = sorted((DOCS / "benchmarks").glob("*.rst"))
+    assert pages, "docs/benchmarks/ has no page: the glob toctree would match nothing"
+    untitled = []
+    for page in pages:
+        lines = [line for line in page.read_text().splitlines() if line.strip()]
+        ok = len(lines) >= 2 and re.fullmatch(r"([=\-~^\"#*+])\1+", lines[1].strip())
+        if not ok or len(lines[1].strip()) < len(lines[0].strip()):
+            untitled.append(page.name)
+    assert not untitled, f"benchmark pages without a title (a line underlined with =): {untitled}"
+    assert ":glob:" in (DOCS / "benchmarks.rst").read_text()
+
+
+def _init_params(path: Path, cls: str) -> set[str]:
+    """Parameter names of ``cls.__init__`` in a source file, read without importing it."""
+    tree = ast.parse(path.read_text())
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ClassDef) and node.name == cls:
+            for item in node.body:
+                if isinstance(item, ast.FunctionDef) and item.name == "__init__":
+                    args = item.args
+                    return {a.arg for a in [*args.args, *args.kwonlyargs]}
+    raise AssertionError(f"no {cls}.__init__ in {path}")
+
+
+def _source_dir(package: str) -> Path:
+    spec = importlib.util.find_spec(package)
+    if spec is None or not spec.submodule_search_locations:
+        pytest.skip(f"{package} is not installed (it comes with the 'bench' extra)")
+    return Path(next(iter(spec.submodule_search_locations)))
+
+
+@pytest.mark.parametrize(
+    ("package", "file", "cls", "params"),
+    [
+        ("movement_primitives", "dmp/_dmp.py", "DMP", {"alpha_y", "beta_y", "n_weights_per_dim"}),
+        ("movement_primitives", "dmp/_dmp.py", "DMP", {"execution_time"}),
+        ("movement_primitives", "dmp/_forcing_term.py", "ForcingTerm", {"alpha_z"}),
+        ("pydmps", "dmp.py", "DMPs", {"ay", "by", "n_bfs", "y0", "goal", "w"}),
+        ("pydmps", "cs.py", "CanonicalSystem", {"ax"}),
+    ],
+)
+def test_notation_names_of_other_packages_exist(
+    package: str, file: str, cls: str, params: set[str]
+) -> None:
+    """The notation page maps our symbols to these parameter names: they must still be there."""
+    found = _init_params(_source_dir(package) / file, cls)
+    assert params <= found, f"{package} {cls}.__init__ lacks {sorted(params - found)}: fix notation"
+    notation = (DOCS / "notation.rst").read_text()
+    missing = [p for p in params if f"``{p}``" not in notation]
+    assert not missing, f"notation.rst does not mention {missing}"
