@@ -1,0 +1,111 @@
+"""``dmp-toolbox learn DEMO.csv -o SKILL.json``: learn a skill from a demonstration file."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+from ..exceptions import FileFormatError, InvalidParameterError
+
+__all__ = ["add_parser", "run"]
+
+PLOT_FORMATS = ("png", "pdf", "svg")
+
+
+def add_parser(subparsers: Any) -> None:
+    """Register the ``learn`` sub-command."""
+    p: argparse.ArgumentParser = subparsers.add_parser(
+        "learn",
+        help="learn a skill (pattern, DMP parameters, verification) from a demonstration CSV",
+        description=(
+            "Learn a skill from DEMO.csv (header t,<name>,...): per dimension pattern analysis, "
+            "Bayesian optimisation of (alpha_z, nfs) and virtual generalisation (paper Alg. 1). "
+            "Writes SKILL.json; prints one line per dimension."
+        ),
+    )
+    p.add_argument("demo", metavar="DEMO.csv", help="the demonstration (t,<name>,... columns)")
+    p.add_argument(
+        "-o", "--output", metavar="SKILL.json", required=True, help="skill file to write"
+    )
+    p.add_argument(
+        "--budget", type=int, default=40, help="BO evaluations per dimension (default 40)"
+    )
+    p.add_argument("--seed", type=int, default=0, help="seed of the search (default 0)")
+    p.add_argument(
+        "--plot", metavar="FIG.png", help="also draw demonstration, reproduction, generalisation"
+    )
+    p.add_argument(
+        "--no-preprocess",
+        action="store_true",
+        help="learn on the samples as given (default: 5 Hz Butterworth, spline to 1 kHz)",
+    )
+    p.add_argument(
+        "--jobs", type=int, default=None, help="worker processes (default: one per dimension)"
+    )
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(run=run)
+
+
+def _check_output(path: str, what: str) -> Path:
+    out = Path(path)
+    folder = out.parent if str(out.parent) else Path(".")
+    if not folder.is_dir():
+        raise FileFormatError(f"cannot write {what} {out}: folder {folder} does not exist")
+    if out.is_dir():
+        raise FileFormatError(f"cannot write {what} {out}: it is a folder")
+    return out
+
+
+def run(args: argparse.Namespace) -> int:
+    """Learn, then write the skill (and the figure) only if everything succeeded."""
+    from ..demonstration import Demonstration
+    from ..learning import learn
+
+    out = _check_output(args.output, "the skill")
+    plot = None
+    if args.plot is not None:
+        plot = _check_output(args.plot, "the figure")
+        if plot.suffix.lower().lstrip(".") not in PLOT_FORMATS:
+            raise InvalidParameterError(
+                f"--plot {plot}: the suffix must be one of {', '.join('.' + f for f in PLOT_FORMATS)}"
+            )
+    demo = Demonstration.from_csv(args.demo)
+    bar = None
+    if not args.quiet:
+        from tqdm import tqdm
+
+        bar = tqdm(total=None, unit="eval", desc="learn", file=sys.stderr, leave=False)
+
+    def progress(done: int, total: int) -> None:
+        if bar is not None:
+            bar.total = total
+            bar.n = done
+            bar.refresh()
+
+    try:
+        skill = learn(
+            demo,
+            budget=args.budget,
+            seed=args.seed,
+            preprocess=not args.no_preprocess,
+            n_jobs=args.jobs,
+            progress=progress,
+        )
+    finally:
+        if bar is not None:
+            bar.close()
+    image = None
+    if plot is not None:  # rendered before anything is written: a failure leaves no file
+        from ..plotting import figure_bytes, plot_skill
+
+        image = figure_bytes(plot_skill(skill, demo), plot.suffix.lower().lstrip("."))
+    skill.save(out)
+    if image is not None and plot is not None:
+        from .._files import atomic_write
+
+        with atomic_write(plot, "wb") as fh:
+            fh.write(image)
+    print(skill.describe())
+    return 0

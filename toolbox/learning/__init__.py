@@ -1,0 +1,13 @@
+"""Learning: Algorithm 1 of the paper over a demonstration, and its parts.
+
+- :func:`learn`: preprocessing, then per dimension pattern analysis, BO of (alpha_z, nfs) and the
+  virtual generalisation, into a :class:`toolbox.skill.Skill`.
+- :mod:`~toolbox.learning.preprocessing`: the paper's filter and resampling.
+- :mod:`~toolbox.learning.verification`: virtual generalisation and recognition (Eq. 13).
+"""
+
+from .learn import learn
+from .preprocessing import Preprocessing, preprocess
+from .verification import virtual_generalization
+
+__all__ = ["Preprocessing", "learn", "preprocess", "virtual_generalization"]

@@ -1,0 +1,143 @@
+r"""Virtual generalisation: does the chosen model generalise as its pattern promises? (Alg. 1, 15-28)
+
+The paper's test (Sec. II-C, Eq. 13): roll the learned DMP out in new situations (discrete: new goals,
+rhythmic: new amplitudes), refit each generalised trajectory with the same (alpha_z, nfs) and compare
+the weights by cosine similarity :math:`r = w_a^T w_b / (|w_a| |w_b|)`; the pattern is verified when
+every :math:`|1 - r|` is below :data:`DEFAULT_THRESHOLD` (:math:`\text{threshold}_4`).
+
+**Why Eq. 13 alone cannot fail here.** The transformation system is linear in :math:`y - y_0` and
+:math:`g - y_0`, and the forcing term depends only on the phase. A discrete DMP's rollout to a new goal
+:math:`g'` is therefore exactly :math:`y_0 + k (y - y_0)` with :math:`k = (g' - y_0) / (g - y_0)`, and a
+rhythmic rollout with amplitude factor :math:`a` is the reproduction scaled by :math:`a` about the anchor.
+Refitting such a trajectory divides the same scale out of the forcing term again, so
+:math:`w_b = w_a` up to integration and regression error, for the right pattern *and for the wrong one*:
+the weights record the model, not whether the model suits the demonstration. ``bench`` and
+``tests/test_verification.py`` measure :math:`r` for the paper's wrong-pattern study (Sec. IV-A):
+it stays within about 1e-3 of 1 (see docs/benchmarks/learn.rst).
+
+**The criterion that can fail.** Beside :math:`r` each generalised trajectory is analysed again with
+:func:`toolbox.analysis.analyze_pattern`; the model's pattern must be *kept* by every one of them. A
+rhythmic model forced on a point-to-point motion generalises to a scaled single sweep, which the
+analysis calls discrete; a discrete model forced on an oscillation generalises to a scaled oscillation,
+which the analysis calls rhythmic. A dimension is verified only when both criteria hold.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..exceptions import InvalidParameterError, ToolboxError
+from ..skill.dimension_skill import Verification
+
+__all__ = [
+    "DEFAULT_AMPLITUDE_FACTORS",
+    "DEFAULT_GOAL_OFFSETS",
+    "DEFAULT_THRESHOLD",
+    "virtual_generalization",
+]
+
+#: :math:`\text{threshold}_4`: the Eq. 13 test passes when every :math:`|1 - r|` is below it.
+DEFAULT_THRESHOLD = 0.01
+#: New goals of the discrete test: ``goal + offset * range`` of the demonstration.
+DEFAULT_GOAL_OFFSETS = (-0.5, 0.5)
+#: New amplitude factors of the rhythmic test.
+DEFAULT_AMPLITUDE_FACTORS = (0.5, 1.5)
+
+
+def _refit(pattern: str, dmp: Any, t: NDArray[np.float64], y: NDArray[np.float64]) -> Any:
+    """Fit a new model with the same (alpha_z, nfs) to a generalised trajectory."""
+    from ..dmp import DiscreteDMP, RhythmicDMP
+
+    alpha_z, nfs = float(dmp.alpha_z), int(dmp.nfs)
+    if pattern == "discrete":
+        return DiscreteDMP(alpha_z=alpha_z, nfs=nfs).fit(t, y)
+    try:  # a new trajectory: its period is estimated from it, as for a demonstration
+        return RhythmicDMP(alpha_z=alpha_z, nfs=nfs).fit(t, y)
+    except ToolboxError:  # no period to be found: fall back on the model's own
+        return RhythmicDMP(alpha_z=alpha_z, nfs=nfs, period=float(dmp.period_)).fit(t, y)
+
+
+def _analysed(t: NDArray[np.float64], y: NDArray[np.float64]) -> str:
+    from ..analysis import analyze_pattern
+
+    try:
+        return str(analyze_pattern(t, y).pattern)
+    except ToolboxError:  # e.g. a generalised trajectory that is constant: no oscillation
+        return "discrete"
+
+
+def virtual_generalization(
+    pattern: str,
+    dmp: Any,
+    t: NDArray[np.float64],
+    y: NDArray[np.float64],
+    *,
+    threshold: float = DEFAULT_THRESHOLD,
+    goal_offsets: tuple[float, ...] = DEFAULT_GOAL_OFFSETS,
+    amplitude_factors: tuple[float, ...] = DEFAULT_AMPLITUDE_FACTORS,
+    demo_pattern: str | None = None,
+    forced: bool = False,
+) -> Verification:
+    """Generalise a fitted DMP virtually, refit, and report Eq. 13 and the pattern re-analysis.
+
+    Args:
+        pattern: the model's pattern, ``"discrete"`` or ``"rhythmic"``.
+        dmp: the fitted :class:`~toolbox.dmp.DiscreteDMP` or :class:`~toolbox.dmp.RhythmicDMP`.
+        t: the demonstration's time stamps, shape (T,) [s].
+        y: the demonstration's positions, shape (T,) [m].
+        threshold: :math:`\\text{threshold}_4` of the Eq. 13 test, in (0, 1).
+        goal_offsets: discrete: new goals ``goal + offset * ptp(y)``.
+        amplitude_factors: rhythmic: new amplitude factors (each positive, not 1).
+        demo_pattern: the analysis of the demonstration itself (reported; computed if ``None``).
+        forced: whether ``pattern`` was forced by the caller (reported).
+
+    Returns:
+        The :class:`~toolbox.skill.Verification` evidence.
+
+    Raises:
+        InvalidParameterError: a threshold outside (0, 1), an unknown pattern or empty settings.
+    """
+    from ..analysis import recognition
+
+    if not 0.0 < threshold < 1.0:
+        raise InvalidParameterError(f"threshold must lie in (0, 1), got {threshold!r}")
+    if pattern not in ("discrete", "rhythmic"):
+        raise InvalidParameterError(f"pattern must be 'discrete' or 'rhythmic', got {pattern!r}")
+    y = np.asarray(y, dtype=np.float64).reshape(-1)
+    t = np.asarray(t, dtype=np.float64).reshape(-1)
+    if pattern == "discrete":
+        span = float(np.ptp(y))
+        settings = tuple(float(dmp.goal_) + off * span for off in goal_offsets)
+        runs = [dmp.rollout(goal=g) for g in settings]
+    else:
+        settings = tuple(float(a) for a in amplitude_factors)
+        if any(a <= 0 for a in settings):
+            raise InvalidParameterError(f"amplitude factors must be positive, got {settings}")
+        runs = [dmp.rollout(amplitude=a) for a in settings]
+    if not settings:
+        raise InvalidParameterError("virtual generalisation needs at least one new situation")
+    sims: list[float] = []
+    pats: list[str] = []
+    w_a = np.asarray(dmp.weights_, dtype=np.float64)
+    for run in runs:
+        tg, yg = run.t, run.Y[:, 0]
+        pats.append(_analysed(tg, yg))
+        try:
+            w_b = np.asarray(_refit(pattern, dmp, tg, yg).weights_, dtype=np.float64)
+            r = float(recognition(w_a, w_b))
+        except ToolboxError:  # the generalised trajectory cannot even be refit
+            r = 0.0
+        sims.append(r if np.isfinite(r) else 0.0)
+    return Verification(
+        settings=settings,
+        similarities=tuple(sims),
+        threshold=float(threshold),
+        similarity_passed=all(abs(1.0 - r) < threshold for r in sims),
+        generalized_patterns=tuple(pats),
+        pattern_kept=all(p == pattern for p in pats),
+        demo_pattern=demo_pattern if demo_pattern is not None else _analysed(t, y),
+        forced=forced,
+    )

@@ -1,0 +1,174 @@
+"""The library of movements: a folder of skill files, and recognition of a new demonstration.
+
+The paper stores every verified model "in the library of motions" and, following Ijspeert et al.
+(2013), uses the DMP weights to recognise movements: topologically similar trajectories are fit by
+similar weight vectors, compared with Eq. 13, :math:`r = w_a^T w_b / (|w_a| |w_b|)`.
+
+:meth:`SkillLibrary.recognize` refits each dimension of the new demonstration with the stored skill's
+pattern and (alpha_z, nfs) (a rhythmic refit estimates the demonstration's own period), compares the
+weights with the stored ones by Eq. 13 and scores the skill by the mean :math:`r` over its dimensions,
+matched by name. A rhythmic skill dimension whose counterpart shows no period scores ``r = 0``.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from pathlib import Path
+from typing import NamedTuple
+
+import numpy as np
+
+from .demonstration import Demonstration
+from .exceptions import InvalidParameterError, SkillFileError, ToolboxError
+from .skill import Skill, load_skill
+
+__all__ = ["Recognition", "SkillLibrary"]
+
+#: Accepted skill names: letters, digits, ``_``, ``-`` and ``.``, not starting with ``.``.
+NAME_PATTERN = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.-]{0,99}$")
+SUFFIX = ".json"
+
+
+class Recognition(NamedTuple):
+    """One stored skill's match with a demonstration.
+
+    Attributes:
+        name: the skill's name in the library.
+        similarity: mean Eq. 13 similarity over the skill's dimensions, in [-1, 1].
+        similarities: per dimension name, the Eq. 13 similarity.
+    """
+
+    name: str
+    similarity: float
+    similarities: dict[str, float]
+
+
+class SkillLibrary:
+    """A folder of skill files ``<name>.json``.
+
+    Args:
+        folder: the library's folder; created (with its parents) if missing.
+
+    Raises:
+        FileFormatError: ``folder`` exists and is not a folder, or cannot be created.
+    """
+
+    def __init__(self, folder: str | os.PathLike[str]) -> None:
+        self.folder = Path(folder)
+        try:
+            self.folder.mkdir(parents=True, exist_ok=True)
+        except (FileExistsError, NotADirectoryError):
+            raise SkillFileError(f"library folder {self.folder} is a file, not a folder") from None
+        except OSError as exc:
+            raise SkillFileError(
+                f"cannot create library folder {self.folder}: {exc.strerror}"
+            ) from exc
+
+    def __repr__(self) -> str:
+        return f"SkillLibrary({str(self.folder)!r}, {len(self.list())} skills)"
+
+    def _path(self, name: str) -> Path:
+        if not isinstance(name, str) or not NAME_PATTERN.match(name):
+            raise InvalidParameterError(
+                f"skill name {name!r:.60} is not accepted: use 1 to 100 letters, digits, '_', '-' "
+                "or '.', not starting with '.'"
+            )
+        return self.folder / f"{name}{SUFFIX}"
+
+    def add(self, name: str, skill: Skill, *, overwrite: bool = False) -> Path:
+        """Store ``skill`` as ``<folder>/<name>.json`` (atomically) and return that path.
+
+        Raises:
+            InvalidParameterError: a bad name, not a :class:`Skill`, or the name is taken and
+                ``overwrite`` is false.
+        """
+        path = self._path(name)
+        if not isinstance(skill, Skill):
+            raise InvalidParameterError(f"add() stores a Skill, got {type(skill).__name__}")
+        if path.exists() and not overwrite:
+            raise InvalidParameterError(
+                f"the library already holds a skill {name!r}; pass overwrite=True to replace it"
+            )
+        skill.save(path)
+        return path
+
+    def get(self, name: str) -> Skill:
+        """Load the skill called ``name``.
+
+        Raises:
+            InvalidParameterError: no such skill (the message lists the stored names).
+            SkillFileError: the stored file is damaged.
+        """
+        path = self._path(name)
+        if not path.is_file():
+            raise InvalidParameterError(
+                f"no skill {name!r} in {self.folder}; stored: {self.list()}"
+            )
+        return load_skill(path)
+
+    def list(self) -> list[str]:
+        """Names of the stored skills, sorted."""
+        return sorted(
+            p.name[: -len(SUFFIX)]
+            for p in self.folder.glob(f"*{SUFFIX}")
+            if p.is_file() and NAME_PATTERN.match(p.name[: -len(SUFFIX)])
+        )
+
+    def __contains__(self, name: object) -> bool:
+        return isinstance(name, str) and name in self.list()
+
+    def __len__(self) -> int:
+        return len(self.list())
+
+    def recognize(self, demo: Demonstration) -> list[Recognition]:
+        """Rank the stored skills by their Eq. 13 similarity to ``demo``, best first.
+
+        Each stored skill's own preprocessing is applied to ``demo`` first, so weights are compared
+        on like data. Skills with a dimension that ``demo`` lacks are left out of the ranking.
+
+        Args:
+            demo: the new demonstration; dimensions matched to the skills' by name.
+
+        Returns:
+            One :class:`Recognition` per comparable skill, highest similarity first (ties by name).
+
+        Raises:
+            InvalidParameterError: ``demo`` is not a Demonstration.
+            SkillFileError: a stored file is damaged.
+        """
+        if not isinstance(demo, Demonstration):
+            raise InvalidParameterError(
+                f"recognize() takes a Demonstration, got {type(demo).__name__}"
+            )
+        out = []
+        for name in self.list():
+            skill = self.get(name)
+            if not set(skill.names) <= set(demo.names):
+                continue
+            sims = _similarities(skill, demo)
+            out.append(Recognition(name, float(np.mean(list(sims.values()))), sims))
+        return sorted(out, key=lambda m: (-m.similarity, m.name))
+
+
+def _similarities(skill: Skill, demo: Demonstration) -> dict[str, float]:
+    from .analysis import recognition
+    from .dmp import DiscreteDMP, RhythmicDMP
+    from .learning.preprocessing import Preprocessing, preprocess
+
+    try:
+        settings = Preprocessing(**dict(skill.preprocessing)) if skill.preprocessing else None
+    except (TypeError, ToolboxError):
+        settings = None
+    data = preprocess(demo, settings)[0] if settings is not None else demo
+    sims: dict[str, float] = {}
+    for d in skill.dimensions:
+        y = data.column(d.name)
+        try:
+            model = DiscreteDMP if d.pattern == "discrete" else RhythmicDMP
+            w_b = model(alpha_z=d.alpha_z, nfs=d.nfs).fit(data.t, y).weights_
+            r = float(recognition(d.weights, np.asarray(w_b, dtype=np.float64)))
+        except ToolboxError:  # e.g. no period in the demonstration for a rhythmic skill
+            r = 0.0
+        sims[d.name] = r if np.isfinite(r) else 0.0
+    return sims

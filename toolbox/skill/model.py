@@ -1,0 +1,73 @@
+"""Rebuild the fitted DMP of a :class:`DimensionSkill` and roll it out (no refitting).
+
+A skill file stores what :meth:`DiscreteDMP.fit` / :meth:`RhythmicDMP.fit` learned (weights, start,
+goal, scale rule, period...). :func:`build_dmp` puts those numbers back on a new model object so that
+its ``rollout`` is exactly the rollout of the model that was fitted; ``tests/test_skill.py`` checks
+this equality, which guards against the two drifting apart.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..demonstration import Demonstration
+from .dimension_skill import DimensionSkill
+
+__all__ = ["build_dmp", "fitted_state", "rollout_dimension"]
+
+
+def fitted_state(dmp: Any) -> dict[str, Any]:
+    """The fitted numbers a rollout needs beyond weights, start, goal, period, anchor, amplitude.
+
+    Returns:
+        ``{"v0": tau * y'(0)}``, plus ``"scaling"`` (``"goal"`` | ``"range"``) and ``"range"``
+        (peak-to-peak) for a discrete model.
+    """
+    state: dict[str, Any] = {"v0": float(dmp.v0_)}
+    if dmp.pattern == "discrete":
+        state["scaling"] = str(dmp.scaling_)
+        state["range"] = float(dmp.range_)
+    return state
+
+
+def build_dmp(d: DimensionSkill, t: NDArray[np.float64]) -> Any:
+    """A fitted DMP equal to the one ``d`` was learned as, on the time base ``t`` (T,) [s]."""
+    from ..dmp import DiscreteDMP, RhythmicDMP
+    from ..dmp.canonical import tau_of_period
+
+    dmp: Any
+    if d.pattern == "discrete":
+        dmp = DiscreteDMP(alpha_z=d.alpha_z, nfs=d.nfs)
+        dmp.goal_ = float(d.goal)
+        dmp.range_ = float(d.range if d.range is not None else 0.0)
+        dmp.scaling_ = d.scaling or "goal"
+        dmp.scale_ = dmp.goal_ - d.start if dmp.scaling_ == "goal" else dmp.range_
+    else:
+        dmp = RhythmicDMP(alpha_z=d.alpha_z, nfs=d.nfs, period=d.period)
+        dmp.period_ = float(d.period)  # type: ignore[arg-type]
+        dmp.anchor_ = float(d.anchor)  # type: ignore[arg-type]
+        dmp.amplitude_ = float(d.amplitude)  # type: ignore[arg-type]
+        dmp.tau_ = tau_of_period(dmp.period_)
+    dmp.start_ = float(d.start)
+    dmp.duration_ = float(d.duration)
+    dmp.v0_ = float(d.v0)
+    dmp.t_ = np.asarray(t, dtype=np.float64)
+    dmp.name_ = d.name
+    dmp.weights_ = np.array(d.weights, dtype=np.float64)
+    return dmp
+
+
+def rollout_dimension(
+    d: DimensionSkill,
+    t: NDArray[np.float64],
+    *,
+    goal: float | None = None,
+    start: float | None = None,
+    amplitude: float | None = None,
+    duration: float | None = None,
+) -> Demonstration:
+    """Roll one dimension out (see :meth:`toolbox.skill.Skill.generalize`); shape (T', 1)."""
+    return build_dmp(d, t).rollout(goal=goal, start=start, amplitude=amplitude, duration=duration)
