@@ -1,0 +1,100 @@
+"""The Gaussian-process surrogate of -log(epsilon) over the unit square of :mod:`.space`.
+
+A BoTorch ``SingleTaskGP`` (Matern-5/2 kernel with BoTorch's dimension-scaled priors, a learned
+noise level) on inputs already normalised to ``[0, 1]^2`` and a target we standardise ourselves:
+``-log(epsilon)``, so that the GP models orders of magnitude and BoTorch maximises. Failed
+evaluations (``epsilon = inf``) enter as the worst finite value seen.
+
+Hyperparameters are fitted by maximum marginal likelihood (``fit_gpytorch_mll``). Refitting at
+every step dominates the cost of a search, so :class:`Surrogate` refits on a schedule and, between
+refits, reuses the last hyperparameters with the new data (the usual warm start; safe because one
+more point barely moves the marginal-likelihood optimum).
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from typing import Any
+
+import numpy as np
+import torch
+from botorch.exceptions.errors import ModelFittingError
+from botorch.exceptions.warnings import InputDataWarning
+from botorch.fit import fit_gpytorch_mll
+from botorch.models import SingleTaskGP
+from gpytorch.mlls import ExactMarginalLogLikelihood
+from numpy.typing import NDArray
+
+__all__ = ["Surrogate", "gp_target"]
+
+DTYPE = torch.float64
+
+#: fixed observation noise variance, in standardised units: epsilon is deterministic, so the GP
+#: interpolates (a learned noise level lets log EI re-sample the incumbent's neighbourhood)
+NOISE = 1e-6
+
+#: L-BFGS-B iterations of a hyperparameter fit (warm-started fits converge in a few)
+FIT_MAXITER = 60
+
+
+def gp_target(epsilon: NDArray[np.float64]) -> tuple[NDArray[np.float64], float]:
+    """Standardised ``-log(epsilon)``, shape (n,), and the best (largest) standardised value.
+
+    Non-finite epsilon takes the worst finite value; zero is floored at 1e-12 of the largest.
+    """
+    eps = np.asarray(epsilon, dtype=float)
+    finite = np.isfinite(eps)
+    worst = float(eps[finite].max())
+    floor = max(worst * 1e-12, np.finfo(float).tiny)
+    y = -np.log(np.maximum(np.where(finite, eps, worst), floor))
+    std = float(y.std(ddof=1)) if len(y) > 1 else 0.0
+    y = (y - y.mean()) / (std if std > 1e-12 else 1.0)
+    return y, float(y.max())
+
+
+class Surrogate:
+    """Fits the GP to the data it is given, refitting hyperparameters every ``refit_every`` points.
+
+    Args:
+        refit_every: a full hyperparameter fit when at least this many points were added since
+            the last one (1: always refit).
+        seed: seeds the (rare) random restarts of the hyperparameter fit.
+    """
+
+    def __init__(self, *, refit_every: int, seed: int) -> None:
+        self.refit_every = max(1, int(refit_every))
+        self.seed = int(seed)
+        self._state: dict[str, Any] | None = None
+        self._n_at_fit = -math.inf
+        self.n_fits = 0
+
+    def model(self, x: NDArray[np.float64], y: NDArray[np.float64]) -> SingleTaskGP:
+        """The GP on inputs ``x`` (n, 2) in the unit square and standardised targets ``y`` (n,)."""
+        train_x = torch.as_tensor(x, dtype=DTYPE)
+        train_y = torch.as_tensor(y, dtype=DTYPE).unsqueeze(-1)
+        noise = torch.full_like(train_y, NOISE)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", InputDataWarning)
+            gp = SingleTaskGP(train_x, train_y, train_Yvar=noise, outcome_transform=None)
+        refit = self._state is None or len(y) - self._n_at_fit >= self.refit_every
+        if self._state is not None:
+            gp.load_state_dict(self._state)  # warm start (and the whole state between refits)
+        if refit:
+            mll = ExactMarginalLogLikelihood(gp.likelihood, gp)
+            torch.manual_seed(self.seed + len(y))
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # fit retries are handled by BoTorch; stay silent
+                try:
+                    fit_gpytorch_mll(
+                        mll,
+                        optimizer_kwargs={"options": {"maxiter": FIT_MAXITER}},
+                        warning_handler=lambda _w: True,  # an early stop is not a failure
+                    )
+                except ModelFittingError:
+                    pass  # keep the warm-start (or default) hyperparameters
+            self._n_at_fit = len(y)
+            self.n_fits += 1
+            self._state = {k: v.detach().clone() for k, v in gp.state_dict().items()}
+        gp.eval()
+        return gp

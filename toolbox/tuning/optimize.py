@@ -1,0 +1,170 @@
+"""``optimize``: the search of (alpha_z, nfs) for one dimension (Algorithm 1, line 13)."""
+
+from __future__ import annotations
+
+import math
+import numbers
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .bayes import ProgressCallback, bayes_search
+from .exceptions import InvalidBudgetError, ObjectiveError
+from .objective import Recorder, TuningObjective, make_objective
+from .parsimony import smallest_within_tolerance
+from .polish import polish_alpha
+from .result import OptimizationResult, PolishReport
+from .space import SearchSpace
+
+__all__ = ["OBJECTIVES", "optimize"]
+
+#: accepted values of ``objective=``
+OBJECTIVES = ("paper", "parsimonious")
+
+
+def optimize(
+    problem: TuningObjective | str,
+    t: ArrayLike | None = None,
+    y: ArrayLike | None = None,
+    *,
+    budget: int = 40,
+    seed: int = 0,
+    alpha_bounds: tuple[float, float] = (0.01, 50.0),
+    nfs_bounds: tuple[int, int] = (2, 200),
+    k: tuple[float, float, float] = (1.0, 1.0, 1.0),
+    period: float | None = None,
+    regression: str = "lwr",
+    objective: str = "paper",
+    tolerance: float = 0.05,
+    n_initial: int | None = None,
+    polish: bool = True,
+    progress: ProgressCallback | None = None,
+) -> OptimizationResult:
+    """Find the DMP parameters (alpha_z, nfs) of least epsilon by Bayesian optimisation.
+
+    The search runs over ``log alpha_z`` (continuous) and ``nfs`` (integer): a scrambled Sobol
+    design of ``n_initial`` points, then GP-BO with log expected improvement, maximised
+    exhaustively over nfs and continuously over alpha_z, for ``budget`` evaluations in all. Then
+    alpha_z is polished at the best nfs with the exact gradient (``polish=True``). Torch runs on
+    one thread in float64; the same arguments and seed give the same result.
+
+    Args:
+        problem: a pattern, ``"discrete"`` or ``"rhythmic"`` (then ``t`` and ``y`` are required and
+            a :class:`toolbox.dmp.FitObjective` is built), or an objective callable as
+            ``objective(alpha_z, nfs) -> epsilon`` (see :mod:`toolbox.tuning.objective`).
+        t: time stamps, shape (T,) [s] (with a pattern only).
+        y: one dimension of the demonstration, shape (T,) (with a pattern only).
+        budget: evaluations of the Bayesian search (the paper's budget; the polish and the
+            parsimonious stage add a few, counted in ``result.n_evaluations``).
+        seed: the seed of the Sobol design and the GP fits.
+        alpha_bounds: ``(lo, hi)`` of alpha_z, ``0 < lo < hi`` [1/s].
+        nfs_bounds: ``(lo, hi)`` of nfs, integers with ``2 <= lo <= hi``.
+        k: (k1, k2, k3) of Eq. 9 (with a pattern only).
+        period: the rhythmic period [s]; ``None`` estimates it (with a pattern only).
+        regression: weight learning of the DMP, ``"lwr"`` (the paper's) or another method that
+            :class:`toolbox.dmp.FitObjective` accepts (with a pattern only).
+        objective: ``"paper"``: least epsilon (Eq. 9). ``"parsimonious"``: the smallest nfs whose
+            epsilon is at most ``(1 + tolerance)`` times the least epsilon found (see
+            :mod:`toolbox.tuning.parsimony`).
+        tolerance: the relative tolerance of ``"parsimonious"`` (0.05: within 5 %), ``>= 0``.
+        n_initial: size of the initial design; ``None``: a quarter of the budget, at least 5
+            and at most 10 (10 for the default budget).
+        polish: refine alpha_z with the exact gradient after the search.
+        progress: called as ``progress(i, budget, best_epsilon)`` after each evaluation of the
+            search; ``None`` (default) is silent.
+
+    Returns:
+        The :class:`OptimizationResult`: the chosen parameters, weights and fitted model, the full
+        history and the polish's record.
+
+    Raises:
+        InvalidBudgetError: budget, n_initial or tolerance out of range, or the budget smaller
+            than the initial design.
+        InvalidBoundsError: bounds not positive, reversed, not integer (nfs) or nfs below 2.
+        InvalidParameterError: an unknown pattern or objective name; ``t``/``y`` missing.
+        ObjectiveError: the objective is not callable, returns no number, or fails everywhere.
+    """
+    budget = _count(budget, "budget", minimum=1)
+    if n_initial is None:
+        n_initial = min(10, max(5, budget // 4))
+    n_initial = _count(n_initial, "n_initial", minimum=1)
+    if budget < n_initial:
+        raise InvalidBudgetError(
+            f"budget {budget} is smaller than the initial design of {n_initial} points; "
+            f"give budget >= {n_initial} (or a smaller n_initial)"
+        )
+    seed = _count(seed, "seed", minimum=0)
+    if objective not in OBJECTIVES:
+        raise InvalidBudgetError(
+            f"unknown objective {objective!r}; accepted: {', '.join(map(repr, OBJECTIVES))}"
+        )
+    tol = _tolerance(tolerance)
+    if progress is not None and not callable(progress):
+        raise ObjectiveError(
+            f"progress must be callable(i, budget, best) or None, got {progress!r}"
+        )
+    space = SearchSpace(alpha_bounds=alpha_bounds, nfs_bounds=nfs_bounds)
+    target = make_objective(problem, t, y, k=k, period=period, regression=regression)
+
+    recorder = Recorder(target)
+    bayes_search(recorder, space, budget=budget, n_initial=n_initial, seed=seed, progress=progress)
+    alpha, nfs, eps = recorder.best()
+    if polish:
+        report = polish_alpha(recorder, space, alpha_z=alpha, nfs=nfs, epsilon=eps)
+    else:
+        report = PolishReport(False, "not run: polish=False", nfs, alpha, alpha, eps, eps, 0)
+    best_alpha, best_nfs, best_eps = report.alpha_after, nfs, report.epsilon_after
+
+    if objective == "parsimonious":
+        choice = smallest_within_tolerance(
+            recorder, space, best_epsilon=best_eps, tolerance=tol, polish=polish
+        )
+        if choice.nfs != best_nfs:
+            alpha, nfs, eps, report = choice.alpha_z, choice.nfs, choice.epsilon, choice.polish
+        else:
+            alpha, nfs, eps = best_alpha, best_nfs, best_eps
+    else:
+        alpha, nfs, eps = best_alpha, best_nfs, best_eps
+
+    dmp = _fitted(target, alpha, nfs)
+    weights = getattr(dmp, "weights_", None)
+    return OptimizationResult(
+        alpha_z=float(alpha),
+        nfs=int(nfs),
+        epsilon=float(eps),
+        weights=None if weights is None else np.asarray(weights, dtype=np.float64).copy(),
+        pattern=problem if isinstance(problem, str) else getattr(target, "pattern", None),
+        dmp=dmp,
+        history=recorder.history(),
+        polish=report,
+        objective=objective,
+        tolerance=tol if objective == "parsimonious" else None,
+        best_alpha_z=float(best_alpha),
+        best_nfs=int(best_nfs),
+        best_epsilon=float(best_eps),
+        seed=seed,
+        budget=budget,
+    )
+
+
+def _fitted(target: TuningObjective, alpha: float, nfs: int) -> object:
+    fitted = getattr(target, "fitted", None)
+    return None if fitted is None else fitted(alpha, nfs)
+
+
+def _count(value: object, what: str, *, minimum: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise InvalidBudgetError(f"{what} must be an integer, got {value!r}")
+    if int(value) < minimum:
+        raise InvalidBudgetError(f"{what} must be at least {minimum}, got {int(value)}")
+    return int(value)
+
+
+def _tolerance(value: object) -> float:
+    try:
+        tol = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError) as exc:
+        raise InvalidBudgetError(f"tolerance must be a number >= 0, got {value!r}") from exc
+    if not math.isfinite(tol) or tol < 0.0:
+        raise InvalidBudgetError(f"tolerance must be a finite number >= 0, got {tol!r}")
+    return tol

@@ -1,0 +1,110 @@
+"""The parsimonious choice: the smallest nfs whose epsilon is within a tolerance of the best.
+
+The paper's epsilon keeps improving, ever more slowly, with more basis functions, so its optimum
+sits at the upper bound of nfs. ``objective="parsimonious"`` instead returns the smallest model
+that is almost as good: the least nfs at which some alpha_z reaches
+
+    epsilon <= (1 + tolerance) * epsilon_best,
+
+where ``epsilon_best`` is the least epsilon of the whole search (after its polish). The smallest
+such nfs is found by bisection between the lower bound and the smallest qualifying nfs already
+seen: at each probed nfs, alpha_z starts from the best alpha_z evaluated at the nearest nfs and is
+polished with the exact gradient (when the objective has one). Bisection assumes that the best
+epsilon at a given nfs does not increase with nfs (true of least-squares fits up to local effects);
+where that fails the answer is still within the tolerance, since every accepted probe was
+evaluated, only possibly not the very smallest.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from .objective import Recorder
+from .polish import polish_alpha
+from .result import PolishReport
+from .space import SearchSpace
+
+__all__ = ["ParsimoniousChoice", "smallest_within_tolerance"]
+
+
+class ParsimoniousChoice(NamedTuple):
+    """The smallest qualifying model.
+
+    Attributes:
+        alpha_z: [1/s].
+        nfs: the smallest qualifying number of basis functions found.
+        epsilon: its epsilon, ``<= (1 + tolerance) * best epsilon``.
+        polish: the polish made at that nfs (``done=False`` if none).
+    """
+
+    alpha_z: float
+    nfs: int
+    epsilon: float
+    polish: PolishReport
+
+
+def smallest_within_tolerance(
+    recorder: Recorder,
+    space: SearchSpace,
+    *,
+    best_epsilon: float,
+    tolerance: float,
+    polish: bool,
+) -> ParsimoniousChoice:
+    """Bisect nfs for the smallest model within ``tolerance`` of ``best_epsilon``.
+
+    Args:
+        recorder: evaluates the objective and keeps the history (probes are labelled
+            ``"parsimony"``).
+        space: the search space.
+        best_epsilon: the least epsilon found by the search.
+        tolerance: the accepted relative excess, ``>= 0``.
+        polish: whether to refine alpha_z at each probe with the gradient.
+
+    Returns:
+        The :class:`ParsimoniousChoice`.
+    """
+    threshold = (1.0 + tolerance) * best_epsilon
+    choice = _smallest_seen(recorder, threshold)
+    lo = space.nfs_bounds[0] - 1  # an nfs known not to qualify (a sentinel below the bounds)
+    while choice.nfs - lo > 1:
+        mid = (lo + choice.nfs) // 2
+        probe = _probe(recorder, space, mid, polish=polish)
+        if probe.epsilon <= threshold:
+            choice = probe
+        else:
+            lo = mid
+    return choice
+
+
+def _smallest_seen(recorder: Recorder, threshold: float) -> ParsimoniousChoice:
+    h = recorder.history()
+    ok = np.flatnonzero(h.epsilon <= threshold)
+    i = int(ok[np.lexsort((h.epsilon[ok], h.nfs[ok]))[0]])
+    alpha, nfs, eps = float(h.alpha_z[i]), int(h.nfs[i]), float(h.epsilon[i])
+    return ParsimoniousChoice(alpha, nfs, eps, _no_polish(alpha, nfs, eps))
+
+
+def _probe(recorder: Recorder, space: SearchSpace, nfs: int, *, polish: bool) -> ParsimoniousChoice:
+    h = recorder.history()
+    finite = np.isfinite(h.epsilon)
+    if finite.any():
+        dist = np.abs(np.log(h.nfs[finite]) - math.log(nfs))
+        near = np.flatnonzero(finite)[dist == dist.min()]
+        alpha = float(h.alpha_z[near[np.argmin(h.epsilon[near])]])
+    else:
+        alpha = float(math.sqrt(space.alpha_bounds[0] * space.alpha_bounds[1]))
+    eps = recorder(alpha, nfs, "parsimony")
+    report = _no_polish(alpha, nfs, eps)
+    if polish and math.isfinite(eps):
+        report = polish_alpha(
+            recorder, space, alpha_z=alpha, nfs=nfs, epsilon=eps, stage="parsimony"
+        )
+    return ParsimoniousChoice(report.alpha_after, nfs, report.epsilon_after, report)
+
+
+def _no_polish(alpha: float, nfs: int, eps: float) -> PolishReport:
+    return PolishReport(False, "not run", int(nfs), alpha, alpha, eps, eps, 0)

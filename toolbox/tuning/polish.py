@@ -1,0 +1,99 @@
+"""Gradient refinement of alpha_z at a fixed nfs with the objective's exact derivative.
+
+The Bayesian search places alpha_z to within the GP's resolution; the objective's exact
+derivative d epsilon / d alpha_z (CasADi AD in :class:`toolbox.dmp.FitObjective`) then takes it to
+the local minimum: L-BFGS-B (scipy) on ``u = log alpha_z`` within the log bounds, minimising
+``epsilon / epsilon_0`` (scale-free) with gradient ``alpha_z * d epsilon / d alpha_z / epsilon_0``.
+The result never gets worse: the polish keeps the start when it finds nothing better.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import scipy.optimize
+from numpy.typing import NDArray
+
+from .objective import Recorder
+from .result import PolishReport
+from .space import SearchSpace
+
+__all__ = ["METHOD", "polish_alpha"]
+
+METHOD = "L-BFGS-B on log alpha_z, exact gradient of the objective"
+
+#: relative value the line search sees where the objective failed (rejected as a step)
+_FAILED = 1e6
+
+
+def polish_alpha(
+    recorder: Recorder,
+    space: SearchSpace,
+    *,
+    alpha_z: float,
+    nfs: int,
+    epsilon: float,
+    max_iterations: int = 25,
+    stage: str = "polish",
+) -> PolishReport:
+    """Refine alpha_z at ``nfs`` from ``alpha_z`` (where epsilon is ``epsilon``).
+
+    Args:
+        recorder: evaluates the objective and keeps the history.
+        space: the search space (its alpha_z bounds are respected).
+        alpha_z: the start [1/s].
+        nfs: the fixed number of basis functions.
+        epsilon: epsilon at the start.
+        max_iterations: L-BFGS-B iterations at most (each needs one or a few evaluations).
+        stage: the label of the evaluations in the history.
+
+    Returns:
+        The :class:`PolishReport`; ``done`` is ``False`` when the objective has no gradient.
+    """
+    if not recorder.has_gradient:
+        return PolishReport(
+            done=False,
+            method="not run: the objective has no value_and_grad",
+            nfs=int(nfs),
+            alpha_before=float(alpha_z),
+            alpha_after=float(alpha_z),
+            epsilon_before=float(epsilon),
+            epsilon_after=float(epsilon),
+            n_evaluations=0,
+        )
+    scale = epsilon if math.isfinite(epsilon) and epsilon > 0.0 else 1.0
+    best = [float(alpha_z), float(epsilon)]
+    calls = 0
+
+    def fun(u: NDArray[np.float64]) -> tuple[float, NDArray[np.float64]]:
+        nonlocal calls
+        calls += 1
+        alpha = float(np.clip(math.exp(float(u[0])), *space.alpha_bounds))
+        value, grad = recorder.value_and_grad(alpha, nfs, stage)
+        if not (math.isfinite(value) and math.isfinite(grad)):
+            return _FAILED, np.zeros(1)
+        if value < best[1]:
+            best[0], best[1] = alpha, value
+        return value / scale, np.array([alpha * grad / scale])
+
+    lo, hi = space.log_alpha_bounds
+    u0 = float(np.clip(math.log(alpha_z), lo, hi))
+    scipy.optimize.minimize(
+        fun,
+        np.array([u0]),
+        jac=True,
+        method="L-BFGS-B",
+        bounds=[(lo, hi)],
+        options={"maxiter": int(max_iterations), "maxfun": 2 * int(max_iterations)},
+    )
+    return PolishReport(
+        done=True,
+        method=METHOD,
+        nfs=int(nfs),
+        alpha_before=float(alpha_z),
+        alpha_after=best[0],
+        epsilon_before=float(epsilon),
+        epsilon_after=best[1],
+        n_evaluations=calls,
+    )
