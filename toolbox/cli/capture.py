@@ -1,0 +1,128 @@
+"""``dmp-toolbox capture VIDEO --camera CAM.json --tag-size 0.08 -o DEMO.csv``: video -> demo."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+from ..exceptions import FileFormatError
+
+__all__ = ["add_parser", "run"]
+
+
+def add_parser(subparsers: Any) -> None:
+    """Register the ``capture`` sub-command."""
+    p: argparse.ArgumentParser = subparsers.add_parser(
+        "capture",
+        help="track an AprilTag through a video and write its path as a demonstration CSV",
+        description=(
+            "Track the AprilTag 36h11 on the tool through VIDEO (a video file or a folder of "
+            "images with --fps) and write its position (x, y, z [m], t [s] from the first "
+            "detection) to DEMO.csv (or .npz). Positions are in the camera frame (x right, y down, "
+            "z forward), or in the frame of a fixed reference tag (x right, y up, z out of it) "
+            "with --reference-tag-id. Gaps up to --max-gap are filled by a cubic spline and listed."
+        ),
+    )
+    p.add_argument("video", metavar="VIDEO", help="video file (MJPG/AVI, MP4, ...) or image folder")
+    p.add_argument(
+        "--camera", metavar="CAM.json", required=True, help="camera file (JSON or OpenCV YAML/XML)"
+    )
+    p.add_argument(
+        "--tag-size", type=float, required=True, help="edge of the tool tag's black square [m]"
+    )
+    p.add_argument("--tag-id", type=int, default=0, help="id of the tool tag (default 0)")
+    p.add_argument("--reference-tag-id", type=int, default=None, help="id of a fixed reference tag")
+    p.add_argument(
+        "--reference-tag-size", type=float, default=None, help="its black square edge [m]"
+    )
+    p.add_argument(
+        "--reference-origin",
+        type=float,
+        nargs=3,
+        metavar=("X", "Y", "Z"),
+        default=(0.0, 0.0, 0.0),
+        help="origin of the task frame in the reference tag's frame [m] (default 0 0 0)",
+    )
+    p.add_argument("--fps", type=float, default=None, help="frame rate [Hz] (needed for a folder)")
+    p.add_argument(
+        "--max-gap", type=float, default=0.2, help="longest gap filled by the spline [s] (0.2)"
+    )
+    p.add_argument(
+        "--split",
+        action="store_true",
+        help="split at longer gaps and write the longest part (default: fail)",
+    )
+    p.add_argument(
+        "--orientation", action="store_true", help="also write the quaternion qw, qx, qy, qz"
+    )
+    p.add_argument("-o", "--output", metavar="DEMO.csv", required=True, help="file to write")
+    p.add_argument("--quiet", action="store_true", help="no progress bar, no summary")
+    p.set_defaults(run=run)
+
+
+def _check_output(path: str) -> Path:
+    out = Path(path)
+    folder = out.parent if str(out.parent) else Path(".")
+    if not folder.is_dir():
+        raise FileFormatError(f"cannot write {out}: folder {folder} does not exist")
+    if out.is_dir():
+        raise FileFormatError(f"cannot write {out}: it is a folder")
+    if out.suffix.lower() not in (".csv", ".npz"):
+        raise FileFormatError(f"cannot write {out}: the output must end in .csv or .npz")
+    return out
+
+
+def run(args: argparse.Namespace) -> int:
+    """Capture, then write the demonstration only if everything succeeded."""
+    from ..capture import capture_video, load_camera
+
+    out = _check_output(args.output)
+    camera = load_camera(args.camera)
+    bar = None
+    if not args.quiet:
+        from tqdm import tqdm
+
+        bar = tqdm(total=None, unit="frame", desc="capture", file=sys.stderr, leave=False)
+
+    def progress(done: int, total: int) -> None:
+        if bar is not None:
+            bar.total = total
+            bar.update(done - bar.n)
+
+    try:
+        result = capture_video(
+            args.video,
+            camera,
+            tag_size=args.tag_size,
+            tag_id=args.tag_id,
+            reference_tag_id=args.reference_tag_id,
+            reference_tag_size=args.reference_tag_size,
+            reference_origin=tuple(args.reference_origin),
+            fps=args.fps,
+            max_gap_s=args.max_gap,
+            long_gaps="split" if args.split else "fail",
+            orientation=args.orientation,
+            progress=progress,
+        )
+    finally:
+        if bar is not None:
+            bar.close()
+    demo = result.demonstration
+    if out.suffix.lower() == ".npz":
+        demo.to_npz(out)
+    else:
+        demo.to_csv(out)
+    if not args.quiet:
+        print(f"{out}: {demo.n_samples} samples, {demo.duration:.3g} s; {result.summary()}")
+        if result.filled_gaps:
+            listed = ", ".join(f"{g.start}-{g.stop - 1}" for g in result.filled_gaps)
+            print(f"filled gaps (frames): {listed}")
+        if result.reference is not None and result.reference.spread > 0.005:
+            print(
+                f"warning: the reference tag moved by {1000 * result.reference.spread:.1f} mm RMS; "
+                "was the camera fixed?",
+                file=sys.stderr,
+            )
+    return 0
