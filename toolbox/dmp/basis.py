@@ -1,0 +1,118 @@
+r"""Basis functions, evenly distributed in time, evaluated in a banded layout.
+
+Discrete (Eq. 4): Gaussians in the phase, :math:`\psi_i(s) = \exp(-h_i (s - c_i)^2)`, with centres
+:math:`c_i = \exp(-\alpha_s\, i / (n - 1))` (even in time from the start to the end of the movement)
+and widths :math:`h_i = 4 \ln 2 / (c_{i+1} - c_i)^2` (neighbours cross at one half; the last width
+repeats the one before).
+
+Rhythmic (Eq. 7): von Mises functions of the phase angle,
+:math:`\phi_i(\theta) = \exp(h (\cos(\theta - c_i) - 1))` with :math:`c_i = 2\pi i / n` and
+:math:`h = \ln 2 / (1 - \cos(\pi / n))` (neighbours cross at one half).
+
+Each basis function is local, so it is evaluated only where it exceeds :data:`CUTOFF`: sample k sees
+the ``W`` functions nearest to it (:class:`BandedBasis`, columns ``cols[k]``). Dropping values below
+1e-15 changes forcing terms and weights by less than about 1e-13 relative, which is what lets the
+numeric path agree with the dense CasADi one (:mod:`toolbox.dmp.symbolic`) to 1e-9.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .canonical import alpha_s_of
+
+__all__ = [
+    "CUTOFF",
+    "BandedBasis",
+    "discrete_basis",
+    "discrete_centers",
+    "normalized_forcing",
+    "rhythmic_basis",
+    "rhythmic_centers",
+]
+
+#: Basis values below this are treated as zero by the banded evaluation.
+CUTOFF = 1e-15
+_K = -np.log(CUTOFF)
+
+
+class BandedBasis(NamedTuple):
+    """Basis values at T samples, W functions per sample.
+
+    Attributes:
+        cols: index of the basis function of each entry, shape (T, W), in ``[0, n)``.
+        values: its value (zero for padding), shape (T, W).
+        n: the number of basis functions (nfs).
+    """
+
+    cols: NDArray[np.intp]
+    values: NDArray[np.float64]
+    n: int
+
+
+def discrete_centers(nfs: int, alpha_z: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Centres c and widths h of the discrete basis, each shape (nfs,)."""
+    c = np.exp(-alpha_s_of(alpha_z) * np.linspace(0.0, 1.0, nfs))
+    gaps = np.abs(np.diff(c))
+    h = 4.0 * np.log(2.0) / np.append(gaps, gaps[-1]) ** 2
+    return c, h
+
+
+def rhythmic_centers(nfs: int) -> tuple[NDArray[np.float64], float]:
+    """Centres c, shape (nfs,) [rad], and the common width h of the rhythmic basis."""
+    return 2.0 * np.pi * np.arange(nfs) / nfs, float(np.log(2.0) / (1.0 - np.cos(np.pi / nfs)))
+
+
+def _band(j0: NDArray[np.intp], half: int, n: int, *, wrap: bool) -> NDArray[np.intp]:
+    if 2 * half + 1 >= n:
+        return np.broadcast_to(np.arange(n), (j0.size, n))
+    cols = j0[:, None] + np.arange(-half, half + 1)
+    return np.mod(cols, n) if wrap else cols
+
+
+def discrete_basis(u: NDArray[np.float64], nfs: int, alpha_z: float) -> BandedBasis:
+    """Discrete basis at normalised times ``u = (t - t0) / tau``, shape (T,).
+
+    Args:
+        u: normalised time, 0 at the start and 1 at the end of the movement.
+        nfs: number of basis functions, >= 2.
+        alpha_z: spring gain (sets alpha_s = alpha_z / 3 and so the phase).
+    """
+    a_s = alpha_s_of(alpha_z)
+    c, h = discrete_centers(nfs, alpha_z)
+    delta = np.sqrt(_K / h)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u_lo = np.maximum(-np.log(c + delta) / a_s, 0.0)
+        u_hi = np.where(c > delta, -np.log(np.maximum(c - delta, 1e-300)) / a_s, np.inf)
+    u_hi = np.minimum(u_hi, max(float(u.max()), 1.0))
+    idx = np.arange(nfs)
+    reach = np.maximum(idx - u_lo * (nfs - 1), u_hi * (nfs - 1) - idx)
+    half = int(np.ceil(reach.max())) + 1
+    j0 = np.clip(np.rint(u * (nfs - 1)).astype(np.intp), 0, nfs - 1)
+    cols = _band(j0, half, nfs, wrap=False)
+    inside = (cols >= 0) & (cols < nfs)
+    cols = np.clip(cols, 0, nfs - 1)
+    s = np.exp(-a_s * u)[:, None]
+    values = np.exp(-h[cols] * (s - c[cols]) ** 2)
+    values = np.where(inside, values, 0.0)
+    return BandedBasis(cols, values, nfs)
+
+
+def rhythmic_basis(theta: NDArray[np.float64], nfs: int) -> BandedBasis:
+    """Rhythmic basis at phase angles ``theta`` [rad], shape (T,)."""
+    c, h = rhythmic_centers(nfs)
+    step = 2.0 * np.pi / nfs
+    ratio = 1.0 - _K / h
+    half = nfs if ratio <= -1.0 else int(np.ceil(np.arccos(ratio) / step)) + 1
+    j0 = np.rint(np.mod(theta, 2.0 * np.pi) / step).astype(np.intp) % nfs
+    cols = _band(j0, half, nfs, wrap=True)
+    values = np.exp(h * (np.cos(theta[:, None] - c[cols]) - 1.0))
+    return BandedBasis(cols, values, nfs)
+
+
+def normalized_forcing(basis: BandedBasis, weights: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The basis-weighted mean sum_i psi_i w_i / sum_i psi_i at each sample, shape (T,)."""
+    return np.einsum("tw,tw->t", basis.values, weights[basis.cols]) / basis.values.sum(axis=1)

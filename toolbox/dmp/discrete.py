@@ -1,0 +1,159 @@
+r"""The discrete (point-to-point) DMP, Eq. 1-5."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..demonstration import Demonstration
+from ._checks import check_factor, check_positive, require_fitted
+from .basis import BandedBasis, discrete_basis
+from .canonical import discrete_phase
+from .primitive import Primitive, Problem
+from .regression import RIDGE
+
+__all__ = ["GOAL_TOLERANCE", "DiscreteDMP"]
+
+#: Below this fraction of the demonstrated range, |g - y0| is "no displacement" (range scaling).
+GOAL_TOLERANCE = 0.1
+
+
+class DiscreteDMP(Primitive):
+    r"""Discrete DMP: a critically damped spring to the goal g, shaped by a forcing term.
+
+    .. math::
+        \tau \dot v = \alpha_z (\beta_z (g - y) - v) + f(s), \quad \tau \dot y = v, \quad
+        \tau \dot s = -\alpha_s s,
+
+        f(s) = \frac{\sum_i \psi_i(s) w_i}{\sum_i \psi_i(s)}\, s\, S,
+
+    with :math:`\tau` the movement's duration [s], basis functions as in :mod:`toolbox.dmp.basis`.
+
+    **The scale S (start == goal).** Eq. 3 uses :math:`S = g - y_0`. A wipe that ends where it
+    started makes that (almost) zero and the weights explode (pydmps 0.2 gives 1e18). So ``fit``
+    picks the rule once from the demonstration and keeps it (``scaling_``):
+
+    - ``"goal"`` if :math:`|g - y_0| \ge` ``goal_tolerance`` times the demonstrated range
+      (peak-to-peak): :math:`S = g - y_0`, and a new goal or start rescales the shape (Eq. 3);
+    - ``"range"`` otherwise: :math:`S = \mathrm{range}`, fixed; a new goal or start moves the
+      end points without rescaling the shape.
+
+    In both cases ``rollout(amplitude=a)`` multiplies S by ``a``.
+
+    Args:
+        alpha_z: spring gain, finite and > 0 (beta_z = alpha_z / 4, alpha_s = alpha_z / 3).
+        nfs: number of basis functions, an integer >= 2.
+        regression: ``"lwr"`` (the paper's) or ``"ridge"`` (:mod:`toolbox.dmp.regression`).
+        ridge: relative regularisation of ``"ridge"``.
+        substeps: integration substeps per sample interval (None: steps of at most 2 ms).
+        goal_tolerance: threshold of the ``"range"`` rule above, in [0, 1).
+
+    Attributes:
+        weights_: learned weights, shape (nfs,).
+        start_, goal_: y0 and g of the demonstration. duration_: its duration [s].
+        scaling_: ``"goal"`` or ``"range"``; scale_: S as fitted; range_: peak-to-peak.
+    """
+
+    pattern = "discrete"
+
+    def __init__(
+        self,
+        alpha_z: float = 25.0,
+        nfs: int = 50,
+        *,
+        regression: str = "lwr",
+        ridge: float = RIDGE,
+        substeps: int | None = None,
+        goal_tolerance: float = GOAL_TOLERANCE,
+    ) -> None:
+        super().__init__(alpha_z, nfs, regression=regression, ridge=ridge, substeps=substeps)
+        tol = check_factor(goal_tolerance, "goal_tolerance")
+        if not 0.0 <= tol < 1.0:
+            from ..exceptions import InvalidParameterError
+
+            raise InvalidParameterError(
+                f"goal_tolerance must lie in [0, 1), got {goal_tolerance!r}"
+            )
+        self.goal_tolerance = tol
+
+    def basis(self, t_rel: NDArray[np.float64], tau: float, alpha_z: float) -> BandedBasis:
+        """Gaussian basis (Eq. 4) at times ``t_rel`` [s] since the start."""
+        return discrete_basis(t_rel / tau, self.nfs, alpha_z)
+
+    def xi(self, t_rel: NDArray[np.float64], tau: float, alpha_z: float) -> NDArray[np.float64]:
+        """The phase s (Eq. 5), which fades the forcing term out."""
+        return discrete_phase(t_rel, tau, alpha_z)
+
+    def fit(self, t: ArrayLike, y: ArrayLike, *, name: str | None = None) -> DiscreteDMP:
+        """Learn the weights from one demonstrated dimension.
+
+        Args:
+            t: time stamps, shape (T,), strictly increasing [s], T >= 5.
+            y: positions, shape (T,) or (T, 1); not constant.
+            name: the dimension's name, used by :meth:`rollout` (default ``"y"``).
+
+        Returns:
+            self, with ``weights_`` and the attributes above set.
+
+        Raises:
+            DemonstrationError: (subclasses) bad time base or values, or a constant signal.
+        """
+        tt, yy, yd, ydd = self._prepare(t, y, name)
+        self.start_, self.goal_ = float(yy[0]), float(yy[-1])
+        self.duration_ = float(tt[-1] - tt[0])
+        self.range_ = float(np.ptp(yy))
+        moves = abs(self.goal_ - self.start_) >= self.goal_tolerance * self.range_
+        self.scaling_ = "goal" if moves and self.goal_ != self.start_ else "range"
+        self.scale_ = self.goal_ - self.start_ if self.scaling_ == "goal" else self.range_
+        self.v0_ = self.duration_ * float(yd[0])
+        problem = self._problem(self.goal_, self.start_, 1.0, self.duration_)
+        self.weights_ = self._fit_weights(tt, yy, yd, ydd, problem)
+        return self
+
+    def _problem(self, goal: float, start: float, amplitude: float, tau: float) -> Problem:
+        scale = (goal - start) if self.scaling_ == "goal" else self.range_
+        return Problem(tau, goal, (start - goal, self.v0_), amplitude * scale)
+
+    def problem(
+        self,
+        goal: float | None = None,
+        start: float | None = None,
+        amplitude: float | None = None,
+        duration: float | None = None,
+    ) -> Problem:
+        """The rollout's numbers for the given overrides (see :meth:`rollout`)."""
+        require_fitted(self)
+        g = self.goal_ if goal is None else check_factor(goal, "goal")
+        y0 = self.start_ if start is None else check_factor(start, "start")
+        a = 1.0 if amplitude is None else check_factor(amplitude, "amplitude")
+        tau = self.duration_ if duration is None else check_positive(duration, "duration")
+        return self._problem(g, y0, a, tau)
+
+    def rollout(
+        self,
+        goal: float | None = None,
+        start: float | None = None,
+        amplitude: float | None = None,
+        duration: float | None = None,
+        *,
+        t: ArrayLike | None = None,
+    ) -> Demonstration:
+        """Integrate the DMP, by default on the demonstration's time base.
+
+        Args:
+            goal: new goal g (default: the demonstrated one).
+            start: new start y0 (default: the demonstrated one); the start velocity is kept.
+            amplitude: factor on the forcing term's scale S (default 1).
+            duration: new duration [s] (temporal scaling: tau and the time base stretch).
+            t: explicit time stamps, shape (T,) [s]; the movement starts at ``t[0]``.
+
+        Returns:
+            A one-dimensional :class:`~toolbox.demonstration.Demonstration` whose ``Yd`` and ``Ydd``
+            are the integrator's exact velocity and acceleration.
+
+        Raises:
+            NotFittedError: before :meth:`fit`. InvalidParameterError: non-finite overrides or a
+                non-positive duration.
+        """
+        problem = self.problem(goal, start, amplitude, duration)
+        return self._simulate(self._times(t, problem.tau / self.duration_), problem)

@@ -1,0 +1,178 @@
+"""FitObjective: epsilon as a function of (alpha_z, nfs), searched by Bayesian optimisation."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import casadi as ca
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..demonstration import Demonstration
+from ..exceptions import InvalidParameterError
+from . import integration, symbolic
+from ._checks import check_alpha_z, check_fit_data, check_nfs
+from .basis import BandedBasis, normalized_forcing
+from .cost import check_k, check_smooth, epsilon_of
+from .discrete import DiscreteDMP
+from .primitive import Primitive
+from .regression import check_regression, fit_weights
+from .rhythmic import RhythmicDMP
+
+__all__ = ["PATTERNS", "FitObjective"]
+
+#: The accepted values of ``pattern``.
+PATTERNS = ("discrete", "rhythmic")
+
+
+class FitObjective:
+    """epsilon (Eq. 9-12) of the DMP fitted at (alpha_z, nfs) to one demonstrated dimension.
+
+    Everything that does not depend on (alpha_z, nfs) is computed once here: the demonstration's
+    derivatives, the period, anchor and amplitude (rhythmic), start, goal and scale (discrete),
+    the integration grid. For a rhythmic DMP the basis does not depend on alpha_z either, and the
+    forcing-term target is a quadratic in alpha_z, so the fitted forcing term is cached per nfs as
+    three vectors and a call costs one rollout.
+
+    Args:
+        pattern: ``"discrete"`` or ``"rhythmic"``.
+        t: time stamps, shape (T,) [s]. y: the demonstrated dimension, shape (T,).
+        k: (k1, k2, k3) of Eq. 9.
+        period: the period [s] for ``"rhythmic"``; None estimates it once, here.
+        regression: ``"lwr"`` or ``"ridge"``.
+
+    Example:
+        >>> obj = FitObjective("discrete", t, y)  # doctest: +SKIP
+        >>> obj(25.0, 50), obj.value_and_grad(25.0, 50)  # doctest: +SKIP
+    """
+
+    def __init__(
+        self,
+        pattern: str,
+        t: ArrayLike,
+        y: ArrayLike,
+        *,
+        k: Any = (1.0, 1.0, 1.0),
+        period: float | None = None,
+        regression: str = "lwr",
+    ) -> None:
+        if pattern not in PATTERNS:
+            raise InvalidParameterError(f"pattern must be one of {list(PATTERNS)}, got {pattern!r}")
+        self.pattern = pattern
+        self.k = check_k(k)
+        self.regression = check_regression(regression)
+        self.t, self.y = check_fit_data(t, y)
+        demo = Demonstration(self.t, self.y)
+        self._demo = (self.y, demo.Yd[:, 0], demo.Ydd[:, 0])
+        template: Primitive = (
+            DiscreteDMP(nfs=2, regression=regression)
+            if pattern == "discrete"
+            else RhythmicDMP(nfs=2, period=period, regression=regression)
+        ).fit(self.t, self.y)
+        self.template = template
+        self.period = getattr(template, "period_", None)
+        self._problem = template.problem()
+        self._substeps = integration.default_substeps(self.t)
+        self._fine = integration.fine_grid(self.t, self._substeps)
+        self._rel = self.t - self.t[0]
+        self._fine_rel = self._fine - self._fine[0]
+        self._uniform = integration.is_uniform(self._fine)
+        p = self._problem
+        self._terms = Primitive.target_terms(p.tau, p.goal, *self._demo)
+        self._cache: dict[int, NDArray[np.float64]] = {}
+        self._graphs: dict[tuple[int, float | None], ca.Function] = {}
+
+    # --- numeric ------------------------------------------------------------------------------
+    def _basis(self, rel: NDArray[np.float64], alpha_z: float, nfs: int) -> BandedBasis:
+        self.template.nfs = nfs
+        return self.template.basis(rel, self._problem.tau, alpha_z)
+
+    def _forcing_terms(self, alpha_z: float, nfs: int) -> NDArray[np.float64]:
+        """Fitted forcing term on the fine grid as columns for 1, alpha_z, alpha_z^2: (N, 3)."""
+        p, tmpl = self._problem, self.template
+        basis = self._basis(self._rel, alpha_z, nfs)
+        xi = tmpl.xi(self._rel, p.tau, alpha_z) * p.scale
+        w = fit_weights(basis, xi, self._terms.T, regression=self.regression, ridge=tmpl.ridge)
+        if self._substeps == 1:
+            basis_f, xi_f = basis, xi
+        else:
+            basis_f = self._basis(self._fine_rel, alpha_z, nfs)
+            xi_f = tmpl.xi(self._fine_rel, p.tau, alpha_z) * p.scale
+        return np.stack([xi_f * normalized_forcing(basis_f, w[:, j]) for j in range(3)], axis=1)
+
+    def _forcing(self, alpha_z: float, nfs: int) -> NDArray[np.float64]:
+        if self.pattern == "rhythmic":
+            terms = self._cache.get(nfs)
+            if terms is None:
+                terms = self._cache[nfs] = self._forcing_terms(alpha_z, nfs)
+        else:
+            terms = self._forcing_terms(alpha_z, nfs)
+        return terms @ np.array([1.0, alpha_z, alpha_z * alpha_z])
+
+    def __call__(self, alpha_z: float, nfs: int) -> float:
+        """Epsilon of the DMP refit at (alpha_z, nfs): numeric, fast."""
+        a, n = check_alpha_z(alpha_z), check_nfs(nfs)
+        p = self._problem
+        run = integration.rollout_numeric if self._uniform else integration.rollout_loop
+        states = run(
+            alpha_z=a,
+            tau=p.tau,
+            t_fine=self._fine,
+            forcing=self._forcing(a, n),
+            x0=p.x0,
+            goal=p.goal,
+            every=self._substeps,
+        )
+        return epsilon_of(states, self._demo, self.k)
+
+    def fitted(self, alpha_z: float, nfs: int) -> DiscreteDMP | RhythmicDMP:
+        """The DMP fitted at (alpha_z, nfs); ``epsilon(obj.fitted(a, n), t, y) == obj(a, n)``."""
+        if self.pattern == "discrete":
+            return DiscreteDMP(alpha_z, nfs, regression=self.regression).fit(self.t, self.y)
+        return RhythmicDMP(alpha_z, nfs, period=self.period, regression=self.regression).fit(
+            self.t, self.y
+        )
+
+    # --- symbolic -----------------------------------------------------------------------------
+    def _graph(self, nfs: int, smooth: float | None) -> ca.Function:
+        key = (nfs, smooth)
+        if key not in self._graphs:
+            p = self._problem
+            a = ca.MX.sym("alpha_z")
+            psi, xi = symbolic.basis_and_xi(self.pattern, self._rel, p.tau, a, nfs)
+            f0, f1, f2 = (ca.DM(v) for v in self._terms)
+            target = f0 + a * f1 + a**2 * f2
+            w = symbolic.weights_expr(
+                psi, xi * p.scale, target, regression=self.regression, ridge=self.template.ridge
+            )
+            states = symbolic.simulate_expr(
+                self.pattern,
+                t=self.t,
+                substeps=self._substeps,
+                alpha_z=a,
+                weights=w,
+                tau=p.tau,
+                goal=p.goal,
+                x0=p.x0,
+                scale=p.scale,
+            )
+            eps = symbolic.epsilon_expr(states, self._demo, self.k, smooth)
+            self._graphs[key] = ca.Function("fit_objective", [a], [eps, ca.gradient(eps, a)])
+        return self._graphs[key]
+
+    def value_and_grad(
+        self, alpha_z: float, nfs: int, *, smooth: float | None = None
+    ) -> tuple[float, float]:
+        """Epsilon and its total derivative d epsilon / d alpha_z, weights refit in the graph.
+
+        CasADi AD through the closed-form regression, the basis and the rollout. The graph is built
+        once per (nfs, smooth) and reused.
+
+        Args:
+            alpha_z: spring gain > 0.
+            nfs: number of basis functions >= 2.
+            smooth: None for the exact |.|, or delta > 0 (see :mod:`toolbox.dmp.cost`).
+        """
+        a, n = check_alpha_z(alpha_z), check_nfs(nfs)
+        value, grad = self._graph(n, check_smooth(smooth))(a)
+        return float(value), float(grad)

@@ -1,0 +1,142 @@
+"""What the discrete and rhythmic DMPs share: parameters, fitting data, rollout plumbing."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..demonstration import Demonstration
+from ..demonstration.validation import as_time
+from . import integration
+from ._checks import check_alpha_z, check_fit_data, check_nfs, check_positive, check_substeps
+from .basis import BandedBasis, normalized_forcing
+from .regression import RIDGE, check_regression, fit_weights
+
+__all__ = ["Primitive", "Problem"]
+
+
+class Problem:
+    """The numbers a rollout needs, whichever the pattern (what ``fit`` learned, plus overrides).
+
+    Attributes:
+        tau: time constant [s]. goal: g (anchor if rhythmic). x0: ``(y0 - g, v0)``.
+        scale: the forcing term's factor (``g - y0`` or the range, discrete; ``r``, rhythmic).
+    """
+
+    __slots__ = ("goal", "scale", "tau", "x0")
+
+    def __init__(self, tau: float, goal: float, x0: tuple[float, float], scale: float) -> None:
+        self.tau, self.goal, self.x0, self.scale = tau, goal, x0, scale
+
+
+class Primitive:
+    """Base of :class:`DiscreteDMP` and :class:`RhythmicDMP` (not public)."""
+
+    #: "discrete" or "rhythmic"
+    pattern: str = ""
+
+    def __init__(
+        self,
+        alpha_z: float = 25.0,
+        nfs: int = 50,
+        *,
+        regression: str = "lwr",
+        ridge: float = RIDGE,
+        substeps: int | None = None,
+    ) -> None:
+        self.alpha_z = check_alpha_z(alpha_z)
+        self.nfs = check_nfs(nfs)
+        self.regression = check_regression(regression)
+        self.ridge = check_positive(ridge, "ridge")
+        self.substeps = check_substeps(substeps)
+        self.weights_: NDArray[np.float64] | None = None
+        self.t_: NDArray[np.float64] | None = None
+        self.name_: str = "y"
+
+    def __repr__(self) -> str:
+        return (
+            f"{type(self).__name__}(alpha_z={self.alpha_z:g}, nfs={self.nfs}, "
+            f"regression={self.regression!r})"
+        )
+
+    # --- hooks the subclasses provide ---------------------------------------------------------
+    def basis(self, t_rel: NDArray[np.float64], tau: float, alpha_z: float) -> BandedBasis:
+        """Basis values at times ``t_rel`` since the start, for time constant ``tau``."""
+        raise NotImplementedError
+
+    def xi(self, t_rel: NDArray[np.float64], tau: float, alpha_z: float) -> NDArray[np.float64]:
+        """The forcing term's phase factor (s for discrete, 1 for rhythmic), shape (T,)."""
+        raise NotImplementedError
+
+    def problem(
+        self,
+        goal: float | None = None,
+        start: float | None = None,
+        amplitude: float | None = None,
+        duration: float | None = None,
+    ) -> Problem:
+        """The rollout's numbers for the given overrides (see ``rollout``)."""
+        raise NotImplementedError
+
+    # --- fitting ------------------------------------------------------------------------------
+    def _prepare(self, t: ArrayLike, y: ArrayLike, name: str | None) -> tuple[Any, ...]:
+        tt, yy = check_fit_data(t, y)
+        demo = Demonstration(tt, yy, None if name is None else (name,))
+        self.name_ = demo.names[0]
+        self.t_ = tt
+        return tt, yy, demo.Yd[:, 0], demo.Ydd[:, 0]
+
+    @staticmethod
+    def target_terms(
+        tau: float, goal: float, y: NDArray[np.float64], yd: NDArray[np.float64], ydd: Any
+    ) -> NDArray[np.float64]:
+        """Forcing-term target as ``F0 + alpha_z F1 + alpha_z^2 F2``: returns (F0, F1, F2), (3, T).
+
+        From Eq. 1-2, ``f = tau^2 ydd - alpha_z (beta_z (g - y) - tau yd)`` with beta_z = alpha_z/4.
+        """
+        return np.stack([tau**2 * ydd, tau * yd, -(goal - y) / 4.0])
+
+    def _fit_weights(
+        self,
+        t: NDArray[np.float64],
+        y: NDArray[np.float64],
+        yd: NDArray[np.float64],
+        ydd: NDArray[np.float64],
+        problem: Problem,
+    ) -> NDArray[np.float64]:
+        a = self.alpha_z
+        f0, f1, f2 = self.target_terms(problem.tau, problem.goal, y, yd, ydd)
+        t_rel = t - t[0]
+        xi = self.xi(t_rel, problem.tau, a) * problem.scale
+        basis = self.basis(t_rel, problem.tau, a)
+        return fit_weights(
+            basis, xi, f0 + a * f1 + a * a * f2, regression=self.regression, ridge=self.ridge
+        )
+
+    # --- rollout ------------------------------------------------------------------------------
+    def _times(self, t: ArrayLike | None, stretch: float) -> NDArray[np.float64]:
+        assert self.t_ is not None  # set by fit; callers check require_fitted
+        if t is None:
+            return self.t_[0] + (self.t_ - self.t_[0]) * stretch
+        return as_time(t, min_samples=2)
+
+    def _simulate(self, t_out: NDArray[np.float64], problem: Problem) -> Demonstration:
+        assert self.weights_ is not None
+        m = self.substeps or integration.default_substeps(t_out)
+        fine = integration.fine_grid(t_out, m)
+        t_rel = fine - fine[0]
+        a, tau = self.alpha_z, problem.tau
+        f = self.xi(t_rel, tau, a) * problem.scale
+        f = f * normalized_forcing(self.basis(t_rel, tau, a), self.weights_)
+        args = dict(alpha_z=a, tau=tau, forcing=f, x0=problem.x0, goal=problem.goal, every=m)
+        if integration.is_uniform(fine):
+            states = integration.rollout_numeric(t_fine=fine, **args)  # type: ignore[arg-type]
+        else:
+            states = integration.rollout_loop(t_fine=fine, **args)  # type: ignore[arg-type]
+        return Demonstration(t_out, states.y, (self.name_,), Yd=states.yd, Ydd=states.ydd)
+
+    @staticmethod
+    def _stretch(duration: float | None, fitted: float) -> float:
+        return 1.0 if duration is None else check_positive(duration, "duration") / fitted

@@ -1,0 +1,159 @@
+r"""The rhythmic (periodic) DMP, Eq. 1-2 and 6-8."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..demonstration import Demonstration
+from ..exceptions import ConstantSignalError
+from ._checks import check_factor, check_positive, require_fitted
+from .basis import BandedBasis, rhythmic_basis
+from .canonical import rhythmic_phase, tau_of_period
+from .primitive import Primitive, Problem
+from .regression import RIDGE
+
+__all__ = ["RhythmicDMP", "anchor_and_amplitude"]
+
+
+def anchor_and_amplitude(
+    t: NDArray[np.float64], y: NDArray[np.float64], period: float
+) -> tuple[float, float]:
+    """Anchor (mean) and amplitude (half peak-to-peak) over the last whole periods of a signal.
+
+    Used when the period is given; otherwise :func:`toolbox.dmp.period.estimate_period` provides
+    both. The window is the largest whole number of periods at the end of the signal (all of it
+    if it is shorter than one period).
+    """
+    n_periods = np.floor((t[-1] - t[0]) / period)
+    keep = t >= t[-1] - n_periods * period if n_periods >= 1 else np.ones(t.size, bool)
+    window = y[keep]
+    return float(window.mean()), float(np.ptp(window) / 2.0)
+
+
+class RhythmicDMP(Primitive):
+    r"""Rhythmic DMP: a spring to the anchor g, driven periodically by the phase angle.
+
+    .. math::
+        \tau \dot v = \alpha_z (\beta_z (g - y) - v) + f(\theta), \quad \tau \dot y = v, \quad
+        \tau \dot\theta = 1,
+
+        f(\theta) = \frac{\sum_i \phi_i(\theta) w_i}{\sum_i \phi_i(\theta)}\, r,
+
+    with :math:`\tau = P / 2\pi` for the period P [s], von Mises basis functions
+    (:mod:`toolbox.dmp.basis`) and r the amplitude. The period is estimated from the demonstration
+    by :func:`toolbox.dmp.period.estimate_period` unless ``period`` is given; so are the anchor
+    and the amplitude (with a given period: :func:`anchor_and_amplitude`).
+
+    Args:
+        alpha_z: spring gain, finite and > 0 (beta_z = alpha_z / 4).
+        nfs: number of basis functions, an integer >= 2.
+        period: the period [s], or None to estimate it in :meth:`fit`.
+        regression: ``"lwr"`` (the paper's) or ``"ridge"`` (:mod:`toolbox.dmp.regression`).
+        ridge: relative regularisation of ``"ridge"``.
+        substeps: integration substeps per sample interval (None: steps of at most 2 ms).
+
+    Attributes:
+        weights_: shape (nfs,). period_ [s], anchor_ (g), amplitude_ (r): of the demonstration.
+        start_: y0; duration_: the demonstration's duration [s].
+    """
+
+    pattern = "rhythmic"
+
+    def __init__(
+        self,
+        alpha_z: float = 25.0,
+        nfs: int = 50,
+        *,
+        period: float | None = None,
+        regression: str = "lwr",
+        ridge: float = RIDGE,
+        substeps: int | None = None,
+    ) -> None:
+        super().__init__(alpha_z, nfs, regression=regression, ridge=ridge, substeps=substeps)
+        self.period = None if period is None else check_positive(period, "period")
+
+    def basis(self, t_rel: NDArray[np.float64], tau: float, alpha_z: float) -> BandedBasis:
+        """Von Mises basis (Eq. 7) at times ``t_rel`` [s] since the start."""
+        return rhythmic_basis(rhythmic_phase(t_rel, tau), self.nfs)
+
+    def xi(self, t_rel: NDArray[np.float64], tau: float, alpha_z: float) -> NDArray[np.float64]:
+        """Ones: the rhythmic forcing term has no phase factor (r is the scale)."""
+        return np.ones_like(t_rel)
+
+    def fit(self, t: ArrayLike, y: ArrayLike, *, name: str | None = None) -> RhythmicDMP:
+        """Learn period, anchor, amplitude and weights from one demonstrated dimension.
+
+        Args:
+            t: time stamps, shape (T,), strictly increasing [s], T >= 5.
+            y: positions, shape (T,) or (T, 1); not constant.
+            name: the dimension's name, used by :meth:`rollout` (default ``"y"``).
+
+        Returns:
+            self.
+
+        Raises:
+            DemonstrationError: (subclasses) bad data, a constant signal, or no detectable period
+                (``NoPeriodError``) when ``period`` is None.
+        """
+        tt, yy, yd, ydd = self._prepare(t, y, name)
+        if self.period is None:
+            from .period import estimate_period
+
+            est = estimate_period(tt, yy)
+            self.period_, self.anchor_, self.amplitude_ = est.period, est.anchor, est.amplitude
+        else:
+            self.period_ = self.period
+            self.anchor_, self.amplitude_ = anchor_and_amplitude(tt, yy, self.period)
+        if not self.amplitude_ > 0:
+            raise ConstantSignalError("the signal does not oscillate (amplitude 0)")
+        self.start_ = float(yy[0])
+        self.duration_ = float(tt[-1] - tt[0])
+        self.tau_ = tau_of_period(self.period_)
+        self.v0_ = self.tau_ * float(yd[0])
+        problem = self.problem()
+        self.weights_ = self._fit_weights(tt, yy, yd, ydd, problem)
+        return self
+
+    def problem(
+        self,
+        goal: float | None = None,
+        start: float | None = None,
+        amplitude: float | None = None,
+        duration: float | None = None,
+    ) -> Problem:
+        """The rollout's numbers for the given overrides (see :meth:`rollout`)."""
+        if not hasattr(self, "tau_"):
+            require_fitted(self)
+        g = self.anchor_ if goal is None else check_factor(goal, "goal")
+        a = 1.0 if amplitude is None else check_factor(amplitude, "amplitude")
+        y0 = g + a * (self.start_ - self.anchor_) if start is None else check_factor(start, "start")
+        stretch = self._stretch(duration, self.duration_)
+        return Problem(self.tau_ * stretch, g, (y0 - g, a * self.v0_), a * self.amplitude_)
+
+    def rollout(
+        self,
+        goal: float | None = None,
+        start: float | None = None,
+        amplitude: float | None = None,
+        duration: float | None = None,
+        *,
+        t: ArrayLike | None = None,
+    ) -> Demonstration:
+        """Integrate the DMP, by default on the demonstration's time base.
+
+        Args:
+            goal: new anchor g (default: the demonstrated one).
+            start: new start y0 (default: the demonstrated start, scaled by ``amplitude`` about
+                the anchor, so that the whole rollout is ``g + amplitude * (y - anchor_)``).
+            amplitude: factor on the amplitude r (default 1); the period is kept.
+            duration: new duration [s] (temporal scaling: the period stretches with it).
+            t: explicit time stamps, shape (T,) [s]; the movement starts at ``t[0]``.
+
+        Returns:
+            A one-dimensional :class:`~toolbox.demonstration.Demonstration` with the integrator's
+            exact velocity and acceleration.
+        """
+        require_fitted(self)
+        problem = self.problem(goal, start, amplitude, duration)
+        return self._simulate(self._times(t, problem.tau / self.tau_), problem)
