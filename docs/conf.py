@@ -62,7 +62,7 @@ napoleon_google_docstring = True
 napoleon_numpy_docstring = False
 napoleon_use_ivar = True  # "Attributes:" as fields, not as duplicate attribute entries
 napoleon_use_rtype = False
-napoleon_attr_annotations = True
+napoleon_attr_annotations = False  # types of fields are in the signatures
 
 # --- HTML ---------------------------------------------------------------------------------------
 html_theme = "alabaster"
