@@ -161,3 +161,13 @@ def test_notation_names_of_other_packages_exist(
     notation = (DOCS / "notation.rst").read_text()
     missing = [p for p in params if f"``{p}``" not in notation]
     assert not missing, f"notation.rst does not mention {missing}"
+
+
+def test_movement_primitives_canonical_alpha_z_is_fixed() -> None:
+    """notation.rst: its canonical ``alpha_z`` is -ln(0.01), set in ``DMP``, not an argument."""
+    source = (_source_dir("movement_primitives") / "dmp" / "_dmp.py").read_text()
+    assert "alpha_z = canonical_system_alpha(0.01," in source
+    assert "alpha_z" not in _init_params(
+        _source_dir("movement_primitives") / "dmp" / "_dmp.py", "DMP"
+    )
+    assert r"-\ln 0.01 \approx 4.61" in (DOCS / "notation.rst").read_text()

@@ -75,8 +75,10 @@ for d in skill.dimensions:
     )
 
 # %% reproduce
+# The skill lives on the preprocessed time base (1 kHz); compare it with the recording there.
 reproduction = skill.reproduce()
-rmse = np.sqrt(np.mean((reproduction.Y - demo.Y) ** 2, axis=0))
+recorded = np.column_stack([np.interp(reproduction.t, demo.t, col) for col in demo.Y.T])
+rmse = np.sqrt(np.mean((reproduction.Y - recorded) ** 2, axis=0))
 print("reproduction RMSE [mm]:", np.round(1000 * rmse, 2))
 
 # %% generalize
