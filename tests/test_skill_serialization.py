@@ -81,13 +81,15 @@ def assert_same_skill(a: Skill, b: Skill) -> None:
     assert dict(a.settings) == dict(b.settings)
     assert a.version == b.version
     for da, db in zip(a.dimensions, b.dimensions, strict=True):
-        for field in ("name", "pattern", "alpha_z", "nfs", "cost", "start", "goal", "duration",
-                      "period", "anchor", "amplitude", "polished", "v0", "scaling", "range"):  # fmt: skip
+        fields = ["name", "pattern", "alpha_z", "nfs", "cost", "start", "goal", "duration"]
+        fields += ["period", "anchor", "amplitude", "polished", "v0", "scaling", "range"]
+        for field in fields:
             assert getattr(da, field) == getattr(db, field), field
         np.testing.assert_array_equal(da.weights, db.weights)
         np.testing.assert_array_equal(da.history, db.history)
-        for field in ("settings", "similarities", "threshold", "similarity_passed",
-                      "generalized_patterns", "pattern_kept", "demo_pattern", "forced"):  # fmt: skip
+        fields = ["settings", "similarities", "threshold", "similarity_passed"]
+        fields += ["generalized_patterns", "pattern_kept", "demo_pattern", "forced"]
+        for field in fields:
             assert getattr(da.verification, field) == getattr(db.verification, field), field
 
 

@@ -4,14 +4,16 @@ The paper stores every verified model "in the library of motions" and, following
 (2013), uses the DMP weights to recognise movements: topologically similar trajectories are fit by
 similar weight vectors, compared with Eq. 13, :math:`r = w_a^T w_b / (|w_a| |w_b|)`.
 
-:meth:`SkillLibrary.recognize` refits each dimension of the new demonstration with the stored skill's
-pattern and (alpha_z, nfs) (a rhythmic refit estimates the demonstration's own period), compares the
-weights with the stored ones by Eq. 13 and scores the skill by the mean :math:`r` over its dimensions,
-matched by name. A rhythmic skill dimension whose counterpart shows no period scores ``r = 0``.
+:meth:`SkillLibrary.recognize` refits each dimension of the new demonstration with the stored
+skill's pattern and (alpha_z, nfs) (a rhythmic refit estimates the demonstration's own period),
+compares the weights with the stored ones by Eq. 13 and scores the skill by the mean :math:`r` over
+its dimensions, matched by name. A rhythmic skill dimension whose counterpart shows no period scores
+``r = 0``.
 """
 
 from __future__ import annotations
 
+import builtins
 import os
 import re
 from pathlib import Path
@@ -121,7 +123,7 @@ class SkillLibrary:
     def __len__(self) -> int:
         return len(self.list())
 
-    def recognize(self, demo: Demonstration) -> list[Recognition]:
+    def recognize(self, demo: Demonstration) -> builtins.list[Recognition]:
         """Rank the stored skills by their Eq. 13 similarity to ``demo``, best first.
 
         Each stored skill's own preprocessing is applied to ``demo`` first, so weights are compared

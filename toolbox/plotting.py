@@ -2,8 +2,8 @@
 
 :func:`plot_skill` draws one panel per dimension: the demonstration, the skill's reproduction and a
 generalisation (discrete: a new goal half the demonstrated range above the old one; rhythmic: 1.5
-times the amplitude), titled with the pattern and parameters in the paper's ``Pattern(alpha_z, nfs)``
-form and the verification result.
+times the amplitude), titled with the pattern and parameters in the paper's ``Pattern(alpha_z,
+nfs)`` form and the verification result.
 """
 
 from __future__ import annotations

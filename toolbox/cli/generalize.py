@@ -23,12 +23,27 @@ def add_parser(subparsers: Any) -> None:
     )
     p.add_argument("skill", metavar="SKILL.json", help="a skill written by 'dmp-toolbox learn'")
     p.add_argument("-o", "--output", metavar="TRAJ.csv", required=True, help="trajectory to write")
-    p.add_argument("--goal", action="append", default=[], metavar="NAME=VALUE",
-                   help="new goal of a dimension [m] (rhythmic: its anchor); repeatable")  # fmt: skip
-    p.add_argument("--start", action="append", default=[], metavar="NAME=VALUE",
-                   help="new start of a dimension [m]; repeatable")  # fmt: skip
-    p.add_argument("--amplitude", action="append", default=[], metavar="NAME=FACTOR",
-                   help="amplitude factor of a rhythmic dimension (1 = as shown); repeatable")  # fmt: skip
+    p.add_argument(
+        "--goal",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="new goal of a dimension [m] (rhythmic: its anchor); repeatable",
+    )
+    p.add_argument(
+        "--start",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="new start of a dimension [m]; repeatable",
+    )
+    p.add_argument(
+        "--amplitude",
+        action="append",
+        default=[],
+        metavar="NAME=FACTOR",
+        help="amplitude factor of a rhythmic dimension (1 = as shown); repeatable",
+    )
     p.add_argument("--duration", type=float, default=None, metavar="S", help="new duration [s]")
     p.set_defaults(run=run)
 

@@ -68,9 +68,8 @@ def run(args: argparse.Namespace) -> int:
     if args.plot is not None:
         plot = _check_output(args.plot, "the figure")
         if plot.suffix.lower().lstrip(".") not in PLOT_FORMATS:
-            raise InvalidParameterError(
-                f"--plot {plot}: the suffix must be one of {', '.join('.' + f for f in PLOT_FORMATS)}"
-            )
+            accepted = ", ".join("." + f for f in PLOT_FORMATS)
+            raise InvalidParameterError(f"--plot {plot}: the suffix must be one of {accepted}")
     demo = Demonstration.from_csv(args.demo)
     bar = None
     if not args.quiet:

@@ -23,12 +23,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .. import __version__
 from ..demonstration import Demonstration
 from ..exceptions import InvalidParameterError, NamesMismatchError, ToolboxError
 from ..skill import DimensionSkill, Skill
-from ..skill.model import fitted_state
-from .preprocessing import Preprocessing, preprocess
+from ..skill.model import dimension_from_dmp
+from .preprocessing import Preprocessing
+from .preprocessing import preprocess as preprocess_demo
 from .verification import DEFAULT_THRESHOLD, virtual_generalization
 
 __all__ = ["ProgressCallback", "learn"]
@@ -56,7 +56,7 @@ class _Job:
 
 
 def _objective(pattern: str, t: NDArray[np.float64], y: NDArray[np.float64], k: Any) -> Any:
-    """The DMP fit objective; a rhythmic model forced on a signal without a period gets one cycle."""
+    """The DMP fit objective; a forced rhythmic model on a non-repeating signal gets one cycle."""
     from ..dmp import FitObjective
 
     try:
@@ -97,24 +97,13 @@ def _learn_one(job: _Job, progress: Callable[[], None] | None = None) -> Dimensi
     )
     h = res.history
     history = np.column_stack([h.alpha_z, h.nfs, h.epsilon]) if len(h) else np.zeros((0, 3))
-    rhythmic = pattern == "rhythmic"
-    return DimensionSkill(
-        name=job.name,
-        pattern=pattern,  # type: ignore[arg-type]
-        alpha_z=float(res.alpha_z),
-        nfs=int(res.nfs),
-        weights=np.asarray(dmp.weights_, dtype=np.float64),
+    return dimension_from_dmp(
+        job.name,
+        dmp,
         cost=float(res.epsilon),
-        start=float(dmp.start_),
-        goal=float(dmp.anchor_ if rhythmic else dmp.goal_),
-        duration=float(dmp.duration_),
-        period=float(dmp.period_) if rhythmic else None,
-        anchor=float(dmp.anchor_) if rhythmic else None,
-        amplitude=float(dmp.amplitude_) if rhythmic else None,
-        **fitted_state(dmp),
+        verification=ver,
         history=history,
         polished=bool(res.polished),
-        verification=ver,
     )
 
 
@@ -172,7 +161,7 @@ def learn(
     n_jobs: int | None = None,
     progress: ProgressCallback | None = None,
 ) -> Skill:
-    """Learn a skill from one demonstration (paper Alg. 1 on every dimension).
+    r"""Learn a skill from one demonstration (paper Alg. 1 on every dimension).
 
     Args:
         demo: the recording, shape (T, D).
@@ -184,8 +173,9 @@ def learn(
         preprocess: ``True`` for the paper's preprocessing (:class:`Preprocessing`: zero-phase
             2nd-order Butterworth at 5 Hz, then spline to 1 kHz), ``False`` to learn on the samples
             as given, or a :class:`Preprocessing` of your own. Recorded in the skill.
-        objective: ``"paper"`` (least epsilon) or ``"parsimonious"`` (see :func:`toolbox.tuning.optimize`).
-        threshold: :math:`\\text{threshold}_4` of the Eq. 13 test.
+        objective: ``"paper"`` (least epsilon) or ``"parsimonious"`` (see
+            :func:`toolbox.tuning.optimize`).
+        threshold: :math:`\text{threshold}_4` of the Eq. 13 test.
         n_jobs: worker processes over dimensions; ``None`` is one per dimension up to the number of
             CPUs, 1 runs in this process.
         progress: called as ``progress(done, total)`` with evaluations made over all dimensions.
@@ -203,11 +193,11 @@ def learn(
         isinstance(n_jobs, bool) or not isinstance(n_jobs, int) or n_jobs < 1
     ):
         raise InvalidParameterError(f"n_jobs must be a positive integer or None, got {n_jobs!r}")
-    settings = (
-        preprocess if isinstance(preprocess, Preprocessing)
-        else Preprocessing() if preprocess else Preprocessing.off()
-    )  # fmt: skip
-    data, used = _preprocess(demo, settings)
+    if isinstance(preprocess, Preprocessing):
+        settings = preprocess
+    else:
+        settings = Preprocessing() if preprocess else Preprocessing.off()
+    data, used = preprocess_demo(demo, settings)
     jobs = [
         _Job(
             name,
@@ -219,7 +209,7 @@ def learn(
             kk,
             objective,
             float(threshold),
-        )  # fmt: skip
+        )
         for i, name in enumerate(data.names)
     ]
     workers = min(len(jobs), os.cpu_count() or 1) if n_jobs is None else min(n_jobs, len(jobs))
@@ -235,15 +225,8 @@ def learn(
             "objective": objective,
             "threshold": float(threshold),
             "patterns": dict(forced),
-        },  # fmt: skip
-        version=__version__,
+        },
     )
-
-
-def _preprocess(
-    demo: Demonstration, settings: Preprocessing
-) -> tuple[Demonstration, Preprocessing]:
-    return preprocess(demo, settings)
 
 
 def _run(jobs: list[_Job], workers: int, progress: ProgressCallback | None) -> list[DimensionSkill]:

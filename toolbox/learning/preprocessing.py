@@ -1,11 +1,11 @@
-"""The paper's preprocessing of a raw recording (its Sec. III): low-pass filter, then spline to 1 kHz.
+"""The paper's preprocessing of a recording (its Sec. III): low-pass filter, then spline to 1 kHz.
 
-The paper smooths the camera samples "via a second order Butterworth filter" and transforms them "into
-1000Hz via spline interpolation"; it does not give the cutoff. Here the default cutoff is
-:data:`DEFAULT_CUTOFF_HZ` = 5 Hz: hand motions of the whiteboard and box tasks have their energy below
-about 2 Hz, and camera noise is white up to the 15 Hz Nyquist frequency of a 30 Hz camera. On slow
-recordings the cutoff is capped at a quarter of the sampling rate (half the Nyquist frequency), so the
-filter stays well conditioned.
+The paper smooths the camera samples "via a second order Butterworth filter" and transforms them
+"into 1000Hz via spline interpolation"; it does not give the cutoff. Here the default cutoff is
+:data:`DEFAULT_CUTOFF_HZ` = 5 Hz: hand motions of the whiteboard and box tasks have their energy
+below about 2 Hz, and camera noise is white up to the 15 Hz Nyquist frequency of a 30 Hz camera. On
+slow recordings the cutoff is capped at a quarter of the sampling rate (half the Nyquist
+frequency), so the filter stays well conditioned.
 
 Order of the two steps: a uniformly sampled recording is filtered at its own rate and then resampled
 (the paper's order); a non-uniformly sampled one (dropped camera frames) is first resampled onto the
@@ -97,7 +97,8 @@ def preprocess(demo: Demonstration, settings: Preprocessing) -> tuple[Demonstrat
         settings: what to do; ``Preprocessing.off()`` returns ``demo`` unchanged.
 
     Returns:
-        The preprocessed demonstration (T', D) and the settings with ``applied_cutoff_hz`` filled in.
+        The preprocessed demonstration (T', D) and the settings with ``applied_cutoff_hz`` filled
+        in.
 
     Raises:
         InvalidParameterError, TooFewSamplesError: from :meth:`Demonstration.smooth` /

@@ -1,25 +1,28 @@
-r"""Virtual generalisation: does the chosen model generalise as its pattern promises? (Alg. 1, 15-28)
+r"""Virtual generalisation: does the model generalise as its pattern promises (Alg. 1, 15-28)?
 
-The paper's test (Sec. II-C, Eq. 13): roll the learned DMP out in new situations (discrete: new goals,
-rhythmic: new amplitudes), refit each generalised trajectory with the same (alpha_z, nfs) and compare
-the weights by cosine similarity :math:`r = w_a^T w_b / (|w_a| |w_b|)`; the pattern is verified when
-every :math:`|1 - r|` is below :data:`DEFAULT_THRESHOLD` (:math:`\text{threshold}_4`).
+The paper's test (Sec. II-C, Eq. 13): roll the learned DMP out in new situations (discrete: new
+goals, rhythmic: new amplitudes), refit each generalised trajectory with the same (alpha_z, nfs) and
+compare the weights by cosine similarity :math:`r = w_a^T w_b / (|w_a| |w_b|)`; the pattern is
+verified when every :math:`|1 - r|` is below :data:`DEFAULT_THRESHOLD` (:math:`\text{threshold}_4`).
 
 **Why Eq. 13 alone cannot fail here.** The transformation system is linear in :math:`y - y_0` and
-:math:`g - y_0`, and the forcing term depends only on the phase. A discrete DMP's rollout to a new goal
-:math:`g'` is therefore exactly :math:`y_0 + k (y - y_0)` with :math:`k = (g' - y_0) / (g - y_0)`, and a
-rhythmic rollout with amplitude factor :math:`a` is the reproduction scaled by :math:`a` about the anchor.
-Refitting such a trajectory divides the same scale out of the forcing term again, so
-:math:`w_b = w_a` up to integration and regression error, for the right pattern *and for the wrong one*:
-the weights record the model, not whether the model suits the demonstration. ``bench`` and
+:math:`g - y_0`, and the forcing term depends only on the phase. A discrete DMP's rollout to a new
+goal
+:math:`g'` is therefore exactly :math:`y_0 + k (y - y_0)` with :math:`k = (g' - y_0) / (g - y_0)`,
+and a rhythmic rollout with amplitude factor :math:`a` is the reproduction scaled by :math:`a`
+about the anchor. Refitting such a trajectory divides the same scale out of the forcing term again,
+so
+:math:`w_b = w_a` up to integration and regression error, for the right pattern *and for the wrong
+one*: the weights record the model, not whether the model suits the demonstration. ``bench`` and
 ``tests/test_verification.py`` measure :math:`r` for the paper's wrong-pattern study (Sec. IV-A):
 it stays within about 1e-3 of 1 (see docs/benchmarks/learn.rst).
 
 **The criterion that can fail.** Beside :math:`r` each generalised trajectory is analysed again with
 :func:`toolbox.analysis.analyze_pattern`; the model's pattern must be *kept* by every one of them. A
 rhythmic model forced on a point-to-point motion generalises to a scaled single sweep, which the
-analysis calls discrete; a discrete model forced on an oscillation generalises to a scaled oscillation,
-which the analysis calls rhythmic. A dimension is verified only when both criteria hold.
+analysis calls discrete; a discrete model forced on an oscillation generalises to a scaled
+oscillation, which the analysis calls rhythmic. A dimension is verified only when both criteria
+hold.
 """
 
 from __future__ import annotations
@@ -81,14 +84,14 @@ def virtual_generalization(
     demo_pattern: str | None = None,
     forced: bool = False,
 ) -> Verification:
-    """Generalise a fitted DMP virtually, refit, and report Eq. 13 and the pattern re-analysis.
+    r"""Generalise a fitted DMP virtually, refit, and report Eq. 13 and the pattern re-analysis.
 
     Args:
         pattern: the model's pattern, ``"discrete"`` or ``"rhythmic"``.
         dmp: the fitted :class:`~toolbox.dmp.DiscreteDMP` or :class:`~toolbox.dmp.RhythmicDMP`.
         t: the demonstration's time stamps, shape (T,) [s].
         y: the demonstration's positions, shape (T,) [m].
-        threshold: :math:`\\text{threshold}_4` of the Eq. 13 test, in (0, 1).
+        threshold: :math:`\text{threshold}_4` of the Eq. 13 test, in (0, 1).
         goal_offsets: discrete: new goals ``goal + offset * ptp(y)``.
         amplitude_factors: rhythmic: new amplitude factors (each positive, not 1).
         demo_pattern: the analysis of the demonstration itself (reported; computed if ``None``).

@@ -1,4 +1,4 @@
-"""One learned dimension of a skill: the pattern, the DMP parameters and the evidence behind them."""
+"""One learned dimension of a skill: pattern, DMP parameters and the evidence behind them."""
 
 from __future__ import annotations
 
@@ -19,10 +19,10 @@ class Verification:
 
     The learned DMP is rolled out in new situations (discrete: new goals; rhythmic: new amplitude
     factors), each generalised trajectory is refit with the same (alpha_z, nfs) and the weights are
-    compared with Eq. 13, :math:`r = w_a^T w_b / (|w_a| |w_b|)`. Because a DMP's own rollout refits to
-    almost the same weights whatever its pattern (see :mod:`toolbox.learning.verification`), a second
-    criterion is reported beside :math:`r`: the generalised trajectories, analysed again, must show the
-    model's own pattern. A skill is verified only when both hold.
+    compared with Eq. 13, :math:`r = w_a^T w_b / (|w_a| |w_b|)`. Because a DMP's own rollout refits
+    to almost the same weights whatever its pattern (see :mod:`toolbox.learning.verification`), a
+    second criterion is reported beside :math:`r`: the generalised trajectories, analysed again,
+    must show the model's own pattern. A skill is verified only when both hold.
 
     Attributes:
         settings: the new goals [m] (discrete) or amplitude factors [-] (rhythmic) tried.

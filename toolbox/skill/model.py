@@ -1,9 +1,9 @@
 """Rebuild the fitted DMP of a :class:`DimensionSkill` and roll it out (no refitting).
 
 A skill file stores what :meth:`DiscreteDMP.fit` / :meth:`RhythmicDMP.fit` learned (weights, start,
-goal, scale rule, period...). :func:`build_dmp` puts those numbers back on a new model object so that
-its ``rollout`` is exactly the rollout of the model that was fitted; ``tests/test_skill.py`` checks
-this equality, which guards against the two drifting apart.
+goal, scale rule, period...). :func:`build_dmp` puts those numbers back on a new model object so
+that its ``rollout`` is exactly the rollout of the model that was fitted; ``tests/test_skill.py``
+checks this equality, which guards against the two drifting apart.
 """
 
 from __future__ import annotations
@@ -14,9 +14,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..demonstration import Demonstration
-from .dimension_skill import DimensionSkill
+from .dimension_skill import DimensionSkill, Verification
 
-__all__ = ["build_dmp", "fitted_state", "rollout_dimension"]
+__all__ = ["build_dmp", "dimension_from_dmp", "fitted_state", "rollout_dimension"]
 
 
 def fitted_state(dmp: Any) -> dict[str, Any]:
@@ -31,6 +31,46 @@ def fitted_state(dmp: Any) -> dict[str, Any]:
         state["scaling"] = str(dmp.scaling_)
         state["range"] = float(dmp.range_)
     return state
+
+
+def dimension_from_dmp(
+    name: str,
+    dmp: Any,
+    *,
+    cost: float,
+    verification: Verification,
+    history: NDArray[np.float64] | None = None,
+    polished: bool = False,
+) -> DimensionSkill:
+    """The :class:`DimensionSkill` of a fitted DMP (the inverse of :func:`build_dmp`).
+
+    Args:
+        name: the dimension's name.
+        dmp: a fitted :class:`~toolbox.dmp.DiscreteDMP` or :class:`~toolbox.dmp.RhythmicDMP`.
+        cost: its epsilon on the demonstration.
+        verification: the virtual-generalisation evidence.
+        history: the BO history, shape (n, 3) (alpha_z, nfs, epsilon); empty if ``None``.
+        polished: whether alpha_z was polished by a gradient method.
+    """
+    rhythmic = dmp.pattern == "rhythmic"
+    return DimensionSkill(
+        name=name,
+        pattern=dmp.pattern,
+        alpha_z=float(dmp.alpha_z),
+        nfs=int(dmp.nfs),
+        weights=np.asarray(dmp.weights_, dtype=np.float64),
+        cost=float(cost),
+        start=float(dmp.start_),
+        goal=float(dmp.anchor_ if rhythmic else dmp.goal_),
+        duration=float(dmp.duration_),
+        period=float(dmp.period_) if rhythmic else None,
+        anchor=float(dmp.anchor_) if rhythmic else None,
+        amplitude=float(dmp.amplitude_) if rhythmic else None,
+        history=np.zeros((0, 3)) if history is None else history,
+        polished=bool(polished),
+        verification=verification,
+        **fitted_state(dmp),
+    )
 
 
 def build_dmp(d: DimensionSkill, t: NDArray[np.float64]) -> Any:

@@ -9,9 +9,9 @@ A skill file is one JSON object::
                      "weights": [...], ..., "verification": {...}, "history": {...}}]}
 
 Loading never unpickles and never evaluates anything: the file is parsed by :func:`json.loads`
-(``NaN``/``Infinity`` and duplicate keys rejected), then every field is checked for its type, range and
-size; unknown keys are errors. Anything wrong raises :class:`~toolbox.exceptions.SkillFileError` with
-the path of the offending field.
+(``NaN``/``Infinity`` and duplicate keys rejected), then every field is checked for its type, range
+and size; unknown keys are errors. Anything wrong raises :class:`~toolbox.exceptions.SkillFileError`
+with the path of the offending field.
 """
 
 from __future__ import annotations

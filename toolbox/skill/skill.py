@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import os
+import sys
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -25,8 +26,8 @@ class Skill:
 
     Attributes:
         dimensions: one :class:`DimensionSkill` per dimension, in the demonstration's column order.
-        t: the time base the skill was learned on (the preprocessed demonstration's), shape (T,) [s].
-        preprocessing: what was done to the recording before learning (see
+        t: the time base the skill was learned on (the preprocessed demonstration's), shape (T,)
+        [s]. preprocessing: what was done to the recording before learning (see
             :class:`toolbox.learning.preprocessing.Preprocessing`), as plain values.
         settings: the learning settings (budget, seed, k, objective, forced patterns), plain values.
         version: the toolbox version that learned the skill.
@@ -49,9 +50,9 @@ class Skill:
         if len(set(names)) != len(names):
             raise NamesMismatchError(f"dimension names must be unique, got {names}")
         if not self.version:
-            from .. import __version__
-
-            object.__setattr__(self, "version", __version__)
+            # the package's version; looked up at run time (importing it here would be a cycle)
+            package = sys.modules.get(__name__.split(".", 1)[0])
+            object.__setattr__(self, "version", str(getattr(package, "__version__", "unknown")))
 
     # --- access -----------------------------------------------------------------------------------
     @property
@@ -162,7 +163,7 @@ class Skill:
             return {}
         if not isinstance(values, Mapping):
             raise InvalidParameterError(
-                f"{what} must be a mapping from dimension name to a number, got {type(values).__name__}"
+                f"{what} must map dimension names to numbers, got {type(values).__name__}"
             )
         out: dict[str, float] = {}
         for name, value in values.items():

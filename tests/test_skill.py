@@ -1,0 +1,108 @@
+"""Skill: rebuilt DMPs roll out exactly as the fitted ones; generalisation by dimension name."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from toolbox.dmp import DiscreteDMP, RhythmicDMP
+from toolbox.exceptions import InvalidParameterError, NamesMismatchError
+from toolbox.skill import Skill, Verification, load_skill
+from toolbox.skill.model import build_dmp, dimension_from_dmp
+
+T = np.linspace(0.0, 4.0, 401)
+X = 0.1 + 0.3 * (10 * (T / 4) ** 3 - 15 * (T / 4) ** 4 + 6 * (T / 4) ** 5)  # min-jerk 0.1 -> 0.4
+Y = 0.05 * np.sin(2 * np.pi * T / 0.8)
+W = 0.2 * np.sin(np.pi * T / 4) ** 2  # a wipe that returns to its start (range scaling)
+
+
+def _ver(pattern: str) -> Verification:
+    return Verification((1.0,), (1.0,), 0.01, True, (pattern,), True, pattern)
+
+
+@pytest.fixture(scope="module")
+def fitted() -> dict[str, object]:
+    return {
+        "x": DiscreteDMP(alpha_z=10.0, nfs=30).fit(T, X, name="x"),
+        "y": RhythmicDMP(alpha_z=10.0, nfs=20).fit(T, Y, name="y"),
+        "w": DiscreteDMP(alpha_z=10.0, nfs=30).fit(T, W, name="w"),
+    }
+
+
+@pytest.fixture(scope="module")
+def skill(fitted: dict[str, object]) -> Skill:
+    dims = tuple(
+        dimension_from_dmp(n, d, cost=0.0, verification=_ver(d.pattern)) for n, d in fitted.items()
+    )  # type: ignore[attr-defined]
+    return Skill(dims, T)
+
+
+def test_rebuilt_dmp_rolls_out_exactly(fitted: dict[str, object], skill: Skill) -> None:
+    for d in skill.dimensions:
+        a = fitted[d.name].rollout(goal=None)  # type: ignore[attr-defined]
+        b = build_dmp(d, T).rollout()
+        np.testing.assert_array_equal(a.Y, b.Y)
+        np.testing.assert_array_equal(a.Yd, b.Yd)
+    assert skill["w"].scaling == "range" and skill["x"].scaling == "goal"
+
+
+def test_reproduce_on_the_demo_time_base(skill: Skill) -> None:
+    rep = skill.reproduce()
+    assert rep.names == ("x", "y", "w")
+    np.testing.assert_array_equal(rep.t, T)
+    for name, ref in (("x", X), ("y", Y), ("w", W)):
+        err = np.max(np.abs(rep.column(name)[T > 1.0] - ref[T > 1.0]))
+        assert err < 0.05 * np.ptp(ref), name  # within 5 % of the range after the rhythmic ramp-in
+
+
+def test_generalize_reaches_new_goals(skill: Skill) -> None:
+    out = skill.generalize(goal={"x": 0.7, "w": 0.5}, start={"x": 0.0})
+    assert abs(out.column("x")[0] - 0.0) < 1e-12
+    assert abs(out.column("x")[-1] - 0.7) < 0.01 * 0.7
+    assert abs(out.column("w")[-1] - 0.5) < 0.02
+    np.testing.assert_allclose(out.column("y"), skill.reproduce().column("y"))
+
+
+def test_generalize_amplitude_and_duration(skill: Skill) -> None:
+    base = skill.reproduce()
+    out = skill.generalize(amplitude={"y": 2.0})
+    y0, y1 = base.column("y"), out.column("y")
+    anchor = skill["y"].anchor
+    np.testing.assert_allclose(y1 - anchor, 2.0 * (y0 - anchor), atol=1e-9)
+    slow = skill.generalize(duration=8.0)
+    assert abs(slow.duration - 8.0) < 1e-9
+    assert abs(slow.column("x")[-1] - base.column("x")[-1]) < 1e-3
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "error", "match"),
+    [
+        ({"goal": {"z": 1.0}}, NamesMismatchError, "valid names"),
+        ({"start": {"q": 1.0}}, NamesMismatchError, "'x', 'y', 'w'"),
+        ({"amplitude": {"x": 2.0}}, InvalidParameterError, "rhythmic dimensions only"),
+        ({"goal": {"x": float("nan")}}, InvalidParameterError, "finite"),
+        ({"goal": {"x": "1"}}, InvalidParameterError, "number"),
+        ({"goal": [("x", 1.0)]}, InvalidParameterError, "map"),
+        ({"duration": 0.0}, InvalidParameterError, "positive"),
+        ({"duration": float("inf")}, InvalidParameterError, "positive"),
+    ],
+)
+def test_generalize_bad_input(skill: Skill, kwargs: dict, error: type, match: str) -> None:
+    with pytest.raises(error, match=match):
+        skill.generalize(**kwargs)
+
+
+def test_unknown_dimension_lists_names(skill: Skill) -> None:
+    with pytest.raises(NamesMismatchError, match=r"\['x', 'y', 'w'\]"):
+        skill["nope"]
+
+
+def test_saved_skill_reproduces_identically(skill: Skill, tmp_path: Path) -> None:
+    skill.save(tmp_path / "s.json")
+    back = load_skill(tmp_path / "s.json")
+    np.testing.assert_array_equal(back.reproduce().Y, skill.reproduce().Y)
+    np.testing.assert_array_equal(
+        back.generalize(goal={"x": 0.9}).Y, skill.generalize(goal={"x": 0.9}).Y
+    )
