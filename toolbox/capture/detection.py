@@ -42,12 +42,17 @@ class TagDetector:
         family: tag family, one of :data:`DICTIONARIES` (default AprilTag 36h11).
         refinement: corner refinement, one of :data:`REFINEMENTS`; ``"apriltag"`` (the default)
             fits the tag's edges as the AprilTag library does and is the accurate choice.
+        quad_sigma: Gaussian blur [px] of the AprilTag quad search (``aprilTagQuadSigma``). Sensor
+            noise makes that search slow (80 ms a frame on an uncompressed noisy 640 x 480 frame
+            without blur, 8 ms with 0.8 px) at little cost in accuracy; 0 turns it off.
 
     Raises:
         CaptureParameterError: unknown family or refinement.
     """
 
-    def __init__(self, *, family: str = "36h11", refinement: Refinement = "apriltag") -> None:
+    def __init__(
+        self, *, family: str = "36h11", refinement: Refinement = "apriltag", quad_sigma: float = 0.8
+    ) -> None:
         if family not in DICTIONARIES:
             raise CaptureParameterError(
                 f"unknown tag family {family!r}; accepted: {', '.join(DICTIONARIES)}"
@@ -56,10 +61,13 @@ class TagDetector:
             raise CaptureParameterError(
                 f"unknown corner refinement {refinement!r}; accepted: {', '.join(REFINEMENTS)}"
             )
+        if not 0 <= quad_sigma <= 10:
+            raise CaptureParameterError(f"quad_sigma must be in [0, 10] px, got {quad_sigma!r}")
         self.family = family
         self.refinement = refinement
         params = cv2.aruco.DetectorParameters()
         params.cornerRefinementMethod = REFINEMENTS[refinement]
+        params.aprilTagQuadSigma = float(quad_sigma)
         dictionary = cv2.aruco.getPredefinedDictionary(DICTIONARIES[family])
         self._detector = cv2.aruco.ArucoDetector(dictionary, params)
 
