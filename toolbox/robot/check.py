@@ -1,0 +1,294 @@
+"""Check a joint trajectory in MuJoCo: track it with position actuators and report what happened.
+
+The report gives the tracking error, joint position and velocity limit violations (of the command
+and of the simulated motion), collisions (robot contacts that the scene does not allow: the eraser
+on the board and the gripper on a box are allowed), the tool path against the Cartesian target and,
+per simulation step, the TCP pose and whether the tool touches the scene (the eraser on the board).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import NamedTuple
+
+import mujoco
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..exceptions import InvalidParameterError
+from .exceptions import SceneError
+from .scene import Scene
+from .trajectory import JointTrajectory
+
+__all__ = ["CheckReport", "Collision", "GraspEvent", "check_trajectory"]
+
+
+class GraspEvent(NamedTuple):
+    """Weld (``attach=True``) or release a box at a time of the trajectory [s]."""
+
+    time: float
+    box: str
+    attach: bool
+
+
+@dataclass(frozen=True)
+class Collision:
+    """Contacts of one geom pair that should not be there.
+
+    Attributes:
+        geom1, geom2: geom names. first_time: first contact [s]. steps: number of steps in contact.
+        depth: largest penetration [m].
+    """
+
+    geom1: str
+    geom2: str
+    first_time: float
+    steps: int
+    depth: float
+
+
+@dataclass(frozen=True, eq=False)
+class CheckReport:
+    """Outcome of :func:`check_trajectory` (arrays are per simulation step, N steps).
+
+    Attributes:
+        passed: the verdict. reasons: why it failed (empty if it passed).
+        t: simulation times (N,) [s]. q: simulated joint positions (N, nq) [rad].
+        q_command: commanded positions (N, nq) [rad]. tracking_error: max |q - q_command| [rad].
+        position_limit_violations: steps where a joint (commanded or simulated) leaves its limits.
+        velocity_limit_violations: steps where a commanded or simulated joint speed is above its
+            limit.
+        collisions: unintended contacts. tcp_positions (N, 3) [m], tcp_rotations (N, 3, 3): TCP pose
+            in the base frame (rigid: without the tool's spring).
+        tool_positions (N, 3) [m], tool_rotations (N, 3, 3): pose of the tool's face (the eraser,
+            on its spring) in the base frame; the TCP's without a tool.
+        in_contact (N,): the tool has an allowed contact (the eraser on the board).
+        touching (N,): the tool touches: an allowed contact, or the tool face closer than
+            ``touch_distance`` to the scene's task surface (the plane z = 0 of its task frame).
+        path_error: max distance of the TCP from the Cartesian target [m] (NaN without a target).
+        boxes: final box positions in the scene's task frame [m]. real_time_factor: simulated time
+            per wall-clock time.
+    """
+
+    passed: bool
+    reasons: tuple[str, ...]
+    t: NDArray[np.float64]
+    q: NDArray[np.float64]
+    q_command: NDArray[np.float64]
+    tracking_error: float
+    position_limit_violations: int
+    velocity_limit_violations: int
+    collisions: tuple[Collision, ...]
+    tcp_positions: NDArray[np.float64]
+    tcp_rotations: NDArray[np.float64]
+    tool_positions: NDArray[np.float64]
+    tool_rotations: NDArray[np.float64]
+    in_contact: NDArray[np.bool_]
+    touching: NDArray[np.bool_]
+    path_error: float
+    boxes: dict[str, NDArray[np.float64]] = field(default_factory=dict)
+    real_time_factor: float = float("nan")
+    frames: tuple[NDArray[np.float64], ...] = ()
+
+    def summary(self) -> str:
+        """A readable multi-line report."""
+        lines = [
+            f"verdict: {'PASS' if self.passed else 'FAIL'}",
+            f"simulated {self.t[-1] - self.t[0]:.3f} s in {self.t.size} steps "
+            f"({self.real_time_factor:.1f}x real time)",
+            f"tracking error (max): {self.tracking_error:.2e} rad",
+            f"joint position limit violations: {self.position_limit_violations} steps",
+            f"joint velocity limit violations: {self.velocity_limit_violations} steps",
+            f"collisions: {len(self.collisions)} pair(s)",
+        ]
+        lines += [
+            f"  {c.geom1} <-> {c.geom2}: from t = {c.first_time:.3f} s, {c.steps} steps, "
+            f"depth {c.depth * 1e3:.1f} mm"
+            for c in self.collisions
+        ]
+        if np.isfinite(self.path_error):
+            lines.append(f"tool path vs target (max): {self.path_error * 1e3:.2f} mm")
+        if self.touching.any():
+            lines.append(f"tool touching the scene: {100 * self.touching.mean():.1f}% of the steps")
+        for name, p in self.boxes.items():
+            lines.append(f"{name}: ({p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}) m")
+        lines += [f"reason: {r}" for r in self.reasons]
+        return "\n".join(lines)
+
+
+def _interp(
+    t_new: NDArray[np.float64], t: NDArray[np.float64], y: NDArray[np.float64]
+) -> NDArray[np.float64]:
+    return np.stack([np.interp(t_new, t, y[:, j]) for j in range(y.shape[1])], axis=1)
+
+
+def check_trajectory(
+    scene: Scene,
+    trajectory: JointTrajectory,
+    *,
+    target_positions: ArrayLike | None = None,
+    grasps: Sequence[GraspEvent] = (),
+    tracking_tolerance: float = 0.02,
+    path_tolerance: float = 0.005,
+    penetration_tolerance: float = 1e-4,
+    touch_distance: float = 0.002,
+    velocity_margin: float = 1.01,
+    n_frames: int = 0,
+    progress: Callable[[int, int], None] | None = None,
+) -> CheckReport:
+    """Simulate ``trajectory`` in ``scene`` and report (see the module docstring).
+
+    Args:
+        scene: the robot in its scene (:class:`Scene`); reset to the trajectory's first sample.
+        trajectory: joint trajectory; its joint names must be the robot's (any order).
+        target_positions: Cartesian TCP target in the base frame, (T, 3) on the trajectory's time
+            base [m] (e.g. :attr:`IKResult.target_positions`), or ``None``.
+        grasps: weld / release events (a box's grasp schedule).
+        tracking_tolerance: largest accepted joint tracking error [rad].
+        path_tolerance: largest accepted TCP distance from the target [m].
+        penetration_tolerance: contacts deeper than this count as collisions [m].
+        touch_distance: an allowed tool contact closer than this counts as touching [m].
+        velocity_margin: speeds above ``margin * limit`` are violations.
+        n_frames: number of evenly spaced full states to keep in ``frames`` (for rendering).
+        progress: called as ``progress(step, n_steps)`` every 1,000 steps.
+
+    Returns:
+        The :class:`CheckReport`.
+
+    Raises:
+        TrajectoryFileError: the joint names are not the robot's.
+        SceneError: a grasp event names an unknown box or lies outside the trajectory.
+    """
+    robot = scene.robot
+    traj = trajectory.reorder(robot.joint_names)
+    m, d = scene.model, scene.data
+    dt = float(m.opt.timestep)
+    n = int(np.floor(traj.duration / dt + 1e-9)) + 1
+    t = traj.t[0] + dt * np.arange(n)
+    q_cmd = _interp(t, traj.t, traj.q)
+    qd_cmd = _interp(t, traj.t, traj.qd)
+    ctrl = q_cmd + (scene.kv / scene.kp) * qd_cmd  # position target with velocity feed-forward
+    events = sorted(grasps, key=lambda e: e.time)
+    for ev in events:
+        if not traj.t[0] <= ev.time <= traj.t[-1]:
+            raise SceneError(
+                f"grasp event at t = {ev.time} s is outside the trajectory "
+                f"[{traj.t[0]}, {traj.t[-1]}] s"
+            )
+        scene._box(ev.box)
+    event_steps = [round((ev.time - traj.t[0]) / dt) for ev in events]
+    if not 0 <= n_frames <= n:
+        raise InvalidParameterError(f"n_frames must be in [0, {n}], got {n_frames}")
+    frame_steps = (
+        set(np.linspace(0, n - 1, n_frames).round().astype(int).tolist()) if n_frames else set()
+    )
+
+    scene.reset(traj.q[0])
+    bad_pair = scene.allowed_pairs()
+    tool_pair = np.zeros_like(bad_pair)
+    if scene.tool_geom >= 0:
+        tool_pair[scene.tool_geom, :] = ~bad_pair[scene.tool_geom, :]
+        tool_pair[:, scene.tool_geom] = ~bad_pair[:, scene.tool_geom]
+    qi, di, ai = scene.qpos_index, scene.dof_index, scene.actuator_index
+    Q, QD = np.empty((n, robot.nq)), np.empty((n, robot.nq))
+    P, R = np.empty((n, 3)), np.empty((n, 3, 3))
+    PF, RF = np.empty((n, 3)), np.empty((n, 3, 3))
+    in_contact = np.zeros(n, dtype=bool)
+    hits: dict[tuple[int, int], list[float]] = {}
+    frames: list[NDArray[np.float64]] = []
+    site, face = scene.tcp_site, scene.tool_face_site
+    qpos, qvel, dctrl, sxpos, sxmat = d.qpos, d.qvel, d.ctrl, d.site_xpos, d.site_xmat
+    ev_i = 0
+    step = mujoco.mj_step
+    import time
+
+    wall = time.perf_counter()
+    for k in range(n):
+        while ev_i < len(events) and event_steps[ev_i] <= k:
+            scene.set_grasp(events[ev_i].box, events[ev_i].attach)
+            ev_i += 1
+        Q[k], QD[k], P[k] = qpos[qi], qvel[di], sxpos[site]
+        R[k], PF[k], RF[k] = sxmat[site].reshape(3, 3), sxpos[face], sxmat[face].reshape(3, 3)
+        if d.ncon:
+            geom, dist = d.contact.geom, d.contact.dist
+            g1, g2 = geom[:, 0], geom[:, 1]
+            in_contact[k] = bool(np.any(tool_pair[g1, g2]))
+            deep = bad_pair[g1, g2] & (dist < -penetration_tolerance)
+            for j in np.flatnonzero(deep):
+                key = (int(min(g1[j], g2[j])), int(max(g1[j], g2[j])))
+                rec = hits.setdefault(key, [t[k], 0.0, 0.0])
+                rec[1] += 1
+                rec[2] = max(rec[2], -float(dist[j]))
+        if k in frame_steps:
+            frames.append(qpos.copy())
+        dctrl[ai] = ctrl[k]
+        step(m, d)
+        if progress is not None and ((k + 1) % 1000 == 0 or k == n - 1):
+            progress(k + 1, n)
+    wall = time.perf_counter() - wall
+
+    lo, hi, vmax = robot.lower, robot.upper, robot.velocity_limit * velocity_margin
+    tracking = float(np.abs(Q - q_cmd).max())
+    pos_viol = int(
+        np.count_nonzero(
+            np.any((q_cmd < lo) | (q_cmd > hi) | (Q < lo - 1e-3) | (Q > hi + 1e-3), axis=1)
+        )
+    )
+    vel_viol = int(np.count_nonzero(np.any((np.abs(qd_cmd) > vmax) | (np.abs(QD) > vmax), axis=1)))
+    names = [m.geom(g).name or f"geom{g}" for g in range(m.ngeom)]
+    collisions = tuple(
+        Collision(names[a], names[b], float(v[0]), int(v[1]), float(v[2]))
+        for (a, b), v in sorted(hits.items())
+    )
+    path_error = float("nan")
+    if target_positions is not None:
+        target = np.asarray(target_positions, dtype=float)
+        if target.shape != (traj.t.size, 3):
+            raise InvalidParameterError(
+                f"target_positions must have shape ({traj.t.size}, 3), got {target.shape}"
+            )
+        path_error = float(np.linalg.norm(P - _interp(t, traj.t, target), axis=1).max())
+    reasons = []
+    if tracking > tracking_tolerance:
+        reasons.append(f"tracking error {tracking:.3g} rad > {tracking_tolerance:g} rad")
+    if pos_viol:
+        reasons.append(f"joint position limits violated in {pos_viol} steps")
+    if vel_viol:
+        reasons.append(f"joint velocity limits violated in {vel_viol} steps")
+    for c in collisions:
+        reasons.append(
+            f"collision {c.geom1} <-> {c.geom2} at t = {c.first_time:.3f} s "
+            f"({c.depth * 1e3:.1f} mm deep)"
+        )
+    if path_error > path_tolerance:
+        reasons.append(
+            f"tool path {path_error * 1e3:.2f} mm from the target > {path_tolerance * 1e3:g} mm"
+        )
+    boxes = {b: scene.box_position(b) for b in scene.box_names}
+    touching = in_contact.copy()
+    if scene.scene is not None and scene.tool_geom >= 0:
+        frame = robot.task_frame(scene.scene.task_frame)
+        height = (PF - frame.translation) @ frame.rotation[:, 2]
+        touching |= height < touch_distance
+    return CheckReport(
+        passed=not reasons,
+        reasons=tuple(reasons),
+        t=t,
+        q=Q,
+        q_command=q_cmd,
+        tracking_error=tracking,
+        position_limit_violations=pos_viol,
+        velocity_limit_violations=vel_viol,
+        collisions=collisions,
+        tcp_positions=P,
+        tcp_rotations=R,
+        tool_positions=PF,
+        tool_rotations=RF,
+        in_contact=in_contact,
+        touching=touching,
+        path_error=path_error,
+        boxes=boxes,
+        real_time_factor=(t[-1] - t[0]) / wall if wall > 0 else float("inf"),
+        frames=tuple(frames),
+    )

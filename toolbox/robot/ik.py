@@ -1,0 +1,226 @@
+r"""Inverse kinematics along a Cartesian path: damped least squares on Pinocchio frame Jacobians.
+
+Each sample k is solved from the previous solution (the first from the home configuration), so the
+solution stays on one branch. One iteration is
+
+.. math::
+
+    e = \begin{bmatrix} p^* - p(q) \\ \log(R^* R(q)^\top) \end{bmatrix}, \qquad
+    \Delta q = J^\top (J J^\top + \lambda^2 I)^{-1} e,
+
+with :math:`J` the TCP Jacobian in the base-aligned frame (``LOCAL_WORLD_ALIGNED``). The new
+configuration is clipped to the joint position limits and, from the second sample on, to the
+velocity limits at the trajectory's timing,
+:math:`|q_k - q_{k-1}| \le \dot q_{max} (t_k - t_{k-1})`, which also rules out branch flips.
+Samples whose residual stays above tolerance are unreachable.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import NamedTuple
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import ArrayLike, NDArray
+
+from ..demonstration.validation import as_signal, as_time
+from ..exceptions import InvalidParameterError, UnreachableError
+from .model import Robot
+from .trajectory import JointTrajectory
+
+__all__ = ["IKResult", "solve_ik", "targets_in_base"]
+
+
+class IKResult(NamedTuple):
+    """Result of :func:`solve_ik`.
+
+    Attributes:
+        trajectory: the joint trajectory (T, nq) on the Cartesian path's time base.
+        position_error: per-sample TCP position residual (T,) [m].
+        orientation_error: per-sample TCP orientation residual (T,) [rad].
+        iterations: per-sample number of DLS updates (T,).
+        velocity_limited: per-sample flag (T,): the velocity limit clipped the step.
+        target_positions: the targets in the base frame (T, 3) [m].
+        target_rotations: the target orientations in the base frame (T, 3, 3).
+    """
+
+    trajectory: JointTrajectory
+    position_error: NDArray[np.float64]
+    orientation_error: NDArray[np.float64]
+    iterations: NDArray[np.int64]
+    velocity_limited: NDArray[np.bool_]
+    target_positions: NDArray[np.float64]
+    target_rotations: NDArray[np.float64]
+
+
+def targets_in_base(
+    robot: Robot,
+    positions: ArrayLike,
+    rotations: ArrayLike | None = None,
+    *,
+    task_frame: str | None = None,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Express TCP targets in the base frame.
+
+    Args:
+        robot: the robot.
+        positions: TCP positions (T, 3) [m], in the task frame if one is named, else the base frame.
+        rotations: TCP orientations, one (3, 3) held fixed or one per sample (T, 3, 3), in the same
+            frame; ``None``: the task frame's tool orientation (or the home TCP orientation).
+        task_frame: name of a task frame of the robot's configuration, or ``None``.
+
+    Returns:
+        Positions (T, 3) [m] and rotations (T, 3, 3) in the base frame.
+    """
+    P = as_signal(positions, np.shape(positions)[0] if np.ndim(positions) else 0, what="positions")
+    if P.shape[1] != 3:
+        raise InvalidParameterError(f"positions must have shape (T, 3) (x, y, z), got {P.shape}")
+    frame = pin.SE3.Identity() if task_frame is None else robot.task_frame(task_frame)
+    if rotations is None:
+        R = np.broadcast_to(robot.tool_rotation(task_frame), (P.shape[0], 3, 3))
+    else:
+        R = np.asarray(rotations, dtype=float)
+        if R.shape == (3, 3):
+            R = np.broadcast_to(R, (P.shape[0], 3, 3))
+        if R.shape != (P.shape[0], 3, 3) or not np.all(np.isfinite(R)):
+            raise InvalidParameterError(
+                f"rotations must be finite, shape (3, 3) or ({P.shape[0]}, 3, 3), got {R.shape}"
+            )
+        if np.abs(np.einsum("tij,tkj->tik", R, R) - np.eye(3)).max() > 1e-6:
+            raise InvalidParameterError("rotations must be orthonormal matrices")
+        R = frame.rotation @ R
+    P = P @ frame.rotation.T + frame.translation
+    return np.ascontiguousarray(P), np.ascontiguousarray(R)
+
+
+def _ranges(indices: NDArray[np.int64]) -> str:
+    parts, start = [], 0
+    for k in range(1, indices.size + 1):
+        if k == indices.size or indices[k] != indices[k - 1] + 1:
+            a, b = indices[start], indices[k - 1]
+            parts.append(f"{a}" if a == b else f"{a}-{b}")
+            start = k
+    return ", ".join(parts[:8]) + (", ..." if len(parts) > 8 else "")
+
+
+def solve_ik(
+    robot: Robot,
+    t: ArrayLike,
+    positions: ArrayLike,
+    rotations: ArrayLike | None = None,
+    *,
+    task_frame: str | None = None,
+    q_start: ArrayLike | None = None,
+    damping: float = 1e-3,
+    max_iterations: int = 20,
+    first_iterations: int = 300,
+    position_tolerance: float = 1e-3,
+    orientation_tolerance: float = 1e-2,
+    progress: Callable[[int, int], None] | None = None,
+) -> IKResult:
+    """Joint trajectory whose TCP follows a Cartesian path (see the module docstring).
+
+    Args:
+        robot: the robot (its TCP frame is the tool's when a tool is mounted).
+        t: time stamps (T,) [s].
+        positions: TCP positions (T, 3) [m] (task frame if named, else base frame).
+        rotations: TCP orientation(s); see :func:`targets_in_base`.
+        task_frame: task frame name of the robot's configuration, or ``None``.
+        q_start: configuration to start from (nq,) [rad]; default the task frame's or robot's home.
+        damping: DLS damping lambda [m, rad].
+        max_iterations: DLS updates per sample at most (from the second sample on).
+        first_iterations: DLS updates at most for the first sample (reached from the start
+            configuration without velocity limit: the robot is assumed to move there first).
+        position_tolerance: largest accepted position residual [m].
+        orientation_tolerance: largest accepted orientation residual [rad].
+        progress: called as ``progress(done, total)`` every 1,000 samples and at the end.
+
+    Returns:
+        The :class:`IKResult`.
+
+    Raises:
+        UnreachableError: some samples stay farther than the tolerances (lists the samples and their
+            distances [m]; nothing is returned).
+        InvalidParameterError: bad shapes or parameters.
+    """
+    tt = as_time(t)
+    if np.shape(positions)[:1] != tt.shape:
+        raise InvalidParameterError(f"positions must have {tt.size} rows (one per time stamp)")
+    P, R = targets_in_base(robot, positions, rotations, task_frame=task_frame)
+    for name, v in (("damping", damping), ("position_tolerance", position_tolerance)):
+        if not v > 0:
+            raise InvalidParameterError(f"{name} must be > 0, got {v}")
+    q = (
+        robot.start_configuration(task_frame)
+        if q_start is None
+        else np.asarray(q_start, float).copy()
+    )
+    if q.shape != (robot.nq,) or not np.all(np.isfinite(q)):
+        raise InvalidParameterError(
+            f"q_start must be {robot.nq} finite joint angles, got {q.shape}"
+        )
+    n = tt.size
+    model, data, fid = robot.model, robot.data, robot.tcp_id
+    lower, upper, vmax = robot.lower, robot.upper, robot.velocity_limit
+    lam = damping**2 * np.eye(6)
+    tol_p2, tol_r2 = (1e-3 * position_tolerance) ** 2, (1e-3 * orientation_tolerance) ** 2
+    Q = np.empty((n, robot.nq))
+    perr, rerr = np.empty(n), np.empty(n)
+    iters = np.zeros(n, dtype=np.int64)
+    vlim = np.zeros(n, dtype=bool)
+    e = np.empty(6)
+    jacobian, log3, solve, LWA = (
+        pin.computeFrameJacobian,
+        pin.log3,
+        np.linalg.solve,
+        pin.LOCAL_WORLD_ALIGNED,
+    )
+    q_prev = q.copy()
+    dq_prev = np.zeros(robot.nq)
+    for k in range(n):
+        if k == 0:
+            lo, hi, budget = lower, upper, first_iterations
+        else:
+            step = vmax * (tt[k] - tt[k - 1])
+            lo, hi, budget = (
+                np.maximum(lower, q_prev - step),
+                np.minimum(upper, q_prev + step),
+                max_iterations,
+            )
+            q = np.clip(q_prev + dq_prev, lo, hi)  # constant-velocity prediction
+        pk, Rk = P[k], R[k]
+        it = 0
+        while True:
+            J = jacobian(model, data, q, fid, LWA)
+            oMf = data.oMf[fid]
+            e[:3] = pk - oMf.translation
+            e[3:] = log3(Rk @ oMf.rotation.T)
+            ep2, er2 = e[0] ** 2 + e[1] ** 2 + e[2] ** 2, e[3] ** 2 + e[4] ** 2 + e[5] ** 2
+            if (ep2 < tol_p2 and er2 < tol_r2) or it == budget:
+                break
+            q_new = q + J.T @ solve(J @ J.T + lam, e)
+            q = np.clip(q_new, lo, hi)
+            if k and not vlim[k] and np.any(q != q_new):
+                vlim[k] = bool(np.any((q_new < q_prev - step) | (q_new > q_prev + step)))
+            it += 1
+        Q[k], perr[k], rerr[k], iters[k] = q, np.sqrt(ep2), np.sqrt(er2), it
+        if k:
+            dq_prev = q - q_prev
+        q_prev = q
+        if progress is not None and ((k + 1) % 1000 == 0 or k == n - 1):
+            progress(k + 1, n)
+    bad = np.flatnonzero((perr > position_tolerance) | (rerr > orientation_tolerance))
+    if bad.size:
+        limited = int(np.count_nonzero(vlim[bad]))
+        raise UnreachableError(
+            f"{bad.size} of {n} samples are out of reach "
+            f"(position residual > {position_tolerance:g} m "
+            f"or orientation residual > {orientation_tolerance:g} rad): samples {_ranges(bad)}; "
+            f"largest distance {perr[bad].max():.4f} m, largest angle {rerr[bad].max():.4f} rad"
+            + (f"; {limited} of them limited by the joint velocity limits" if limited else ""),
+            samples=bad.tolist(),
+            distances=perr[bad].tolist(),
+        )
+    trajectory = JointTrajectory(tt, Q, robot.joint_names)
+    return IKResult(trajectory, perr, rerr, iters, vlim, P, R)
