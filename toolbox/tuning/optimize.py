@@ -112,7 +112,7 @@ def optimize(
     if polish:
         report = polish_alpha(recorder, space, alpha_z=alpha, nfs=nfs, epsilon=eps)
     else:
-        report = PolishReport(False, "not run: polish=False", nfs, alpha, alpha, eps, eps, 0)
+        report = _not_polished(alpha, nfs, eps)
     best_alpha, best_nfs, best_eps = report.alpha_after, nfs, report.epsilon_after
 
     if objective == "parsimonious":
@@ -120,7 +120,12 @@ def optimize(
             recorder, space, best_epsilon=best_eps, tolerance=tol, polish=polish
         )
         if choice.nfs != best_nfs:
-            alpha, nfs, eps, report = choice.alpha_z, choice.nfs, choice.epsilon, choice.polish
+            alpha, nfs, eps = choice.alpha_z, choice.nfs, choice.epsilon
+            if polish:
+                report = polish_alpha(recorder, space, alpha_z=alpha, nfs=nfs, epsilon=eps)
+                alpha, eps = report.alpha_after, report.epsilon_after
+            else:
+                report = _not_polished(alpha, nfs, eps)
         else:
             alpha, nfs, eps = best_alpha, best_nfs, best_eps
     else:
@@ -145,6 +150,10 @@ def optimize(
         seed=seed,
         budget=budget,
     )
+
+
+def _not_polished(alpha: float, nfs: int, eps: float) -> PolishReport:
+    return PolishReport(False, "not run: polish=False", nfs, alpha, alpha, eps, eps, 0)
 
 
 def _fitted(target: TuningObjective, alpha: float, nfs: int) -> object:

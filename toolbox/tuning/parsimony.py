@@ -8,8 +8,9 @@ that is almost as good: the least nfs at which some alpha_z reaches
 
 where ``epsilon_best`` is the least epsilon of the whole search (after its polish). The smallest
 such nfs is found by bisection between the lower bound and the smallest qualifying nfs already
-seen: at each probed nfs, alpha_z starts from the best alpha_z evaluated at the nearest nfs and is
-polished with the exact gradient (when the objective has one). Bisection assumes that the best
+seen: at each probed nfs, alpha_z is searched by a bounded Brent line search on log alpha_z
+(within a factor e either side of the best alpha_z evaluated at the nearest nfs; cheap numeric
+evaluations), and the chosen model then gets the gradient polish. Bisection assumes that the best
 epsilon at a given nfs does not increase with nfs (true of least-squares fits up to local effects);
 where that fails the answer is still within the tolerance, since every accepted probe was
 evaluated, only possibly not the very smallest.
@@ -21,13 +22,15 @@ import math
 from typing import NamedTuple
 
 import numpy as np
+import scipy.optimize
 
 from .objective import Recorder
-from .polish import polish_alpha
 from .result import PolishReport
 from .space import SearchSpace
 
-__all__ = ["ParsimoniousChoice", "smallest_within_tolerance"]
+__all__ = ["LINE_SEARCH", "ParsimoniousChoice", "smallest_within_tolerance"]
+
+LINE_SEARCH = "bounded Brent search on log alpha_z (numeric epsilon)"
 
 
 class ParsimoniousChoice(NamedTuple):
@@ -37,7 +40,7 @@ class ParsimoniousChoice(NamedTuple):
         alpha_z: [1/s].
         nfs: the smallest qualifying number of basis functions found.
         epsilon: its epsilon, ``<= (1 + tolerance) * best epsilon``.
-        polish: the polish made at that nfs (``done=False`` if none).
+        polish: the record of the line search at that nfs (``done=False`` if none).
     """
 
     alpha_z: float
@@ -62,7 +65,7 @@ def smallest_within_tolerance(
         space: the search space.
         best_epsilon: the least epsilon found by the search.
         tolerance: the accepted relative excess, ``>= 0``.
-        polish: whether to refine alpha_z at each probe with the gradient.
+        polish: whether to search alpha_z at each probe (else the nearest nfs's alpha_z is used).
 
     Returns:
         The :class:`ParsimoniousChoice`.
@@ -98,12 +101,30 @@ def _probe(recorder: Recorder, space: SearchSpace, nfs: int, *, polish: bool) ->
     else:
         alpha = float(math.sqrt(space.alpha_bounds[0] * space.alpha_bounds[1]))
     eps = recorder(alpha, nfs, "parsimony")
-    report = _no_polish(alpha, nfs, eps)
-    if polish and math.isfinite(eps):
-        report = polish_alpha(
-            recorder, space, alpha_z=alpha, nfs=nfs, epsilon=eps, stage="parsimony"
-        )
-    return ParsimoniousChoice(report.alpha_after, nfs, report.epsilon_after, report)
+    if not (polish and math.isfinite(eps)):
+        return ParsimoniousChoice(alpha, nfs, eps, _no_polish(alpha, nfs, eps))
+    lo, hi = space.log_alpha_bounds
+    u0 = math.log(alpha)
+    calls = 0
+    best = [alpha, eps]
+
+    def fun(u: float) -> float:
+        nonlocal calls
+        calls += 1
+        trial = float(np.clip(math.exp(u), *space.alpha_bounds))
+        value = recorder(trial, nfs, "parsimony")
+        if value < best[1]:
+            best[0], best[1] = trial, value
+        return value if math.isfinite(value) else 1e300
+
+    scipy.optimize.minimize_scalar(
+        fun,
+        bounds=(max(lo, u0 - 1.0), min(hi, u0 + 1.0)),
+        method="bounded",
+        options={"xatol": 0.01, "maxiter": 20},
+    )
+    report = PolishReport(True, LINE_SEARCH, int(nfs), alpha, best[0], eps, best[1], calls)
+    return ParsimoniousChoice(best[0], nfs, best[1], report)
 
 
 def _no_polish(alpha: float, nfs: int, eps: float) -> PolishReport:

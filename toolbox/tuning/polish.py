@@ -34,7 +34,7 @@ def polish_alpha(
     alpha_z: float,
     nfs: int,
     epsilon: float,
-    max_iterations: int = 25,
+    max_evaluations: int = 12,
     stage: str = "polish",
 ) -> PolishReport:
     """Refine alpha_z at ``nfs`` from ``alpha_z`` (where epsilon is ``epsilon``).
@@ -45,7 +45,9 @@ def polish_alpha(
         alpha_z: the start [1/s].
         nfs: the fixed number of basis functions.
         epsilon: epsilon at the start.
-        max_iterations: L-BFGS-B iterations at most (each needs one or a few evaluations).
+        max_evaluations: value-and-gradient evaluations at most. L-BFGS-B stops earlier when
+            epsilon changes by less than 1e-7 relative or the gradient in log alpha_z is below
+            1e-6 relative (the search has usually placed alpha_z close already).
         stage: the label of the evaluations in the history.
 
     Returns:
@@ -85,7 +87,12 @@ def polish_alpha(
         jac=True,
         method="L-BFGS-B",
         bounds=[(lo, hi)],
-        options={"maxiter": int(max_iterations), "maxfun": 2 * int(max_iterations)},
+        options={
+            "maxiter": int(max_evaluations),
+            "maxfun": int(max_evaluations),
+            "ftol": 1e-7,
+            "gtol": 1e-6,
+        },
     )
     return PolishReport(
         done=True,
