@@ -10,7 +10,12 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import interpolate, signal
 
-from ..exceptions import InvalidParameterError, NamesMismatchError, TooFewSamplesError
+from ..exceptions import (
+    InvalidParameterError,
+    NamesMismatchError,
+    ShapeMismatchError,
+    TooFewSamplesError,
+)
 from . import files
 from .validation import as_signal, as_time, check_names
 
@@ -64,7 +69,9 @@ class Demonstration:
     def _matching(self, value: ArrayLike, what: str) -> NDArray[np.float64]:
         arr = as_signal(value, self._t.size, what=what)
         if arr.shape != self._Y.shape:
-            raise NamesMismatchError(f"{what} has shape {arr.shape}, Y has {self._Y.shape}")
+            raise ShapeMismatchError(
+                f"{what} has shape {arr.shape}; it must match Y, {self._Y.shape}"
+            )
         return arr
 
     # --- data ---------------------------------------------------------------------------------
@@ -74,7 +81,7 @@ class Demonstration:
         return self._t
 
     @property
-    def Y(self) -> NDArray[np.float64]:  # noqa: N802 - the design's name
+    def Y(self) -> NDArray[np.float64]:
         """Positions, shape (T, D) (read-only)."""
         return self._Y
 
@@ -84,7 +91,7 @@ class Demonstration:
         return self._names
 
     @property
-    def Yd(self) -> NDArray[np.float64]:  # noqa: N802
+    def Yd(self) -> NDArray[np.float64]:
         """Velocities, shape (T, D) [unit/s]: given, or differentiated (see the class docstring)."""
         if self._Yd is None:
             yd = self._gradient(self._Y)
@@ -93,7 +100,7 @@ class Demonstration:
         return self._Yd
 
     @property
-    def Ydd(self) -> NDArray[np.float64]:  # noqa: N802
+    def Ydd(self) -> NDArray[np.float64]:
         """Accelerations, shape (T, D) [unit/s^2]: given, or differentiated from :attr:`Yd`."""
         if self._Ydd is None:
             ydd = self._gradient(self.Yd)
@@ -208,7 +215,8 @@ class Demonstration:
         padlen = 3 * (2 * len(sos) + 1)
         if self.n_samples <= padlen:
             raise TooFewSamplesError(
-                f"smooth() with order {order} needs more than {padlen} samples, got {self.n_samples}"
+                f"smooth() with order {order} needs more than {padlen} samples, "
+                f"got {self.n_samples}"
             )
         Y = signal.sosfiltfilt(sos, self._Y, axis=0, padlen=padlen)
         return Demonstration(self._t, Y, self._names)

@@ -32,7 +32,9 @@ def _existing(path: str | os.PathLike[str]) -> Path:
     return p
 
 
-def read_csv(path: str | os.PathLike[str]) -> tuple[NDArray[np.float64], NDArray[np.float64], list[str]]:
+def read_csv(
+    path: str | os.PathLike[str],
+) -> tuple[NDArray[np.float64], NDArray[np.float64], list[str]]:
     """Read ``t,<name>...`` CSV; returns ``(t, Y, names)`` unvalidated beyond parsing."""
     p = _existing(path)
     try:
@@ -49,7 +51,8 @@ def read_csv(path: str | os.PathLike[str]) -> tuple[NDArray[np.float64], NDArray
     header = [c.strip() for c in rows[0]]
     if len(header) < 2 or header[0] != "t":
         raise FileFormatError(
-            f"{p}: the header must be 't,<name>,<name>...' (first column 't'), got {','.join(header)!r}"
+            f"{p}: the header must be 't,<name>,<name>...' (first column 't'), "
+            f"got {','.join(header)!r}"
         )
     body = rows[1:]
     if not body:
@@ -68,7 +71,10 @@ def read_csv(path: str | os.PathLike[str]) -> tuple[NDArray[np.float64], NDArray
 
 
 def write_csv(
-    path: str | os.PathLike[str], t: NDArray[np.float64], Y: NDArray[np.float64], names: Sequence[str]
+    path: str | os.PathLike[str],
+    t: NDArray[np.float64],
+    Y: NDArray[np.float64],
+    names: Sequence[str],
 ) -> None:
     """Write ``t,<names>`` rows with ``repr`` precision (round trip is exact)."""
     with atomic_write(path) as fh:
@@ -78,7 +84,9 @@ def write_csv(
             writer.writerow([repr(float(tk)), *(repr(float(v)) for v in row)])
 
 
-def read_npz(path: str | os.PathLike[str]) -> tuple[NDArray[np.float64], NDArray[np.float64], list[str]]:
+def read_npz(
+    path: str | os.PathLike[str],
+) -> tuple[NDArray[np.float64], NDArray[np.float64], list[str]]:
     """Read arrays ``t``, ``Y``, ``names`` from an NPZ file, refusing pickled objects."""
     p = _existing(path)
     try:
@@ -95,7 +103,10 @@ def read_npz(path: str | os.PathLike[str]) -> tuple[NDArray[np.float64], NDArray
 
 
 def write_npz(
-    path: str | os.PathLike[str], t: NDArray[np.float64], Y: NDArray[np.float64], names: Sequence[str]
+    path: str | os.PathLike[str],
+    t: NDArray[np.float64],
+    Y: NDArray[np.float64],
+    names: Sequence[str],
 ) -> None:
     """Write a compressed NPZ with arrays ``t``, ``Y``, ``names``."""
     with atomic_write(path, "wb") as fh:

@@ -54,7 +54,8 @@ def as_time(t: ArrayLike, *, min_samples: int = 2) -> NDArray[np.float64]:
     if np.any(steps <= 0):
         k = int(np.argmax(steps <= 0))
         raise TimeNotIncreasingError(
-            f"time must increase strictly; t[{k + 1}] = {arr[k + 1]:g} s follows t[{k}] = {arr[k]:g} s"
+            f"time must increase strictly; t[{k + 1}] = {arr[k + 1]:g} s follows "
+            f"t[{k}] = {arr[k]:g} s"
         )
     return arr
 

@@ -93,11 +93,15 @@ def discrete_basis(u: NDArray[np.float64], nfs: int, alpha_z: float) -> BandedBa
     half = int(np.ceil(reach.max())) + 1
     j0 = np.clip(np.rint(u * (nfs - 1)).astype(np.intp), 0, nfs - 1)
     cols = _band(j0, half, nfs, wrap=False)
-    inside = (cols >= 0) & (cols < nfs)
-    cols = np.clip(cols, 0, nfs - 1)
-    s = np.exp(-a_s * u)[:, None]
-    values = np.exp(-h[cols] * (s - c[cols]) ** 2)
-    values = np.where(inside, values, 0.0)
+    edge = (j0 < half) | (j0 > nfs - 1 - half)
+    inside = (cols[edge] >= 0) & (cols[edge] < nfs)
+    if cols.shape[1] < nfs:
+        cols = np.clip(cols, 0, nfs - 1)
+    diff = np.exp(-a_s * u)[:, None] - c[cols]
+    diff *= diff
+    diff *= -h[cols]
+    values = np.exp(diff, out=diff)
+    values[edge] *= inside
     return BandedBasis(cols, values, nfs)
 
 

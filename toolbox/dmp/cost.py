@@ -27,7 +27,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..demonstration import Demonstration
 from ..exceptions import InvalidParameterError
-from . import integration, symbolic
+from . import symbolic
 from ._checks import check_fit_data, require_fitted
 
 __all__ = [
@@ -141,7 +141,7 @@ def epsilon_gradient(
     tt, demo = _demo(t, y)
     a, w = ca.MX.sym("alpha_z"), ca.MX.sym("weights", dmp.nfs)
     problem = dmp.problem()
-    m = dmp.substeps or integration.default_substeps(tt)
+    m = dmp.substeps_for(tt)
     states = symbolic.simulate_expr(
         dmp.pattern,
         t=tt,

@@ -111,8 +111,9 @@ class DiscreteDMP(Primitive):
         return self
 
     def _problem(self, goal: float, start: float, amplitude: float, tau: float) -> Problem:
-        scale = (goal - start) if self.scaling_ == "goal" else self.range_
-        return Problem(tau, goal, (start - goal, self.v0_), amplitude * scale)
+        scale = amplitude * ((goal - start) if self.scaling_ == "goal" else self.range_)
+        factor = scale / self.scale_  # nonzero: a moving goal or a positive range
+        return Problem(tau, goal, (start - goal, factor * self.v0_), scale)
 
     def problem(
         self,
@@ -142,8 +143,10 @@ class DiscreteDMP(Primitive):
 
         Args:
             goal: new goal g (default: the demonstrated one).
-            start: new start y0 (default: the demonstrated one); the start velocity is kept.
-            amplitude: factor on the forcing term's scale S (default 1).
+            start: new start y0 (default: the demonstrated one).
+            amplitude: factor on the forcing term's scale S (default 1). The start velocity
+                (in phase time, tau * dy/dt) scales with S, so that with ``"goal"`` scaling the
+                rollout is exactly the affine image ``y0' + (y - y0) S' / S`` of the fitted one.
             duration: new duration [s] (temporal scaling: tau and the time base stretch).
             t: explicit time stamps, shape (T,) [s]; the movement starts at ``t[0]``.
 
@@ -156,4 +159,5 @@ class DiscreteDMP(Primitive):
                 non-positive duration.
         """
         problem = self.problem(goal, start, amplitude, duration)
-        return self._simulate(self._times(t, problem.tau / self.duration_), problem)
+        times = self._times(t, problem.tau / self.duration_)
+        return self._simulate(times, problem, self.substeps_for(t))

@@ -12,7 +12,7 @@ from ..demonstration import Demonstration
 from ..exceptions import InvalidParameterError
 from . import integration, symbolic
 from ._checks import check_alpha_z, check_fit_data, check_nfs
-from .basis import BandedBasis, normalized_forcing
+from .basis import BandedBasis
 from .cost import check_k, check_smooth, epsilon_of
 from .discrete import DiscreteDMP
 from .primitive import Primitive
@@ -87,27 +87,32 @@ class FitObjective:
         self.template.nfs = nfs
         return self.template.basis(rel, self._problem.tau, alpha_z)
 
-    def _forcing_terms(self, alpha_z: float, nfs: int) -> NDArray[np.float64]:
-        """Fitted forcing term on the fine grid as columns for 1, alpha_z, alpha_z^2: (N, 3)."""
+    def _forcing_terms(
+        self, alpha_z: float, nfs: int, target: NDArray[np.float64]
+    ) -> NDArray[np.float64]:
+        """Fitted forcing term on the fine grid for each column of ``target`` (T, K): (N, K)."""
         p, tmpl = self._problem, self.template
         basis = self._basis(self._rel, alpha_z, nfs)
         xi = tmpl.xi(self._rel, p.tau, alpha_z) * p.scale
-        w = fit_weights(basis, xi, self._terms.T, regression=self.regression, ridge=tmpl.ridge)
+        w = fit_weights(basis, xi, target, regression=self.regression, ridge=tmpl.ridge)
         if self._substeps == 1:
             basis_f, xi_f = basis, xi
         else:
             basis_f = self._basis(self._fine_rel, alpha_z, nfs)
             xi_f = tmpl.xi(self._fine_rel, p.tau, alpha_z) * p.scale
-        return np.stack([xi_f * normalized_forcing(basis_f, w[:, j]) for j in range(3)], axis=1)
+        norm = basis_f.values.sum(axis=1)
+        mean = np.einsum("tw,twk->tk", basis_f.values, w[basis_f.cols]) / norm[:, None]
+        return mean * xi_f[:, None]
 
     def _forcing(self, alpha_z: float, nfs: int) -> NDArray[np.float64]:
-        if self.pattern == "rhythmic":
-            terms = self._cache.get(nfs)
-            if terms is None:
-                terms = self._cache[nfs] = self._forcing_terms(alpha_z, nfs)
-        else:
-            terms = self._forcing_terms(alpha_z, nfs)
-        return terms @ np.array([1.0, alpha_z, alpha_z * alpha_z])
+        powers = np.array([1.0, alpha_z, alpha_z * alpha_z])
+        if self.pattern == "discrete":
+            return self._forcing_terms(alpha_z, nfs, (powers @ self._terms)[:, None])[:, 0]
+        # rhythmic: basis independent of alpha_z, target quadratic in it -> cache three columns
+        terms = self._cache.get(nfs)
+        if terms is None:
+            terms = self._cache[nfs] = self._forcing_terms(alpha_z, nfs, self._terms.T)
+        return terms @ powers
 
     def __call__(self, alpha_z: float, nfs: int) -> float:
         """Epsilon of the DMP refit at (alpha_z, nfs): numeric, fast."""

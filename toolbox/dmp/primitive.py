@@ -54,6 +54,7 @@ class Primitive:
         self.weights_: NDArray[np.float64] | None = None
         self.t_: NDArray[np.float64] | None = None
         self.name_: str = "y"
+        self._basis_cache: tuple[tuple[float, ...], NDArray[np.float64], BandedBasis] | None = None
 
     def __repr__(self) -> str:
         return (
@@ -80,12 +81,23 @@ class Primitive:
         """The rollout's numbers for the given overrides (see ``rollout``)."""
         raise NotImplementedError
 
+    def cached_basis(self, t_rel: NDArray[np.float64], tau: float, alpha_z: float) -> BandedBasis:
+        """:meth:`basis`, remembering the last result (a rollout on the fitting grid reuses it)."""
+        key = (tau, alpha_z, float(self.nfs), float(t_rel.size), float(t_rel[-1]))
+        hit = self._basis_cache
+        if hit is not None and hit[0] == key and np.array_equal(hit[1], t_rel):
+            return hit[2]
+        basis = self.basis(t_rel, tau, alpha_z)
+        self._basis_cache = (key, t_rel, basis)
+        return basis
+
     # --- fitting ------------------------------------------------------------------------------
     def _prepare(self, t: ArrayLike, y: ArrayLike, name: str | None) -> tuple[Any, ...]:
         tt, yy = check_fit_data(t, y)
         demo = Demonstration(tt, yy, None if name is None else (name,))
         self.name_ = demo.names[0]
         self.t_ = tt
+        self.substeps_ = self.substeps or integration.default_substeps(tt)
         return tt, yy, demo.Yd[:, 0], demo.Ydd[:, 0]
 
     @staticmethod
@@ -110,7 +122,7 @@ class Primitive:
         f0, f1, f2 = self.target_terms(problem.tau, problem.goal, y, yd, ydd)
         t_rel = t - t[0]
         xi = self.xi(t_rel, problem.tau, a) * problem.scale
-        basis = self.basis(t_rel, problem.tau, a)
+        basis = self.cached_basis(t_rel, problem.tau, a)
         return fit_weights(
             basis, xi, f0 + a * f1 + a * a * f2, regression=self.regression, ridge=self.ridge
         )
@@ -122,14 +134,22 @@ class Primitive:
             return self.t_[0] + (self.t_ - self.t_[0]) * stretch
         return as_time(t, min_samples=2)
 
-    def _simulate(self, t_out: NDArray[np.float64], problem: Problem) -> Demonstration:
+    def substeps_for(self, t: ArrayLike | None) -> int:
+        """Substeps of a rollout: as fitted on the (stretched) demo grid, else for grid ``t``."""
+        if t is None:
+            return self.substeps_
+        return self.substeps or integration.default_substeps(np.asarray(t, dtype=float))
+
+    def _simulate(
+        self, t_out: NDArray[np.float64], problem: Problem, substeps: int
+    ) -> Demonstration:
         assert self.weights_ is not None
-        m = self.substeps or integration.default_substeps(t_out)
+        m = substeps
         fine = integration.fine_grid(t_out, m)
         t_rel = fine - fine[0]
         a, tau = self.alpha_z, problem.tau
         f = self.xi(t_rel, tau, a) * problem.scale
-        f = f * normalized_forcing(self.basis(t_rel, tau, a), self.weights_)
+        f = f * normalized_forcing(self.cached_basis(t_rel, tau, a), self.weights_)
         args = dict(alpha_z=a, tau=tau, forcing=f, x0=problem.x0, goal=problem.goal, every=m)
         if integration.is_uniform(fine):
             states = integration.rollout_numeric(t_fine=fine, **args)  # type: ignore[arg-type]

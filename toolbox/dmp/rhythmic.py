@@ -156,4 +156,5 @@ class RhythmicDMP(Primitive):
         """
         require_fitted(self)
         problem = self.problem(goal, start, amplitude, duration)
-        return self._simulate(self._times(t, problem.tau / self.tau_), problem)
+        times = self._times(t, problem.tau / self.tau_)
+        return self._simulate(times, problem, self.substeps_for(t))
