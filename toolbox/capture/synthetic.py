@@ -247,6 +247,9 @@ def write_video(
         if writer is not None:
             writer.release()
             writer = None
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(name, 0o666 & ~umask)  # mkstemp makes 0600; give the file ordinary permissions
         os.replace(name, dest)
     finally:
         if writer is not None:
