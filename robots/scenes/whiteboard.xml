@@ -9,7 +9,7 @@
             friction="0.3 0.005 0.0001" solref="0.01 1" solimp="0.9 0.95 0.005 0.5 2"/>
       <geom name="board_rim" type="box" size="0.37 0.29 0.008" pos="0.3 0.225 -0.025" rgba="0.6 0.6 0.65 1"
             contype="0" conaffinity="0"/>
-      <geom name="working_area" type="box" size="0.3 0.225 0.0002" pos="0.3 0.225 0.0002"
+      <geom name="working_area" type="box" size="0.3 0.225 0.0001" pos="0.3 0.225 0.0008"
             rgba="0.85 0.9 1 0.5" contype="0" conaffinity="0"/>
       <site name="whiteboard_origin" pos="0 0 0" size="0.01" rgba="1 0 0 1"/>
     </body>

@@ -66,6 +66,7 @@ class CheckReport:
         in_contact (N,): the tool has an allowed contact (the eraser on the board).
         touching (N,): the tool touches: an allowed contact, or the tool face closer than
             ``touch_distance`` to the scene's task surface (the plane z = 0 of its task frame).
+        press_depth: deepest allowed tool contact [m].
         path_error: max distance of the TCP from the Cartesian target [m] (NaN without a target).
         boxes: final box positions in the scene's task frame [m]. real_time_factor: simulated time
             per wall-clock time.
@@ -86,6 +87,7 @@ class CheckReport:
     tool_rotations: NDArray[np.float64]
     in_contact: NDArray[np.bool_]
     touching: NDArray[np.bool_]
+    press_depth: float
     path_error: float
     boxes: dict[str, NDArray[np.float64]] = field(default_factory=dict)
     real_time_factor: float = float("nan")
@@ -111,6 +113,8 @@ class CheckReport:
             lines.append(f"tool path vs target (max): {self.path_error * 1e3:.2f} mm")
         if self.touching.any():
             lines.append(f"tool touching the scene: {100 * self.touching.mean():.1f}% of the steps")
+        if self.press_depth > 0:
+            lines.append(f"tool pressed into the scene (max): {self.press_depth * 1e3:.2f} mm")
         for name, p in self.boxes.items():
             lines.append(f"{name}: ({p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}) m")
         lines += [f"reason: {r}" for r in self.reasons]
@@ -132,6 +136,7 @@ def check_trajectory(
     tracking_tolerance: float = 0.02,
     path_tolerance: float = 0.005,
     penetration_tolerance: float = 1e-4,
+    max_press_depth: float = 0.005,
     touch_distance: float = 0.002,
     velocity_margin: float = 1.01,
     n_frames: int = 0,
@@ -148,6 +153,7 @@ def check_trajectory(
         tracking_tolerance: largest accepted joint tracking error [rad].
         path_tolerance: largest accepted TCP distance from the target [m].
         penetration_tolerance: contacts deeper than this count as collisions [m].
+        max_press_depth: allowed tool contacts (the eraser on the board) deeper than this fail [m].
         touch_distance: an allowed tool contact closer than this counts as touching [m].
         velocity_margin: speeds above ``margin * limit`` are violations.
         n_frames: number of evenly spaced full states to keep in ``frames`` (for rendering).
@@ -200,6 +206,7 @@ def check_trajectory(
     site, face = scene.tcp_site, scene.tool_face_site
     qpos, qvel, dctrl, sxpos, sxmat = d.qpos, d.qvel, d.ctrl, d.site_xpos, d.site_xmat
     ev_i = 0
+    press = 0.0
     step = mujoco.mj_step
     import time
 
@@ -213,12 +220,16 @@ def check_trajectory(
         if d.ncon:
             geom, dist = d.contact.geom, d.contact.dist
             g1, g2 = geom[:, 0], geom[:, 1]
-            in_contact[k] = bool(np.any(tool_pair[g1, g2]))
+            pressed = tool_pair[g1, g2]
+            if pressed.any():
+                in_contact[k] = True
+                press = max(press, -float(dist[pressed].min()))
             deep = bad_pair[g1, g2] & (dist < -penetration_tolerance)
             for j in np.flatnonzero(deep):
                 key = (int(min(g1[j], g2[j])), int(max(g1[j], g2[j])))
-                rec = hits.setdefault(key, [t[k], 0.0, 0.0])
-                rec[1] += 1
+                rec = hits.setdefault(key, [t[k], 0.0, 0.0, -1.0])
+                if rec[3] != k:  # count steps, not contact points
+                    rec[1], rec[3] = rec[1] + 1, k
                 rec[2] = max(rec[2], -float(dist[j]))
         if k in frame_steps:
             frames.append(qpos.copy())
@@ -261,6 +272,10 @@ def check_trajectory(
             f"collision {c.geom1} <-> {c.geom2} at t = {c.first_time:.3f} s "
             f"({c.depth * 1e3:.1f} mm deep)"
         )
+    if press > max_press_depth:
+        reasons.append(
+            f"the tool pressed {press * 1e3:.1f} mm into the scene > {max_press_depth * 1e3:g} mm"
+        )
     if path_error > path_tolerance:
         reasons.append(
             f"tool path {path_error * 1e3:.2f} mm from the target > {path_tolerance * 1e3:g} mm"
@@ -287,6 +302,7 @@ def check_trajectory(
         tool_rotations=RF,
         in_contact=in_contact,
         touching=touching,
+        press_depth=press,
         path_error=path_error,
         boxes=boxes,
         real_time_factor=(t[-1] - t[0]) / wall if wall > 0 else float("inf"),

@@ -26,7 +26,7 @@ def render_frames(
     prefix: str = "frame",
     width: int = 640,
     height: int = 480,
-    azimuth: float = 150.0,
+    azimuth: float | None = None,
     elevation: float = -25.0,
     distance: float = 1.8,
 ) -> list[Path]:
@@ -41,7 +41,7 @@ def render_frames(
         prefix: file name prefix.
         width: image width [px] (at most the offscreen buffer, 640 by default).
         height: image height [px] (at most 480 by default).
-        azimuth: camera azimuth [deg].
+        azimuth: camera azimuth [deg]; default 45 for the whiteboard, 150 otherwise.
         elevation: camera elevation [deg].
         distance: camera distance from the look-at point [m].
 
@@ -69,6 +69,8 @@ def render_frames(
     if scene.scene is not None:
         target = 0.5 * scene.robot.task_frame(scene.scene.task_frame).translation
     cam.lookat[:] = target + np.array([0.0, 0.0, 0.2])
+    if azimuth is None:
+        azimuth = 45.0 if scene.scene is not None and scene.scene.name == "whiteboard" else 150.0
     cam.azimuth, cam.elevation, cam.distance = azimuth, elevation, distance
     data = mujoco.MjData(m)
     paths = []

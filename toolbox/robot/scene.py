@@ -101,6 +101,7 @@ class Scene:
             spec = mujoco.MjSpec.from_string(_urdf_for_mujoco(robot.urdf))
         except ValueError as exc:
             raise SceneError(f"MuJoCo cannot load {robot.urdf}: {exc}") from None
+        spec.compiler.discardvisual = False  # keep the scene's decor (the URDF's visuals are gone)
         spec.option.timestep = float(timestep)
         spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
         robot_bodies = [b.name for b in spec.bodies if b.name != "world"]
@@ -132,6 +133,8 @@ class Scene:
         self.actuator_index = np.array([m.actuator(n).id for n in robot.joint_names])
         self.locked_actuators = {m.actuator(n).id: v for n, v in robot.config.locked_joints.items()}
         body_ids = {m.body(n).id for n in robot_bodies}
+        if robot.tool is not None:
+            body_ids.add(m.body(TOOL_BODY).id)
         self.robot_geoms = np.array([g for g in range(m.ngeom) if m.geom_bodyid[g] in body_ids])
         self.tool_geom = m.geom(TOOL_GEOM).id if robot.tool is not None else -1
         self.tcp_site = m.site(TCP_SITE).id
@@ -191,11 +194,12 @@ class Scene:
 
     def _add_decor(self, spec: mujoco.MjSpec) -> None:
         spec.worldbody.add_light(pos=[0.3, 0.0, 2.0], dir=[0, 0, -1], diffuse=[0.8, 0.8, 0.8])
+        spec.worldbody.add_light(pos=[-1.0, 0.5, 1.5], dir=[1, -0.3, -0.8], diffuse=[0.5, 0.5, 0.5])
         spec.worldbody.add_geom(
             name="floor",
-            type=mujoco.mjtGeom.mjGEOM_PLANE,
-            size=[2, 2, 0.01],
-            pos=[0, 0, -0.002],
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=[1.5, 1.5, 0.005],
+            pos=[0.3, 0, -0.007],
             rgba=[0.85, 0.85, 0.8, 1],
             contype=0,
             conaffinity=0,

@@ -1,0 +1,98 @@
+import numpy as np
+import pinocchio as pin
+import pytest
+from robot_utils import board_path, robot
+
+from toolbox.exceptions import InvalidParameterError, UnreachableError
+from toolbox.robot import Scene, solve_ik
+
+
+def test_fk_of_solution_matches_target_under_1mm():
+    r = robot()
+    t, P = board_path()
+    res = solve_ik(r, t, P, task_frame="whiteboard")
+    pos, rot = r.tcp_path(res.trajectory.q)
+    assert np.linalg.norm(pos - res.target_positions, axis=1).max() < 1e-3
+    assert res.position_error.max() < 1e-3
+    # orientation held: tool axis into the board
+    cos = np.einsum("ti,i->t", rot[:, :, 2], r.tool_rotation("whiteboard")[:, 2])
+    assert np.arccos(np.clip(cos, -1, 1)).max() < 1e-2
+    # one or two updates per sample after the first (warm start)
+    assert res.iterations[1:].mean() <= 2.0
+
+
+def test_pinocchio_matches_mujoco_kinematics():
+    """Same URDF in both: TCP positions agree to 1e-6 m on random configurations."""
+    r = robot()
+    scene = Scene(r, "whiteboard")
+    rng = np.random.default_rng(0)
+    import mujoco
+
+    for _ in range(20):
+        q = rng.uniform(-np.pi, np.pi, r.nq)
+        scene.data.qpos[scene.qpos_index] = q
+        mujoco.mj_kinematics(scene.model, scene.data)
+        pos, rot = r.tcp_path(q[None])
+        assert np.abs(scene.data.site_xpos[scene.tcp_site] - pos[0]).max() < 1e-6
+        assert np.abs(scene.data.site_xmat[scene.tcp_site].reshape(3, 3) - rot[0]).max() < 1e-6
+
+
+def test_jacobian_matches_finite_differences():
+    r = robot()
+    q = r.start_configuration("whiteboard")
+    J = pin.computeFrameJacobian(r.model, r.data, q, r.tcp_id, pin.LOCAL_WORLD_ALIGNED)
+    h = 1e-6
+    p0 = r.tcp_pose(q).translation
+    for j in range(r.nq):
+        dq = np.zeros(r.nq)
+        dq[j] = h
+        np.testing.assert_allclose((r.tcp_pose(q + dq).translation - p0) / h, J[:3, j], atol=1e-5)
+
+
+def test_velocity_and_position_limits_respected():
+    r = robot()
+    t, P = board_path(duration=2.0, rate=200.0)
+    res = solve_ik(r, t, P, task_frame="whiteboard")
+    q = res.trajectory.q
+    assert np.all(q >= r.lower) and np.all(q <= r.upper)
+    step = np.abs(np.diff(q, axis=0))
+    assert np.all(step <= r.velocity_limit * np.diff(t)[:, None] + 1e-12)  # no branch flip either
+    assert step.max() < 0.05
+
+
+def test_too_fast_path_is_unreachable_at_its_timing():
+    """The same stroke in 0.05 s needs more than the joint velocity limits allow."""
+    r = robot()
+    t, P = board_path(duration=2.0, rate=500.0)
+    with pytest.raises(UnreachableError, match="velocity limits") as info:
+        solve_ik(r, t / 40.0, P, task_frame="whiteboard")
+    assert info.value.samples and len(info.value.samples) == len(info.value.distances)
+
+
+def test_unreachable_samples_listed_with_distances():
+    r = robot()
+    t = np.linspace(0.0, 4.0, 401)
+    P = np.column_stack(
+        [np.full_like(t, 0.3), np.full_like(t, 0.2), np.linspace(0.0, -2.0, t.size)]
+    )
+    with pytest.raises(UnreachableError) as info:
+        solve_ik(r, t, P, task_frame="whiteboard")  # 2 m behind the board: out of reach
+    err = info.value
+    assert err.samples[0] > 0 and err.samples[-1] == t.size - 1
+    assert max(err.distances) > 0.5  # the last samples are far away
+    assert "samples" in str(err) and "out of reach" in str(err)
+
+
+def test_per_sample_rotations_and_bad_inputs():
+    r = robot()
+    t, P = board_path(duration=1.0, rate=100.0)
+    angle = 0.2 * np.sin(2 * np.pi * t)
+    Rz = np.stack([pin.rpy.rpyToMatrix(np.pi, 0.0, a) for a in angle])
+    res = solve_ik(r, t, P, Rz, task_frame="whiteboard")
+    assert res.orientation_error.max() < 1e-2
+    with pytest.raises(InvalidParameterError, match="shape"):
+        solve_ik(r, t, P[:, :2], task_frame="whiteboard")
+    with pytest.raises(InvalidParameterError, match="orthonormal"):
+        solve_ik(r, t, P, 2 * np.eye(3), task_frame="whiteboard")
+    with pytest.raises(InvalidParameterError, match="rows"):
+        solve_ik(r, t[:-1], P, task_frame="whiteboard")

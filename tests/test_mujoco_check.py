@@ -1,0 +1,72 @@
+import numpy as np
+import pytest
+from robot_utils import board_path, robot
+
+from toolbox.robot import GraspEvent, JointTrajectory, Scene, SceneError, check_trajectory, solve_ik
+
+
+@pytest.fixture(scope="module")
+def whiteboard():
+    return Scene(robot(), "whiteboard")
+
+
+@pytest.fixture(scope="module")
+def table():
+    return Scene(robot("ur5", "table"), "table")
+
+
+def test_feasible_wipe_passes_and_touches(whiteboard):
+    r = robot()
+    t, P = board_path(duration=2.0, rate=500.0, depth=0.002)
+    res = solve_ik(r, t, P, task_frame="whiteboard")
+    rep = check_trajectory(whiteboard, res.trajectory, target_positions=res.target_positions)
+    assert rep.passed, rep.summary()
+    assert rep.tracking_error < 0.01
+    assert rep.path_error < 0.005
+    assert rep.touching.mean() > 0.99  # the eraser stays on the board
+    assert not rep.collisions
+    assert rep.tool_positions.shape == (rep.t.size, 3)
+    assert "PASS" in rep.summary()
+
+
+def test_planted_collision_is_detected(table):
+    """Drive the gripper 3 cm into the table top: a collision, and the verdict fails."""
+    r = robot("ur5", "table")
+    t = np.linspace(0.0, 1.0, 501)
+    P = np.column_stack([np.zeros_like(t), np.full_like(t, 0.05), 0.10 - 0.13 * t])
+    res = solve_ik(r, t, P, task_frame="table")
+    rep = check_trajectory(table, res.trajectory)
+    assert not rep.passed
+    pairs = {(c.geom1, c.geom2) for c in rep.collisions}
+    assert any("table_top" in a + b and "tool" in (a, b) for a, b in pairs), pairs
+    assert any("collision" in reason for reason in rep.reasons)
+
+
+def test_planted_limit_violations_are_detected(whiteboard):
+    r = robot()
+    q0 = r.start_configuration("whiteboard")
+    t = np.linspace(0.0, 0.5, 251)
+    q = np.tile(q0, (t.size, 1))
+    q[125:, 0] += 0.5  # a 0.5 rad jump in 2 ms: far above 3.15 rad/s
+    rep = check_trajectory(Scene(r, None), JointTrajectory(t, q, r.joint_names))
+    assert rep.velocity_limit_violations > 0
+    assert any("velocity" in reason for reason in rep.reasons)
+    q = np.tile(q0, (t.size, 1))
+    q[:, 2] = np.linspace(q0[2], np.pi + 0.2, t.size)  # elbow beyond +pi
+    rep = check_trajectory(Scene(r, None), JointTrajectory(t, q, r.joint_names))
+    assert rep.position_limit_violations > 0 and not rep.passed
+
+
+def test_weld_grasp_carries_a_box(table):
+    """Attach box_0 under the gripper, lift 10 cm, release: the box moved up with the tool."""
+    r = robot("ur5", "table")
+    table.reset(r.start_configuration("table"))
+    t = np.linspace(0.0, 1.5, 751)
+    z = 0.05 + np.clip(t - 0.25, 0.0, 1.0) * 0.10  # above the box top, then up 10 cm
+    P = np.column_stack([np.full_like(t, -0.15), np.full_like(t, -0.15), z])
+    res = solve_ik(r, t, P, task_frame="table")
+    rep = check_trajectory(table, res.trajectory, grasps=[GraspEvent(0.2, "box_0", True)])
+    assert rep.boxes["box_0"][2] == pytest.approx(0.025 + 0.10, abs=0.005)
+    np.testing.assert_allclose(rep.boxes["box_1"], [0.15, -0.15, 0.025], atol=1e-3)
+    with pytest.raises(SceneError, match="outside the trajectory"):
+        check_trajectory(table, res.trajectory, grasps=[GraspEvent(5.0, "box_0", True)])

@@ -1,0 +1,86 @@
+import json
+
+import numpy as np
+import pytest
+from robot_utils import robot
+
+from toolbox.robot import (
+    Robot,
+    RobotConfigError,
+    UnknownNameError,
+    available_robots,
+    load_config,
+    solve_ik,
+)
+
+
+def test_available_robots():
+    assert {"ur5", "panda"} <= set(available_robots())
+
+
+@pytest.mark.parametrize("name,nq,tcp", [("ur5", 6, "tool0"), ("panda", 7, "panda_hand_tcp")])
+def test_models_load(name, nq, tcp):
+    r = Robot.load(name)
+    assert r.nq == nq and r.tcp_frame == tcp
+    assert r.home.shape == (nq,)
+    assert np.all(r.home >= r.lower) and np.all(r.home <= r.upper)
+    assert np.all(r.velocity_limit > 0)
+
+
+def test_unknown_names_list_valid_ones():
+    with pytest.raises(UnknownNameError, match="available: .*ur5"):
+        load_config("no_such_robot")
+    with pytest.raises(UnknownNameError, match="valid: table, whiteboard"):
+        load_config("ur5").task_frame("ceiling")
+
+
+def test_malformed_config(tmp_path):
+    bad = tmp_path / "config.json"
+    bad.write_text("{not json")
+    with pytest.raises(RobotConfigError, match="cannot read"):
+        load_config(bad)
+    raw = json.loads(
+        load_config.__globals__["ROBOTS_DIR"].joinpath("ur5", "config.json").read_text()
+    )
+    raw["home"] = [0.0, 1.0]
+    bad.write_text(json.dumps(raw))
+    with pytest.raises(RobotConfigError, match="home"):
+        Robot.load(bad)
+    del raw["tool_frame"]
+    bad.write_text(json.dumps(raw))
+    with pytest.raises(RobotConfigError, match="missing key 'tool_frame'"):
+        load_config(bad)
+
+
+def test_whiteboard_frame_axes():
+    """x right (seen from the robot: -y_base), y up (z_base), z towards the robot (-x_base)."""
+    frame = robot().task_frame("whiteboard")
+    np.testing.assert_allclose(frame.rotation, [[0, 0, -1], [-1, 0, 0], [0, 1, 0]], atol=1e-12)
+    # the default tool axis points into the board
+    np.testing.assert_allclose(robot().tool_rotation("whiteboard")[:, 2], [1, 0, 0], atol=1e-12)
+
+
+def test_whiteboard_working_area_reachable():
+    """Every corner and the centre of x in [0.05, 0.55], y in [0.05, 0.40] with the tool normal."""
+    r = robot()
+    for x in (0.05, 0.3, 0.55):
+        for y in (0.05, 0.225, 0.40):
+            t = np.linspace(0.0, 2.0, 201)
+            start = np.array([0.3, 0.225, 0.0])
+            P = start + (t / 2.0)[:, None] * (np.array([x, y, 0.0]) - start)
+            res = solve_ik(r, t, P, task_frame="whiteboard")
+            assert res.position_error.max() < 1e-4
+
+
+def test_table_reachable_pointing_down():
+    r = robot("ur5", "table")
+    for x in (-0.2, 0.2):
+        for y in (-0.2, 0.2):
+            for z in (0.05, 0.30):
+                t = np.linspace(0.0, 2.0, 201)
+                start = np.array([0.0, 0.0, 0.15])
+                P = start + (t / 2.0)[:, None] * (np.array([x, y, z]) - start)
+                res = solve_ik(r, t, P, task_frame="table")
+                assert res.position_error.max() < 1e-4
+                _, rot = r.tcp_path(res.trajectory.q[-1:])
+                assert rot[0, :, 2] @ np.array([0, 0, -1.0]) > 0.9999  # tool axis down

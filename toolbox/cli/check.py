@@ -1,0 +1,84 @@
+"""``dmp-toolbox check``: simulate a joint trajectory in MuJoCo and print the report."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+__all__ = ["add_parser", "run"]
+
+
+def add_parser(subparsers: Any) -> None:
+    """Register the sub-command."""
+    p = subparsers.add_parser(
+        "check",
+        help="check a joint trajectory in MuJoCo (exit 0 pass, 1 fail, 2 bad input)",
+        description=(
+            "Track the joint trajectory (CSV t,<joint names> or ROS JointTrajectory JSON) with "
+            "position actuators in MuJoCo, in the robot's scene, and report tracking error, joint "
+            "limit violations, collisions and the tool path. Exit 0 pass, 1 fail, 2 bad input."
+        ),
+    )
+    p.add_argument("joints", type=Path, help="joint trajectory, .csv or .json")
+    p.add_argument("--robot", default="ur5", help="robot name; default ur5")
+    p.add_argument("--scene", default=None, help="scene of the robot config (whiteboard, table)")
+    p.add_argument("--frames", type=Path, default=None, help="folder to render PNG frames into")
+    p.add_argument("--n-frames", type=int, default=8, help="number of frames with --frames (8)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the check; returns 0 (pass) or 1 (fail)."""
+    from ..exceptions import InvalidParameterError
+    from ..robot import (
+        Robot,
+        Scene,
+        check_trajectory,
+        read_joint_csv,
+        read_joint_json,
+        render_frames,
+    )
+    from ..robot.exceptions import TrajectoryFileError
+
+    suffix = args.joints.suffix.lower()
+    if suffix not in (".csv", ".json"):
+        raise TrajectoryFileError(f"{args.joints}: the joint trajectory must be .csv or .json")
+    if args.frames is not None and not args.frames.is_dir():
+        raise InvalidParameterError(f"--frames {args.frames}: no such folder")
+    if args.n_frames < 1:
+        raise InvalidParameterError(f"--n-frames must be >= 1, got {args.n_frames}")
+    trajectory = read_joint_json(args.joints) if suffix == ".json" else read_joint_csv(args.joints)
+    task_frame = None
+    if args.scene is not None:
+        from ..robot import load_config
+
+        task_frame = load_config(args.robot).scene(args.scene).task_frame
+    robot = Robot.for_task(args.robot, task_frame)
+    trajectory = trajectory.reorder(robot.joint_names)
+    scene = Scene(robot, args.scene)
+    bar: Any = None
+    if not args.quiet:
+        from tqdm import tqdm
+
+        bar = tqdm(total=1, desc="MuJoCo", unit="step", file=sys.stderr, leave=False)
+
+    def progress(done: int, total: int) -> None:
+        if bar is not None:
+            bar.total = total
+            bar.update(done - bar.n)
+
+    try:
+        report = check_trajectory(
+            scene, trajectory, n_frames=args.n_frames if args.frames else 0, progress=progress
+        )
+    finally:
+        if bar is not None:
+            bar.close()
+    print(report.summary())
+    if args.frames is not None:
+        paths = render_frames(scene, report.frames, args.frames)
+        print(f"rendered {len(paths)} frames into {args.frames}")
+    return 0 if report.passed else 1
