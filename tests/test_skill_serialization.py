@@ -25,6 +25,7 @@ def _verification(pattern: str) -> Verification:
         pattern_kept=True,
         demo_pattern=pattern,
         forced=False,
+        learned_similarities=(0.97, 0.9712345678901234),
     )
 
 
@@ -89,6 +90,7 @@ def assert_same_skill(a: Skill, b: Skill) -> None:
         np.testing.assert_array_equal(da.history, db.history)
         fields = ["settings", "similarities", "threshold", "similarity_passed"]
         fields += ["generalized_patterns", "pattern_kept", "demo_pattern", "forced"]
+        fields += ["learned_similarities"]
         for field in fields:
             assert getattr(da.verification, field) == getattr(db.verification, field), field
 

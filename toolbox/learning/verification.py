@@ -1,28 +1,35 @@
 r"""Virtual generalisation: does the model generalise as its pattern promises (Alg. 1, 15-28)?
 
 The paper's test (Sec. II-C, Eq. 13): roll the learned DMP out in new situations (discrete: new
-goals, rhythmic: new amplitudes), refit each generalised trajectory with the same (alpha_z, nfs) and
-compare the weights by cosine similarity :math:`r = w_a^T w_b / (|w_a| |w_b|)`; the pattern is
-verified when every :math:`|1 - r|` is below :data:`DEFAULT_THRESHOLD` (:math:`\text{threshold}_4`).
+goals, rhythmic: new amplitude factors), refit each generalised trajectory with the same
+(alpha_z, nfs) and compare weight vectors by cosine similarity
+:math:`r = w_a^T w_b / (|w_a| |w_b|)`; the pattern is verified when every :math:`|1 - r|` is below
+:data:`DEFAULT_THRESHOLD` (:math:`\text{threshold}_4`).
+
+**Which weights are compared.** Comparing the learned weights :math:`w_a` with the refit
+:math:`w_g` of a generalised trajectory (the paper's literal reading, reported as
+``Verification.learned_similarities``) mostly measures something else: locally weighted regression
+is not idempotent (refitting a DMP's own *reproduction* already gives other weights, because the
+rollout blends neighbouring basis functions), so on noisy demonstrations :math:`r(w_a, w_g)` drops
+to 0.93-0.99 for a correct model. The verdict therefore compares :math:`w_g` with :math:`w_o`, the
+refit of the model's own reproduction, so both vectors went through the same rollout-and-refit.
 
 **Why Eq. 13 alone cannot fail here.** The transformation system is linear in :math:`y - y_0` and
 :math:`g - y_0`, and the forcing term depends only on the phase. A discrete DMP's rollout to a new
-goal
-:math:`g'` is therefore exactly :math:`y_0 + k (y - y_0)` with :math:`k = (g' - y_0) / (g - y_0)`,
-and a rhythmic rollout with amplitude factor :math:`a` is the reproduction scaled by :math:`a`
-about the anchor. Refitting such a trajectory divides the same scale out of the forcing term again,
-so
-:math:`w_b = w_a` up to integration and regression error, for the right pattern *and for the wrong
-one*: the weights record the model, not whether the model suits the demonstration. ``bench`` and
-``tests/test_verification.py`` measure :math:`r` for the paper's wrong-pattern study (Sec. IV-A):
-it stays within about 1e-3 of 1 (see docs/benchmarks/learn.rst).
+goal :math:`g'` is therefore (up to the start velocity) :math:`y_0 + k (y - y_0)` with
+:math:`k = (g' - y_0) / (g - y_0)`, and a rhythmic rollout with amplitude factor :math:`a` is the
+reproduction scaled by :math:`a` about the anchor. Refitting divides the same scale out of the
+forcing term again, so :math:`w_g = w_o` up to integration error, for the right pattern *and for
+the wrong one*: the weights record the model, not whether the model suits the demonstration.
+``tests/test_verification.py`` and ``bench/bench_learn.py`` measure this for the paper's
+wrong-pattern study (Sec. IV-A); see ``docs/benchmarks/learn.rst``.
 
-**The criterion that can fail.** Beside :math:`r` each generalised trajectory is analysed again with
-:func:`toolbox.analysis.analyze_pattern`; the model's pattern must be *kept* by every one of them. A
-rhythmic model forced on a point-to-point motion generalises to a scaled single sweep, which the
-analysis calls discrete; a discrete model forced on an oscillation generalises to a scaled
-oscillation, which the analysis calls rhythmic. A dimension is verified only when both criteria
-hold.
+**The criterion that can fail.** Beside :math:`r`, each generalised trajectory is analysed again
+with :func:`toolbox.analysis.analyze_pattern`, and the model's pattern must be *kept* by every one
+of them. A rhythmic model forced on a point-to-point motion generalises to a scaled single sweep,
+which the analysis calls discrete; a discrete model forced on an oscillation generalises to a
+scaled oscillation, which the analysis calls rhythmic. A dimension is verified only when both
+criteria hold.
 """
 
 from __future__ import annotations
@@ -61,6 +68,26 @@ def _refit(pattern: str, dmp: Any, t: NDArray[np.float64], y: NDArray[np.float64
         return RhythmicDMP(alpha_z=alpha_z, nfs=nfs).fit(t, y)
     except ToolboxError:  # no period to be found: fall back on the model's own
         return RhythmicDMP(alpha_z=alpha_z, nfs=nfs, period=float(dmp.period_)).fit(t, y)
+
+
+def _weights(pattern: str, dmp: Any, t: NDArray[np.float64], y: NDArray[np.float64]) -> Any:
+    try:
+        return np.asarray(_refit(pattern, dmp, t, y).weights_, dtype=np.float64)
+    except ToolboxError:  # the trajectory cannot even be refit
+        return None
+
+
+def _cosine(a: NDArray[np.float64] | None, b: NDArray[np.float64] | None) -> float:
+    """Eq. 13; 0 when either side could not be fit or is zero."""
+    from ..analysis import recognition
+
+    if a is None or b is None:
+        return 0.0
+    try:
+        r = float(recognition(a, b))
+    except ToolboxError:
+        return 0.0
+    return r if np.isfinite(r) else 0.0
 
 
 def _analysed(t: NDArray[np.float64], y: NDArray[np.float64]) -> str:
@@ -103,8 +130,6 @@ def virtual_generalization(
     Raises:
         InvalidParameterError: a threshold outside (0, 1), an unknown pattern or empty settings.
     """
-    from ..analysis import recognition
-
     if not 0.0 < threshold < 1.0:
         raise InvalidParameterError(f"threshold must lie in (0, 1), got {threshold!r}")
     if pattern not in ("discrete", "rhythmic"):
@@ -122,21 +147,22 @@ def virtual_generalization(
         runs = [dmp.rollout(amplitude=a) for a in settings]
     if not settings:
         raise InvalidParameterError("virtual generalisation needs at least one new situation")
-    sims: list[float] = []
-    pats: list[str] = []
     w_a = np.asarray(dmp.weights_, dtype=np.float64)
+    rep = dmp.rollout()
+    w_o = _weights(pattern, dmp, rep.t, rep.Y[:, 0])
+    sims: list[float] = []
+    learned: list[float] = []
+    pats: list[str] = []
     for run in runs:
         tg, yg = run.t, run.Y[:, 0]
         pats.append(_analysed(tg, yg))
-        try:
-            w_b = np.asarray(_refit(pattern, dmp, tg, yg).weights_, dtype=np.float64)
-            r = float(recognition(w_a, w_b))
-        except ToolboxError:  # the generalised trajectory cannot even be refit
-            r = 0.0
-        sims.append(r if np.isfinite(r) else 0.0)
+        w_g = _weights(pattern, dmp, tg, yg)
+        sims.append(_cosine(w_o, w_g))
+        learned.append(_cosine(w_a, w_g))
     return Verification(
         settings=settings,
         similarities=tuple(sims),
+        learned_similarities=tuple(learned),
         threshold=float(threshold),
         similarity_passed=all(abs(1.0 - r) < threshold for r in sims),
         generalized_patterns=tuple(pats),

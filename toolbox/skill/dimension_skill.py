@@ -26,7 +26,9 @@ class Verification:
 
     Attributes:
         settings: the new goals [m] (discrete) or amplitude factors [-] (rhythmic) tried.
-        similarities: Eq. 13's :math:`r` for each setting.
+        similarities: Eq. 13's :math:`r` for each setting, between the refit of the generalised
+            trajectory and the refit of the model's own reproduction (see
+            :mod:`toolbox.learning.verification` for why not the learned weights).
         threshold: :math:`\text{threshold}_4`; the Eq. 13 test passes when every
             :math:`|1 - r| <` threshold.
         similarity_passed: whether every :math:`|1 - r|` is below ``threshold``.
@@ -34,6 +36,8 @@ class Verification:
         pattern_kept: whether every generalised trajectory shows the model's pattern.
         demo_pattern: the pattern analysis of the (preprocessed) demonstration itself.
         forced: whether the pattern was forced by the caller instead of analysed.
+        learned_similarities: Eq. 13's :math:`r` between the *learned* weights and the refit of
+            each generalised trajectory (the paper's literal reading; reported, not judged).
         verified: ``similarity_passed and pattern_kept``.
     """
 
@@ -45,6 +49,7 @@ class Verification:
     pattern_kept: bool
     demo_pattern: str
     forced: bool = False
+    learned_similarities: tuple[float, ...] = ()
 
     @property
     def verified(self) -> bool:

@@ -75,7 +75,7 @@ def dimension_from_dmp(
 
 def build_dmp(d: DimensionSkill, t: NDArray[np.float64]) -> Any:
     """A fitted DMP equal to the one ``d`` was learned as, on the time base ``t`` (T,) [s]."""
-    from ..dmp import DiscreteDMP, RhythmicDMP
+    from ..dmp import DiscreteDMP, RhythmicDMP, integration
     from ..dmp.canonical import tau_of_period
 
     dmp: Any
@@ -95,6 +95,7 @@ def build_dmp(d: DimensionSkill, t: NDArray[np.float64]) -> Any:
     dmp.duration_ = float(d.duration)
     dmp.v0_ = float(d.v0)
     dmp.t_ = np.asarray(t, dtype=np.float64)
+    dmp.substeps_ = dmp.substeps or integration.default_substeps(dmp.t_)
     dmp.name_ = d.name
     dmp.weights_ = np.array(d.weights, dtype=np.float64)
     return dmp

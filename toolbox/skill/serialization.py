@@ -72,6 +72,7 @@ def _verification_to_dict(v: Verification) -> dict[str, Any]:
         "pattern_kept": v.pattern_kept,
         "demo_pattern": v.demo_pattern,
         "forced": v.forced,
+        "learned_similarities": list(v.learned_similarities),
     }
 
 
@@ -230,11 +231,12 @@ def _time_from(obj: Any) -> np.ndarray:
 
 def _verification_from(obj: Any, where: str) -> Verification:
     keys = {"settings", "similarities", "threshold", "similarity_passed", "generalized_patterns",
-            "pattern_kept", "demo_pattern", "forced"}  # fmt: skip
+            "pattern_kept", "demo_pattern", "forced", "learned_similarities"}  # fmt: skip
     c = _Checker(obj, where, keys)
     settings = c.array("settings", 100)
     sims = c.array("similarities", 100)
-    if sims.size != settings.size:
+    learned = c.array("learned_similarities", 100)
+    if sims.size != settings.size or learned.size not in (0, settings.size):
         raise SkillFileError(f"{where}.similarities must have one entry per setting")
     pats = obj["generalized_patterns"]
     if (
@@ -254,6 +256,7 @@ def _verification_from(obj: Any, where: str) -> Verification:
         pattern_kept=c.boolean("pattern_kept"),
         demo_pattern=c.string("demo_pattern", ("discrete", "rhythmic")),
         forced=c.boolean("forced"),
+        learned_similarities=tuple(float(v) for v in learned),
     )
 
 
