@@ -28,7 +28,7 @@ def test_models_load(name, nq, tcp):
 
 
 def test_unknown_names_list_valid_ones():
-    with pytest.raises(UnknownNameError, match="available: .*ur5"):
+    with pytest.raises(UnknownNameError, match=r"available: .*ur5"):
         load_config("no_such_robot")
     with pytest.raises(UnknownNameError, match="valid: table, whiteboard"):
         load_config("ur5").task_frame("ceiling")

@@ -145,7 +145,8 @@ def check_trajectory(
     """Simulate ``trajectory`` in ``scene`` and report (see the module docstring).
 
     Args:
-        scene: the robot in its scene (:class:`Scene`); reset to the trajectory's first sample.
+        scene: the robot in its scene (:class:`Scene`); reset to the trajectory's first sample and
+            velocity.
         trajectory: joint trajectory; its joint names must be the robot's (any order).
         target_positions: Cartesian TCP target in the base frame, (T, 3) on the trajectory's time
             base [m] (e.g. :attr:`IKResult.target_positions`), or ``None``.
@@ -191,6 +192,7 @@ def check_trajectory(
     )
 
     scene.reset(traj.q[0])
+    d.qvel[scene.dof_index] = qd_cmd[0]  # already moving along the trajectory: no start transient
     bad_pair = scene.allowed_pairs()
     tool_pair = np.zeros_like(bad_pair)
     if scene.tool_geom >= 0:
