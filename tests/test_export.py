@@ -2,7 +2,7 @@ import json
 
 import numpy as np
 import pytest
-from robot_utils import board_path, robot
+from test_robot_helpers import board_path, robot
 
 from toolbox.exceptions import DemonstrationError
 from toolbox.robot import (

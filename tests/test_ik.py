@@ -1,7 +1,7 @@
 import numpy as np
 import pinocchio as pin
 import pytest
-from robot_utils import board_path, robot
+from test_robot_helpers import board_path, robot
 
 from toolbox.exceptions import InvalidParameterError, UnreachableError
 from toolbox.robot import Scene, solve_ik

@@ -1,6 +1,6 @@
 import numpy as np
 import pytest
-from robot_utils import board_path, robot
+from test_robot_helpers import board_path, robot
 
 from toolbox.robot import GraspEvent, JointTrajectory, Scene, SceneError, check_trajectory, solve_ik
 

@@ -2,7 +2,7 @@ import os
 
 import numpy as np
 import pytest
-from robot_utils import board_path
+from test_robot_helpers import board_path
 
 from toolbox.cli import main
 from toolbox.robot import read_joint_csv, read_joint_json
@@ -65,7 +65,7 @@ def test_to_joints_bad_input_exit_2(tmp_path, capsys, args, message):
 
 
 def test_check_fails_with_exit_1_on_a_planted_violation(tmp_path, capsys):
-    from robot_utils import robot
+    from test_robot_helpers import robot
 
     r = robot("ur5", None)
     t = np.linspace(0.0, 0.4, 201)
@@ -88,7 +88,7 @@ def test_check_bad_input_exit_2(tmp_path, capsys):
 
 @pytest.mark.skipif(os.environ.get("MUJOCO_GL") not in ("egl", "osmesa"), reason="needs MUJOCO_GL")
 def test_check_renders_frames(tmp_path):
-    from robot_utils import robot
+    from test_robot_helpers import robot
 
     r = robot("ur5", None)
     t = np.linspace(0.0, 0.2, 101)

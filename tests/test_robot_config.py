@@ -2,7 +2,7 @@ import json
 
 import numpy as np
 import pytest
-from robot_utils import robot
+from test_robot_helpers import robot
 
 from toolbox.robot import (
     Robot,

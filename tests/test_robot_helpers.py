@@ -1,4 +1,4 @@
-"""Shared helpers for the robot tests: cached robots and short Cartesian paths."""
+"""Shared helpers for the robot tests (no tests here): cached robots and short Cartesian paths."""
 
 from __future__ import annotations
 
