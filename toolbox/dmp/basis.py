@@ -66,11 +66,11 @@ def rhythmic_centers(nfs: int) -> tuple[NDArray[np.float64], float]:
     return 2.0 * np.pi * np.arange(nfs) / nfs, float(np.log(2.0) / (1.0 - np.cos(np.pi / nfs)))
 
 
-def _band(j0: NDArray[np.intp], half: int, n: int, *, wrap: bool) -> NDArray[np.intp]:
+def _band(j0: NDArray[np.intp], half: int, n: int) -> NDArray[np.intp]:
+    """Columns ``j0 - half ... j0 + half`` of each sample (all n if that covers them)."""
     if 2 * half + 1 >= n:
         return np.broadcast_to(np.arange(n), (j0.size, n))
-    cols = j0[:, None] + np.arange(-half, half + 1)
-    return np.mod(cols, n) if wrap else cols
+    return j0[:, None] + np.arange(-half, half + 1)
 
 
 def discrete_basis(u: NDArray[np.float64], nfs: int, alpha_z: float) -> BandedBasis:
@@ -92,7 +92,7 @@ def discrete_basis(u: NDArray[np.float64], nfs: int, alpha_z: float) -> BandedBa
     reach = np.maximum(idx - u_lo * (nfs - 1), u_hi * (nfs - 1) - idx)
     half = int(np.ceil(reach.max())) + 1
     j0 = np.clip(np.rint(u * (nfs - 1)).astype(np.intp), 0, nfs - 1)
-    cols = _band(j0, half, nfs, wrap=False)
+    cols = _band(j0, half, nfs)
     edge = (j0 < half) | (j0 > nfs - 1 - half)
     inside = (cols[edge] >= 0) & (cols[edge] < nfs)
     if cols.shape[1] < nfs:
@@ -107,14 +107,28 @@ def discrete_basis(u: NDArray[np.float64], nfs: int, alpha_z: float) -> BandedBa
 
 def rhythmic_basis(theta: NDArray[np.float64], nfs: int) -> BandedBasis:
     """Rhythmic basis at phase angles ``theta`` [rad], shape (T,)."""
-    c, h = rhythmic_centers(nfs)
+    _, h = rhythmic_centers(nfs)
     step = 2.0 * np.pi / nfs
     ratio = 1.0 - _K / h
     half = nfs if ratio <= -1.0 else int(np.ceil(np.arccos(ratio) / step)) + 1
-    j0 = np.rint(np.mod(theta, 2.0 * np.pi) / step).astype(np.intp) % nfs
-    cols = _band(j0, half, nfs, wrap=True)
-    values = np.exp(h * (np.cos(theta[:, None] - c[cols]) - 1.0))
-    return BandedBasis(cols, values, nfs)
+    if 2 * half + 1 >= nfs:
+        cols = np.broadcast_to(np.arange(nfs), (theta.size, nfs))
+        values = np.exp(h * (np.cos(theta[:, None] - step * cols) - 1.0))
+        return BandedBasis(cols, values, nfs)
+    # unwrapped centre index j (any integer) -> column j mod nfs, by table lookup
+    j = np.floor(theta / step + 0.5).astype(np.intp)[:, None] + np.arange(-half, half + 1)
+    arg = np.cos(theta[:, None] - step * j)
+    arg -= 1.0
+    arg *= h
+    values = np.exp(arg, out=arg)
+    return BandedBasis(_wrap(j, nfs), values, nfs)
+
+
+def _wrap(j: NDArray[np.intp], n: int) -> NDArray[np.intp]:
+    """``j mod n`` through a lookup table (faster than an integer modulo on every entry)."""
+    lo = int(j.min())
+    table = np.mod(np.arange(lo, int(j.max()) + 1), n)
+    return table[j - lo]
 
 
 def normalized_forcing(basis: BandedBasis, weights: NDArray[np.float64]) -> NDArray[np.float64]:

@@ -1,0 +1,139 @@
+"""Fit + rollout (+ epsilon) for T = 10,000 samples and nfs = 200: dmp-toolbox vs pydmps 0.2 and
+movement_primitives 0.9.1, discrete and rhythmic, interleaved in one run; medians of repeats.
+
+    .venv/bin/python bench/bench_dmp.py [--repeats 9]
+
+movement_primitives 0.9.1 imports pytransform3d (for its Cartesian DMPs) at package import; that
+package is not a dependency here, so a stub is put in ``sys.modules`` (its 1-D ``DMP`` does not use
+it). movement_primitives has no rhythmic DMP; the rhythmic comparison is with pydmps only.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+import types
+from collections.abc import Callable
+
+import numpy as np
+
+import toolbox as tb
+from toolbox.dmp import FitObjective, RhythmicDMP
+
+for _name in (
+    "pytransform3d",
+    *(f"pytransform3d.{m}" for m in ("rotations", "batch_rotations", "transformations")),
+):
+    _stub = types.ModuleType(_name)
+    _stub.__getattr__ = lambda attr: None  # type: ignore[method-assign]
+    sys.modules.setdefault(_name, _stub)
+
+import pydmps.dmp_discrete  # noqa: E402
+import pydmps.dmp_rhythmic  # noqa: E402
+from movement_primitives.dmp import DMP  # noqa: E402
+
+T, NFS, ALPHA = 10_000, 200, 25.0
+PERIOD = 1.25
+
+
+def demos() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    t = np.linspace(0.0, 10.0, T)
+    u = t / t[-1]
+    discrete = (
+        0.1
+        + 0.4 * u**3 * (10 - 15 * u + 6 * u**2)
+        + 0.05 * np.sin(3 * np.pi * u) * np.sin(np.pi * u)
+    )
+    w = 2 * np.pi / PERIOD
+    rhythmic = 0.3 + 0.2 * np.sin(w * t) + 0.05 * np.sin(2 * w * t + 0.4)
+    return t, discrete, rhythmic
+
+
+def ours_discrete(t: np.ndarray, y: np.ndarray) -> float:
+    return tb.epsilon(tb.DiscreteDMP(ALPHA, NFS).fit(t, y), t, y)
+
+
+def ours_rhythmic(t: np.ndarray, y: np.ndarray) -> float:
+    return tb.epsilon(RhythmicDMP(ALPHA, NFS, period=PERIOD).fit(t, y), t, y)
+
+
+def pydmps_discrete(t: np.ndarray, y: np.ndarray) -> np.ndarray:
+    dmp = pydmps.dmp_discrete.DMPs_discrete(n_dmps=1, n_bfs=NFS, dt=1.0 / T, ay=np.array([ALPHA]))
+    dmp.imitate_path(y_des=y[None, :])
+    return dmp.rollout()[0]
+
+
+def pydmps_rhythmic(t: np.ndarray, y: np.ndarray) -> np.ndarray:
+    dmp = pydmps.dmp_rhythmic.DMPs_rhythmic(
+        n_dmps=1, n_bfs=NFS, dt=2 * np.pi / T, ay=np.array([ALPHA])
+    )
+    dmp.imitate_path(y_des=y[None, :])
+    return dmp.rollout()[0]
+
+
+def mp_discrete(t: np.ndarray, y: np.ndarray) -> np.ndarray:
+    dmp = DMP(
+        n_dims=1,
+        execution_time=float(t[-1]),
+        dt=float(t[1] - t[0]),
+        n_weights_per_dim=NFS,
+        alpha_y=ALPHA,
+        beta_y=ALPHA / 4,
+    )
+    dmp.imitate(t, y[:, None])
+    return dmp.open_loop()[1]
+
+
+def median_ms(jobs: dict[str, Callable[[], object]], repeats: int) -> dict[str, float]:
+    times: dict[str, list[float]] = {k: [] for k in jobs}
+    for _ in range(repeats):  # interleaved: every library once per round
+        for name, job in jobs.items():
+            start = time.perf_counter()
+            job()
+            times[name].append(time.perf_counter() - start)
+    return {k: 1e3 * statistics.median(v) for k, v in times.items()}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=9)
+    args = parser.parse_args()
+    t, yd, yr = demos()
+    obj_d, obj_r = FitObjective("discrete", t, yd), FitObjective("rhythmic", t, yr, period=PERIOD)
+    obj_r(ALPHA, NFS)  # fills the per-nfs cache, as the BO's repeated calls do
+    grid = np.geomspace(0.01, 50, 32)
+    rng = np.random.default_rng(0)
+    jobs = {
+        "toolbox discrete (fit+rollout+epsilon)": lambda: ours_discrete(t, yd),
+        "pydmps discrete (imitate+rollout)": lambda: pydmps_discrete(t, yd),
+        "movement_primitives discrete (imitate+open_loop)": lambda: mp_discrete(t, yd),
+        "toolbox rhythmic (fit+rollout+epsilon)": lambda: ours_rhythmic(t, yr),
+        "pydmps rhythmic (imitate+rollout)": lambda: pydmps_rhythmic(t, yr),
+        "toolbox FitObjective discrete, one call": lambda: obj_d(float(rng.choice(grid)), NFS),
+        "toolbox FitObjective rhythmic, one call": lambda: obj_r(float(rng.choice(grid)), NFS),
+    }
+    for job in jobs.values():  # warm up imports and caches
+        job()
+    ms = median_ms(jobs, args.repeats)
+    width = max(map(len, ms))
+    print(f"T = {T}, nfs = {NFS}, alpha_z = {ALPHA}; median of {args.repeats} interleaved rounds")
+    for name, value in ms.items():
+        print(f"  {name:<{width}}  {value:9.2f} ms")
+    best_d = min(
+        ms["pydmps discrete (imitate+rollout)"],
+        ms["movement_primitives discrete (imitate+open_loop)"],
+    )
+    ours_d = ms["toolbox discrete (fit+rollout+epsilon)"]
+    ours_r = ms["toolbox rhythmic (fit+rollout+epsilon)"]
+    print(f"discrete: faster of the other two / toolbox = {best_d / ours_d:.1f}x")
+    print(f"rhythmic: pydmps / toolbox = {ms['pydmps rhythmic (imitate+rollout)'] / ours_r:.1f}x")
+    start = time.perf_counter()
+    RhythmicDMP(ALPHA, NFS).fit(t, yr)
+    elapsed = 1e3 * (time.perf_counter() - start)
+    print(f"(rhythmic fit with the period estimated, once: {elapsed:.1f} ms)")
+
+
+if __name__ == "__main__":
+    main()
