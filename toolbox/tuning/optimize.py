@@ -12,7 +12,7 @@ from .bayes import ProgressCallback, bayes_search
 from .exceptions import InvalidBudgetError, ObjectiveError
 from .objective import Recorder, TuningObjective, make_objective
 from .parsimony import smallest_within_tolerance
-from .polish import polish_alpha
+from .polish import polish_alpha, scan_and_polish
 from .result import OptimizationResult, PolishReport
 from .space import SearchSpace
 
@@ -45,8 +45,9 @@ def optimize(
     The search runs over ``log alpha_z`` (continuous) and ``nfs`` (integer): a scrambled Sobol
     design of ``n_initial`` points, then GP-BO with log expected improvement, maximised
     exhaustively over nfs and continuously over alpha_z, for ``budget`` evaluations in all. Then
-    alpha_z is polished at the best nfs with the exact gradient (``polish=True``). Torch runs on
-    one thread in float64; the same arguments and seed give the same result.
+    alpha_z is refined at the best nfs (``polish=True``): a 16-point log scan, then L-BFGS-B with
+    the objective's exact gradient. Torch runs on one thread in float64; the same arguments and
+    seed give the same result.
 
     Args:
         problem: a pattern, ``"discrete"`` or ``"rhythmic"`` (then ``t`` and ``y`` are required and
@@ -69,7 +70,8 @@ def optimize(
         tolerance: the relative tolerance of ``"parsimonious"`` (0.05: within 5 %), ``>= 0``.
         n_initial: size of the initial design; ``None``: a quarter of the budget, at least 5
             and at most 10 (10 for the default budget).
-        polish: refine alpha_z with the exact gradient after the search.
+        polish: refine alpha_z at the best nfs after the search: a log-spaced scan of 16 values,
+            then L-BFGS-B with the exact gradient (``objective.value_and_grad``).
         progress: called as ``progress(i, budget, best_epsilon)`` after each evaluation of the
             search; ``None`` (default) is silent.
 
@@ -110,7 +112,7 @@ def optimize(
     bayes_search(recorder, space, budget=budget, n_initial=n_initial, seed=seed, progress=progress)
     alpha, nfs, eps = recorder.best()
     if polish:
-        report = polish_alpha(recorder, space, alpha_z=alpha, nfs=nfs, epsilon=eps)
+        report = scan_and_polish(recorder, space, alpha_z=alpha, nfs=nfs, epsilon=eps)
     else:
         report = _not_polished(alpha, nfs, eps)
     best_alpha, best_nfs, best_eps = report.alpha_after, nfs, report.epsilon_after

@@ -9,7 +9,7 @@ that is almost as good: the least nfs at which some alpha_z reaches
 where ``epsilon_best`` is the least epsilon of the whole search (after its polish). The smallest
 such nfs is found by bisection between the lower bound and the smallest qualifying nfs already
 seen: at each probed nfs, alpha_z is searched by a bounded Brent line search on log alpha_z
-(within a factor e either side of the best alpha_z evaluated at the nearest nfs; cheap numeric
+(within a factor e either side of the alpha_z of the smallest model accepted so far; cheap numeric
 evaluations), and the chosen model then gets the gradient polish. Bisection assumes that the best
 epsilon at a given nfs does not increase with nfs (true of least-squares fits up to local effects);
 where that fails the answer is still within the tolerance, since every accepted probe was
@@ -75,7 +75,7 @@ def smallest_within_tolerance(
     lo = space.nfs_bounds[0] - 1  # an nfs known not to qualify (a sentinel below the bounds)
     while choice.nfs - lo > 1:
         mid = (lo + choice.nfs) // 2
-        probe = _probe(recorder, space, mid, polish=polish)
+        probe = _probe(recorder, space, mid, choice.alpha_z, polish=polish)
         if probe.epsilon <= threshold:
             choice = probe
         else:
@@ -91,15 +91,9 @@ def _smallest_seen(recorder: Recorder, threshold: float) -> ParsimoniousChoice:
     return ParsimoniousChoice(alpha, nfs, eps, _no_polish(alpha, nfs, eps))
 
 
-def _probe(recorder: Recorder, space: SearchSpace, nfs: int, *, polish: bool) -> ParsimoniousChoice:
-    h = recorder.history()
-    finite = np.isfinite(h.epsilon)
-    if finite.any():
-        dist = np.abs(np.log(h.nfs[finite]) - math.log(nfs))
-        near = np.flatnonzero(finite)[dist == dist.min()]
-        alpha = float(h.alpha_z[near[np.argmin(h.epsilon[near])]])
-    else:
-        alpha = float(math.sqrt(space.alpha_bounds[0] * space.alpha_bounds[1]))
+def _probe(
+    recorder: Recorder, space: SearchSpace, nfs: int, alpha: float, *, polish: bool
+) -> ParsimoniousChoice:
     eps = recorder(alpha, nfs, "parsimony")
     if not (polish and math.isfinite(eps)):
         return ParsimoniousChoice(alpha, nfs, eps, _no_polish(alpha, nfs, eps))

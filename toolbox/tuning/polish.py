@@ -4,7 +4,9 @@ The Bayesian search places alpha_z to within the GP's resolution; the objective'
 derivative d epsilon / d alpha_z (CasADi AD in :class:`toolbox.dmp.FitObjective`) then takes it to
 the local minimum: L-BFGS-B (scipy) on ``u = log alpha_z`` within the log bounds, minimising
 ``epsilon / epsilon_0`` (scale-free) with gradient ``alpha_z * d epsilon / d alpha_z / epsilon_0``.
-The result never gets worse: the polish keeps the start when it finds nothing better.
+The result never gets worse: the polish keeps the start when it finds nothing better. After the
+search, :func:`scan_and_polish` first evaluates a short log-spaced scan of alpha_z at the best nfs
+and polishes from the better of the scan's best and the search's best.
 """
 
 from __future__ import annotations
@@ -19,9 +21,12 @@ from .objective import Recorder
 from .result import PolishReport
 from .space import SearchSpace
 
-__all__ = ["METHOD", "polish_alpha"]
+__all__ = ["METHOD", "SCAN_POINTS", "polish_alpha", "scan_and_polish"]
 
 METHOD = "L-BFGS-B on log alpha_z, exact gradient of the objective"
+
+#: alpha_z values of the scan that precedes the polish (log-spaced over the bounds)
+SCAN_POINTS = 16
 
 #: relative value the line search sees where the objective failed (rejected as a step)
 _FAILED = 1e6
@@ -103,4 +108,46 @@ def polish_alpha(
         epsilon_before=float(epsilon),
         epsilon_after=best[1],
         n_evaluations=calls,
+    )
+
+
+def scan_and_polish(
+    recorder: Recorder,
+    space: SearchSpace,
+    *,
+    alpha_z: float,
+    nfs: int,
+    epsilon: float,
+    n_scan: int = SCAN_POINTS,
+) -> PolishReport:
+    """A log-spaced scan of alpha_z at ``nfs``, then the gradient polish from the better start.
+
+    epsilon in alpha_z can hold a narrow dip beside a cliff (where the DMP turns stiff), which a
+    GP over both parameters resolves poorly with a small budget; the scan costs ``n_scan`` fast
+    numeric evaluations. The report's ``*_before`` fields are the search's best, so
+    ``improvement`` counts scan and gradient together.
+
+    Args:
+        recorder: evaluates the objective and keeps the history (scan points are ``"scan"``).
+        space: the search space.
+        alpha_z: the search's best alpha_z [1/s].
+        nfs: the search's best nfs.
+        epsilon: epsilon there.
+        n_scan: scan points (0: none).
+
+    Returns:
+        The :class:`PolishReport` of the gradient polish (``done=False`` without a gradient).
+    """
+    start_alpha, start_eps = float(alpha_z), float(epsilon)
+    for trial in np.geomspace(*space.alpha_bounds, int(n_scan)) if n_scan > 0 else ():
+        value = recorder(float(trial), nfs, "scan")
+        if value < start_eps:
+            start_alpha, start_eps = float(trial), value
+    report = polish_alpha(recorder, space, alpha_z=start_alpha, nfs=nfs, epsilon=start_eps)
+    method = f"{n_scan}-point alpha_z scan, then {report.method}" if n_scan > 0 else report.method
+    return report._replace(
+        method=method,
+        alpha_before=float(alpha_z),
+        epsilon_before=float(epsilon),
+        n_evaluations=report.n_evaluations + int(n_scan),
     )

@@ -107,8 +107,11 @@ class SearchSpace:
     def unit_to_alpha(self, x: ArrayLike) -> NDArray[np.float64]:
         """Map ``x_alpha`` in [0, 1] back to alpha_z [1/s], clipped into the bounds, same shape."""
         lo, hi = self.log_alpha_bounds
-        alpha = np.exp(lo + np.clip(np.asarray(x, dtype=float), 0.0, 1.0) * (hi - lo))
-        return np.clip(alpha, *self.alpha_bounds)
+        unit = np.clip(np.asarray(x, dtype=float), 0.0, 1.0)
+        alpha = np.clip(np.exp(lo + unit * (hi - lo)), *self.alpha_bounds)
+        return np.where(
+            unit >= 1.0, self.alpha_bounds[1], np.where(unit <= 0.0, self.alpha_bounds[0], alpha)
+        )
 
     def nfs_to_unit(self, nfs: ArrayLike) -> NDArray[np.float64]:
         """Map nfs to ``x_nfs`` in [0, 1] (log scale; 0 when the bounds are equal), same shape."""
