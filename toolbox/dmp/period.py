@@ -23,15 +23,20 @@ ramp-in from rest, a slowly drifting anchor, a few percent of period jitter) in 
    is fitted by variable projection: for each :math:`\omega` the coefficients are linear least
    squares, and :math:`\omega` minimises the residual (a grid over :math:`\pm 10\,\%` of the
    coarse value, then :func:`scipy.optimize.minimize_scalar`).
-4. **Mean period.** With period jitter the cycles differ; the period returned is their mean: the
-   time from the first to the last crossing of the fitted trend (with hysteresis of half the
-   fundamental's amplitude, so that noise does not add crossings) divided by the number of
-   cycles between them, upward and downward crossings pooled. If the crossings are too few (less
-   than one cycle each way) or disagree with the fit by more than 5 %, the fitted period is kept.
+4. **Mean period.** With period jitter the cycles differ; the period returned is their mean,
+   timed by crossings of the moving centre of the oscillation (the midline through the
+   midpoints of neighbouring maxima and minima, so that a swaying anchor does not shift them).
+   An upward crossing counts only after the stroke went below half the fitted minimum, a
+   downward one after it went above half the fitted maximum (noise and the small strokes of a
+   ramp-in add none). Per direction, the time from the first to the last crossing divided by the
+   whole number of cycles between them is a mean period; the two directions are averaged (a
+   slowly moving centre delays one as much as it advances the other). If neither direction saw
+   two crossings, or the result disagrees with the fit by more than 10 %, the fit is kept.
 
 Definitions of the outputs (the conventions the rhythmic DMP uses):
 
-- ``period`` :math:`P` [s]: the mean period of step 4.
+- ``period`` :math:`P` [s]: the mean period of step 4 (the fitted one for a strictly
+  periodic signal).
 - ``anchor`` :math:`g`: the centre of oscillation, the mean of the signal over the largest whole
   number of periods of the active span, from its start.
 - ``amplitude`` :math:`r`: half the peak-to-peak of the fitted periodic component (the Fourier
@@ -57,6 +62,12 @@ __all__ = ["NoPeriodError", "PeriodEstimate", "estimate_period"]
 
 #: Fewest samples accepted.
 MIN_SAMPLES = 12
+#: Uniform signals sampled faster than this are block-averaged down to it first [Hz].
+MAX_RATE_HZ = 120.0
+#: The crossing period replaces the fitted one if they agree within this fraction.
+AGREE = 0.1
+#: A crossing counts only after the stroke reached this fraction of the fitted extreme.
+ARM = 0.5
 #: Autocorrelation peaks are searched at lags up to this fraction of the duration (>= 1.5 periods).
 MAX_LAG_FRACTION = 2.0 / 3.0
 #: A peak within this fraction of the highest autocorrelation peak is taken if it comes earlier.
@@ -122,6 +133,17 @@ def _uniform(
     return tu, np.interp(tu, t, y)
 
 
+def _decimate(
+    t: NDArray[np.float64], y: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Block means down to at most :data:`MAX_RATE_HZ` (a dense 1 kHz signal is needlessly slow)."""
+    q = int(np.floor(MAX_RATE_HZ**-1 / float(t[1] - t[0])))
+    if q < 2 or t.size // q < MIN_SAMPLES:
+        return t, y
+    n = (t.size // q) * q
+    return t[:n].reshape(-1, q).mean(axis=1), y[:n].reshape(-1, q).mean(axis=1)
+
+
 def _detrend(t: NDArray[np.float64], y: NDArray[np.float64]) -> NDArray[np.float64]:
     s = (t - t.mean()) / max(float(np.ptp(t)), 1e-12)
     coeffs = np.polynomial.polynomial.polyfit(s, y, 2)
@@ -144,8 +166,10 @@ def _normalized_autocorrelation(x: NDArray[np.float64], max_lag: int) -> NDArray
 
 def _coarse_lag(rho: NDArray[np.float64], min_lag: int) -> tuple[float, float]:
     """The period as a (fractional) lag in samples, and the correlation there."""
+    negative = np.flatnonzero(rho[min_lag:] < 0.0)
+    first = min_lag + int(negative[0]) if negative.size else rho.size
     peaks, _ = signal.find_peaks(rho)
-    peaks = peaks[peaks >= min_lag]
+    peaks = peaks[peaks > first]
     peaks = peaks[rho[peaks] > 0.0]
     if peaks.size == 0:
         raise NoPeriodError(
@@ -182,6 +206,27 @@ def _design(s: NDArray[np.float64], omega: float, harmonics: int) -> NDArray[np.
     return np.column_stack(cols)
 
 
+def _midline(
+    x: NDArray[np.float64], t: NDArray[np.float64], period: float, height: float
+) -> NDArray[np.float64]:
+    """The moving centre of an oscillation: midpoints of consecutive maxima and minima.
+
+    Extrema are those of ``x`` (lightly smoothed over a tenth of a period) with a prominence of at
+    least half ``height`` (the fitted peak-to-peak); each pair of neighbours gives its mean value
+    at its mean time, and the midline interpolates them (constant beyond the first and last).
+    """
+    dt = float(t[1] - t[0])
+    smooth = ndimage.uniform_filter1d(x, size=max(round(0.1 * period / dt), 1), mode="nearest")
+    hi, _ = signal.find_peaks(smooth, prominence=0.5 * height)
+    lo, _ = signal.find_peaks(-smooth, prominence=0.5 * height)
+    ext = np.sort(np.concatenate([hi, lo]))
+    if ext.size < 2:
+        return np.zeros_like(x)
+    mids_t = 0.5 * (t[ext[1:]] + t[ext[:-1]])
+    mids_v = 0.5 * (smooth[ext[1:]] + smooth[ext[:-1]])
+    return np.interp(t, mids_t, mids_v)
+
+
 def _crossings(x: NDArray[np.float64], t: NDArray[np.float64], level: float) -> NDArray[np.float64]:
     """Times of the upward zero crossings of ``x``, with hysteresis: re-armed below ``-level``."""
     times: list[float] = []
@@ -197,21 +242,27 @@ def _crossings(x: NDArray[np.float64], t: NDArray[np.float64], level: float) -> 
 
 
 def _crossing_period(
-    x: NDArray[np.float64], t: NDArray[np.float64], level: float, guess: float
+    x: NDArray[np.float64], t: NDArray[np.float64], arms: tuple[float, float], guess: float
 ) -> tuple[float, int]:
-    """Mean period from the first to the last crossing (up and down averaged), and the cycles."""
-    total, cycles = 0.0, 0
-    for sign in (1.0, -1.0):
-        times = _crossings(sign * x, t, level)
-        if times.size < 2:
-            return guess, 0
-        span = float(times[-1] - times[0])
-        n = round(span / guess)
-        if n < 1:
-            return guess, 0
-        total += span
-        cycles += n
-    return total / cycles, cycles // 2
+    """Mean period from the first to the last crossing of zero, up and down averaged.
+
+    An upward crossing counts only after ``x`` went below ``-arms[0]``, a downward one only after
+    it went above ``arms[1]`` (strokes of the ramp-in and noise add no crossings). For each
+    direction the time from the first to the last crossing is divided by the whole number of
+    cycles nearest to it at ``guess``. A slowly moving anchor delays the crossings of one
+    direction as much as it advances those of the other, so the two directions' periods are
+    averaged. Returns the period and the fewest cycles a direction saw (0: fall back to ``guess``).
+    """
+    periods, counts = [], []
+    for sign, arm in ((1.0, arms[0]), (-1.0, arms[1])):
+        times = _crossings(sign * x, t, arm)
+        n = round(float(times[-1] - times[0]) / guess) if times.size >= 2 else 0
+        if n >= 1:
+            periods.append(float(times[-1] - times[0]) / n)
+            counts.append(n)
+    if not periods:
+        return guess, 0
+    return float(np.mean(periods)), min(counts)
 
 
 def estimate_period(
@@ -260,6 +311,7 @@ def estimate_period(
     if scale <= 1e-12 * max(1.0, float(np.max(np.abs(y_in)))):
         raise ConstantSignalError("y is constant; a period needs an oscillating signal")
     tu, yu = _uniform(t_in, y_in)
+    tu, yu = _decimate(tu, yu)
     dt = float(tu[1] - tu[0])
     n = tu.size
 
@@ -309,9 +361,14 @@ def estimate_period(
     coef, resid = fit(omega)
     # 4. mean period over whole cycles: from the first to the last crossing of the trend
     wave_x = ys - coef[0] - coef[1] * centred
-    level = 0.5 * float(np.hypot(coef[2], coef[3]))
-    p_cross, n_cross = _crossing_period(wave_x, ts, level, period)
-    if n_cross >= 1 and abs(p_cross - period) <= 0.05 * period:
+    phi = np.linspace(0.0, 2.0 * np.pi, 2048, endpoint=False)
+    wave = np.zeros_like(phi)
+    for k in range(1, k_max + 1):
+        wave += coef[2 * k] * np.cos(k * phi) + coef[2 * k + 1] * np.sin(k * phi)
+    arms = (-ARM * float(np.min(wave)), ARM * float(np.max(wave)))
+    wave_x = wave_x - _midline(wave_x, ts, period, float(np.ptp(wave)))
+    p_cross, n_cross = _crossing_period(wave_x, ts, arms, period)
+    if n_cross >= 1 and abs(p_cross - period) <= AGREE * period:
         period = p_cross
 
     n_periods = span / period
@@ -329,10 +386,6 @@ def estimate_period(
     anchor = float(np.mean(ys[s <= whole * period]))
 
     # amplitude: half peak-to-peak of the fitted periodic component (at mid-span) over one period
-    phi = np.linspace(0.0, 2.0 * np.pi, 2048, endpoint=False)
-    wave = np.zeros_like(phi)
-    for k in range(1, k_max + 1):
-        wave += coef[2 * k] * np.cos(k * phi) + coef[2 * k + 1] * np.sin(k * phi)
     amplitude = 0.5 * float(np.ptp(wave))
     phase_mid = float(np.arctan2(coef[3], coef[2]))
     phase = float(np.mod(phase_mid + 0.5 * omega * span, 2.0 * np.pi))
