@@ -8,6 +8,7 @@ per simulation step, the TCP pose and whether the tool touches the scene (the er
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import NamedTuple
@@ -199,47 +200,58 @@ def check_trajectory(
         tool_pair[scene.tool_geom, :] = ~bad_pair[scene.tool_geom, :]
         tool_pair[:, scene.tool_geom] = ~bad_pair[:, scene.tool_geom]
     qi, di, ai = scene.qpos_index, scene.dof_index, scene.actuator_index
-    Q, QD = np.empty((n, robot.nq)), np.empty((n, robot.nq))
-    P, R = np.empty((n, 3)), np.empty((n, 3, 3))
-    PF, RF = np.empty((n, 3)), np.empty((n, 3, 3))
+    C = np.tile(d.ctrl, (n, 1))  # full control rows: locked joints keep their targets
+    C[:, ai] = ctrl
+    QP, QV = np.empty((n, m.nq)), np.empty((n, m.nv))
+    SP, SM = np.empty((n, m.nsite, 3)), np.empty((n, m.nsite, 9))
+    contacts: list[tuple[int, NDArray[np.int32], NDArray[np.float64]]] = []
+    frames: list[NDArray[np.float64]] = []
+    qpos, qvel, dctrl, sxpos, sxmat = d.qpos, d.qvel, d.ctrl, d.site_xpos, d.site_xmat
+    ev_i, n_events = 0, len(events)
+    next_event = event_steps[0] if events else n
+    next_frame = min(frame_steps) if frame_steps else n
+    step = mujoco.mj_step
+    chunk = 1000 if progress is not None else n
+    wall = time.perf_counter()
+    for k in range(n):  # the lean loop: copies only; contacts are classified afterwards
+        if k >= next_event:
+            while ev_i < n_events and event_steps[ev_i] <= k:
+                scene.set_grasp(events[ev_i].box, events[ev_i].attach)
+                ev_i += 1
+            next_event = event_steps[ev_i] if ev_i < n_events else n
+        QP[k], QV[k], SP[k], SM[k] = qpos, qvel, sxpos, sxmat
+        if d.ncon:
+            contacts.append((k, d.contact.geom.copy(), d.contact.dist.copy()))
+        if k == next_frame:
+            frames.append(qpos.copy())
+            later = [f for f in frame_steps if f > k]
+            next_frame = min(later) if later else n
+        dctrl[:] = C[k]
+        step(m, d)
+        if (k + 1) % chunk == 0 or k == n - 1:
+            if progress is not None:
+                progress(k + 1, n)
+    wall = time.perf_counter() - wall
+    Q, QD = QP[:, qi], QV[:, di]
+    site, face = scene.tcp_site, scene.tool_face_site
+    P, R = SP[:, site], SM[:, site].reshape(n, 3, 3)
+    PF, RF = SP[:, face], SM[:, face].reshape(n, 3, 3)
     in_contact = np.zeros(n, dtype=bool)
     hits: dict[tuple[int, int], list[float]] = {}
-    frames: list[NDArray[np.float64]] = []
-    site, face = scene.tcp_site, scene.tool_face_site
-    qpos, qvel, dctrl, sxpos, sxmat = d.qpos, d.qvel, d.ctrl, d.site_xpos, d.site_xmat
-    ev_i = 0
     press = 0.0
-    step = mujoco.mj_step
-    import time
-
-    wall = time.perf_counter()
-    for k in range(n):
-        while ev_i < len(events) and event_steps[ev_i] <= k:
-            scene.set_grasp(events[ev_i].box, events[ev_i].attach)
-            ev_i += 1
-        Q[k], QD[k], P[k] = qpos[qi], qvel[di], sxpos[site]
-        R[k], PF[k], RF[k] = sxmat[site].reshape(3, 3), sxpos[face], sxmat[face].reshape(3, 3)
-        if d.ncon:
-            geom, dist = d.contact.geom, d.contact.dist
-            g1, g2 = geom[:, 0], geom[:, 1]
-            pressed = tool_pair[g1, g2]
-            if pressed.any():
-                in_contact[k] = True
-                press = max(press, -float(dist[pressed].min()))
-            deep = bad_pair[g1, g2] & (dist < -penetration_tolerance)
-            for j in np.flatnonzero(deep):
-                key = (int(min(g1[j], g2[j])), int(max(g1[j], g2[j])))
-                rec = hits.setdefault(key, [t[k], 0.0, 0.0, -1.0])
-                if rec[3] != k:  # count steps, not contact points
-                    rec[1], rec[3] = rec[1] + 1, k
-                rec[2] = max(rec[2], -float(dist[j]))
-        if k in frame_steps:
-            frames.append(qpos.copy())
-        dctrl[ai] = ctrl[k]
-        step(m, d)
-        if progress is not None and ((k + 1) % 1000 == 0 or k == n - 1):
-            progress(k + 1, n)
-    wall = time.perf_counter() - wall
+    if contacts:
+        ks = np.concatenate([np.full(len(c[2]), c[0]) for c in contacts])
+        geom = np.concatenate([c[1] for c in contacts])
+        dist = np.concatenate([c[2] for c in contacts])
+        g1, g2 = geom[:, 0], geom[:, 1]
+        pressed = tool_pair[g1, g2]
+        in_contact[ks[pressed]] = True
+        press = max(0.0, -float(dist[pressed].min())) if pressed.any() else 0.0
+        deep = np.flatnonzero(bad_pair[g1, g2] & (dist < -penetration_tolerance))
+        lo_g, hi_g = np.minimum(g1, g2), np.maximum(g1, g2)
+        for a, b in sorted({(int(lo_g[j]), int(hi_g[j])) for j in deep}):
+            sel = deep[(lo_g[deep] == a) & (hi_g[deep] == b)]
+            hits[(a, b)] = [t[ks[sel[0]]], float(np.unique(ks[sel]).size), -float(dist[sel].min())]
 
     lo, hi, vmax = robot.lower, robot.upper, robot.velocity_limit * velocity_margin
     tracking = float(np.abs(Q - q_cmd).max())

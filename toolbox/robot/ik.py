@@ -23,6 +23,7 @@ from typing import NamedTuple
 import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
+from scipy.linalg import lapack
 
 from ..demonstration.validation import as_signal, as_time
 from ..exceptions import InvalidParameterError, UnreachableError
@@ -169,40 +170,42 @@ def solve_ik(
     perr, rerr = np.empty(n), np.empty(n)
     iters = np.zeros(n, dtype=np.int64)
     vlim = np.zeros(n, dtype=bool)
-    e = np.empty(6)
-    jacobian, log3, solve, LWA = (
+    steps = np.vstack([np.zeros(robot.nq), vmax * np.diff(tt)[:, None]])  # velocity bounds (n, nq)
+    # the lean loop: numpy ufuncs and LAPACK directly (np.clip and np.linalg.solve cost 5x more)
+    fk, place, jacobian, LWA = (
+        pin.forwardKinematics,
+        pin.updateFramePlacement,
         pin.computeFrameJacobian,
-        pin.log3,
-        np.linalg.solve,
         pin.LOCAL_WORLD_ALIGNED,
     )
+    log3, dposv, maximum, minimum = pin.log3, lapack.dposv, np.maximum, np.minimum
     q_prev = q.copy()
     dq_prev = np.zeros(robot.nq)
+    st = steps[0]
     for k in range(n):
-        if k == 0:
-            lo, hi, budget = lower, upper, first_iterations
+        if k:
+            st = steps[k]
+            lo, hi = maximum(lower, q_prev - st), minimum(upper, q_prev + st)
+            q = minimum(maximum(q_prev + dq_prev, lo), hi)  # constant-velocity prediction
+            budget = max_iterations
         else:
-            step = vmax * (tt[k] - tt[k - 1])
-            lo, hi, budget = (
-                np.maximum(lower, q_prev - step),
-                np.minimum(upper, q_prev + step),
-                max_iterations,
-            )
-            q = np.clip(q_prev + dq_prev, lo, hi)  # constant-velocity prediction
+            lo, hi, budget = lower, upper, first_iterations
         pk, Rk = P[k], R[k]
         it = 0
         while True:
-            J = jacobian(model, data, q, fid, LWA)
-            oMf = data.oMf[fid]
-            e[:3] = pk - oMf.translation
-            e[3:] = log3(Rk @ oMf.rotation.T)
-            ep2, er2 = e[0] ** 2 + e[1] ** 2 + e[2] ** 2, e[3] ** 2 + e[4] ** 2 + e[5] ** 2
+            fk(model, data, q)
+            oMf = place(model, data, fid)
+            ep = pk - oMf.translation
+            er = log3(Rk @ oMf.rotation.T)
+            ep2, er2 = ep @ ep, er @ er
             if (ep2 < tol_p2 and er2 < tol_r2) or it == budget:
                 break
-            q_new = q + J.T @ solve(J @ J.T + lam, e)
-            q = np.clip(q_new, lo, hi)
-            if k and not vlim[k] and np.any(q != q_new):
-                vlim[k] = bool(np.any((q_new < q_prev - step) | (q_new > q_prev + step)))
+            J = jacobian(model, data, q, fid, LWA)
+            x = dposv(J @ J.T + lam, np.concatenate((ep, er)))[1]
+            q_new = q + J.T @ x
+            q = minimum(maximum(q_new, lo), hi)
+            if k and not vlim[k]:
+                vlim[k] = bool(((q_new < q_prev - st) | (q_new > q_prev + st)).any())
             it += 1
         Q[k], perr[k], rerr[k], iters[k] = q, np.sqrt(ep2), np.sqrt(er2), it
         if k:
