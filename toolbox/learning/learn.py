@@ -18,6 +18,7 @@ import multiprocessing
 import os
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from queue import Empty
 from typing import Any
 
 import numpy as np
@@ -107,11 +108,22 @@ def _learn_one(job: _Job, progress: Callable[[], None] | None = None) -> Dimensi
     )
 
 
-def _worker_init() -> None:
-    """One torch thread per worker process: the dimensions already use the cores."""
+#: in a worker process: the queue its progress ticks go to (set by :func:`_worker_init`)
+_QUEUE: Any = None
+
+
+def _worker_init(queue: Any = None) -> None:
+    """One torch thread per worker process (the dimensions already use the cores)."""
     import torch
 
+    global _QUEUE
+    _QUEUE = queue
     torch.set_num_threads(1)
+
+
+def _worker_learn(job: _Job) -> DimensionSkill:
+    queue = _QUEUE
+    return _learn_one(job, None if queue is None else (lambda: queue.put(1)))
 
 
 def _check_args(
@@ -243,14 +255,23 @@ def _run(jobs: list[_Job], workers: int, progress: ProgressCallback | None) -> l
     ctx = multiprocessing.get_context(
         "fork" if "fork" in multiprocessing.get_all_start_methods() else None
     )
+    queue = ctx.Queue() if progress is not None else None
     results: dict[int, DimensionSkill] = {}
     with cf.ProcessPoolExecutor(
-        max_workers=workers, mp_context=ctx, initializer=_worker_init
+        max_workers=workers, mp_context=ctx, initializer=_worker_init, initargs=(queue,)
     ) as pool:
-        futures = {pool.submit(_learn_one, job): i for i, job in enumerate(jobs)}
-        for fut in cf.as_completed(futures):
-            i = futures[fut]
-            results[i] = fut.result()
-            done[0] += jobs[i].budget - 1
-            tick()
+        futures = {pool.submit(_worker_learn, job): i for i, job in enumerate(jobs)}
+        pending = set(futures)
+        while pending:
+            finished, pending = cf.wait(pending, timeout=0.2)
+            while queue is not None and not queue.empty():
+                try:
+                    queue.get_nowait()
+                except Empty:  # a race with empty()
+                    break
+                tick()
+            for fut in finished:
+                results[futures[fut]] = fut.result()
+    if progress is not None:
+        progress(total, total)
     return [results[i] for i in range(len(jobs))]

@@ -27,6 +27,7 @@ import numpy as np
 
 from .._files import atomic_write
 from ..exceptions import SkillFileError, ToolboxError
+from ._validation import MAX_NAME, Checker
 from .dimension_skill import DimensionSkill, Verification
 from .skill import Skill
 
@@ -51,7 +52,6 @@ MAX_HISTORY = 10_000
 MAX_SAMPLES = 10**7
 MAX_TIME_VALUES = 2 * 10**6
 MAX_SETTINGS = 32
-MAX_NAME = 200
 
 
 # --- writing ------------------------------------------------------------------------------------
@@ -129,100 +129,12 @@ def save_skill(skill: Skill, path: str | os.PathLike[str]) -> None:
 
 
 # --- reading ------------------------------------------------------------------------------------
-class _Checker:
-    """Typed access to a JSON object, raising SkillFileError naming the field."""
-
-    def __init__(self, obj: Any, where: str, required: set[str], optional: set[str] = frozenset()):  # type: ignore[assignment]
-        if not isinstance(obj, dict):
-            raise SkillFileError(f"{where} must be a JSON object, got {type(obj).__name__}")
-        extra = set(obj) - required - optional
-        if extra:
-            raise SkillFileError(
-                f"{where} has unknown keys {sorted(extra)}; accepted: {sorted(required | optional)}"
-            )
-        missing = required - set(obj)
-        if missing:
-            raise SkillFileError(f"{where} lacks the keys {sorted(missing)}")
-        self.obj = obj
-        self.where = where
-
-    def _at(self, key: str) -> str:
-        return f"{self.where}.{key}"
-
-    def number(self, key: str, *, positive: bool = False, nullable: bool = False) -> float | None:
-        value = self.obj.get(key)
-        if value is None and nullable:
-            return None
-        if isinstance(value, bool) or not isinstance(value, int | float):
-            raise SkillFileError(f"{self._at(key)} must be a number, got {value!r:.60}")
-        try:
-            value = float(value)
-        except OverflowError:
-            value = math.inf
-        if not math.isfinite(value):
-            raise SkillFileError(f"{self._at(key)} must be finite, got {value!r}")
-        if positive and value <= 0:
-            raise SkillFileError(f"{self._at(key)} must be positive, got {value!r}")
-        return value
-
-    def real(self, key: str, *, positive: bool = False) -> float:
-        value = self.number(key, positive=positive)
-        if value is None:  # pragma: no cover - number() raises on None when not nullable
-            raise SkillFileError(f"{self._at(key)} must be a number, got null")
-        return value
-
-    def integer(self, key: str, lo: int, hi: int) -> int:
-        value = self.obj.get(key)
-        if isinstance(value, bool) or not isinstance(value, int) or not lo <= value <= hi:
-            raise SkillFileError(
-                f"{self._at(key)} must be an integer in [{lo}, {hi}], got {value!r:.60}"
-            )
-        return value
-
-    def boolean(self, key: str) -> bool:
-        value = self.obj.get(key)
-        if not isinstance(value, bool):
-            raise SkillFileError(f"{self._at(key)} must be true or false, got {value!r:.60}")
-        return value
-
-    def string(self, key: str, choices: tuple[str, ...] | None = None) -> str:
-        value = self.obj.get(key)
-        if not isinstance(value, str) or not 0 < len(value) <= MAX_NAME:
-            raise SkillFileError(f"{self._at(key)} must be a string of 1 to {MAX_NAME} characters")
-        if choices is not None and value not in choices:
-            raise SkillFileError(f"{self._at(key)} must be one of {list(choices)}, got {value!r}")
-        return value
-
-    def array(
-        self, key: str, max_len: int, *, integer: bool = False, nullable_items: bool = False
-    ) -> np.ndarray:
-        value = self.obj.get(key)
-        if not isinstance(value, list):
-            raise SkillFileError(f"{self._at(key)} must be a list of numbers")
-        if len(value) > max_len:
-            raise SkillFileError(
-                f"{self._at(key)} has {len(value)} entries; at most {max_len} accepted"
-            )
-        out = np.empty(len(value), dtype=np.float64)
-        for i, item in enumerate(value):
-            if item is None and nullable_items:
-                out[i] = np.inf
-                continue
-            ok = isinstance(item, int) if integer else isinstance(item, int | float)
-            ok = ok and not isinstance(item, bool) and abs(item) < 1e300
-            if not ok or not math.isfinite(item):
-                kind = "an integer" if integer else "a finite number"
-                raise SkillFileError(f"{self._at(key)}[{i}] must be {kind}, got {item!r:.60}")
-            out[i] = item
-        return out
-
-
 def _time_from(obj: Any) -> np.ndarray:
     if isinstance(obj, dict) and "values" in obj:
-        c = _Checker(obj, "time", {"values"})
+        c = Checker(obj, "time", {"values"})
         t = c.array("values", MAX_TIME_VALUES)
     else:
-        c = _Checker(obj, "time", {"start", "stop", "n_samples"})
+        c = Checker(obj, "time", {"start", "stop", "n_samples"})
         t = np.linspace(c.real("start"), c.real("stop"), c.integer("n_samples", 2, MAX_SAMPLES))
     if t.size < 2 or not np.all(np.diff(t) > 0):
         raise SkillFileError("time must hold at least 2 strictly increasing time stamps")
@@ -232,7 +144,7 @@ def _time_from(obj: Any) -> np.ndarray:
 def _verification_from(obj: Any, where: str) -> Verification:
     keys = {"settings", "similarities", "threshold", "similarity_passed", "generalized_patterns",
             "pattern_kept", "demo_pattern", "forced", "learned_similarities"}  # fmt: skip
-    c = _Checker(obj, where, keys)
+    c = Checker(obj, where, keys)
     settings = c.array("settings", 100)
     sims = c.array("similarities", 100)
     learned = c.array("learned_similarities", 100)
@@ -265,7 +177,7 @@ def _dimension_from(obj: Any, i: int) -> DimensionSkill:
     keys = {"name", "pattern", "alpha_z", "nfs", "weights", "cost", "start", "goal", "duration",
             "period", "anchor", "amplitude", "v0", "scaling", "range", "polished", "history",
             "verification"}  # fmt: skip
-    c = _Checker(obj, where, keys)
+    c = Checker(obj, where, keys)
     pattern = c.string("pattern", ("discrete", "rhythmic"))
     nfs = c.integer("nfs", 2, MAX_NFS)
     weights = c.array("weights", MAX_NFS)
@@ -286,7 +198,7 @@ def _dimension_from(obj: Any, i: int) -> DimensionSkill:
         span = c.number("range")
         if span is None or span < 0:
             raise SkillFileError(f"{where}.range must be a number >= 0")
-    h = _Checker(obj["history"], f"{where}.history", {"alpha_z", "nfs", "epsilon"})
+    h = Checker(obj["history"], f"{where}.history", {"alpha_z", "nfs", "epsilon"})
     cols = [
         h.array("alpha_z", MAX_HISTORY),
         h.array("nfs", MAX_HISTORY, integer=True),
@@ -347,7 +259,7 @@ def skill_from_dict(data: Any) -> Skill:
     """
     top = {"format", "schema_version", "toolbox_version", "time", "preprocessing", "settings",
            "dimensions"}  # fmt: skip
-    c = _Checker(data, "skill", top)
+    c = Checker(data, "skill", top)
     if data["format"] != FORMAT:
         raise SkillFileError(
             f"not a skill file: format is {data['format']!r:.60}, expected {FORMAT!r}"
