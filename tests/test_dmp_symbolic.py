@@ -34,6 +34,7 @@ def test_casadi_rollout_equals_numeric(case):
         goal=p.goal,
         x0=p.x0,
         scale=p.scale,
+        alpha_value=dmp.alpha_z,
     )
     fn = ca.Function("rollout", [a, w], list(expr))
     out = dmp.rollout()

@@ -29,6 +29,7 @@ __all__ = [
     "BandedBasis",
     "discrete_basis",
     "discrete_centers",
+    "discrete_layout",
     "normalized_forcing",
     "rhythmic_basis",
     "rhythmic_centers",
@@ -73,13 +74,15 @@ def _band(j0: NDArray[np.intp], half: int, n: int) -> NDArray[np.intp]:
     return j0[:, None] + np.arange(-half, half + 1)
 
 
-def discrete_basis(u: NDArray[np.float64], nfs: int, alpha_z: float) -> BandedBasis:
-    """Discrete basis at normalised times ``u = (t - t0) / tau``, shape (T,).
+def discrete_layout(
+    u: NDArray[np.float64], nfs: int, alpha_z: float
+) -> tuple[NDArray[np.intp], NDArray[np.intp], NDArray[np.bool_]]:
+    """Columns (T, W) of the discrete band at normalised times u, and where it overhangs.
 
-    Args:
-        u: normalised time, 0 at the start and 1 at the end of the movement.
-        nfs: number of basis functions, >= 2.
-        alpha_z: spring gain (sets alpha_s = alpha_z / 3 and so the phase).
+    Returns:
+        ``(cols, rows, inside)``: near the ends the band reaches past ``[0, nfs)``; those entries
+        are clipped into range, and ``inside`` (len(rows), W) flags which entries of the listed
+        ``rows`` are real (the others must be zeroed).
     """
     a_s = alpha_s_of(alpha_z)
     c, h = discrete_centers(nfs, alpha_z)
@@ -93,15 +96,28 @@ def discrete_basis(u: NDArray[np.float64], nfs: int, alpha_z: float) -> BandedBa
     half = int(np.ceil(reach.max())) + 1
     j0 = np.clip(np.rint(u * (nfs - 1)).astype(np.intp), 0, nfs - 1)
     cols = _band(j0, half, nfs)
-    edge = (j0 < half) | (j0 > nfs - 1 - half)
-    inside = (cols[edge] >= 0) & (cols[edge] < nfs)
-    if cols.shape[1] < nfs:
-        cols = np.clip(cols, 0, nfs - 1)
-    diff = np.exp(-a_s * u)[:, None] - c[cols]
+    if cols.shape[1] == nfs:
+        return cols, np.zeros(0, np.intp), np.ones((0, nfs), bool)
+    rows = np.flatnonzero((j0 < half) | (j0 > nfs - 1 - half))
+    inside = (cols[rows] >= 0) & (cols[rows] < nfs)
+    return np.clip(cols, 0, nfs - 1), rows, inside
+
+
+def discrete_basis(u: NDArray[np.float64], nfs: int, alpha_z: float) -> BandedBasis:
+    """Discrete basis at normalised times ``u = (t - t0) / tau``, shape (T,).
+
+    Args:
+        u: normalised time, 0 at the start and 1 at the end of the movement.
+        nfs: number of basis functions, >= 2.
+        alpha_z: spring gain (sets alpha_s = alpha_z / 3 and so the phase).
+    """
+    c, h = discrete_centers(nfs, alpha_z)
+    cols, rows, inside = discrete_layout(u, nfs, alpha_z)
+    diff = np.exp(-alpha_s_of(alpha_z) * u)[:, None] - c[cols]
     diff *= diff
     diff *= -h[cols]
     values = np.exp(diff, out=diff)
-    values[edge] *= inside
+    values[rows] *= inside
     return BandedBasis(cols, values, nfs)
 
 

@@ -152,6 +152,7 @@ def epsilon_gradient(
         goal=problem.goal,
         x0=problem.x0,
         scale=problem.scale,
+        alpha_value=dmp.alpha_z,
     )
     eps = symbolic.epsilon_expr(states, demo, check_k(k), check_smooth(smooth))
     fn = ca.Function("epsilon", [a, w], [eps, ca.gradient(eps, ca.vertcat(a, w))])

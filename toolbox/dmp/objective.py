@@ -12,7 +12,7 @@ from ..demonstration import Demonstration
 from ..exceptions import InvalidParameterError
 from . import integration, symbolic
 from ._checks import check_alpha_z, check_fit_data, check_nfs
-from .basis import BandedBasis
+from .basis import BandedBasis, discrete_layout
 from .cost import check_k, check_smooth, epsilon_of
 from .discrete import DiscreteDMP
 from .primitive import Primitive
@@ -80,7 +80,7 @@ class FitObjective:
         p = self._problem
         self._terms = Primitive.target_terms(p.tau, p.goal, *self._demo)
         self._cache: dict[int, NDArray[np.float64]] = {}
-        self._graphs: dict[tuple[int, float | None], ca.Function] = {}
+        self._graphs: dict[tuple[int, float | None, int], ca.Function] = {}
 
     # --- numeric ------------------------------------------------------------------------------
     def _basis(self, rel: NDArray[np.float64], alpha_z: float, nfs: int) -> BandedBasis:
@@ -139,12 +139,17 @@ class FitObjective:
         )
 
     # --- symbolic -----------------------------------------------------------------------------
-    def _graph(self, nfs: int, smooth: float | None) -> ca.Function:
-        key = (nfs, smooth)
+    def _graph(self, alpha_z: float, nfs: int, smooth: float | None) -> ca.Function:
+        p = self._problem
+        width = 0  # the rhythmic band does not depend on alpha_z; the discrete one does, a little
+        if self.pattern == "discrete":
+            width = discrete_layout(self._rel / p.tau, nfs, alpha_z)[0].shape[1]
+        key = (nfs, smooth, width)
         if key not in self._graphs:
-            p = self._problem
             a = ca.MX.sym("alpha_z")
-            psi, xi = symbolic.basis_and_xi(self.pattern, self._rel, p.tau, a, nfs)
+            psi, xi = symbolic.basis_and_xi(
+                self.pattern, self._rel, p.tau, a, nfs, alpha_value=alpha_z
+            )
             f0, f1, f2 = (ca.DM(v) for v in self._terms)
             target = f0 + a * f1 + a**2 * f2
             w = symbolic.weights_expr(
@@ -160,6 +165,7 @@ class FitObjective:
                 goal=p.goal,
                 x0=p.x0,
                 scale=p.scale,
+                alpha_value=alpha_z,
             )
             eps = symbolic.epsilon_expr(states, self._demo, self.k, smooth)
             self._graphs[key] = ca.Function("fit_objective", [a], [eps, ca.gradient(eps, a)])
@@ -171,7 +177,7 @@ class FitObjective:
         """Epsilon and its total derivative d epsilon / d alpha_z, weights refit in the graph.
 
         CasADi AD through the closed-form regression, the basis and the rollout. The graph is built
-        once per (nfs, smooth) and reused.
+        once per (nfs, smooth, band width of the basis) and reused.
 
         Args:
             alpha_z: spring gain > 0.
@@ -179,5 +185,5 @@ class FitObjective:
             smooth: None for the exact |.|, or delta > 0 (see :mod:`toolbox.dmp.cost`).
         """
         a, n = check_alpha_z(alpha_z), check_nfs(nfs)
-        value, grad = self._graph(n, check_smooth(smooth))(a)
+        value, grad = self._graph(a, n, check_smooth(smooth))(a)
         return float(value), float(grad)
