@@ -84,3 +84,23 @@ def test_table_reachable_pointing_down():
                 assert res.position_error.max() < 1e-4
                 _, rot = r.tcp_path(res.trajectory.q[-1:])
                 assert rot[0, :, 2] @ np.array([0, 0, -1.0]) > 0.9999  # tool axis down
+
+
+def test_panda_whiteboard_corners_and_mujoco_agree():
+    import mujoco
+
+    from toolbox.robot import Scene
+
+    r = robot("panda", "whiteboard")
+    assert r.nq == 7 and r.tcp_frame == "eraser_tcp"
+    start = np.array([0.3, 0.225, 0.0])
+    for x, y in ((0.05, 0.05), (0.55, 0.05), (0.05, 0.40), (0.55, 0.40)):
+        t = np.linspace(0.0, 2.0, 101)
+        P = start + (t / 2.0)[:, None] * (np.array([x, y, 0.0]) - start)
+        res = solve_ik(r, t, P, task_frame="whiteboard")
+        assert res.position_error.max() < 1e-3  # a corner is near joint limits
+    scene = Scene(r, "whiteboard")
+    scene.data.qpos[scene.qpos_index] = res.trajectory.q[-1]
+    mujoco.mj_kinematics(scene.model, scene.data)
+    pos, _ = r.tcp_path(res.trajectory.q[-1:])
+    assert np.abs(scene.data.site_xpos[scene.tcp_site] - pos[0]).max() < 1e-6
