@@ -70,3 +70,20 @@ def test_weld_grasp_carries_a_box(table):
     np.testing.assert_allclose(rep.boxes["box_1"], [0.15, -0.15, 0.025], atol=1e-3)
     with pytest.raises(SceneError, match="outside the trajectory"):
         check_trajectory(table, res.trajectory, grasps=[GraspEvent(5.0, "box_0", True)])
+
+
+def test_wiped_fraction_of_a_stroke(whiteboard):
+    """Up-and-down strokes 4 cm apart with a 12 x 6 cm eraser wipe the square between them."""
+    from toolbox.robot import wiped_fraction
+
+    r = robot()
+    t = np.linspace(0.0, 4.0, 2001)
+    x = 0.15 + 0.2 * t / 4.0
+    y = 0.2 + 0.12 * np.sin(np.pi * t / 0.8) ** 2 - 0.06  # up and down every 0.8 s
+    P = np.column_stack([x, y + 0.06, np.full_like(t, -0.002)])
+    res = solve_ik(r, t, P, task_frame="whiteboard")
+    rep = check_trajectory(whiteboard, res.trajectory)
+    assert rep.passed, rep.summary()
+    assert wiped_fraction(rep, r, (0.15, 0.18, 0.35, 0.34)) > 0.99  # y swept: [0.17, 0.35]
+    assert wiped_fraction(rep, r, (0.15, 0.18, 0.35, 0.40)) < 0.9  # above the strokes
+    assert wiped_fraction(rep, r, (0.45, 0.0, 0.55, 0.1)) == 0.0  # never went there

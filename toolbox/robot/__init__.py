@@ -26,7 +26,7 @@ from .config import (
     available_robots,
     load_config,
 )
-from .coverage import coverage, coverage_mask
+from .coverage import coverage, coverage_mask, wiped_fraction
 from .exceptions import (
     JointLimitError,
     RobotConfigError,
@@ -71,6 +71,7 @@ __all__ = [
     "solve_ik",
     "targets_in_base",
     "to_ros_dict",
+    "wiped_fraction",
     "write_joint_csv",
     "write_joint_json",
 ]

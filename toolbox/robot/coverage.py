@@ -3,13 +3,18 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..exceptions import InvalidParameterError
 
-__all__ = ["coverage", "coverage_mask"]
+if TYPE_CHECKING:
+    from .check import CheckReport
+    from .model import Robot
+
+__all__ = ["coverage", "coverage_mask", "wiped_fraction"]
 
 
 def coverage_mask(
@@ -86,4 +91,31 @@ def coverage(
         coverage_mask(
             rectangle, positions, angles, footprint, touching=touching, resolution=resolution
         ).mean()
+    )
+
+
+def wiped_fraction(
+    report: CheckReport,
+    robot: Robot,
+    rectangle: Sequence[float],
+    *,
+    task_frame: str = "whiteboard",
+    resolution: float = 0.002,
+) -> float:
+    """Fraction of ``rectangle`` (task-frame x, y [m]) the robot's tool wiped in a MuJoCo check.
+
+    Uses the simulated tool face poses and the ``touching`` flags of ``report`` and the tool's
+    footprint ``size[:2]`` (the eraser's 12 x 6 cm); the footprint's angle is that of the tool's x
+    axis in the surface plane.
+
+    Raises:
+        InvalidParameterError: the robot has no tool (nothing to wipe with).
+    """
+    if robot.tool is None:
+        raise InvalidParameterError("the robot has no tool mounted; load it with Robot.for_task")
+    P, R = robot.to_task_frame(task_frame, report.tool_positions, report.tool_rotations)
+    assert R is not None  # rotations were given
+    angles = np.arctan2(R[:, 1, 0], R[:, 0, 0])
+    return coverage(
+        rectangle, P, angles, robot.tool.size[:2], touching=report.touching, resolution=resolution
     )

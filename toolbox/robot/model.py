@@ -131,6 +131,16 @@ class Robot:
         frame: TaskFrameConfig = self.config.task_frame(name)
         return pose(frame.xyz, frame.rpy)
 
+    def to_task_frame(
+        self, name: str, positions: ArrayLike, rotations: ArrayLike | None = None
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
+        """Base-frame positions (N, 3) [m] and rotations (N, 3, 3) expressed in task frame ``name``."""
+        frame = self.task_frame(name)
+        P = (np.asarray(positions, dtype=float) - frame.translation) @ frame.rotation
+        if rotations is None:
+            return P, None
+        return P, np.einsum("ji,njk->nik", frame.rotation, np.asarray(rotations, dtype=float))
+
     def tool_rotation(self, task_frame: str | None = None) -> NDArray[np.float64]:
         """Default tool orientation (3, 3) in the base frame: the task frame's, or home's TCP."""
         if task_frame is None:
