@@ -1,0 +1,161 @@
+"""Tests of toolbox.analysis.analyze_pattern on seeded synthetic families."""
+
+from __future__ import annotations
+
+import collections
+import warnings
+
+import numpy as np
+import pytest
+
+from toolbox import Demonstration
+from toolbox.analysis import PatternAnalysis, analyze_pattern
+from toolbox.datasets import CASES, lift_signal, pattern_family, rhythmic_signal, still_signal
+from toolbox.exceptions import (
+    InvalidParameterError,
+    NonFiniteError,
+    PatternAmbiguityWarning,
+    ShapeMismatchError,
+)
+
+
+def _quiet(t: np.ndarray, y: np.ndarray, **kwargs: object) -> PatternAnalysis:
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", PatternAmbiguityWarning)
+        return analyze_pattern(t, y, **kwargs)  # type: ignore[arg-type]
+
+
+def test_family_accuracy_30hz() -> None:
+    # 360 raw 30 Hz signals, 60 per case: rhythmic (jitter, ramp-in, harmonics), rhythmic with a
+    # drifting and swaying anchor, reaches, lifts (rise and fall), near-still, coupled reaches
+    signals = pattern_family(360, seed=2024)
+    per_case: dict[str, list[bool]] = collections.defaultdict(list)
+    ambiguous = 0
+    for s in signals:
+        pa = _quiet(s.t, s.y)
+        per_case[s.case].append(pa.pattern == s.pattern)
+        ambiguous += pa.ambiguous
+    assert set(per_case) == set(CASES)
+    correct = sum(sum(v) for v in per_case.values())
+    assert correct / len(signals) >= 0.99, {k: sum(v) for k, v in per_case.items()}
+    for case, hits in per_case.items():
+        assert np.mean(hits) >= 0.95, case
+    assert ambiguous <= 0.05 * len(signals)
+
+
+def test_family_accuracy_resampled_to_1khz() -> None:
+    # the learning preprocessing resamples 30 Hz recordings to 1 kHz by a spline
+    signals = pattern_family(60, seed=77)
+    correct = 0
+    for s in signals:
+        demo = Demonstration(s.t, s.y).resample(1000.0)
+        correct += _quiet(demo.t, demo.Y[:, 0]).pattern == s.pattern
+    assert correct / len(signals) >= 0.99
+
+
+def test_smoothed_input_needs_the_noise() -> None:
+    # after smoothing the noise can no longer be measured; given, the still dimension is discrete
+    for seed in range(10):
+        s = still_signal(duration=6.0, shift=0.003, wobble=0.002, seed=seed)
+        demo = Demonstration(s.t, s.y).smooth(5.0)
+        assert _quiet(demo.t, demo.Y[:, 0], noise=0.001).pattern == "discrete"
+
+
+def test_clean_sine_evidence() -> None:
+    t = np.arange(0.0, 8.0, 1.0 / 30.0)
+    y = 0.2 + 0.05 * np.sin(2 * np.pi * t / 1.25)
+    pa = analyze_pattern(t, y)
+    assert pa.pattern == "rhythmic"
+    assert pa.repeat_ratio >= 0.99
+    assert pa.repeat_test and pa.extremum_test and pa.above_noise_floor
+    assert pa.max_spread < 0.01 and pa.min_spread < 0.01
+    assert len(pa.maxima) in (6, 7) and len(pa.minima) in (6, 7)
+    assert pa.period == pytest.approx(1.25, rel=1e-3)
+    assert pa.value_range == pytest.approx(0.1, rel=0.01)
+    assert not pa.ambiguous
+    assert pa.thresholds == (0.7, 0.25, 0.25)
+
+
+def test_lift_revisits_values_but_is_discrete() -> None:
+    # values are revisited on the way down, but there is one maximum only
+    s = lift_signal(start=0.0, peak=0.15, goal=0.05, seed=1)
+    pa = analyze_pattern(s.t, s.y)
+    assert pa.pattern == "discrete"
+    assert pa.repeat_ratio > 0.3
+    assert not pa.extremum_test
+    assert len(pa.maxima) == 1
+    assert pa.period is None
+
+
+def test_still_dimension_is_below_noise_floor() -> None:
+    s = still_signal(seed=3)
+    pa = analyze_pattern(s.t, s.y)
+    assert pa.pattern == "discrete"
+    assert not pa.above_noise_floor
+    assert pa.noise == pytest.approx(0.001, rel=0.3)
+    assert "noise" in pa.reason
+
+
+def test_thresholds_are_overridable() -> None:
+    s = rhythmic_signal(period=1.0, cycles=5.0, anchor_drift=0.02, amplitude_drift=0.05, seed=4)
+    base = _quiet(s.t, s.y)
+    assert base.pattern == "rhythmic"
+    assert _quiet(s.t, s.y, threshold_1=1.0).pattern == "discrete"  # c/m can never exceed 1
+    tight = base.max_spread * 0.5
+    strict = _quiet(s.t, s.y, threshold_2=tight)
+    assert strict.pattern == "discrete" and strict.thresholds[1] == tight
+    assert _quiet(s.t, s.y, noise_floor=1e6).pattern == "discrete"
+
+
+def test_doubtful_call_warns() -> None:
+    s = rhythmic_signal(period=1.0, cycles=5.0, amplitude_drift=0.08, seed=5)
+    base = _quiet(s.t, s.y)
+    assert base.pattern == "rhythmic" and base.max_spread > 0.0
+    with pytest.warns(PatternAmbiguityWarning, match="maxima spread"):
+        pa = analyze_pattern(s.t, s.y, threshold_2=base.max_spread * 1.05)
+    assert pa.ambiguous and pa.pattern == "rhythmic"
+
+
+def test_clear_call_does_not_warn() -> None:
+    s = rhythmic_signal(period=1.0, cycles=5.0, seed=6)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", PatternAmbiguityWarning)
+        assert analyze_pattern(s.t, s.y).pattern == "rhythmic"
+
+
+def test_same_seed_same_result() -> None:
+    s = lift_signal(seed=7)
+    a = _quiet(s.t, s.y, m=50, seed=3)
+    b = _quiet(s.t, s.y, m=50, seed=3)
+    assert a == b
+
+
+def test_constant_signal_is_discrete() -> None:
+    t = np.arange(0.0, 3.0, 1.0 / 30.0)
+    pa = analyze_pattern(t, np.full(t.size, 0.2))
+    assert pa.pattern == "discrete" and pa.repeat_ratio == 0.0
+
+
+def test_bad_inputs() -> None:
+    t = np.arange(0.0, 3.0, 1.0 / 30.0)
+    y = np.sin(t)
+    with pytest.raises(ShapeMismatchError, match="one dimension"):
+        analyze_pattern(t, np.column_stack([y, y]))
+    bad = y.copy()
+    bad[0] = np.inf
+    with pytest.raises(NonFiniteError):
+        analyze_pattern(t, bad)
+    for kwargs in (
+        {"m": 0},
+        {"threshold_1": 0.0},
+        {"threshold_2": 1.5},
+        {"threshold_3": float("nan")},
+        {"tolerance": 0.9},
+        {"excursion": -1.0},
+        {"prominence": 0.0},
+        {"noise_floor": -1.0},
+        {"smooth_hz": 0.0},
+        {"noise": -0.1},
+    ):
+        with pytest.raises(InvalidParameterError):
+            analyze_pattern(t, y, **kwargs)  # type: ignore[arg-type]

@@ -1,0 +1,400 @@
+r"""Discrete or rhythmic: the pattern analysis of Sec. II-C (Algorithm 1, lines 1-12, 29-37).
+
+The paper's two requirements for a periodic movement are the core of :func:`analyze_pattern`:
+
+1. **Repeat test** (Alg. 1 lines 1-7). Sample ``m`` points; a point counts when its value is
+   reached again away from its own neighbourhood. The signal is rhythmic only if the count ratio
+   :math:`c/m` exceeds ``threshold_1``.
+2. **Extremum analysis** (lines 29-37). The maxima must be alike,
+   :math:`\max(MA) - \min(MA) < threshold_2`, and so must the minima,
+   :math:`\max(MI) - \min(MI) < threshold_3`.
+
+Thresholds are fractions of the signal's range :math:`R` (peak-to-peak of the smoothed signal).
+Raw recordings (30 Hz camera samples with millimetre noise, period jitter, a drifting anchor, a
+ramp-in from rest, near-still dimensions) need the following, documented robustness; each step's
+outcome is part of the returned evidence:
+
+- **Smoothing.** A zero-phase 2nd-order Butterworth low-pass at ``smooth_hz`` (the paper's filter)
+  removes the noise that would add spurious extrema. Dense signals are first block-averaged to
+  at most 120 Hz.
+- **Noise floor.** The noise :math:`\sigma` is estimated from the raw samples (median absolute
+  residual from a local quadratic fit). A dimension whose range is below ``noise_floor``
+  :math:`\cdot\,\sigma` moves mostly by noise: discrete, whatever the two tests say.
+- **"Reached again, away from its neighbourhood."** The value :math:`y_i` is reached at :math:`j`
+  when the signal comes within ``tolerance`` :math:`\cdot R` of it (or crosses it between two
+  samples); :math:`j` is away from :math:`i`'s neighbourhood when the signal has moved at least
+  ``excursion`` :math:`\cdot R` away from :math:`y_i` somewhere between them. Resting, noise and
+  small wobbles therefore never count as repetition, a stroke's return always does.
+- **Extrema** are those of the smoothed signal with a prominence of at least ``prominence``
+  :math:`\cdot R`. A rhythmic signal needs at least three of them (more than one period, the
+  paper's premise), with at least one maximum and one minimum. The first or last extremum is left
+  out of the comparison when its stroke (its distance to the neighbouring extremum) is less than
+  90 % of the median stroke: it belongs to the ramp-in from rest (or a ramp-out).
+- **Drift.** Extrema are compared after removing a straight line fitted through the midpoints of
+  neighbouring maxima and minima (the drifting anchor).
+
+A call is *doubtful* when a deciding quantity lies within 20 % of its threshold (relative to the
+threshold; for the repeat ratio within 0.1); a doubtful call warns with
+:class:`~toolbox.exceptions.PatternAmbiguityWarning` and sets ``ambiguous``. For a rhythmic call
+the period comes from :func:`toolbox.dmp.period.estimate_period`.
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy import signal
+
+from ..demonstration.validation import as_signal, as_time
+from ..dmp.period import NoPeriodError, estimate_period
+from ..exceptions import InvalidParameterError, PatternAmbiguityWarning, ShapeMismatchError
+
+__all__ = ["PatternAnalysis", "analyze_pattern"]
+
+#: Fewest samples accepted.
+MIN_SAMPLES = 12
+#: Dense uniform signals are block-averaged down to at most this rate first [Hz].
+MAX_RATE_HZ = 120.0
+#: The noise is measured on the signal subsampled to at most this rate [Hz] (camera rates).
+NOISE_RATE_HZ = 30.0
+#: An edge extremum whose stroke is below this fraction of the median stroke is a ramp stroke.
+RAMP_STROKE = 0.9
+#: Relative margin to a threshold below which a call is doubtful.
+DOUBT = 0.2
+#: Margin of the repeat ratio to ``threshold_1`` below which a call is doubtful.
+DOUBT_RATIO = 0.1
+
+
+@dataclass(frozen=True)
+class PatternAnalysis:
+    """The decision of :func:`analyze_pattern` and its evidence.
+
+    Attributes:
+        pattern: "discrete" or "rhythmic".
+        repeat_ratio: c/m of the repeat test, in [0, 1].
+        maxima: values of the prominent maxima of the smoothed signal [units of y].
+        minima: values of the prominent minima [units of y].
+        maxima_t: their times [s].
+        minima_t: their times [s].
+        period: the estimated period for a rhythmic call [s]; None for discrete (or if no
+            period could be estimated, which also warns).
+        repeat_test: c/m > threshold_1.
+        extremum_test: the extremum analysis passed (enough extrema, maxima and minima alike).
+        max_spread: spread of the compared maxima after drift removal, as a fraction of range.
+        min_spread: the same for the minima.
+        value_range: peak-to-peak of the smoothed signal R [units of y].
+        noise: estimated noise standard deviation of the raw samples [units of y].
+        above_noise_floor: R >= noise_floor * noise.
+        ambiguous: the call was close to a threshold (a PatternAmbiguityWarning was issued).
+        reason: one line saying why the call was made.
+        thresholds: (threshold_1, threshold_2, threshold_3) used.
+    """
+
+    pattern: str
+    repeat_ratio: float
+    maxima: tuple[float, ...]
+    minima: tuple[float, ...]
+    maxima_t: tuple[float, ...]
+    minima_t: tuple[float, ...]
+    period: float | None
+    repeat_test: bool
+    extremum_test: bool
+    max_spread: float
+    min_spread: float
+    value_range: float
+    noise: float
+    above_noise_floor: bool
+    ambiguous: bool
+    reason: str
+    thresholds: tuple[float, float, float]
+
+
+def _check_fraction(value: float, name: str, *, low: float = 0.0, high: float = 1.0) -> float:
+    if not isinstance(value, int | float | np.floating) or not np.isfinite(value):
+        raise InvalidParameterError(f"{name} must be a finite number, got {value!r}")
+    if not low < float(value) <= high:
+        raise InvalidParameterError(f"{name} must be in ({low:g}, {high:g}], got {value!r}")
+    return float(value)
+
+
+def _uniform(
+    t: NDArray[np.float64], y: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The signal on a uniform grid of its median step (unchanged if already uniform)."""
+    steps = np.diff(t)
+    dt = float(np.median(steps))
+    if np.max(np.abs(steps - dt)) > 1e-3 * dt:
+        n = int(np.floor((t[-1] - t[0]) / dt)) + 1
+        tu = t[0] + dt * np.arange(n)
+        t, y = tu, np.interp(tu, t, y)
+    return t, y
+
+
+def _block_mean(
+    t: NDArray[np.float64], y: NDArray[np.float64], rate_hz: float
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Block means of a uniform signal down to at most ``rate_hz``."""
+    q = int(np.floor(1.0 / (rate_hz * float(t[1] - t[0]))))
+    if q < 2 or t.size // q < MIN_SAMPLES:
+        return t, y
+    n = (t.size // q) * q
+    return t[:n].reshape(-1, q).mean(axis=1), y[:n].reshape(-1, q).mean(axis=1)
+
+
+def _noise_sigma(y: NDArray[np.float64], dt: float) -> float:
+    """Noise standard deviation of a uniform signal.
+
+    The signal is first subsampled (every k-th sample) to at most :data:`NOISE_RATE_HZ`: a camera
+    recording resampled to 1 kHz by a spline has its noise correlated over the original steps, and
+    the original rate is the one where the noise is white. Then the median absolute residual from
+    a local quadratic fit over ~0.2 s (at least 5 samples), scaled to a Gaussian sigma.
+    """
+    k = max(int(np.floor(1.0 / (NOISE_RATE_HZ * dt))), 1)
+    y, dt = y[::k], dt * k
+    w = max(5, round(0.2 / dt) | 1)
+    if y.size <= w:
+        return 0.0
+    resid = y - signal.savgol_filter(y, w, 2, mode="interp")
+    centre = float(signal.savgol_coeffs(w, 2)[w // 2])
+    mad = float(np.median(np.abs(resid - np.median(resid))))
+    return 1.4826 * mad / float(np.sqrt(max(1.0 - centre, 1e-6)))
+
+
+def _smooth(y: NDArray[np.float64], dt: float, cutoff_hz: float) -> NDArray[np.float64]:
+    nyquist = 0.5 / dt
+    if cutoff_hz >= 0.9 * nyquist or y.size < 15:
+        return y.copy()
+    sos = signal.butter(2, cutoff_hz / nyquist, output="sos")
+    return np.asarray(signal.sosfiltfilt(sos, y), dtype=float)
+
+
+def _repeat_ratio(
+    y: NDArray[np.float64], picks: NDArray[np.intp], tol: float, away: float
+) -> float:
+    """Fraction of the picked samples whose value is reached again after an excursion."""
+    count = 0
+    for i in picks:
+        d = y - y[i]
+        ad = np.abs(d)
+        reached = ad <= tol
+        reached[:-1] |= d[:-1] * d[1:] < 0.0  # crossed between j and j+1
+        fwd = np.maximum.accumulate(ad[i:])
+        if np.any(reached[i:] & (fwd >= away)):
+            count += 1
+            continue
+        bwd = np.maximum.accumulate(ad[i::-1])
+        if np.any(reached[i::-1] & (bwd >= away)):
+            count += 1
+    return count / max(picks.size, 1)
+
+
+def _extrema(
+    y: NDArray[np.float64], prominence: float
+) -> tuple[NDArray[np.intp], NDArray[np.bool_]]:
+    """Indices of the prominent extrema in time order, and which of them are maxima."""
+    hi, _ = signal.find_peaks(y, prominence=prominence)
+    lo, _ = signal.find_peaks(-y, prominence=prominence)
+    idx = np.concatenate([hi, lo])
+    is_max = np.concatenate([np.ones(hi.size, bool), np.zeros(lo.size, bool)])
+    order = np.argsort(idx)
+    return idx[order], is_max[order]
+
+
+def _compared(
+    t: NDArray[np.float64], y: NDArray[np.float64], idx: NDArray[np.intp]
+) -> tuple[NDArray[np.bool_], NDArray[np.float64]]:
+    """Which extrema are compared (edge ramp strokes left out), and their drift-free values."""
+    keep = np.ones(idx.size, bool)
+    values = y[idx]
+    if idx.size >= 3:
+        strokes = np.abs(np.diff(values))
+        median = float(np.median(strokes))
+        if strokes[0] < RAMP_STROKE * median:
+            keep[0] = False
+        if strokes[-1] < RAMP_STROKE * median:
+            keep[-1] = False
+    mids_t = 0.5 * (t[idx[1:]] + t[idx[:-1]])
+    mids_v = 0.5 * (values[1:] + values[:-1])
+    if mids_t.size >= 2:
+        slope, intercept = np.polyfit(mids_t, mids_v, 1)
+        values = values - (slope * t[idx] + intercept)
+    return keep, values
+
+
+def analyze_pattern(
+    t: ArrayLike,
+    y: ArrayLike,
+    *,
+    m: int = 200,
+    threshold_1: float = 0.7,
+    threshold_2: float = 0.25,
+    threshold_3: float = 0.25,
+    tolerance: float = 0.02,
+    excursion: float = 0.25,
+    prominence: float = 0.25,
+    noise_floor: float = 12.0,
+    smooth_hz: float = 4.0,
+    noise: float | None = None,
+    seed: int = 0,
+) -> PatternAnalysis:
+    """Decide whether one dimension of a demonstration is discrete or rhythmic.
+
+    See the module docstring for the method; thresholds are fractions of the smoothed signal's
+    range R. Analyse the raw recording (before smoothing; resampling is fine) so that the noise
+    floor can be measured, or pass ``noise``.
+
+    Args:
+        t: time stamps, shape (T,), strictly increasing [s].
+        y: values, shape (T,) or (T, 1) [m or rad].
+        m: number of sampled points of the repeat test (at most T are used).
+        threshold_1: the repeat ratio c/m must exceed this for a rhythmic call, in (0, 1].
+        threshold_2: largest spread of the maxima, fraction of R, in (0, 1].
+        threshold_3: largest spread of the minima, fraction of R, in (0, 1].
+        tolerance: a value is reached within this fraction of R (at least 2 noise sigma), (0, 0.5].
+        excursion: the signal must move this fraction of R away before a return counts, (0, 1].
+        prominence: least prominence of a counted extremum, fraction of R, in (0, 1].
+        noise_floor: a range below this many noise sigmas is "mostly noise": discrete, >= 0.
+        smooth_hz: cut-off of the zero-phase Butterworth smoothing [Hz], > 0.
+        noise: the noise standard deviation of the recording [units of y], if known (>= 0);
+            by default it is estimated from ``y``, which needs ``y`` unsmoothed.
+        seed: seed of the random choice of the m points.
+
+    Returns:
+        A :class:`PatternAnalysis` with the call and its evidence.
+
+    Raises:
+        DemonstrationError: (a subclass) bad ``t`` or ``y``: non-finite, fewer than 12 samples,
+            time not increasing, shapes that disagree or more than one dimension.
+        InvalidParameterError: a parameter out of its range.
+
+    Warns:
+        PatternAmbiguityWarning: the call was close to a threshold, or a rhythmic call found no
+            period.
+    """
+    if not isinstance(m, int | np.integer) or m < 1:
+        raise InvalidParameterError(f"m must be a positive integer, got {m!r}")
+    th1 = _check_fraction(threshold_1, "threshold_1")
+    th2 = _check_fraction(threshold_2, "threshold_2")
+    th3 = _check_fraction(threshold_3, "threshold_3")
+    tol_f = _check_fraction(tolerance, "tolerance", high=0.5)
+    exc_f = _check_fraction(excursion, "excursion")
+    prom_f = _check_fraction(prominence, "prominence")
+    floor = _check_fraction(noise_floor, "noise_floor", low=-1e-300, high=np.inf)
+    cutoff = _check_fraction(smooth_hz, "smooth_hz", high=np.inf)
+    t_in = as_time(t, min_samples=MIN_SAMPLES)
+    y_in = as_signal(y, t_in.size, what="y")
+    if y_in.shape[1] != 1:
+        raise ShapeMismatchError(
+            f"analyze_pattern takes one dimension, shape (T,) or (T, 1); got y of shape "
+            f"{y_in.shape}: analyse each column on its own"
+        )
+    tu, yu = _uniform(t_in, y_in[:, 0])
+    if noise is None:
+        sigma = _noise_sigma(yu, float(tu[1] - tu[0]))
+    else:
+        sigma = _check_fraction(noise, "noise", low=-1e-300, high=np.inf)
+    tu, yu = _block_mean(tu, yu, MAX_RATE_HZ)
+    dt = float(tu[1] - tu[0])
+    ys = _smooth(yu, dt, cutoff)
+    value_range = float(np.ptp(ys))
+    above = value_range > 0.0 and value_range >= floor * sigma
+
+    # 1. repeat test (Alg. 1 lines 1-7)
+    rng = np.random.default_rng(seed)
+    picks = np.sort(rng.choice(ys.size, size=min(int(m), ys.size), replace=False))
+    tol = max(tol_f * value_range, 2.0 * sigma)
+    ratio = _repeat_ratio(ys, picks, tol, exc_f * value_range) if value_range > 0 else 0.0
+    repeat_ok = ratio > th1
+
+    # 2. extremum analysis (lines 29-37)
+    idx, is_max = (
+        _extrema(ys, prom_f * value_range)
+        if value_range > 0
+        else (
+            np.zeros(0, np.intp),
+            np.zeros(0, bool),
+        )
+    )
+    max_spread = min_spread = float("inf")
+    extremum_ok = False
+    if idx.size >= 3:
+        keep, values = _compared(tu, ys, idx)
+        ma, mi = values[keep & is_max], values[keep & ~is_max]
+        if ma.size >= 1 and mi.size >= 1:
+            max_spread = float(np.ptp(ma)) / value_range
+            min_spread = float(np.ptp(mi)) / value_range
+            extremum_ok = max_spread < th2 and min_spread < th3
+
+    rhythmic = above and repeat_ok and extremum_ok
+    if not above:
+        reason = (
+            f"range {value_range:.3g} is below the noise floor {floor:g} x sigma "
+            f"({sigma:.2g}): the motion is mostly noise"
+        )
+    elif not repeat_ok:
+        reason = f"repeat ratio {ratio:.2f} <= threshold_1 {th1:g}: values are not revisited"
+    elif idx.size < 3:
+        reason = f"{idx.size} prominent extrema: fewer than the 3 of more than one period"
+    elif not extremum_ok:
+        reason = (
+            f"extrema not alike: maxima spread {max_spread:.2f}, minima spread {min_spread:.2f} "
+            f"(thresholds {th2:g}, {th3:g} of the range)"
+        )
+    else:
+        reason = (
+            f"repeat ratio {ratio:.2f} > {th1:g}; maxima spread {max_spread:.2f} < {th2:g}, "
+            f"minima spread {min_spread:.2f} < {th3:g}"
+        )
+
+    # doubtful calls: a deciding quantity close to its threshold
+    # (only where flipping that one test would flip the call)
+    doubts = []
+    if above and extremum_ok and abs(ratio - th1) < DOUBT_RATIO:
+        doubts.append(f"repeat ratio {ratio:.2f} is close to threshold_1 {th1:g}")
+    if above and repeat_ok:
+        spreads = (
+            ("maxima", max_spread, th2, min_spread < th3),
+            ("minima", min_spread, th3, max_spread < th2),
+        )
+        for name, spread, th, other_ok in spreads:
+            if other_ok and np.isfinite(spread) and abs(spread - th) < DOUBT * th:
+                doubts.append(f"{name} spread {spread:.2f} is close to its threshold {th:g}")
+    near_floor = abs(value_range - floor * sigma) < DOUBT * floor * sigma
+    if repeat_ok and extremum_ok and sigma > 0 and near_floor:
+        doubts.append(f"range {value_range:.3g} is close to the noise floor {floor * sigma:.3g}")
+
+    period: float | None = None
+    if rhythmic:
+        try:
+            period = estimate_period(t_in, y_in[:, 0]).period
+        except NoPeriodError as exc:
+            doubts.append(f"rhythmic, but no period could be estimated: {exc}")
+    pattern = "rhythmic" if rhythmic else "discrete"
+    if doubts:
+        warnings.warn(
+            f"doubtful {pattern} call: " + "; ".join(doubts), PatternAmbiguityWarning, stacklevel=2
+        )
+    maxima = idx[is_max]
+    minima = idx[~is_max]
+    return PatternAnalysis(
+        pattern=pattern,
+        repeat_ratio=float(ratio),
+        maxima=tuple(float(v) for v in ys[maxima]),
+        minima=tuple(float(v) for v in ys[minima]),
+        maxima_t=tuple(float(v) for v in tu[maxima]),
+        minima_t=tuple(float(v) for v in tu[minima]),
+        period=period,
+        repeat_test=bool(repeat_ok),
+        extremum_test=bool(extremum_ok),
+        max_spread=max_spread,
+        min_spread=min_spread,
+        value_range=value_range,
+        noise=float(sigma),
+        above_noise_floor=bool(above),
+        ambiguous=bool(doubts),
+        reason=reason,
+        thresholds=(th1, th2, th3),
+    )
