@@ -134,7 +134,7 @@ class Robot:
     def to_task_frame(
         self, name: str, positions: ArrayLike, rotations: ArrayLike | None = None
     ) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
-        """Base-frame positions (N, 3) [m] and rotations (N, 3, 3) expressed in task frame ``name``."""
+        """Base-frame positions (N, 3) [m] and rotations (N, 3, 3) in the task frame ``name``."""
         frame = self.task_frame(name)
         P = (np.asarray(positions, dtype=float) - frame.translation) @ frame.rotation
         if rotations is None:
