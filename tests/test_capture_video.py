@@ -16,6 +16,7 @@ from toolbox.capture import (
     TagNotFoundError,
     VideoReadError,
     capture_video,
+    open_frames,
     tag_pose_candidates,
 )
 from toolbox.capture.pose import rotation_angle
@@ -163,13 +164,9 @@ def test_flipped_pose_frames_are_resolved(tmp_path, tag0):
     video = make_video(tmp_path / "flip.avi", [[(tag0, R[k], P[k])] for k in range(n)])
     detector = TagDetector()
     raw = []
-    for k, frame in enumerate(
-        render_frames(
-            CAM, [[(tag0, R[k], P[k])] for k in range(n)], blur_sigma=0.5, noise_sigma=2.0, seed=1
-        )
-    ):
-        cands = tag_pose_candidates(detector.detect(frame)[0], CAM, SIZE)
-        raw.append(rotation_angle(cands.rotations[0], R[k]))
+    for frame in open_frames(video):
+        cands = tag_pose_candidates(detector.detect(frame.image)[0], CAM, SIZE)
+        raw.append(rotation_angle(cands.rotations[0], R[frame.number]))
     assert np.degrees(max(raw)) > 15  # the solver's first choice is flipped somewhere
     res = capture_video(video, CAM, tag_size=SIZE, orientation=True)
     assert res.flips_resolved
@@ -262,6 +259,8 @@ def test_bad_parameters(path_video):
         ({"tag_size": SIZE, "max_gap_s": -1.0}, "max_gap_s"),
         ({"tag_size": SIZE, "long_gaps": "skip"}, "long_gaps"),
         ({"tag_size": SIZE, "reference_origin": (0, 0)}, "reference_origin"),
+        ({"tag_size": SIZE, "reference_origin": (0.1, 0, 0)}, "need a reference_tag_id"),
+        ({"tag_size": SIZE, "max_gap_s": "long"}, "max_gap_s"),
         ({"tag_size": SIZE, "refinement": "magic"}, "refinement"),
     ]:
         with pytest.raises(CaptureParameterError, match=match):
@@ -280,3 +279,24 @@ def test_progress_and_fps_override(path_video):
     )
     assert calls[-1] == (N, N) and len(calls) == N
     np.testing.assert_allclose(res.demonstration.t, np.arange(N) / 60.0)
+
+
+def test_lens_distortion_is_corrected(tmp_path, tag0):
+    # render through an ideal pinhole, then warp the frames as a barrel-distorting lens would
+    n = 20
+    bent = CameraModel(600.0, 600.0, 320.0, 240.0, dist=(-0.25, 0.08, 0.0, 0.0, 0.0))
+    grid = np.stack(np.meshgrid(np.arange(640.0), np.arange(480.0)), -1).reshape(-1, 1, 2)
+    ideal = cv2.undistortPoints(grid, bent.matrix, bent.dist_coeffs, P=bent.matrix)
+    map_xy = ideal.reshape(480, 640, 2).astype(np.float32)
+    P, R = tool_path(n), tool_rotations(n)
+    P[:, 0] += 0.12  # off centre, where the distortion is strong
+    frames = render_frames(CAM, [[(tag0, R[k], P[k])] for k in range(n)], noise_sigma=2.0)
+    warped = (cv2.remap(f, map_xy[..., 0], map_xy[..., 1], cv2.INTER_LINEAR) for f in frames)
+    video = tmp_path / "bent.avi"
+    write_video(video, warped, FPS)
+    with_dist = capture_video(video, bent, tag_size=SIZE)
+    without = capture_video(video, CameraModel(600.0, 600.0, 320.0, 240.0), tag_size=SIZE)
+    err = with_dist.demonstration.Y - P
+    # curved edges cost some depth accuracy (measured 0.5 mm lateral, 2.9 mm in depth, RMS)
+    assert np.sqrt(np.mean(err[:, :2] ** 2)) < 1e-3 and rms(err) < 4e-3
+    assert rms(without.demonstration.Y - P) > 3 * rms(err)  # measured 23 mm

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -14,8 +13,9 @@ from numpy.typing import ArrayLike, NDArray
 from ..demonstration import Demonstration
 from .camera import CameraModel, load_camera
 from .detection import Refinement, TagDetector
-from .exceptions import CameraFileError, CaptureParameterError, GapTooLongError, TagNotFoundError
+from .exceptions import CameraFileError, GapTooLongError, TagNotFoundError
 from .gaps import Gap, fill_gaps, find_gaps, segments
+from .options import DEFAULT_MAX_GAP_S, CaptureOptions
 from .pose import PoseCandidates, quaternions_wxyz, resolve_flips, tag_pose_candidates
 from .reference import ReferencePose, average_pose, to_task_frame
 from .source import open_frames
@@ -28,8 +28,6 @@ __all__ = [
     "capture_video",
 ]
 
-#: Longest gap filled by default [s] (6 frames at 30 Hz).
-DEFAULT_MAX_GAP_S = 0.2
 POSITION_NAMES = ("x", "y", "z")
 QUATERNION_NAMES = ("qw", "qx", "qy", "qz")
 
@@ -87,22 +85,6 @@ class CaptureResult:
         return text
 
 
-def _check_size(value: float, what: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
-        raise CaptureParameterError(f"{what} must be a number of metres, got {value!r}")
-    if not 0 < value <= 10:
-        raise CaptureParameterError(
-            f"{what} must be in (0, 10] m (the black square edge), got {value}"
-        )
-    return float(value)
-
-
-def _check_id(value: int, what: str) -> int:
-    if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < 0:
-        raise CaptureParameterError(f"{what} must be a non-negative integer, got {value!r}")
-    return int(value)
-
-
 def capture_video(
     video: str | os.PathLike[str],
     camera: CameraModel | str | os.PathLike[str],
@@ -149,25 +131,17 @@ def capture_video(
         TagNotFoundError: the tool (or reference) tag is in no frame, or in fewer than 2.
         GapTooLongError: a gap longer than ``max_gap_s`` with ``long_gaps="fail"``.
     """
-    size = _check_size(tag_size, "tag_size")
-    tool_id = _check_id(tag_id, "tag_id")
-    ref_id = None if reference_tag_id is None else _check_id(reference_tag_id, "reference_tag_id")
-    ref_size = (
-        size
-        if reference_tag_size is None
-        else _check_size(reference_tag_size, "reference_tag_size")
+    opts = CaptureOptions(
+        tag_size=tag_size,
+        tag_id=tag_id,
+        reference_tag_id=reference_tag_id,
+        reference_tag_size=reference_tag_size,
+        reference_origin=reference_origin,  # type: ignore[arg-type]
+        max_gap_s=max_gap_s,
+        long_gaps=long_gaps,
+        orientation=bool(orientation),
     )
-    if ref_id is not None and ref_id == tool_id:
-        raise CaptureParameterError(f"the reference tag id must differ from the tool's ({tool_id})")
-    origin = np.asarray(reference_origin, dtype=float)
-    if origin.shape != (3,) or not np.all(np.isfinite(origin)):
-        raise CaptureParameterError(
-            f"reference_origin must be 3 finite numbers [m], got {reference_origin!r}"
-        )
-    if not math.isfinite(max_gap_s) or max_gap_s < 0:
-        raise CaptureParameterError(f"max_gap_s must be a non-negative time [s], got {max_gap_s!r}")
-    if long_gaps not in ("fail", "split"):
-        raise CaptureParameterError(f"long_gaps must be 'fail' or 'split', got {long_gaps!r}")
+    tool_id, ref_id = opts.tag_id, opts.reference_tag_id
     cam = camera if isinstance(camera, CameraModel) else load_camera(camera)
     detector = TagDetector(family=family, refinement=refinement)
     source = open_frames(video, fps=fps)
@@ -182,19 +156,20 @@ def capture_video(
         tags = detector.detect(frame.image)
         seen_ids.update(tags)
         times.append(frame.time)
-        tool.append(None if tool_id not in tags else tag_pose_candidates(tags[tool_id], cam, size))
+        tool.append(
+            None if tool_id not in tags else tag_pose_candidates(tags[tool_id], cam, opts.tag_size)
+        )
         if ref_id is not None:
             ref.append(
-                None if ref_id not in tags else tag_pose_candidates(tags[ref_id], cam, ref_size)
+                None
+                if ref_id not in tags
+                else tag_pose_candidates(
+                    tags[ref_id], cam, opts.reference_tag_size or opts.tag_size
+                )
             )
         if progress is not None:
             progress(frame.number + 1, max(source.n_frames, frame.number + 1))
-    t_all = np.asarray(times)
-    return _assemble(
-        t_all, tool, ref if ref_id is not None else None, seen_ids,
-        tool_id=tool_id, ref_id=ref_id, origin=origin, max_gap_s=float(max_gap_s),
-        long_gaps=long_gaps, orientation=orientation,
-    )  # fmt: skip
+    return _assemble(np.asarray(times), tool, ref if ref_id is not None else None, seen_ids, opts)
 
 
 def _check_image_size(cam: CameraModel, shape: Sequence[int]) -> None:
@@ -231,14 +206,9 @@ def _assemble(
     tool: list[PoseCandidates | None],
     ref: list[PoseCandidates | None] | None,
     seen_ids: set[int],
-    *,
-    tool_id: int,
-    ref_id: int | None,
-    origin: NDArray[np.float64],
-    max_gap_s: float,
-    long_gaps: Literal["fail", "split"],
-    orientation: bool,
+    opts: CaptureOptions,
 ) -> CaptureResult:
+    tool_id, ref_id, max_gap_s = opts.tag_id, opts.reference_tag_id, opts.max_gap_s
     n = len(tool)
     detected = np.array([c is not None for c in tool], dtype=bool)
     if detected.sum() < 2:
@@ -262,17 +232,17 @@ def _assemble(
             )
         _, R_ref, p_ref, _ = _chosen(ref)
         reference = average_pose(R_ref[ref_seen], p_ref[ref_seen])
-        R[detected], p[detected] = to_task_frame(reference, R[detected], p[detected], origin)
+        R[detected], p[detected] = to_task_frame(reference, R[detected], p[detected], opts.origin)
     values = p
     names: tuple[str, ...] = POSITION_NAMES
-    if orientation:
+    if opts.orientation:
         q = np.full((n, 4), np.nan)
         q[detected] = quaternions_wxyz(R[detected])
         values = np.hstack([p, q])
         names = POSITION_NAMES + QUATERNION_NAMES
     gaps = find_gaps(t_all, detected)
     too_long = [g for g in gaps if g.duration > max_gap_s + 1e-9]
-    if too_long and long_gaps == "fail":
+    if too_long and opts.long_gaps == "fail":
         listed = ", ".join(
             f"frames {g.start}-{g.stop - 1} ({g.duration:.3g} s)" for g in too_long[:5]
         )
@@ -288,7 +258,7 @@ def _assemble(
         if detected[a:b].sum() < 2:
             continue
         seg = fill_gaps(t_all[a:b], values[a:b], detected[a:b])
-        if orientation:
+        if opts.orientation:
             seg[:, 3:] /= np.linalg.norm(seg[:, 3:], axis=1, keepdims=True)
         parts.append(Demonstration(t_all[a:b] - t0, seg, names))
     if not parts:
