@@ -68,6 +68,11 @@ def test_weld_grasp_carries_a_box(table):
     rep = check_trajectory(table, res.trajectory, grasps=[GraspEvent(0.2, "box_0", True)])
     assert rep.boxes["box_0"][2] == pytest.approx(0.025 + 0.10, abs=0.005)
     np.testing.assert_allclose(rep.boxes["box_1"], [0.15, -0.15, 0.025], atol=1e-3)
+    # a placed box keeps its place through the reset of the next check
+    table.place_box("box_3", [0.1, 0.0, 0.025])
+    rep = check_trajectory(table, res.trajectory)
+    np.testing.assert_allclose(rep.boxes["box_3"], [0.1, 0.0, 0.025], atol=1e-3)
+    np.testing.assert_allclose(rep.boxes["box_0"], [-0.15, -0.15, 0.025], atol=1e-3)  # not grasped
     with pytest.raises(SceneError, match="outside the trajectory"):
         check_trajectory(table, res.trajectory, grasps=[GraspEvent(5.0, "box_0", True)])
 

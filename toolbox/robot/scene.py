@@ -144,6 +144,7 @@ class Scene:
             for b in range(m.nbody)
             if m.body_jntnum[b] == 1 and m.jnt_type[m.body_jntadr[b]] == mujoco.mjtJoint.mjJNT_FREE
         )
+        self._box_start: dict[str, NDArray[np.float64]] = {}
         self.reset()
 
     # --- building ---------------------------------------------------------------------------
@@ -240,6 +241,8 @@ class Scene:
         for act, value in self.locked_actuators.items():
             self.data.ctrl[act] = value
             self.data.qpos[jnt_qpos[self.model.actuator(act).name]] = value
+        for box, world in self._box_start.items():
+            self._put_box(box, world)
         mujoco.mj_forward(self.model, self.data)
 
     def _box(self, box: str) -> int:
@@ -250,16 +253,27 @@ class Scene:
         return int(self.model.body(self.prefix + box).id)
 
     def place_box(self, box: str, xyz: ArrayLike) -> None:
-        """Put a box's centre at ``xyz`` (3,) in the scene's task frame [m], at rest, upright."""
-        bid = self._box(box)
+        """Put a box's centre at ``xyz`` (3,) in the scene's task frame [m], at rest, upright.
+
+        The placement is kept: every :meth:`reset` (and so every check) starts from it.
+        """
+        self._box(box)
         p = np.asarray(xyz, dtype=float).reshape(3)
+        if not np.all(np.isfinite(p)):
+            raise SceneError(f"box position must be 3 finite numbers [m], got {xyz!r}")
         frame = self.robot.task_frame(self.scene.task_frame) if self.scene else None
         world = p if frame is None else frame.rotation @ p + frame.translation
-        adr = self.model.jnt_qposadr[self.model.body_jntadr[bid]]
+        self._box_start[box] = world
+        self._put_box(box, world)
+        mujoco.mj_forward(self.model, self.data)
+
+    def _put_box(self, box: str, world: NDArray[np.float64]) -> None:
+        bid = self._box(box)
+        jnt = self.model.body_jntadr[bid]
+        adr, dof = self.model.jnt_qposadr[jnt], self.model.jnt_dofadr[jnt]
         self.data.qpos[adr : adr + 3] = world
         self.data.qpos[adr + 3 : adr + 7] = [1, 0, 0, 0]
-        self.data.qvel[self.model.jnt_dofadr[self.model.body_jntadr[bid]] :][:6] = 0
-        mujoco.mj_forward(self.model, self.data)
+        self.data.qvel[dof : dof + 6] = 0
 
     def box_position(self, box: str) -> NDArray[np.float64]:
         """A box's centre in the scene's task frame (3,) [m]."""
