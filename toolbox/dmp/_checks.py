@@ -30,7 +30,7 @@ __all__ = [
 #: Fewest samples a DMP can be fitted to (second-order derivatives at both ends need 3, and a
 #: forcing term needs a few more to be determined at all).
 MIN_SAMPLES = 5
-#: A signal whose peak-to-peak is below this (relative to max(1, |y|)) is constant.
+#: A signal whose peak-to-peak is below this (relative to ``max(1, |y|)``) is constant.
 CONSTANT_RTOL = 1e-12
 
 

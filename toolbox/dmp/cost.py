@@ -44,7 +44,7 @@ class EpsilonGradient(NamedTuple):
     """epsilon and its derivatives at the model's parameters (weights held fixed).
 
     Attributes:
-        value: epsilon (with the smooth |.| if one was asked for).
+        value: epsilon (with the smooth ``|.|`` if one was asked for).
         d_alpha_z: d epsilon / d alpha_z.
         d_weights: d epsilon / d w, shape (nfs,).
     """
@@ -66,7 +66,7 @@ def check_k(k: Any) -> tuple[float, float, float]:
 
 
 def check_smooth(smooth: Any) -> float | None:
-    """None (exact |.|) or a finite delta > 0."""
+    """None (exact ``|.|``) or a finite delta > 0."""
     if smooth is None:
         return None
     value = float(smooth)
@@ -132,7 +132,7 @@ def epsilon_gradient(
         t: the grid, shape (T,) [s].
         y: the demonstration on that grid, shape (T,).
         k: (k1, k2, k3) of Eq. 9.
-        smooth: None for the exact |.|, or delta > 0 for sqrt(x^2 + delta^2) - delta.
+        smooth: None for the exact ``|.|``, or delta > 0 for ``sqrt(x^2 + delta^2) - delta``.
 
     Returns:
         :class:`EpsilonGradient`.

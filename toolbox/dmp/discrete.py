@@ -14,7 +14,7 @@ from .regression import RIDGE
 
 __all__ = ["GOAL_TOLERANCE", "DiscreteDMP"]
 
-#: Below this fraction of the demonstrated range, |g - y0| is "no displacement" (range scaling).
+#: Below this fraction of the demonstrated range, ``|g - y0|`` is no displacement (range scaling).
 GOAL_TOLERANCE = 0.1
 
 
@@ -50,8 +50,12 @@ class DiscreteDMP(Primitive):
 
     Attributes:
         weights_: learned weights, shape (nfs,).
-        start_, goal_: y0 and g of the demonstration. duration_: its duration [s].
-        scaling_: ``"goal"`` or ``"range"``; scale_: S as fitted; range_: peak-to-peak.
+        start_: y0 of the demonstration.
+        goal_: g of the demonstration.
+        duration_: its duration [s].
+        scaling_: ``"goal"`` or ``"range"``.
+        scale_: S as fitted.
+        range_: the demonstration's peak-to-peak.
     """
 
     pattern = "discrete"

@@ -48,7 +48,7 @@ __all__ = [
     "step_maps",
 ]
 
-#: |z| below which phi_j(z) are summed as power series (closed forms lose digits near 0).
+#: ``|z|`` below which phi_j(z) are summed as power series (closed forms lose digits near 0).
 SERIES_BELOW = 0.5
 _SERIES_TERMS = 18
 #: Largest integration step chosen by :func:`default_substeps` [s].

@@ -182,7 +182,7 @@ class FitObjective:
         Args:
             alpha_z: spring gain > 0.
             nfs: number of basis functions >= 2.
-            smooth: None for the exact |.|, or delta > 0 (see :mod:`toolbox.dmp.cost`).
+            smooth: None for the exact ``|.|``, or delta > 0 (see :mod:`toolbox.dmp.cost`).
         """
         a, n = check_alpha_z(alpha_z), check_nfs(nfs)
         value, grad = self._graph(a, n, check_smooth(smooth))(a)

@@ -54,8 +54,12 @@ class RhythmicDMP(Primitive):
         substeps: integration substeps per sample interval (None: steps of at most 2 ms).
 
     Attributes:
-        weights_: shape (nfs,). period_ [s], anchor_ (g), amplitude_ (r): of the demonstration.
-        start_: y0; duration_: the demonstration's duration [s].
+        weights_: learned weights, shape (nfs,).
+        period_: the demonstration's period [s].
+        anchor_: its anchor g.
+        amplitude_: its amplitude r.
+        start_: its start y0.
+        duration_: its duration [s].
     """
 
     pattern = "rhythmic"
