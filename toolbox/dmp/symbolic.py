@@ -32,7 +32,7 @@ __all__ = [
 
 
 def abs_value(x: Any, smooth: float | None) -> Any:
-    r"""The absolute value :math:`|x|`, or :math:`\sqrt{x^2 + \delta^2} - \delta` if smooth = delta."""
+    r"""The absolute value :math:`|x|`, or :math:`\sqrt{x^2 + \delta^2} - \delta` (smooth=delta)."""
     return ca.fabs(x) if smooth is None else ca.sqrt(x**2 + smooth**2) - smooth
 
 
