@@ -110,15 +110,23 @@ def _learn_one(job: _Job, progress: Callable[[], None] | None = None) -> Dimensi
 
 #: in a worker process: the queue its progress ticks go to (set by :func:`_worker_init`)
 _QUEUE: Any = None
+#: in a worker process: the BLAS thread limit, kept alive for the worker's lifetime
+_LIMITS: Any = None
 
 
 def _worker_init(queue: Any = None) -> None:
-    """One torch thread per worker process (the dimensions already use the cores)."""
-    import torch
+    """One thread per worker process for torch and BLAS: the dimensions already use the cores.
 
-    global _QUEUE
+    OpenBLAS threads spin while they wait, so two workers with two BLAS threads each on two
+    cores slow each other down several times over.
+    """
+    import torch
+    from threadpoolctl import threadpool_limits  # a dependency of botorch
+
+    global _QUEUE, _LIMITS
     _QUEUE = queue
     torch.set_num_threads(1)
+    _LIMITS = threadpool_limits(limits=1)
 
 
 def _worker_learn(job: _Job) -> DimensionSkill:
