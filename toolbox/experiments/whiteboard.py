@@ -1,0 +1,233 @@
+"""Experiment 1, clean the whiteboard (paper Sec. III-A, Table II, Fig. 5-6).
+
+Learn the five demonstrations of each wiping mode, tabulate the pattern and (alpha_z, nfs) of every
+dimension as the paper's Table II, then send the first demonstration's skill of each mode to a new
+area of words (another place and size on the board), map it onto the UR5 and wipe in MuJoCo with the
+eraser. Measured: how many of the 20 dimensions got the right pattern, and the fraction of each
+words area the eraser wiped, with MuJoCo's verdict.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from ..demonstration import Demonstration
+from ..exceptions import InvalidParameterError
+from ..learning import learn
+from ..robot import Robot, Scene
+from ..skill import Skill
+from .data import whiteboard_demonstration
+from .plots import plot_convergence
+from .progress import ProgressCallback, Stages
+from .report import Report, staged_folder
+from .tables import pattern_rows, table_ii_markdown
+from .wipe import WipeOutcome, wipe_new_area
+from .wiping import MODES, WordsArea
+
+__all__ = ["COVERAGE_BAR", "DEFAULT_AREAS", "WhiteboardResult", "run_whiteboard"]
+
+#: the new areas of words, one per mode, in the whiteboard frame [m]: elsewhere on the board and of
+#: another size than the first demonstrations' (mode 1: x 0.10-0.45, y 0.13-0.31; mode 2: x
+#: 0.18-0.42, y 0.35-0.12)
+DEFAULT_AREAS: dict[int, WordsArea] = {
+    1: WordsArea(0.22, 0.24, 0.52, 0.40),
+    2: WordsArea(0.08, 0.08, 0.36, 0.30),
+}
+#: the bar of issue 6: the eraser must wipe at least this fraction of the words area in MuJoCo
+COVERAGE_BAR = 0.95
+
+
+@dataclass(frozen=True, eq=False)
+class WhiteboardResult:
+    """What :func:`run_whiteboard` measured.
+
+    Attributes:
+        out_dir: the report folder.
+        rows: one row per learned dimension (Table II in long form): mode, demonstration,
+            dimension, expected and learned pattern, alpha_z, nfs, epsilon, verified.
+        skills: ``(mode, demonstration number)`` -> the learned skill.
+        outcomes: mode -> the new words area wiped by that mode's first skill.
+    """
+
+    out_dir: Path
+    rows: tuple[dict[str, Any], ...]
+    skills: dict[tuple[int, int], Skill]
+    outcomes: dict[int, WipeOutcome]
+
+    @property
+    def patterns_right(self) -> int:
+        """Dimensions whose learned pattern is the demonstrated one."""
+        return sum(1 for r in self.rows if r["pattern"] == r["expected"])
+
+    @property
+    def n_dimensions(self) -> int:
+        """Dimensions learned."""
+        return len(self.rows)
+
+    @property
+    def coverages(self) -> dict[int, float]:
+        """Mode -> fraction of its words area wiped in MuJoCo."""
+        return {m: o.coverage for m, o in self.outcomes.items()}
+
+    @property
+    def passed(self) -> bool:
+        """The bar: every pattern right, MuJoCo passes and wipes >= 95 % of each words area."""
+        return self.patterns_right == self.n_dimensions and all(
+            o.run.passed and o.coverage >= COVERAGE_BAR for o in self.outcomes.values()
+        )
+
+
+def run_whiteboard(
+    out_dir: str | os.PathLike[str],
+    *,
+    budget: int = 40,
+    seed: int = 0,
+    smoke: bool = False,
+    demonstrations: Mapping[tuple[int, int], Demonstration] | None = None,
+    areas: Mapping[int, WordsArea] | None = None,
+    progress: ProgressCallback | None = None,
+) -> WhiteboardResult:
+    """Run experiment 1 and write its report folder (see the module docstring).
+
+    Args:
+        out_dir: the report folder (replaced if it exists; written only if the run succeeds).
+        budget: evaluations of the Bayesian search per dimension.
+        seed: the seed of every search.
+        smoke: a quick setting for tests: one demonstration per mode, at most 8 evaluations,
+            no rendered frames.
+        demonstrations: ``(mode, number)`` -> demonstration (``x``, ``y``), number from 1; default
+            the project's synthetic set (five per mode).
+        areas: mode -> new words area; default :data:`DEFAULT_AREAS`.
+        progress: ``progress(message, fraction)``.
+
+    Returns:
+        The :class:`WhiteboardResult`; the report is ``out_dir/report.md``.
+    """
+    demos = _demonstrations(demonstrations, smoke)
+    areas = dict(DEFAULT_AREAS if areas is None else areas)
+    modes = sorted({m for m, _ in demos})
+    for m in modes:
+        if m not in areas:
+            raise InvalidParameterError(f"no words area for mode {m}; give areas={{{m}: ...}}")
+    budget = min(budget, 8) if smoke else budget
+    stages = Stages([("learn", 10.0 * len(demos)), ("robot", 8.0 * len(modes))], progress)
+    skills: dict[tuple[int, int], Skill] = {}
+    for i, key in enumerate(sorted(demos)):
+        stages.update("learn", i, len(demos), f"mode {key[0]} demonstration {key[1]}")
+        skills[key] = learn(demos[key], budget=budget, seed=seed, n_jobs=1)
+    stages.update("learn", 1, 1)
+    rows = tuple(pattern_rows(skills, MODES))
+    with staged_folder(out_dir) as folder:
+        report = Report(folder, "Experiment 1: clean the whiteboard (paper Sec. III-A)")
+        report.text(
+            f"{len(demos)} demonstrations learned (budget {budget} evaluations per dimension, "
+            f"seed {seed}). Mode 1: x moves across (discrete), y wipes (rhythmic); mode 2: x "
+            "wipes (rhythmic), y moves down (discrete)."
+        )
+        report.heading("Table II: pattern and optimal parameters")
+        report.text(table_ii_markdown(rows))
+        report.table("table_ii", list(rows), caption="every learned dimension", show=False)
+        right = sum(1 for r in rows if r["pattern"] == r["expected"])
+        report.text(f"**Patterns right: {right} of {len(rows)}.**")
+        _write_table_files(report, rows)
+        for key, skill in skills.items():
+            skill.save(folder / f"skill_mode{key[0]}_demo{key[1]}.json")
+        report.heading("BO convergence")
+        report.figure(
+            "convergence",
+            plot_convergence({f"M{m}D{d}": s for (m, d), s in skills.items()}, title="BO"),
+            "best epsilon so far over the Bayesian search, every dimension",
+        )
+        robot = Robot.for_task("ur5", "whiteboard")
+        scene = Scene(robot, "whiteboard")
+        outcomes: dict[int, WipeOutcome] = {}
+        for j, mode in enumerate(modes):
+            first = min(d for m, d in demos if m == mode)
+            report.heading(f"Mode {mode}: demonstration {first} sent to a new words area")
+            outcomes[mode] = wipe_new_area(
+                skills[(mode, first)],
+                demos[(mode, first)],
+                mode,
+                areas[mode],
+                robot=robot,
+                scene=scene,
+                report=report,
+                label=f"mode{mode}",
+                title=f"Mode {mode}, demonstration {first}",
+                n_frames=0 if smoke else 4,
+                progress=stages.callback("robot", f"mode {mode} ({j + 1}/{len(modes)})"),
+            )
+            o = outcomes[mode]
+            report.text(
+                f"Words area {tuple(round(v, 3) for v in o.area.rectangle)} m: "
+                f"**{100 * o.coverage:.1f}% wiped** in MuJoCo; verdict **{o.run.verdict()}**."
+            )
+        result = WhiteboardResult(Path(out_dir), rows, skills, outcomes)
+        report.heading("Bar (issue 6)")
+        bar = [
+            {
+                "measure": "patterns right",
+                "value": f"{result.patterns_right}/{len(rows)}",
+                "bar": f"{len(rows)}/{len(rows)}",
+                "met": result.patterns_right == len(rows),
+            },
+            *[
+                {
+                    "measure": f"mode {m} coverage",
+                    "value": f"{100 * c:.1f}%",
+                    "bar": f">= {100 * COVERAGE_BAR:.0f}%",
+                    "met": c >= COVERAGE_BAR and outcomes[m].run.passed,
+                }
+                for m, c in result.coverages.items()
+            ],
+        ]
+        report.table("bar", bar, caption="measured against the bar")
+        report.json(
+            "results",
+            {
+                "experiment": "whiteboard",
+                "budget": budget,
+                "seed": seed,
+                "smoke": smoke,
+                "patterns_right": result.patterns_right,
+                "dimensions": len(rows),
+                "table_ii": list(rows),
+                "outcomes": {str(m): o.summary() for m, o in outcomes.items()},
+                "passed": result.passed,
+            },
+        )
+        report.write()
+    stages.done()
+    return result
+
+
+def _demonstrations(
+    given: Mapping[tuple[int, int], Demonstration] | None, smoke: bool
+) -> dict[tuple[int, int], Demonstration]:
+    if given is not None:
+        demos = dict(given)
+        for key in demos:
+            if not (isinstance(key, tuple) and len(key) == 2 and key[0] in MODES):
+                raise InvalidParameterError(
+                    f"demonstrations are keyed by (mode, number) with mode 1 or 2, got {key!r}"
+                )
+        if not demos:
+            raise InvalidParameterError("demonstrations is empty")
+        return demos
+    count = 1 if smoke else 5
+    return {(m, i + 1): whiteboard_demonstration(m, i) for m in MODES for i in range(count)}
+
+
+def _write_table_files(report: Report, rows: tuple[dict[str, Any], ...]) -> None:
+    from .._files import atomic_write
+
+    with atomic_write(report.folder / "table_ii.md") as fh:
+        fh.write(table_ii_markdown(rows) + "\n")
+    report.link("table_ii.md", "Table II in the paper's layout (Markdown)")
+    report.link("table_ii.csv", "every learned dimension (CSV)")
+    report.link("results.json", "all numbers of this report (JSON)")
+    report.text("")

@@ -1,0 +1,178 @@
+"""The wiping task on the board: the area of words, and the request that generalises a skill to it.
+
+The paper's two demonstration modes (its Table I), in the whiteboard task frame (x right, y up):
+
+- mode 1: x moves across the board (discrete) while y wipes up and down (rhythmic);
+- mode 2: x wipes left and right (rhythmic) while y moves down the board (discrete).
+
+A new area of words is a rectangle on the board. The request that sends a skill there is stated in
+the skill's own terms, as :meth:`toolbox.skill.Skill.generalize` takes them: the dimension that
+moves gets a new start and goal (the two edges of the area, in the demonstrated direction); the
+dimension that wipes gets a new anchor (the area's centre line) and an amplitude factor that makes
+its widest demonstrated stroke reach the area's edges. The request depends on the task only, never
+on the learned model, so the same request is given to a skill learned with the wrong patterns
+(:mod:`toolbox.experiments.wrong_patterns`), which reads it with its own patterns.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..demonstration import Demonstration
+from ..exceptions import InvalidParameterError
+from ..skill import Skill
+
+__all__ = [
+    "MODES",
+    "WipeRequest",
+    "WordsArea",
+    "generalize_request",
+    "wipe_request",
+]
+
+#: pattern of each dimension in each demonstration mode (the paper's Table I)
+MODES: dict[int, dict[str, str]] = {
+    1: {"x": "discrete", "y": "rhythmic"},
+    2: {"x": "rhythmic", "y": "discrete"},
+}
+
+
+@dataclass(frozen=True)
+class WordsArea:
+    """A rectangle of words on the board, in the whiteboard task frame [m].
+
+    Attributes:
+        x_min, y_min, x_max, y_max: the rectangle's edges [m].
+    """
+
+    x_min: float
+    y_min: float
+    x_max: float
+    y_max: float
+
+    def __post_init__(self) -> None:
+        values = (self.x_min, self.y_min, self.x_max, self.y_max)
+        if not all(np.isfinite(v) for v in values) or not (
+            self.x_max > self.x_min and self.y_max > self.y_min
+        ):
+            raise InvalidParameterError(
+                "a words area is (x_min, y_min, x_max, y_max) in metres with max > min, "
+                f"got {values}"
+            )
+
+    @property
+    def rectangle(self) -> tuple[float, float, float, float]:
+        """``(x_min, y_min, x_max, y_max)`` [m]."""
+        return (self.x_min, self.y_min, self.x_max, self.y_max)
+
+    def span(self, name: str) -> tuple[float, float]:
+        """``(min, max)`` of the area along ``"x"`` or ``"y"`` [m]."""
+        return (self.x_min, self.x_max) if name == "x" else (self.y_min, self.y_max)
+
+
+@dataclass(frozen=True)
+class WipeRequest:
+    """Keyword arguments of :meth:`Skill.generalize` for a words area, and what was left out.
+
+    Attributes:
+        start, goal, amplitude: per dimension name, as :meth:`Skill.generalize` takes them.
+        duration: the new duration [s] or ``None``.
+        dropped: what the skill could not take (an amplitude for a dimension it learned as
+            discrete), as readable notes.
+    """
+
+    start: dict[str, float] = field(default_factory=dict)
+    goal: dict[str, float] = field(default_factory=dict)
+    amplitude: dict[str, float] = field(default_factory=dict)
+    duration: float | None = None
+    dropped: tuple[str, ...] = ()
+
+    def kwargs(self) -> dict[str, Any]:
+        """The arguments of :meth:`Skill.generalize`."""
+        return {
+            "start": dict(self.start),
+            "goal": dict(self.goal),
+            "amplitude": dict(self.amplitude),
+            "duration": self.duration,
+        }
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain values, for the report's JSON."""
+        return {**self.kwargs(), "dropped": list(self.dropped)}
+
+
+def _check_mode(mode: int) -> dict[str, str]:
+    if mode not in MODES:
+        raise InvalidParameterError(f"mode must be 1 or 2 (the paper's Table I), got {mode!r}")
+    return MODES[mode]
+
+
+def wipe_request(
+    mode: int, area: WordsArea, demo: Demonstration, *, duration: float | None = None
+) -> WipeRequest:
+    """The request that sends a wiping skill of ``mode`` to ``area`` (see the module docstring).
+
+    Args:
+        mode: 1 or 2 (which dimension moves and which wipes).
+        area: the new words area.
+        demo: the demonstration (dimensions ``x`` and ``y``) the skill was learned from: the
+            moving dimension's direction and the wiping dimension's widest stroke are read from it.
+        duration: a new duration [s], or ``None`` to keep the demonstrated one.
+
+    Returns:
+        The :class:`WipeRequest`.
+
+    Raises:
+        InvalidParameterError: a mode other than 1 or 2, or a demonstration without ``x``/``y``.
+    """
+    patterns = _check_mode(mode)
+    if not {"x", "y"} <= set(demo.names):
+        raise InvalidParameterError(
+            f"a wiping demonstration needs dimensions 'x' and 'y', got {list(demo.names)}"
+        )
+    start: dict[str, float] = {}
+    goal: dict[str, float] = {}
+    amplitude: dict[str, float] = {}
+    for name, pattern in patterns.items():
+        y = demo.column(name)
+        lo, hi = area.span(name)
+        if pattern == "discrete":
+            forward = y[-1] >= y[0]
+            start[name], goal[name] = (lo, hi) if forward else (hi, lo)
+        else:
+            anchor = 0.5 * (float(np.percentile(y, 99)) + float(np.percentile(y, 1)))
+            half = float(np.max(np.abs(y - anchor)))
+            goal[name] = 0.5 * (lo + hi)
+            amplitude[name] = 0.5 * (hi - lo) / half
+    return WipeRequest(start=start, goal=goal, amplitude=amplitude, duration=duration)
+
+
+def generalize_request(skill: Skill, request: WipeRequest) -> tuple[Demonstration, WipeRequest]:
+    """Generalise ``skill`` with ``request``, read with the skill's own patterns.
+
+    An amplitude factor only means something to a rhythmic dimension; for a dimension the skill
+    learned as discrete it is left out (and noted in the returned request's ``dropped``). Starts and
+    goals are given to every dimension: a rhythmic one reads its goal as the new anchor.
+
+    Returns:
+        The generalised path (a :class:`Demonstration` with the skill's names) and the request
+        actually used.
+    """
+    amplitude: dict[str, float] = {}
+    dropped: list[str] = []
+    for name, value in request.amplitude.items():
+        if skill[name].pattern == "rhythmic":
+            amplitude[name] = value
+        else:
+            dropped.append(f"amplitude {value:.3g} of {name!r}: learned as discrete, has none")
+    used = WipeRequest(
+        start=dict(request.start),
+        goal=dict(request.goal),
+        amplitude=amplitude,
+        duration=request.duration,
+        dropped=(*request.dropped, *dropped),
+    )
+    return skill.generalize(**used.kwargs()), used
