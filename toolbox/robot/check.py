@@ -56,7 +56,8 @@ class CheckReport:
     Attributes:
         passed: the verdict. reasons: why it failed (empty if it passed).
         t: simulation times (N,) [s]. q: simulated joint positions (N, nq) [rad].
-        q_command: commanded positions (N, nq) [rad]. tracking_error: max |q - q_command| [rad].
+        q_command: commanded positions (N, nq) [rad]. tracking_error: largest ``abs(q - q_command)``
+            [rad].
         position_limit_violations: steps where a joint (commanded or simulated) leaves its limits.
         velocity_limit_violations: steps where a commanded or simulated joint speed is above its
             limit.
