@@ -156,3 +156,26 @@ def test_constant_signal():
         DiscreteDMP().fit(t, np.full(100, 0.3))
     with pytest.raises(ValueError):  # ConstantSignalError is a ValueError too
         DiscreteDMP().fit(t, np.zeros(100))
+
+
+def test_bad_fit_data(discrete):
+    from toolbox.exceptions import (
+        NonFiniteError,
+        ShapeMismatchError,
+        TimeNotIncreasingError,
+        TooFewSamplesError,
+    )
+
+    t, y = discrete
+    with pytest.raises(TooFewSamplesError, match="at least 5"):
+        DiscreteDMP().fit(t[:4], y[:4])
+    bad = y.copy()
+    bad[10] = np.nan
+    with pytest.raises(NonFiniteError, match="NaN"):
+        DiscreteDMP().fit(t, bad)
+    with pytest.raises(TimeNotIncreasingError):
+        DiscreteDMP().fit(t[::-1], y)
+    with pytest.raises(ShapeMismatchError, match="one dimension"):
+        DiscreteDMP().fit(t, np.column_stack([y, y]))
+    with pytest.raises(ShapeMismatchError, match="samples"):
+        DiscreteDMP().fit(t, y[:-1])

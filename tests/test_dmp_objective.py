@@ -23,7 +23,9 @@ def test_period_estimated_once():
     t, y = rhythmic_demo(n=801)
     obj = FitObjective("rhythmic", t, y)
     assert obj.period == pytest.approx(0.5, rel=0.01)
-    assert obj.fitted(25.0, 20).period_ == obj.period
+    model = obj.fitted(25.0, 20)
+    assert model.period_ == obj.period and model.anchor_ == obj.template.anchor_
+    assert obj(25.0, 20) == pytest.approx(epsilon(model, t, y), rel=1e-9)
 
 
 @pytest.mark.parametrize("pattern", ["discrete", "rhythmic"])

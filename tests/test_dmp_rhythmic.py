@@ -65,6 +65,16 @@ def test_start_from_rest_ramp():
     assert np.all(np.isfinite(dmp.weights_))
 
 
+def test_known_anchor_and_amplitude(rhythmic):
+    t, y = rhythmic
+    dmp = RhythmicDMP(25.0, 50, period=0.5, anchor=0.31, amplitude=0.2).fit(t, y)
+    assert (dmp.anchor_, dmp.amplitude_) == (0.31, 0.2)
+    with pytest.raises(InvalidParameterError, match="amplitude"):
+        RhythmicDMP(amplitude=0.0)
+    with pytest.raises(InvalidParameterError, match="anchor"):
+        RhythmicDMP(anchor=np.inf)
+
+
 def test_anchor_and_amplitude_helper(rhythmic):
     t, y = rhythmic
     anchor, amp = anchor_and_amplitude(t, y, 0.5)

@@ -38,7 +38,8 @@ class FitObjective:
         pattern: ``"discrete"`` or ``"rhythmic"``.
         t: time stamps, shape (T,) [s]. y: the demonstrated dimension, shape (T,).
         k: (k1, k2, k3) of Eq. 9.
-        period: the period [s] for ``"rhythmic"``; None estimates it once, here.
+        period: the period [s] for ``"rhythmic"``; None estimates it (with the anchor and the
+            amplitude) once, here; :meth:`fitted` models reuse them.
         regression: ``"lwr"`` or ``"ridge"``.
 
     Example:
@@ -134,9 +135,15 @@ class FitObjective:
         """The DMP fitted at (alpha_z, nfs); ``epsilon(obj.fitted(a, n), t, y) == obj(a, n)``."""
         if self.pattern == "discrete":
             return DiscreteDMP(alpha_z, nfs, regression=self.regression).fit(self.t, self.y)
-        return RhythmicDMP(alpha_z, nfs, period=self.period, regression=self.regression).fit(
-            self.t, self.y
-        )
+        tmpl = self.template
+        return RhythmicDMP(
+            alpha_z,
+            nfs,
+            period=self.period,
+            anchor=getattr(tmpl, "anchor_", None),
+            amplitude=getattr(tmpl, "amplitude_", None),
+            regression=self.regression,
+        ).fit(self.t, self.y)
 
     # --- symbolic -----------------------------------------------------------------------------
     def _graph(self, alpha_z: float, nfs: int, smooth: float | None) -> ca.Function:

@@ -49,6 +49,8 @@ class RhythmicDMP(Primitive):
         alpha_z: spring gain, finite and > 0 (beta_z = alpha_z / 4).
         nfs: number of basis functions, an integer >= 2.
         period: the period [s], or None to estimate it in :meth:`fit`.
+        anchor: a known anchor g, or None to estimate it in :meth:`fit`.
+        amplitude: a known amplitude r > 0, or None to estimate it in :meth:`fit`.
         regression: ``"lwr"`` (the paper's) or ``"ridge"`` (:mod:`toolbox.dmp.regression`).
         ridge: relative regularisation of ``"ridge"``.
         substeps: integration substeps per sample interval (None: steps of at most 2 ms).
@@ -70,12 +72,16 @@ class RhythmicDMP(Primitive):
         nfs: int = 50,
         *,
         period: float | None = None,
+        anchor: float | None = None,
+        amplitude: float | None = None,
         regression: str = "lwr",
         ridge: float = RIDGE,
         substeps: int | None = None,
     ) -> None:
         super().__init__(alpha_z, nfs, regression=regression, ridge=ridge, substeps=substeps)
         self.period = None if period is None else check_positive(period, "period")
+        self.anchor = None if anchor is None else check_factor(anchor, "anchor")
+        self.amplitude = None if amplitude is None else check_positive(amplitude, "amplitude")
 
     def basis(self, t_rel: NDArray[np.float64], tau: float, alpha_z: float) -> BandedBasis:
         """Von Mises basis (Eq. 7) at times ``t_rel`` [s] since the start."""
@@ -109,6 +115,10 @@ class RhythmicDMP(Primitive):
         else:
             self.period_ = self.period
             self.anchor_, self.amplitude_ = anchor_and_amplitude(tt, yy, self.period)
+        if self.anchor is not None:
+            self.anchor_ = self.anchor
+        if self.amplitude is not None:
+            self.amplitude_ = self.amplitude
         if not self.amplitude_ > 0:
             raise ConstantSignalError("the signal does not oscillate (amplitude 0)")
         self.start_ = float(yy[0])
