@@ -1,0 +1,146 @@
+"""``dmp-toolbox learn`` and ``dmp-toolbox generalize``: exit codes, outputs, no partial files."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import toolbox as tb
+from toolbox.cli import main
+from toolbox.datasets import whiteboard_demo
+from toolbox.learning import Preprocessing, preprocess
+
+
+@pytest.fixture(scope="module")
+def work(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A 100 Hz mode-1 demo as CSV, and the skill learned from it by the CLI."""
+    folder = tmp_path_factory.mktemp("cli")
+    demo = preprocess(whiteboard_demo(1, 0), Preprocessing(cutoff_hz=5.0, rate_hz=100.0))[0]
+    demo.to_csv(folder / "demo.csv")
+    argv = ["learn", str(folder / "demo.csv"), "-o", str(folder / "skill.json")]
+    argv += ["--budget", "6", "--no-preprocess", "--jobs", "1", "--plot", str(folder / "fig.png")]
+    assert main(argv) == 0
+    return folder
+
+
+def _fails(argv: list[str], capsys: pytest.CaptureFixture[str], *outputs: Path) -> str:
+    for p in outputs:
+        assert not p.exists()
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and err.startswith("dmp-toolbox"), err  # one line
+    for p in outputs:
+        assert not p.exists(), p  # no partial output
+    return err
+
+
+def test_learn_writes_skill_and_figure(work: Path) -> None:
+    skill = tb.load_skill(work / "skill.json")
+    assert skill.names == ("x", "y")
+    assert [d.pattern for d in skill.dimensions] == ["discrete", "rhythmic"]
+    assert skill.settings["budget"] == 6
+    assert (work / "fig.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert not list(work.glob(".*.tmp"))  # no temporary files left
+
+
+def test_learn_prints_one_line_per_dimension(
+    work: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = work / "again.json"
+    assert main(["learn", str(work / "demo.csv"), "-o", str(out), "--budget", "6",
+                 "--no-preprocess", "--jobs", "1", "--quiet"]) == 0  # fmt: skip
+    lines = capsys.readouterr().out.strip().splitlines()
+    assert [line.split(":")[0] for line in lines] == ["x", "y"]
+    assert "discrete(" in lines[0] and "rhythmic(" in lines[1]
+    assert tb.load_skill(out).dimensions[0].weights.tolist() == (
+        tb.load_skill(work / "skill.json").dimensions[0].weights.tolist()
+    )  # same seed, same skill
+
+
+def test_learn_bad_input(work: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out, fig = tmp_path / "s.json", tmp_path / "f.png"
+    demo = str(work / "demo.csv")
+    err = _fails(["learn", str(tmp_path / "missing.csv"), "-o", str(out)], capsys, out)
+    assert "missing.csv" in err
+    (tmp_path / "bad.csv").write_text("t,x\n0,1\n1,abc\n")
+    _fails(["learn", str(tmp_path / "bad.csv"), "-o", str(out)], capsys, out)
+    (tmp_path / "nan.csv").write_text(
+        "t,x\n" + "".join(f"{i},{'nan' if i == 3 else i}\n" for i in range(20))
+    )
+    _fails(["learn", str(tmp_path / "nan.csv"), "-o", str(out)], capsys, out)
+    err = _fails(["learn", demo, "-o", str(tmp_path / "no" / "s.json")], capsys)
+    assert "does not exist" in err
+    err = _fails(
+        ["learn", demo, "-o", str(out), "--plot", str(fig.with_suffix(".gif"))], capsys, out
+    )
+    assert ".png" in err
+    err = _fails(["learn", demo, "-o", str(out), "--budget", "1", "--quiet"], capsys, out)
+    assert "budget" in err
+
+
+def test_generalize_reaches_new_goal(work: Path) -> None:
+    out = work / "traj.csv"
+    argv = ["generalize", str(work / "skill.json"), "-o", str(out), "--goal", "x=0.9",
+            "--amplitude", "y=1.5", "--duration", "12"]  # fmt: skip
+    assert main(argv) == 0
+    traj = tb.Demonstration.from_csv(out)
+    assert traj.names == ("x", "y")
+    assert traj.duration == pytest.approx(12.0, abs=1e-6)
+    assert abs(traj.column("x")[-1] - 0.9) < 0.01
+    skill = tb.load_skill(work / "skill.json")
+    base = skill.generalize(duration=12.0).column("y")
+    anchor = skill["y"].anchor
+    assert np.ptp(traj.column("y") - anchor) == pytest.approx(1.5 * np.ptp(base - anchor), rel=1e-6)
+
+
+def test_generalize_without_options_reproduces(work: Path) -> None:
+    out = work / "rep.csv"
+    assert main(["generalize", str(work / "skill.json"), "-o", str(out)]) == 0
+    np.testing.assert_allclose(
+        tb.Demonstration.from_csv(out).Y,
+        tb.load_skill(work / "skill.json").reproduce().Y,
+        atol=1e-12,
+    )
+
+
+@pytest.mark.parametrize(
+    ("extra", "match"),
+    [
+        (["--goal", "z=1"], "valid names"),
+        (["--goal", "x:1"], "NAME=NUMBER"),
+        (["--goal", "x=abc"], "NAME=NUMBER"),
+        (["--goal", "x=nan"], "NAME=NUMBER"),
+        (["--goal", "x=1", "--goal", "x=2"], "twice"),
+        (["--amplitude", "x=2"], "rhythmic dimensions only"),
+        (["--duration", "-1"], "positive"),
+    ],
+)
+def test_generalize_bad_input(
+    work: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str], extra: list[str], match: str
+) -> None:
+    out = tmp_path / "traj.csv"
+    err = _fails(["generalize", str(work / "skill.json"), "-o", str(out), *extra], capsys, out)
+    assert match in err
+
+
+def test_generalize_bad_skill_files(
+    work: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "traj.csv"
+    text = (work / "skill.json").read_text()
+    (tmp_path / "cut.json").write_text(text[: len(text) // 2])
+    _fails(["generalize", str(tmp_path / "cut.json"), "-o", str(out)], capsys, out)
+    (tmp_path / "nan.json").write_text(text.replace('"cost": ', '"cost": NaN, "x": ', 1))
+    _fails(["generalize", str(tmp_path / "nan.json"), "-o", str(out)], capsys, out)
+    _fails(["generalize", str(tmp_path / "none.json"), "-o", str(out)], capsys, out)
+
+
+def test_failed_command_keeps_an_existing_output(
+    work: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "traj.csv"
+    out.write_text("previous\n")
+    assert main(["generalize", str(work / "skill.json"), "-o", str(out), "--goal", "q=1"]) == 2
+    assert out.read_text() == "previous\n"
