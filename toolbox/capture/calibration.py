@@ -25,6 +25,8 @@ __all__ = ["CalibrationResult", "calibrate"]
 
 #: Fewest chessboard views accepted.
 MIN_VIEWS = 3
+#: Flags of :func:`cv2.findChessboardCorners` (the fast check skips images without a board quickly).
+FIND_FLAGS = cv2.CALIB_CB_ADAPTIVE_THRESH | cv2.CALIB_CB_NORMALIZE_IMAGE | cv2.CALIB_CB_FAST_CHECK
 
 
 class CalibrationResult(NamedTuple):
@@ -88,7 +90,7 @@ def calibrate(
             raise VideoReadError(
                 f"{name}: {gray.shape[1]}x{gray.shape[0]}, the others {size[0]}x{size[1]}"
             )
-        found, corners = cv2.findChessboardCorners(gray, (cols, rows))
+        found, corners = cv2.findChessboardCorners(gray, (cols, rows), flags=FIND_FLAGS)
         if not found:
             skipped.append(name)
             continue
