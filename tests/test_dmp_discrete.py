@@ -179,3 +179,36 @@ def test_bad_fit_data(discrete):
         DiscreteDMP().fit(t, np.column_stack([y, y]))
     with pytest.raises(ShapeMismatchError, match="samples"):
         DiscreteDMP().fit(t, y[:-1])
+
+
+@pytest.mark.parametrize("pattern", ["discrete", "rhythmic"])
+def test_state_round_trip_through_json(pattern, discrete, rhythmic):
+    import json
+
+    from toolbox.dmp import RhythmicDMP
+
+    if pattern == "discrete":
+        dmp, make = DiscreteDMP(20.0, 30).fit(*discrete, name="x"), lambda: DiscreteDMP(20.0, 30)
+    else:
+        dmp = RhythmicDMP(20.0, 30, period=0.5).fit(*rhythmic, name="x")
+        make = lambda: RhythmicDMP(20.0, 30)  # noqa: E731
+    back = make().set_state(json.loads(json.dumps(dmp.state())))
+    a, b = dmp.rollout(goal=0.7, duration=3.0), back.rollout(goal=0.7, duration=3.0)
+    assert np.array_equal(a.Y, b.Y) and np.array_equal(a.t, b.t) and b.names == ("x",)
+
+
+def test_bad_state(discrete):
+    dmp = DiscreteDMP(20.0, 30).fit(*discrete)
+    state = dmp.state()
+    with pytest.raises(NotFittedError):
+        DiscreteDMP().state()
+    for key, value in (
+        ("goal", "far"),
+        ("weights", [1.0, 2.0]),
+        ("scaling", "both"),
+        ("t", [1, 0]),
+    ):
+        with pytest.raises(InvalidParameterError, match=key):
+            DiscreteDMP(20.0, 30).set_state({**state, key: value})
+    with pytest.raises(InvalidParameterError, match="dict"):
+        DiscreteDMP(20.0, 30).set_state([1, 2])  # type: ignore[arg-type]

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Self
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -126,6 +126,43 @@ class Primitive:
         return fit_weights(
             basis, xi, f0 + a * f1 + a * a * f2, regression=self.regression, ridge=self.ridge
         )
+
+    # --- state ---------------------------------------------------------------------------------
+    def state(self) -> dict[str, Any]:
+        """The fitted state as JSON-safe values (floats, strings, lists); see :meth:`from_state`.
+
+        Raises:
+            NotFittedError: before ``fit``.
+        """
+        from ._checks import require_fitted
+        from .state import FLOAT_FIELDS, STR_FIELDS
+
+        require_fitted(self)
+        assert self.t_ is not None and self.weights_ is not None
+        out: dict[str, Any] = {k: float(getattr(self, f"{k}_")) for k in FLOAT_FIELDS[self.pattern]}
+        out.update({k: str(getattr(self, f"{k}_")) for k in STR_FIELDS[self.pattern]})
+        out.update(name=self.name_, weights=self.weights_.tolist(), t=self.t_.tolist())
+        return out
+
+    def set_state(self, state: dict[str, Any]) -> Self:
+        """Restore a fitted state made by :meth:`state` (the parameters come from ``__init__``).
+
+        Example: ``DiscreteDMP(alpha_z, nfs).set_state(json.loads(text))``.
+
+        Returns:
+            self, fitted.
+
+        Raises:
+            InvalidParameterError: a missing or malformed field.
+        """
+        from .state import check_state
+
+        for key, value in check_state(state, self.pattern, self.nfs).items():
+            setattr(self, key, value)
+        assert self.t_ is not None
+        self.substeps_ = self.substeps or integration.default_substeps(self.t_)
+        self._basis_cache = None
+        return self
 
     # --- rollout ------------------------------------------------------------------------------
     def _times(self, t: ArrayLike | None, stretch: float) -> NDArray[np.float64]:
