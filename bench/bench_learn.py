@@ -6,6 +6,12 @@ same job in worker processes (``n_jobs=None``, the default) and in this process 
 interleaved, and prints the median wall times and their ratio.
 
     .venv/bin/python bench/bench_learn.py [--repeats 3] [--budget 40]
+
+With ``--study`` it measures instead the virtual generalisation on the 10 whiteboard
+demonstrations (paper Sec. IV-A): each dimension with its right pattern and forced to the wrong
+one, at fixed (alpha_z, nfs) = (10, 50), default preprocessing. It prints Eq. 13 against the
+reproduction's refit (the verdict), Eq. 13 against the learned weights (the paper's literal
+reading) and the pattern re-analysis of the generalised trajectories.
 """
 
 from __future__ import annotations
@@ -32,11 +38,53 @@ def camera_demo(seed: int = 0) -> tb.Demonstration:
     return tb.Demonstration(t, Y, ("x", "y", "z"))
 
 
+def _model(pattern: str, t: np.ndarray, y: np.ndarray) -> object:
+    from toolbox.dmp import DiscreteDMP, RhythmicDMP
+
+    if pattern == "discrete":
+        return DiscreteDMP(alpha_z=10.0, nfs=50).fit(t, y)
+    try:
+        return RhythmicDMP(alpha_z=10.0, nfs=50).fit(t, y)
+    except tb.ToolboxError:  # forced on a motion without a period: one cycle, as learn() does
+        return RhythmicDMP(alpha_z=10.0, nfs=50, period=float(t[-1] - t[0])).fit(t, y)
+
+
+def study() -> None:
+    from toolbox.datasets import whiteboard_demo
+    from toolbox.learning import Preprocessing, preprocess, virtual_generalization
+
+    truth = {1: {"x": "discrete", "y": "rhythmic"}, 2: {"x": "rhythmic", "y": "discrete"}}
+    flip = {"discrete": "rhythmic", "rhythmic": "discrete"}
+    head = "mode index dim | model     | min r (verdict) | min r (learned w) | generalised as"
+    print(head + " | verified")
+    counts = {True: [0, 0], False: [0, 0]}
+    for mode in (1, 2):
+        for index in range(5):
+            data = preprocess(whiteboard_demo(mode, index), Preprocessing())[0]
+            for name in ("x", "y"):
+                y = data.column(name)
+                for right in (True, False):
+                    pattern = truth[mode][name] if right else flip[truth[mode][name]]
+                    ver = virtual_generalization(pattern, _model(pattern, data.t, y), data.t, y)
+                    counts[right][0] += ver.verified
+                    counts[right][1] += 1
+                    seen = "/".join(sorted(set(ver.generalized_patterns)))
+                    r_v, r_l = min(ver.similarities), min(ver.learned_similarities)
+                    print(f"{mode:4d} {index:5d} {name:>3s} | {pattern:9s} | {r_v:15.9f} | "
+                          f"{r_l:17.6f} | {seen:14s} | {ver.verified}")  # fmt: skip
+    print(f"right pattern verified: {counts[True][0]}/{counts[True][1]}; "
+          f"wrong pattern verified: {counts[False][0]}/{counts[False][1]}")  # fmt: skip
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--budget", type=int, default=40)
+    parser.add_argument("--study", action="store_true", help="the wrong-pattern study instead")
     args = parser.parse_args()
+    if args.study:
+        study()
+        return
     demo = camera_demo()
     print(f"demo: {demo}; budget {args.budget}; {os.cpu_count()} CPUs")
     tb.learn(demo, budget=5, n_jobs=1)  # warm-up: imports, JIT-free but caches
