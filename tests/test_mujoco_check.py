@@ -92,3 +92,16 @@ def test_wiped_fraction_of_a_stroke(whiteboard):
     assert wiped_fraction(rep, r, (0.15, 0.18, 0.35, 0.34)) > 0.99  # y swept: [0.17, 0.35]
     assert wiped_fraction(rep, r, (0.15, 0.18, 0.35, 0.40)) < 0.9  # above the strokes
     assert wiped_fraction(rep, r, (0.45, 0.0, 0.55, 0.1)) == 0.0  # never went there
+
+
+def test_planted_self_collision_is_detected():
+    """Fold the elbow to 2.9 rad: the wrist runs into the upper arm and the shoulder."""
+    r = robot("ur5", None)
+    t = np.linspace(0.0, 1.0, 501)
+    q = np.tile([0.0, -1.57, 1.5, 0.0, 0.0, 0.0], (t.size, 1))
+    q[:, 2] = np.linspace(1.5, 2.9, t.size)
+    rep = check_trajectory(Scene(r, None), JointTrajectory(t, q, r.joint_names))
+    assert not rep.passed
+    links = {"shoulder_link", "upper_arm_link", "forearm_link", "wrist_1_link", "wrist_2_link"}
+    assert any({c.geom1, c.geom2} <= links | {"wrist_3_link", "ee_link"} for c in rep.collisions)
+    assert all(c.first_time > 0.3 for c in rep.collisions)  # not at the start, where it is free

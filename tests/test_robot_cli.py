@@ -22,8 +22,10 @@ def test_to_joints_and_check_pass(tmp_path, capsys):
     assert main([*argv, "--quiet"]) == 0
     joints = read_joint_csv(out)
     assert len(joints) == t.size and joints.joint_names[0] == "shoulder_pan_joint"
-    assert main(["check", str(out), "--robot", "ur5", "--scene", "whiteboard", "--quiet"]) == 0
-    assert "verdict: PASS" in capsys.readouterr().out
+    check = ["check", str(out), "--robot", "ur5", "--scene", "whiteboard", "--quiet"]
+    assert main([*check, "--target", str(traj)]) == 0
+    report = capsys.readouterr().out
+    assert "verdict: PASS" in report and "tool path vs target" in report
     js = tmp_path / "joints.json"
     assert main([*argv[:-1], str(js), "--quiet"]) == 0
     np.testing.assert_allclose(read_joint_json(js).q, joints.q, atol=1e-12)

@@ -24,6 +24,13 @@ def add_parser(subparsers: Any) -> None:
     p.add_argument("joints", type=Path, help="joint trajectory, .csv or .json")
     p.add_argument("--robot", default="ur5", help="robot name; default ur5")
     p.add_argument("--scene", default=None, help="scene of the robot config (whiteboard, table)")
+    p.add_argument(
+        "--target",
+        type=Path,
+        default=None,
+        help="Cartesian TCP target CSV (t,x,y,z; in the scene's task frame, z may be left out) "
+        "to report the tool path against",
+    )
     p.add_argument("--frames", type=Path, default=None, help="folder to render PNG frames into")
     p.add_argument("--n-frames", type=int, default=8, help="number of frames with --frames (8)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -59,6 +66,16 @@ def run(args: argparse.Namespace) -> int:
     robot = Robot.for_task(args.robot, task_frame)
     trajectory = trajectory.reorder(robot.joint_names)
     scene = Scene(robot, args.scene)
+    target = None
+    if args.target is not None:
+        import numpy as np
+
+        from ..robot import targets_in_base
+        from .to_joints import cartesian_positions
+
+        t_target, positions = cartesian_positions(args.target, task_frame)
+        base, _ = targets_in_base(robot, positions, task_frame=task_frame)
+        target = np.column_stack([np.interp(trajectory.t, t_target, base[:, i]) for i in range(3)])
     bar: Any = None
     if not args.quiet:
         from tqdm import tqdm
@@ -72,7 +89,11 @@ def run(args: argparse.Namespace) -> int:
 
     try:
         report = check_trajectory(
-            scene, trajectory, n_frames=args.n_frames if args.frames else 0, progress=progress
+            scene,
+            trajectory,
+            target_positions=target,
+            n_frames=args.n_frames if args.frames else 0,
+            progress=progress,
         )
     finally:
         if bar is not None:

@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["add_parser", "run"]
+__all__ = ["add_parser", "cartesian_positions", "run"]
 
 
 def add_parser(subparsers: Any) -> None:
@@ -37,7 +37,8 @@ def add_parser(subparsers: Any) -> None:
     p.set_defaults(run=run)
 
 
-def _positions(path: Path, task_frame: str | None) -> tuple[np.ndarray, np.ndarray]:
+def cartesian_positions(path: Path, task_frame: str | None) -> tuple[np.ndarray, np.ndarray]:
+    """Times (T,) [s] and positions (T, 3) [m] of a t,x,y,z CSV (no z in a task frame: z = 0)."""
     from ..demonstration import Demonstration
     from ..robot.exceptions import TrajectoryFileError
 
@@ -60,7 +61,7 @@ def run(args: argparse.Namespace) -> int:
     suffix = args.output.suffix.lower()
     if suffix not in (".csv", ".json"):
         raise TrajectoryFileError(f"output {args.output} must end in .csv or .json")
-    t, positions = _positions(args.trajectory, args.task_frame)
+    t, positions = cartesian_positions(args.trajectory, args.task_frame)
     robot = Robot.for_task(args.robot, args.task_frame)
     bar: Any = None
     if not args.quiet:

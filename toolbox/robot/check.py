@@ -262,7 +262,7 @@ def check_trajectory(
         )
     )
     vel_viol = int(np.count_nonzero(np.any((np.abs(qd_cmd) > vmax) | (np.abs(QD) > vmax), axis=1)))
-    names = [m.geom(g).name or f"geom{g}" for g in range(m.ngeom)]
+    names = [m.geom(g).name or m.body(m.geom_bodyid[g]).name for g in range(m.ngeom)]
     collisions = tuple(
         Collision(names[a], names[b], float(v[0]), int(v[1]), float(v[2]))
         for (a, b), v in sorted(hits.items())

@@ -89,9 +89,9 @@ class Scene:
         scene: str | None = None,
         *,
         timestep: float = 1e-3,
-        kp: float = 4000.0,
-        kv: float = 200.0,
-        armature: float = 0.1,
+        kp: float = 50000.0,
+        kv: float = 2000.0,
+        armature: float = 0.2,
     ) -> None:
         self.robot = robot
         self.kp, self.kv = float(kp), float(kv)
