@@ -1,0 +1,73 @@
+"""Tutorial: experiment 1 of the paper, clean the whiteboard (Sec. III-A, Table II).
+
+Ten demonstrations of wiping a whiteboard in two ways are learned with nothing set by hand; the
+first skill of each way is sent to a new area of words and wiped by the UR5 in MuJoCo. Run it from
+the repository root (``DMP_TOOLBOX_SMOKE=1``: one demonstration per mode, small budgets)::
+
+    .venv/bin/python docs/tutorials/whiteboard.py
+
+It writes the experiment's report folder into ``out/tutorials/whiteboard/`` (or
+``$DMP_TOOLBOX_OUT/whiteboard``) and ends with assertions on its results;
+``tests/test_tutorials.py`` runs it.
+"""
+
+# tutorial-requires: toolbox.experiments toolbox.learning toolbox.robot
+
+# %% setup
+import os
+from pathlib import Path
+
+import numpy as np
+
+from toolbox.experiments import COVERAGE_BAR, DEFAULT_AREAS, MODES, run_whiteboard
+from toolbox.experiments.data import whiteboard_demonstration
+
+SMOKE = os.environ.get("DMP_TOOLBOX_SMOKE") == "1"
+OUT = Path(os.environ.get("DMP_TOOLBOX_OUT", "out/tutorials")) / "whiteboard"
+
+# %% demonstrations
+# Mode 1: x moves across the board (discrete) while y wipes up and down (rhythmic). Mode 2: x wipes
+# left and right (rhythmic) while y moves down the board (discrete). Five of each, 30 Hz, with
+# millimetre noise, period jitter and a ramp-in from rest, like a camera recording.
+for mode in (1, 2):
+    demo = whiteboard_demonstration(mode, 0)
+    print(
+        f"mode {mode}: {MODES[mode]}, {demo.t.size} samples over {demo.duration:.1f} s, "
+        f"x {np.ptp(demo.Y[:, 0]):.3f} m, y {np.ptp(demo.Y[:, 1]):.3f} m peak to peak"
+    )
+
+# %% areas
+# Where the robot must wipe: a new area of words for each mode, elsewhere on the board and of
+# another size than the demonstrations.
+for mode, area in DEFAULT_AREAS.items():
+    print(f"mode {mode}: words area {area.rectangle} m")
+
+# %% run
+# Learn every demonstration (pattern, BO of alpha_z and nfs, verification), tabulate Table II,
+# generalise the first skill of each mode to its words area, IK onto the UR5, run in MuJoCo and
+# measure the wiped fraction of the area. The report folder is written only if the run succeeds.
+result = run_whiteboard(OUT, seed=0, smoke=SMOKE)
+
+# %% table
+# Table II in long form: one row per learned dimension.
+for row in result.rows:
+    print(
+        f"mode {row['mode']} demo {row['demonstration']} {row['dimension']}: "
+        f"expected {row['expected']:8s} learned {row['pattern']:8s} "
+        f"alpha_z={row['alpha_z']:7.3f} nfs={row['nfs']:3d} verified={row['verified']}"
+    )
+print(f"patterns right: {result.patterns_right} of {result.n_dimensions}")
+
+# %% robot
+for mode, outcome in result.outcomes.items():
+    wiped = 100 * outcome.coverage
+    print(f"mode {mode}: {wiped:.1f} % of the words area wiped; {outcome.run.verdict()}")
+print("report:", sorted(p.name for p in OUT.iterdir()))
+
+# %% results
+assert result.n_dimensions == (4 if SMOKE else 20), result.n_dimensions
+assert result.patterns_right == result.n_dimensions  # the paper: 20 of 20
+assert set(result.outcomes) == {1, 2}
+assert all(o.run.passed for o in result.outcomes.values())  # MuJoCo's verdict
+assert all(o.coverage >= COVERAGE_BAR for o in result.outcomes.values()), result.coverages
+assert (OUT / "report.md").exists()
