@@ -75,7 +75,8 @@ def test_start_equal_to_goal_uses_range_scaling(wipe):
     assert y[0] == y[-1]
     dmp = DiscreteDMP(25.0, 50).fit(t, y)
     assert dmp.scaling_ == "range" and dmp.scale_ == pytest.approx(np.ptp(y))
-    assert np.max(np.abs(dmp.weights_)) < 1e6  # pydmps 0.2 gives ~1e18 here
+    # goal scaling would divide by g - y0 = 0 (pydmps 0.2 nudges g by 1e-4: weights 7e5 here)
+    assert np.max(np.abs(dmp.weights_)) < 1e5
     out = dmp.rollout()
     assert rel_rmse(out.Y[:, 0], y) <= 0.01
     # a new start and goal move the end points; the stroke keeps its size (range scaling)
