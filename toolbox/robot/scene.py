@@ -244,6 +244,23 @@ class Scene:
         for box, world in self._box_start.items():
             self._put_box(box, world)
         mujoco.mj_forward(self.model, self.data)
+        self._seat_tool()
+
+    def _seat_tool(self) -> None:
+        """Start a compliant tool that begins inside the task surface compressed onto it."""
+        tool = self.robot.tool
+        if tool is None or tool.stiffness is None or self.scene is None:
+            return
+        frame = self.robot.task_frame(self.scene.task_frame)
+        height = float(
+            (self.data.site_xpos[self.tool_face_site] - frame.translation) @ frame.rotation[:, 2]
+        )
+        if height < 0.0:
+            adr = self.model.jnt_qposadr[self.model.joint(TOOL_JOINT).id]
+            self.data.qpos[adr] = max(
+                height, -tool.travel
+            )  # the slide axis points into the surface
+            mujoco.mj_forward(self.model, self.data)
 
     def _box(self, box: str) -> int:
         if box not in self.box_names:
