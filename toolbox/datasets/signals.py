@@ -38,7 +38,8 @@ class SyntheticSignal(NamedTuple):
         period: rhythmic only: the mean duration of the whole cycles in the part at full
             amplitude (after the ramp-in), timed between passes of the phase through the anchor,
             both directions pooled [s]; else None.
-        anchor: rhythmic only: the nominal centre of oscillation at mid-recording [m]; else None.
+        anchor: rhythmic only: the mean centre of oscillation over the part at full amplitude
+            [m]; else None.
         amplitude: rhythmic only: the nominal half peak-to-peak at mid-recording [m]; else None.
     """
 
@@ -90,14 +91,15 @@ def rhythmic_signal(
     :math:`\theta` is a jittered phase (:func:`~toolbox.datasets.profiles.jittered_phase`) that
     starts at ``rest``; the amplitude :math:`r(t)` rises from 0 over ``ramp`` periods (smoothstep)
     and drifts linearly by ``amplitude_drift`` (relative, over the recording); the anchor
-    :math:`g(t)` drifts by ``anchor_drift`` [m] over the recording and sways by ``wobble``.
+    :math:`g(t)` drifts by ``anchor_drift`` [m] over the recording and sways by ``wobble``
+    (both fade in over the first period: the signal is still before ``rest``).
     With ``ramp=0`` and ``phase`` = 0 or pi the stroke starts at rest at an extreme.
 
     Args:
         period: nominal period [s].
         cycles: number of periods after the rest.
         amplitude: half peak-to-peak at mid-recording [m].
-        anchor: centre of oscillation at mid-recording [m].
+        anchor: centre of oscillation at rest, before the drift and sway [m].
         rest: time at rest before the first stroke [s].
         ramp: duration of the amplitude ramp-in [periods].
         phase: phase offset :math:`\varphi` [rad]; -pi/2 starts at the anchor moving up.
@@ -130,7 +132,10 @@ def rhythmic_signal(
     ramp_s = ramp * period
     envelope = smoothstep((t - rest) / ramp_s) if ramp_s > 0 else np.ones_like(t)
     r = amplitude * (1.0 + amplitude_drift * (t - mid) / duration) * envelope
-    g = anchor + anchor_drift * (t - mid) / duration + _wobble(t, wobble, wobble_period, rng)
+    # drift and sway fade in over the first period, so that the hand is still at rest before
+    fade = smoothstep((t - rest) / period)
+    slow = anchor_drift * (t - mid) / duration + _wobble(t, wobble, wobble_period, rng)
+    g = anchor + fade * (slow - slow[0])
     clean = g + r * wave
     # true mean period: the mean of the whole cycles in the part at full amplitude, measured
     # between the passes of the phase through the anchor (both directions pooled)
@@ -150,7 +155,7 @@ def rhythmic_signal(
         "rhythmic",
         "rhythmic",
         true_period,
-        anchor,
+        float(np.mean(g[settled])),
         amplitude,
     )
 

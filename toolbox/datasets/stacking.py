@@ -90,13 +90,13 @@ def stacking_demo(
         0.001 * np.sin(2.0 * np.pi * t / rng_geo.uniform(2.0, 4.0) + rng_geo.uniform(0, 2 * np.pi))
         for _ in range(3)
     ]
-    x = mv.x0 + (mv.x1 - mv.x0) * u + sway[0]
-    y = mv.y0 + (mv.y1 - mv.y0) * u + sway[1]
     z_start, z_goal = 0.5 * BOX_SIZE, 1.5 * BOX_SIZE
     up = minimum_jerk((t - _REST) / _LIFT)
     down = minimum_jerk((t - (land - _LIFT)) / _LIFT)
-    # the vertical sway only while the box is in the air (it rests on the table, then on the box)
-    z = z_start + (mv.peak - z_start) * up + (z_goal - mv.peak) * down + sway[2] * up * (1 - down)
+    air = up * (1.0 - down)  # the hand sways only while the box is in the air
+    x = mv.x0 + (mv.x1 - mv.x0) * u + sway[0] * air
+    y = mv.y0 + (mv.y1 - mv.y0) * u + sway[1] * air
+    z = z_start + (mv.peak - z_start) * up + (z_goal - mv.peak) * down + sway[2] * air
     xyz = np.column_stack([x, y, z])
     rng = np.random.default_rng(2000 + int(index) if seed is None else seed)
     xyz = xyz + noise_m * rng.standard_normal(xyz.shape)
