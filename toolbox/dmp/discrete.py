@@ -30,8 +30,9 @@ class DiscreteDMP(Primitive):
     with :math:`\tau` the movement's duration [s], basis functions as in :mod:`toolbox.dmp.basis`.
 
     **The scale S (start == goal).** Eq. 3 uses :math:`S = g - y_0`. A wipe that ends where it
-    started makes that (almost) zero and the weights explode (pydmps 0.2 gives 1e18). So ``fit``
-    picks the rule once from the demonstration and keeps it (``scaling_``):
+    started makes that (almost) zero and the weights explode as 1 / (g - y0): pydmps 0.2, on a
+    wipe with g - y0 = 1e-9 or 1e-12, learns weights of 7e10 or 7e13. So ``fit`` picks the rule
+    once from the demonstration and keeps it (``scaling_``):
 
     - ``"goal"`` if :math:`|g - y_0| \ge` ``goal_tolerance`` times the demonstrated range
       (peak-to-peak): :math:`S = g - y_0`, and a new goal or start rescales the shape (Eq. 3);
