@@ -51,8 +51,9 @@ def documented_modules() -> dict[str, Path]:
 def test_every_module_is_in_the_api_reference() -> None:
     missing = sorted(package_modules() - set(documented_modules()))
     assert not missing, (
-        "modules missing from the API reference (add '.. automodule:: NAME' to the page of its "
-        "subpackage in docs/api/): " + ", ".join(missing)
+        "modules missing from the API reference (run '.venv/bin/python docs/api/update_pages.py', "
+        "or add '.. automodule:: NAME' to its subpackage's page in docs/api/): "
+        + ", ".join(missing)
     )
 
 

@@ -94,6 +94,11 @@ PAGES: dict[str, tuple[str, str, tuple[str, ...]]] = {
         "filters.",
         ("toolbox.demonstration",),
     ),
+    "plotting": (
+        "Plotting",
+        "Figures of demonstrations, reproductions and generalisations (matplotlib).",
+        ("toolbox.plotting",),
+    ),
     "core": (
         "Exceptions and files",
         "The one exception hierarchy (every bad input a user can give raises a subclass of "
@@ -151,8 +156,15 @@ def page_text(title: str, intro: str, modules: list[str]) -> str:
 def main() -> None:
     """Write every page that has modules, and the toctree of the index."""
     tracked = tracked_files() if "--tracked" in sys.argv[1:] else None
+    listed = {root for _, _, roots in PAGES.values() for root in roots}
+    others = tuple(
+        info.name
+        for info in pkgutil.iter_modules([str(PACKAGE)], "toolbox.")
+        if info.name not in listed and info.name != "toolbox.__main__"
+    )
+    pages = {**PAGES, "other": ("Other modules", "Modules without a page of their own.", others)}
     written = []
-    for page, (title, intro, roots) in PAGES.items():
+    for page, (title, intro, roots) in pages.items():
         modules = [m for root in roots for m in modules_of(root, tracked)]
         target = HERE / f"{page}.rst"
         if not modules:
