@@ -1,7 +1,9 @@
 """The Gaussian-process surrogate of -log(epsilon) over the unit square of :mod:`.space`.
 
-A BoTorch ``SingleTaskGP`` (Matern-5/2 kernel with BoTorch's dimension-scaled priors, a learned
-noise level) on inputs already normalised to ``[0, 1]^2`` and a target we standardise ourselves:
+A BoTorch ``SingleTaskGP`` (BoTorch 0.18's default: an RBF kernel with one lengthscale per input
+and the dimension-scaled log-normal lengthscale prior; a fixed, tiny observation noise, since
+epsilon is deterministic) on inputs already normalised to ``[0, 1]^2`` and a target we
+standardise ourselves:
 ``-log(epsilon)``, so that the GP models orders of magnitude and BoTorch maximises. Failed
 evaluations (``epsilon = inf``) enter as the worst finite value seen.
 

@@ -1,0 +1,135 @@
+"""Optimiser quality: BO at budget 40 against a dense grid and random search (issue 3).
+
+On 20 seeded demonstrations (10 discrete, 10 rhythmic; smooth, 1 kHz, 1.2-3 s), for the paper's
+epsilon (Eq. 9-12, k = 1) in the paper's bounds:
+
+* grid: the optimum over all 199 nfs x 60 log-spaced alpha_z in [0.01, 50] (11,940 evaluations);
+* BO: ``toolbox.tuning.optimize`` with budget 40, seed 0 -- its best after the 40 search
+  evaluations, and its result after the alpha_z scan and gradient polish;
+* random: uniform in log alpha_z and in nfs, seeded, with 40 evaluations and with as many
+  evaluations as BO used in total (search + scan + polish).
+
+Prints one row per demonstration and a summary; ``--quick`` runs 4 demonstrations with a coarse
+grid (a smoke test). Usage::
+
+    .venv/bin/python bench/bench_tuning.py [--quick] [--n 20] [--out results.json]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+
+import numpy as np
+import torch
+
+from toolbox.dmp import FitObjective
+from toolbox.tuning import optimize
+
+
+def discrete_demo(rng: np.random.Generator, rate_hz: float) -> tuple[np.ndarray, np.ndarray]:
+    duration = rng.uniform(1.2, 3.0)
+    t = np.arange(0.0, duration + 0.5 / rate_hz, 1.0 / rate_hz)
+    u = t / t[-1]
+    start, goal = rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3)
+    ramp = u**3 * (10 - 15 * u + 6 * u**2)
+    bump = rng.uniform(-0.1, 0.1) * np.sin(np.pi * u) ** 2 * np.sin(rng.integers(1, 4) * np.pi * u)
+    return t, start + (goal - start) * ramp + bump
+
+
+def rhythmic_demo(rng: np.random.Generator, rate_hz: float) -> tuple[np.ndarray, np.ndarray]:
+    period = rng.uniform(0.4, 1.0)
+    duration = rng.uniform(2.5, 4.0) * period
+    t = np.arange(0.0, duration + 0.5 / rate_hz, 1.0 / rate_hz)
+    w = 2 * np.pi / period
+    a1, a2 = rng.uniform(0.03, 0.15), rng.uniform(0.0, 0.3)
+    y = rng.uniform(-0.2, 0.2) + a1 * (np.sin(w * t) + a2 * np.sin(2 * w * t + rng.uniform(0, 6)))
+    return t, y
+
+
+def random_search(obj: FitObjective, n: int, seed: int) -> float:
+    rng = np.random.default_rng(seed)
+    alphas = np.exp(rng.uniform(np.log(0.01), np.log(50.0), n))
+    nfs = rng.integers(2, 201, n)
+    return min(obj(float(a), int(k)) for a, k in zip(alphas, nfs, strict=True))
+
+
+def grid_optimum(obj: FitObjective, n_alpha: int, nfs_step: int) -> tuple[float, float, int]:
+    best = (np.inf, 0.0, 0)
+    for n in range(2, 201, nfs_step):
+        for a in np.geomspace(0.01, 50.0, n_alpha):
+            e = obj(float(a), n)
+            if e < best[0]:
+                best = (e, float(a), n)
+    return best
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="4 demos, coarse grid")
+    parser.add_argument("--n", type=int, default=20, help="number of demonstrations")
+    parser.add_argument("--rate", type=float, default=1000.0, help="sampling rate [Hz]")
+    parser.add_argument("--out", default=None, help="write the rows as JSON here")
+    args = parser.parse_args()
+    torch.set_num_threads(1)
+    n_demo, n_alpha, nfs_step = (4, 12, 8) if args.quick else (args.n, 60, 1)
+    rng = np.random.default_rng(2026)
+    rows = []
+    header = (
+        f"{'demo':>4} {'pattern':>9} {'T':>5} {'grid eps':>10} {'(a, nfs)':>14} "
+        f"{'BO40/grid':>9} {'BO/grid':>8} {'(a, nfs)':>14} {'evals':>5} "
+        f"{'RS40/grid':>9} {'RSn/grid':>8} {'BO s':>5} {'cpu s':>5}"
+    )
+    print(header)
+    for i in range(n_demo):
+        pattern = "discrete" if i % 2 == 0 else "rhythmic"
+        t, y = (discrete_demo if pattern == "discrete" else rhythmic_demo)(rng, args.rate)
+        obj = FitObjective(pattern, t, y)
+        wall, cpu = time.perf_counter(), time.process_time()
+        r = optimize(obj, budget=40, seed=0)
+        wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
+        search = np.isin(r.history.stage, ["initial", "bayes"])
+        bo40 = float(r.history.epsilon[search].min())
+        g_eps, g_a, g_n = grid_optimum(obj, n_alpha, nfs_step)
+        rs40 = random_search(obj, 40, seed=i)
+        rsn = random_search(obj, r.n_evaluations, seed=i)
+        row = {
+            "demo": i, "pattern": pattern, "T": len(t), "grid": g_eps, "grid_alpha": g_a,
+            "grid_nfs": g_n, "bo40": bo40, "bo": r.epsilon, "bo_alpha": r.alpha_z,
+            "bo_nfs": r.nfs, "evals": r.n_evaluations, "rs40": rs40, "rsn": rsn,
+            "wall": wall, "cpu": cpu,
+        }  # fmt: skip
+        rows.append(row)
+        print(
+            f"{i:>4} {pattern:>9} {len(t):>5} {g_eps:>10.4g} ({g_a:>6.3g}, {g_n:>3}) "
+            f"{bo40 / g_eps:>9.4f} {r.epsilon / g_eps:>8.4f} ({r.alpha_z:>6.3g}, {r.nfs:>3}) "
+            f"{r.n_evaluations:>5} {rs40 / g_eps:>9.4f} {rsn / g_eps:>8.4f} "
+            f"{wall:>5.2f} {cpu:>5.2f}",
+            flush=True,
+        )
+    ratio = np.array([r["bo"] / r["grid"] for r in rows])
+    ratio40 = np.array([r["bo40"] / r["grid"] for r in rows])
+    rs40 = np.array([r["rs40"] / r["grid"] for r in rows])
+    rsn = np.array([r["rsn"] / r["grid"] for r in rows])
+    print(
+        f"\nwithin 1% of the grid optimum: BO (final) {int((ratio <= 1.01).sum())}/{len(rows)}, "
+        f"BO (40 search evaluations) {int((ratio40 <= 1.01).sum())}/{len(rows)}, "
+        f"random 40 {int((rs40 <= 1.01).sum())}/{len(rows)}, "
+        f"random same evaluations {int((rsn <= 1.01).sum())}/{len(rows)}"
+    )
+    print(
+        f"median ratio to grid: BO final {np.median(ratio):.4f}, BO 40 {np.median(ratio40):.4f}, "
+        f"random 40 {np.median(rs40):.4f}, random same evaluations {np.median(rsn):.4f}; "
+        f"BO better than random-same-evaluations on {int((ratio < rsn).sum())}/{len(rows)}"
+    )
+    walls = np.array([r["wall"] for r in rows])
+    cpus = np.array([r["cpu"] for r in rows])
+    print(f"BO time per demo: median wall {np.median(walls):.2f} s, cpu {np.median(cpus):.2f} s")
+    if args.out:
+        with open(args.out, "w", encoding="utf-8") as fh:
+            json.dump(rows, fh, indent=1)
+
+
+if __name__ == "__main__":
+    main()
