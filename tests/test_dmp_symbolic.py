@@ -12,14 +12,18 @@ def _models():
     t, y = discrete_demo(n=801)
     tr, yr = rhythmic_demo(n=801)
     tc, yc = discrete_demo(n=31)  # 30 Hz: substeps
+    rng = np.random.default_rng(0)
+    tj = np.sort(np.concatenate([[0.0, 1.0], rng.uniform(0, 1, 200)]))  # non-uniform: per-step maps
+    yj = np.interp(tj, t, y)
     return [
+        (DiscreteDMP(25.0, 15).fit(tj, yj), tj, yj),
         (DiscreteDMP(30.0, 40).fit(t, y), t, y),
         (DiscreteDMP(50.0, 20, regression="ridge").fit(tc, yc), tc, yc),
         (RhythmicDMP(30.0, 40, period=0.5).fit(tr, yr), tr, yr),
     ]
 
 
-@pytest.mark.parametrize("case", range(3))
+@pytest.mark.parametrize("case", range(4))
 def test_casadi_rollout_equals_numeric(case):
     dmp, t, _ = _models()[case]
     p = dmp.problem()
@@ -45,12 +49,12 @@ def test_casadi_rollout_equals_numeric(case):
         assert_close(np.asarray(sym).ravel(), num, atol=1e-9 * np.abs(num).max(), what=name)
 
 
-@pytest.mark.parametrize("case", range(3))
+@pytest.mark.parametrize("case", range(4))
 def test_gradient_matches_central_differences(case):
-    """Smooth |.| (delta = 1e-3): AD vs central differences of the same value, rel. 1e-5."""
+    """Smooth |.| (delta = 1e-3): AD vs central differences (step 1e-6 alpha_z), rel. 1e-5."""
     dmp, t, y = _models()[case]
     g = epsilon_gradient(dmp, t, y, smooth=1e-3)
-    h = 1e-5 * dmp.alpha_z
+    h = 1e-6 * dmp.alpha_z  # smooth |.| has curvature 1/delta near 0: keep the FD step small
     plus, minus = (type(dmp).__new__(type(dmp)) for _ in range(2))
     plus.__dict__.update(dmp.__dict__, alpha_z=dmp.alpha_z + h, _basis_cache=None)
     minus.__dict__.update(dmp.__dict__, alpha_z=dmp.alpha_z - h, _basis_cache=None)
@@ -72,7 +76,7 @@ def test_gradient_matches_central_differences(case):
 
 
 def test_exact_abs_value_and_gradient_shape():
-    dmp, t, y = _models()[0]
+    dmp, t, y = _models()[1]
     from toolbox.dmp import epsilon
 
     g = epsilon_gradient(dmp, t, y)
