@@ -28,7 +28,6 @@ from .config import (
 )
 from .coverage import coverage, coverage_mask, wiped_fraction
 from .exceptions import (
-    JointLimitError,
     RobotConfigError,
     SceneError,
     TrajectoryFileError,
@@ -46,7 +45,6 @@ __all__ = [
     "Collision",
     "GraspEvent",
     "IKResult",
-    "JointLimitError",
     "JointTrajectory",
     "Robot",
     "RobotConfig",

@@ -5,7 +5,6 @@ from __future__ import annotations
 from ..exceptions import FileFormatError, RobotError, UnreachableError
 
 __all__ = [
-    "JointLimitError",
     "RobotConfigError",
     "SceneError",
     "TrajectoryFileError",
@@ -27,10 +26,6 @@ class UnknownNameError(RobotError, KeyError):
 
 class SceneError(RobotError, ValueError):
     """A scene cannot be built (bad scene file, bad grasp schedule, bad box placement)."""
-
-
-class JointLimitError(RobotError, ValueError):
-    """A joint trajectory given as input leaves the joint position limits."""
 
 
 class TrajectoryFileError(FileFormatError, RobotError):
