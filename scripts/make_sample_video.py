@@ -31,6 +31,7 @@ import numpy as np
 
 from toolbox.capture import CameraModel
 from toolbox.capture.synthetic import Texture, render, tag_texture, write_video
+from toolbox.datasets import whiteboard_demo
 from toolbox.demonstration import Demonstration
 
 OUT = Path(__file__).resolve().parents[1] / "data" / "samples"
@@ -45,27 +46,8 @@ SEED = 7
 
 
 def wipe_path() -> Demonstration:
-    """The demonstrated path (x, y) [m] in the task frame at 30 Hz."""
-    try:
-        from toolbox.datasets import whiteboard_demo  # type: ignore[attr-defined]
-    except ImportError:
-        print(
-            "toolbox.datasets.whiteboard_demo not available: using the stand-in path",
-            file=sys.stderr,
-        )
-        return stand_in_path()
-    demo = whiteboard_demo(1, 0, noise_m=0.0)
-    return demo.select(("x", "y"))
-
-
-def stand_in_path() -> Demonstration:
-    """Mode 1 by hand: x across the board (minimum jerk), y wiping up and down at 1.1 Hz."""
-    t = np.arange(0, 8.0 + 1e-9, 1 / FPS)
-    u = t / t[-1]
-    x = 0.05 + 0.55 * (10 * u**3 - 15 * u**4 + 6 * u**5)
-    envelope = np.clip(np.minimum(t, t[-1] - t) / 0.8, 0, 1)
-    y = 0.25 + 0.12 * envelope * np.sin(2 * np.pi * 1.1 * t)
-    return Demonstration(t, np.column_stack([x, y]), ("x", "y"))
+    """The demonstrated path (x, y) [m] in the task frame at 30 Hz: mode 1, the first of five."""
+    return whiteboard_demo(1, 0, noise_m=0.0)
 
 
 def look_at(eye: np.ndarray, target: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

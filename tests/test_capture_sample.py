@@ -37,5 +37,5 @@ def test_sample_capture_matches_the_truth():
     np.testing.assert_allclose(demo.t, truth.t, atol=1e-6)
     err = demo.Y - truth.Y
     plane = np.sqrt(np.mean(err[:, :2] ** 2, axis=0))
-    assert np.all(plane < 4e-3)  # measured 2.5 mm (x) and 1.2 mm (y) RMS, with motion blur
-    assert np.sqrt(np.mean(err[:, 2] ** 2)) < 10e-3  # along the board normal: measured 6.3 mm
+    assert np.all(plane < 2e-3)  # measured 0.7 mm RMS in x and in y, with motion blur
+    assert np.sqrt(np.mean(err[:, 2] ** 2)) < 10e-3  # along the board normal: measured 6.4 mm
