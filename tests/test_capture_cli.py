@@ -36,6 +36,8 @@ def test_writes_the_demonstration(files):
     demo = Demonstration.from_csv(folder / "demo.csv")
     assert demo.names == ("x", "y", "z", "qw", "qx", "qy", "qz")
     assert np.sqrt(np.mean((demo.Y[:, :3] - path) ** 2)) < 3e-3
+    assert capture(folder, "--columns", "x", "y", out="xy.csv") == 0
+    assert Demonstration.from_csv(folder / "xy.csv").names == ("x", "y")
     assert capture(folder, out="demo.npz") == 0
     assert Demonstration.from_npz(folder / "demo.npz").n_samples == N
 
@@ -51,6 +53,7 @@ def test_writes_the_demonstration(files):
         ((), {"out": "nofolder/demo.csv"}, "does not exist"),
         ((), {"out": "demo.txt"}, ".csv or .npz"),
         (("--max-gap", "-0.5"), {}, "max_gap_s"),
+        (("--columns", "x", "qw"), {}, "distinct names from x y z"),
     ],
 )
 def test_bad_input_exits_2_without_output(files, capsys, extra, kwargs, message):

@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from ..exceptions import FileFormatError
+from ..exceptions import FileFormatError, InvalidParameterError
 
 __all__ = ["add_parser", "run"]
 
@@ -57,6 +57,14 @@ def add_parser(subparsers: Any) -> None:
     p.add_argument(
         "--orientation", action="store_true", help="also write the quaternion qw, qx, qy, qz"
     )
+    p.add_argument(
+        "--columns",
+        nargs="+",
+        metavar="NAME",
+        default=None,
+        help="write only these columns, e.g. '--columns x y' for a path on the board "
+        "(from x y z, and qw qx qy qz with --orientation)",
+    )
     p.add_argument("-o", "--output", metavar="DEMO.csv", required=True, help="file to write")
     p.add_argument("--quiet", action="store_true", help="no progress bar, no summary")
     p.set_defaults(run=run)
@@ -79,6 +87,13 @@ def run(args: argparse.Namespace) -> int:
     from ..capture import capture_video, load_camera
 
     out = _check_output(args.output)
+    if args.columns:
+        valid = ("x", "y", "z", *(("qw", "qx", "qy", "qz") if args.orientation else ()))
+        wrong = [c for c in args.columns if c not in valid]
+        if wrong or len(set(args.columns)) != len(args.columns):
+            raise InvalidParameterError(
+                f"--columns {' '.join(args.columns)}: give distinct names from {' '.join(valid)}"
+            )
     camera = load_camera(args.camera)
     bar = None
     if not args.quiet:
@@ -110,6 +125,8 @@ def run(args: argparse.Namespace) -> int:
         if bar is not None:
             bar.close()
     demo = result.demonstration
+    if args.columns:
+        demo = demo.select(args.columns)
     if out.suffix.lower() == ".npz":
         demo.to_npz(out)
     else:
