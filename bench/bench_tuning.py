@@ -10,9 +10,12 @@ epsilon (Eq. 9-12, k = 1) in the paper's bounds:
   evaluations as BO used in total (search + scan + polish).
 
 Prints one row per demonstration and a summary; ``--quick`` runs 4 demonstrations with a coarse
-grid (a smoke test). Usage::
+grid (a smoke test). ``--parsimonious TOL [TOL ...]`` instead compares, on the same
+demonstrations, the paper's choice with ``objective="parsimonious"`` at each tolerance (no grid).
+Usage::
 
     .venv/bin/python bench/bench_tuning.py [--quick] [--n 20] [--out results.json]
+    .venv/bin/python bench/bench_tuning.py --parsimonious 0.05 0.5
 """
 
 from __future__ import annotations
@@ -65,16 +68,56 @@ def grid_optimum(obj: FitObjective, n_alpha: int, nfs_step: int) -> tuple[float,
     return best
 
 
+def demonstrations(n: int, rate_hz: float) -> list[tuple[str, np.ndarray, np.ndarray]]:
+    rng = np.random.default_rng(2026)
+    out = []
+    for i in range(n):
+        pattern = "discrete" if i % 2 == 0 else "rhythmic"
+        t, y = (discrete_demo if pattern == "discrete" else rhythmic_demo)(rng, rate_hz)
+        out.append((pattern, t, y))
+    return out
+
+
+def parsimony(n_demo: int, rate_hz: float, tolerances: list[float]) -> None:
+    print(f"{'demo':>4} {'pattern':>9} {'paper nfs':>9} " + " ".join(
+        f"{'nfs@' + format(tol, 'g'):>8} {'eps ratio':>9} {'+evals':>6} {'cpu s':>5}"
+        for tol in tolerances
+    ))  # fmt: skip
+    chosen: dict[float, list[int]] = {tol: [] for tol in tolerances}
+    for i, (pattern, t, y) in enumerate(demonstrations(n_demo, rate_hz)):
+        obj = FitObjective(pattern, t, y)
+        paper = optimize(obj, budget=40, seed=0)
+        cells = []
+        for tol in tolerances:
+            cpu = time.process_time()
+            r = optimize(obj, budget=40, seed=0, objective="parsimonious", tolerance=tol)
+            cpu = time.process_time() - cpu
+            chosen[tol].append(r.nfs)
+            cells.append(
+                f"{r.nfs:>8} {r.epsilon / r.best_epsilon:>9.4f} "
+                f"{r.n_evaluations - paper.n_evaluations:>6} {cpu:>5.2f}"
+            )
+        print(f"{i:>4} {pattern:>9} {paper.nfs:>9} " + " ".join(cells), flush=True)
+    for tol, values in chosen.items():
+        print(
+            f"tolerance {tol:g}: median nfs {np.median(values):.0f} "
+            f"(range {min(values)}-{max(values)})"
+        )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="4 demos, coarse grid")
     parser.add_argument("--n", type=int, default=20, help="number of demonstrations")
     parser.add_argument("--rate", type=float, default=1000.0, help="sampling rate [Hz]")
     parser.add_argument("--out", default=None, help="write the rows as JSON here")
+    parser.add_argument("--parsimonious", type=float, nargs="+", default=None, metavar="TOL")
     args = parser.parse_args()
     torch.set_num_threads(1)
+    if args.parsimonious:
+        parsimony(args.n, args.rate, args.parsimonious)
+        return
     n_demo, n_alpha, nfs_step = (4, 12, 8) if args.quick else (args.n, 60, 1)
-    rng = np.random.default_rng(2026)
     rows = []
     header = (
         f"{'demo':>4} {'pattern':>9} {'T':>5} {'grid eps':>10} {'(a, nfs)':>14} "
@@ -82,9 +125,7 @@ def main() -> None:
         f"{'RS40/grid':>9} {'RSn/grid':>8} {'BO s':>5} {'cpu s':>5}"
     )
     print(header)
-    for i in range(n_demo):
-        pattern = "discrete" if i % 2 == 0 else "rhythmic"
-        t, y = (discrete_demo if pattern == "discrete" else rhythmic_demo)(rng, args.rate)
+    for i, (pattern, t, y) in enumerate(demonstrations(n_demo, args.rate)):
         obj = FitObjective(pattern, t, y)
         wall, cpu = time.perf_counter(), time.process_time()
         r = optimize(obj, budget=40, seed=0)

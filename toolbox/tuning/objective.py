@@ -78,7 +78,7 @@ def make_objective(
             )
         from ..dmp import FitObjective  # the DMP layer, imported only when needed
 
-        return FitObjective(problem, t, y, k=k, period=period, regression=regression)  # type: ignore[no-any-return,unused-ignore]
+        return FitObjective(problem, t, y, k=k, period=period, regression=regression)
     if not callable(problem):
         raise ObjectiveError(
             "the first argument of optimize must be a pattern name ('discrete' or 'rhythmic') "
