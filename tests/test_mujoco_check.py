@@ -105,3 +105,36 @@ def test_planted_self_collision_is_detected():
     links = {"shoulder_link", "upper_arm_link", "forearm_link", "wrist_1_link", "wrist_2_link"}
     assert any({c.geom1, c.geom2} <= links | {"wrist_3_link", "ee_link"} for c in rep.collisions)
     assert all(c.first_time > 0.3 for c in rep.collisions)  # not at the start, where it is free
+
+
+def _min_jerk(t, times, way):
+    P = np.empty((t.size, 3))
+    for i in range(len(times) - 1):
+        m = (t >= times[i]) & (t <= times[i + 1])
+        s = (t[m] - times[i]) / (times[i + 1] - times[i])
+        P[m] = way[i] + (10 * s**3 - 15 * s**4 + 6 * s**5)[:, None] * (way[i + 1] - way[i])
+    return P
+
+
+def test_stack_one_box_on_another(table):
+    """Grasp box_0 (weld), carry it over box_1, lower, release: it rests on box_1, no collision."""
+    r = robot("ur5", "table")
+    way = np.array(
+        [
+            [-0.15, -0.15, 0.05],  # on box_0's top face
+            [-0.15, -0.15, 0.05],  # grasp (t = 0.2 s)
+            [-0.15, -0.15, 0.17],
+            [0.15, -0.15, 0.17],
+            [0.15, -0.15, 0.1005],  # box_0 on box_1's top
+            [0.15, -0.15, 0.1005],  # release (t = 4.2 s)
+            [0.15, -0.15, 0.2],
+        ]
+    )
+    t = np.linspace(0.0, 5.0, 1251)
+    P = _min_jerk(t, [0, 0.3, 1.3, 3.0, 4.0, 4.3, 5.0], way)
+    res = solve_ik(r, t, P, task_frame="table")
+    grasps = [GraspEvent(0.2, "box_0", True), GraspEvent(4.2, "box_0", False)]
+    rep = check_trajectory(table, res.trajectory, grasps=grasps)
+    assert rep.passed, rep.summary()
+    np.testing.assert_allclose(rep.boxes["box_0"], [0.15, -0.15, 0.075], atol=3e-3)
+    np.testing.assert_allclose(rep.boxes["box_1"], [0.15, -0.15, 0.025], atol=1e-3)
