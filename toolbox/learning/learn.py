@@ -16,6 +16,7 @@ from __future__ import annotations
 import concurrent.futures as cf
 import multiprocessing
 import os
+import warnings
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from queue import Empty
@@ -25,7 +26,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..demonstration import Demonstration
-from ..exceptions import InvalidParameterError, NamesMismatchError, ToolboxError
+from ..exceptions import InvalidParameterError, NamesMismatchError, PatternAmbiguityWarning
 from ..skill import DimensionSkill, Skill
 from ..skill.model import dimension_from_dmp
 from .preprocessing import Preprocessing
@@ -56,18 +57,33 @@ class _Job:
     threshold: float
 
 
-def _objective(pattern: str, t: NDArray[np.float64], y: NDArray[np.float64], k: Any) -> Any:
-    """The DMP fit objective; a forced rhythmic model on a non-repeating signal gets one cycle."""
+def _objective(
+    pattern: str, t: NDArray[np.float64], y: NDArray[np.float64], k: Any, *, forced: bool
+) -> tuple[str, Any]:
+    """The pattern to fit and its DMP fit objective.
+
+    A rhythmic model needs a period. When none can be estimated: if the pattern was forced (the
+    paper's wrong-pattern study) the whole demonstration is taken as one period; if the analysis
+    chose "rhythmic" but the period estimate disagrees, the dimension falls back to "discrete"
+    with a :class:`~toolbox.exceptions.PatternAmbiguityWarning`.
+    """
     from ..dmp import FitObjective
+    from ..dmp.period import NoPeriodError
 
     try:
-        return FitObjective(pattern, t, y, k=k)
-    except ToolboxError:
-        if pattern != "rhythmic":
+        return pattern, FitObjective(pattern, t, y, k=k)
+    except NoPeriodError:
+        if pattern != "rhythmic":  # pragma: no cover - a discrete objective needs no period
             raise
-        # Only reached when the caller forces "rhythmic" on a motion that does not repeat (the
-        # paper's wrong-pattern study): the whole demonstration is taken as one period.
-        return FitObjective(pattern, t, y, k=k, period=float(t[-1] - t[0]))
+        if forced:
+            return pattern, FitObjective(pattern, t, y, k=k, period=float(t[-1] - t[0]))
+        warnings.warn(
+            "the pattern analysis found a rhythmic motion but no period could be estimated; "
+            "learning it as discrete",
+            PatternAmbiguityWarning,
+            stacklevel=3,
+        )
+        return "discrete", FitObjective("discrete", t, y, k=k)
 
 
 def _learn_one(job: _Job, progress: Callable[[], None] | None = None) -> DimensionSkill:
@@ -76,8 +92,9 @@ def _learn_one(job: _Job, progress: Callable[[], None] | None = None) -> Dimensi
     from ..tuning import optimize
 
     analysis = analyze_pattern(job.t, job.y)
-    pattern = job.forced or str(analysis.pattern)
-    obj = _objective(pattern, job.t, job.y, job.k)
+    pattern, obj = _objective(
+        job.forced or str(analysis.pattern), job.t, job.y, job.k, forced=job.forced is not None
+    )
     res = optimize(
         obj,
         budget=job.budget,
