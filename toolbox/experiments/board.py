@@ -6,9 +6,11 @@ kinematics (:func:`toolbox.robot.solve_ik`) and simulated (:func:`toolbox.robot.
 The wiped fraction is measured on MuJoCo's tool face path, back in the board frame, counting only
 the steps where the eraser touches the board (:func:`toolbox.robot.coverage_mask`).
 
-If the path is out of the robot's reach (IK fails), nothing is simulated: the result says why and
-gives the coverage the eraser would have reached had it followed the path exactly on the board, so
-that a failed generalisation can still be compared.
+If the path is out of the robot's reach (IK fails), nothing is simulated and the robot wipes
+nothing (coverage 0); the result says why. For comparison, every run also gives the coverage the
+eraser would reach had it followed the planned path exactly (``path_coverage``, counting the samples
+on the board) and the fraction of the planned path that wipes outside the words area
+(``off_area``: the eraser centre farther from the area than half the eraser).
 """
 
 from __future__ import annotations
@@ -50,8 +52,11 @@ class BoardRun:
         ik: the IK result, ``None`` if the path was out of reach.
         report: MuJoCo's report, ``None`` if not simulated.
         failure: why the path was not simulated (the IK error), else ``""``.
-        coverage: fraction of the words area wiped, in [0, 1].
-        mask: the wiped cells of the area (ny, nx), rows along y.
+        coverage: fraction of the words area the robot wiped in MuJoCo, in [0, 1] (0 if the path
+            could not be run).
+        path_coverage: fraction the planned path would wipe if followed exactly, in [0, 1].
+        off_area: fraction of the planned path's samples wiping outside the words area.
+        mask: the wiped cells of the area (ny, nx), rows along y (MuJoCo's, else the path's).
         tool_xy: the eraser centre on the board (N, 2) [m] (MuJoCo's, or the path's if not
             simulated). touching: (N,) whether the eraser touched the board there.
         simulated: whether the coverage comes from MuJoCo.
@@ -62,6 +67,8 @@ class BoardRun:
     report: CheckReport | None
     failure: str
     coverage: float
+    path_coverage: float
+    off_area: float
     mask: NDArray[np.bool_]
     tool_xy: NDArray[np.float64]
     touching: NDArray[np.bool_]
@@ -117,16 +124,21 @@ def run_on_board(
     P = np.column_stack([plan.Y, np.full(plan.t.size, -depth)])
     cart = Demonstration(plan.t, P, ("x", "y", "z"))
     footprint = robot.tool.size[:2] if robot.tool is not None else (0.12, 0.06)
+    on_board = _inside(plan.Y, BOARD_AREA)
+    path_mask = coverage_mask(
+        area.rectangle, plan.Y, np.full(plan.t.size, yaw), footprint, touching=on_board
+    )
+    c, s = abs(np.cos(yaw)), abs(np.sin(yaw))
+    hx = 0.5 * (footprint[0] * c + footprint[1] * s)
+    hy = 0.5 * (footprint[0] * s + footprint[1] * c)
+    grown = (area.x_min - hx, area.y_min - hy, area.x_max + hx, area.y_max + hy)
+    off = float(np.mean(on_board & ~_inside(plan.Y, grown)) + np.mean(~on_board))
     try:
         ik = solve_ik(robot, plan.t, P, board_rotation(yaw), task_frame="whiteboard")
     except UnreachableError as exc:
-        on_board = _inside(plan.Y, BOARD_AREA)
-        mask = coverage_mask(
-            area.rectangle, plan.Y, np.full(plan.t.size, yaw), footprint, touching=on_board
-        )
-        return BoardRun(
-            cart, None, None, " ".join(str(exc).split()), float(mask.mean()), mask, plan.Y, on_board
-        )
+        why = " ".join(str(exc).split())
+        pc = float(path_mask.mean())
+        return BoardRun(cart, None, None, why, 0.0, pc, off, path_mask, plan.Y, on_board)
     report = check_trajectory(
         scene,
         ik.trajectory,
@@ -140,7 +152,16 @@ def run_on_board(
     angles = np.arctan2(axis[:, 1], axis[:, 0])
     mask = coverage_mask(area.rectangle, on_board, angles, footprint, touching=report.touching)
     return BoardRun(
-        cart, ik, report, "", float(mask.mean()), mask, on_board[:, :2], report.touching.copy()
+        cart,
+        ik,
+        report,
+        "",
+        float(mask.mean()),
+        float(path_mask.mean()),
+        off,
+        mask,
+        on_board[:, :2],
+        report.touching.copy(),
     )
 
 

@@ -29,7 +29,7 @@ def plot_learning(
     generalized: Demonstration,
     *,
     title: str,
-    wrong: Demonstration | None = None,
+    extra: tuple[str, Demonstration] | None = None,
 ) -> Any:
     """Demonstration, reproduction and generalisation of every dimension over time.
 
@@ -38,7 +38,8 @@ def plot_learning(
         demo: its demonstration.
         generalized: the generalised path.
         title: the figure's title.
-        wrong: optionally a generalisation by a skill with the wrong patterns, drawn dotted.
+        extra: optionally ``(label, path)`` of one more path to draw, dotted (e.g. the desired
+            path beside a wrong-pattern generalisation).
     """
     rep = skill.reproduce()
     n = len(skill.dimensions)
@@ -48,8 +49,8 @@ def plot_learning(
         ax.plot(demo.t, demo.column(d.name), color="0.6", lw=2.5, label="demonstration")
         ax.plot(rep.t, rep.column(d.name), color="C0", lw=1.2, label="reproduction")
         ax.plot(generalized.t, generalized.column(d.name), "C1--", lw=1.2, label="generalisation")
-        if wrong is not None:
-            ax.plot(wrong.t, wrong.column(d.name), "C3:", lw=1.4, label="wrong-pattern gen.")
+        if extra is not None:
+            ax.plot(extra[1].t, extra[1].column(d.name), "C3:", lw=1.4, label=extra[0])
         ax.set_title(
             f"{d.name}: {d.pattern.capitalize()}({d.alpha_z:.3g}, {d.nfs}), "
             f"epsilon {d.cost:.3g}, {'verified' if d.verified else 'NOT verified'}",

@@ -114,7 +114,9 @@ def run_whiteboard(
         if m not in areas:
             raise InvalidParameterError(f"no words area for mode {m}; give areas={{{m}: ...}}")
     budget = min(budget, 8) if smoke else budget
-    stages = Stages([("learn", 10.0 * len(demos)), ("robot", 8.0 * len(modes))], progress)
+    stages = Stages(
+        [("learn", 10.0 * len(demos)), *[(f"mode {m} on the robot", 8.0) for m in modes]], progress
+    )
     skills: dict[tuple[int, int], Skill] = {}
     for i, key in enumerate(sorted(demos)):
         stages.update("learn", i, len(demos), f"mode {key[0]} demonstration {key[1]}")
@@ -145,7 +147,7 @@ def run_whiteboard(
         robot = Robot.for_task("ur5", "whiteboard")
         scene = Scene(robot, "whiteboard")
         outcomes: dict[int, WipeOutcome] = {}
-        for j, mode in enumerate(modes):
+        for mode in modes:
             first = min(d for m, d in demos if m == mode)
             report.heading(f"Mode {mode}: demonstration {first} sent to a new words area")
             outcomes[mode] = wipe_new_area(
@@ -159,7 +161,7 @@ def run_whiteboard(
                 label=f"mode{mode}",
                 title=f"Mode {mode}, demonstration {first}",
                 n_frames=0 if smoke else 4,
-                progress=stages.callback("robot", f"mode {mode} ({j + 1}/{len(modes)})"),
+                progress=stages.callback(f"mode {mode} on the robot"),
             )
             o = outcomes[mode]
             report.text(

@@ -62,6 +62,8 @@ class WipeOutcome:
             "words_area": list(self.area.rectangle),
             "request": self.request.to_dict(),
             "coverage": self.coverage,
+            "path_coverage": self.run.path_coverage,
+            "off_area_fraction": self.run.off_area,
             "simulated": self.run.simulated,
             "mujoco_passed": self.run.passed,
             "verdict": self.run.verdict(),
@@ -90,6 +92,7 @@ def wipe_new_area(
     rate_hz: float = 250.0,
     n_frames: int = 4,
     request: WipeRequest | None = None,
+    desired: Demonstration | None = None,
     progress: Callable[[int, int], None] | None = None,
 ) -> WipeOutcome:
     """Generalise ``skill`` to ``area``, run it on the UR5 in MuJoCo, write its files.
@@ -107,6 +110,7 @@ def wipe_new_area(
         rate_hz: rate of the path given to IK [Hz].
         n_frames: MuJoCo frames to render (0: none).
         request: the generalisation request; default :func:`wipe_request` of ``mode`` and ``area``.
+        desired: a path to draw beside the generalisation (dotted), e.g. the right-pattern one.
         progress: ``progress(done, total)`` of the simulation.
 
     Returns:
@@ -126,7 +130,10 @@ def wipe_new_area(
     )
     files: list[str] = []
     folder = report.folder
-    fig = plot_learning(skill, demo, generalized, title=f"{title}: learning and generalisation")
+    extra = None if desired is None else ("desired (right patterns)", desired)
+    fig = plot_learning(
+        skill, demo, generalized, title=f"{title}: learning and generalisation", extra=extra
+    )
     files.append(
         report.figure(
             f"{label}_learning",
@@ -138,7 +145,12 @@ def wipe_new_area(
         area,
         [
             ("planned path", run.path.Y[:, :2], None),
-            ("eraser in MuJoCo (touching)", run.tool_xy, run.touching),
+            (
+                "eraser in MuJoCo (touching)" if run.simulated else "eraser on the board (not run)",
+                run.tool_xy,
+                run.touching,
+            ),
+            *([] if desired is None else [("desired (right patterns)", desired.Y[:, :2], None)]),
         ],
         title=f"{title}: words area {100 * run.coverage:.1f}% wiped ({run.verdict()[:60]})",
         mask=run.mask,

@@ -1,0 +1,324 @@
+"""Experiment 2, stack boxes (paper Sec. III-B, Table III, Fig. 9).
+
+Learn the eight demonstrations of moving one box onto another (x, y, z of the box, all discrete),
+tabulate (alpha_z, nfs) per dimension as the paper's Table III, then stack four boxes in a given
+order from new positions: each box is carried by the skill whose demonstration is most like its move
+(:mod:`toolbox.experiments.stack_plan`), generalised to the new start and goal, mapped onto the UR5
+with its gripper and run in MuJoCo, where grasp and release are a weld switched on and off.
+Success: every box ends within tolerance of its place in the stack and MuJoCo reports no collision,
+no limit violated.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..demonstration import Demonstration
+from ..exceptions import InvalidParameterError, ToolboxError, UnreachableError
+from ..learning import learn
+from ..robot import (
+    CheckReport,
+    Robot,
+    Scene,
+    check_trajectory,
+    render_frames,
+    solve_ik,
+    write_joint_csv,
+    write_joint_json,
+)
+from ..skill import Skill
+from .data import stacking_demonstration
+from .plots import plot_convergence, plot_learning, plot_stack
+from .progress import ProgressCallback, Stages
+from .report import Report, staged_folder
+from .stack_plan import StackPlan, plan_stack
+from .tables import pattern_rows, table_iii_markdown
+
+__all__ = [
+    "DEFAULT_ORDER",
+    "DEFAULT_POSITIONS",
+    "StackingResult",
+    "run_stacking",
+]
+
+#: the four boxes' new positions on the table (x, y of their centres, table frame) [m]
+DEFAULT_POSITIONS: dict[str, tuple[float, float]] = {
+    "box_0": (-0.15, -0.12),
+    "box_1": (0.16, -0.14),
+    "box_2": (0.05, 0.02),
+    "box_3": (-0.12, 0.16),
+}
+#: the stack from the bottom up
+DEFAULT_ORDER = ("box_2", "box_0", "box_3", "box_1")
+#: a box is in place if its centre is this close to its target, horizontally / vertically [m]
+TOLERANCE_XY, TOLERANCE_Z = 0.01, 0.005
+
+
+@dataclass(frozen=True, eq=False)
+class StackingResult:
+    """What :func:`run_stacking` measured.
+
+    Attributes:
+        out_dir: the report folder.
+        rows: Table III in long form (one row per learned dimension).
+        skills: demonstration number -> skill.
+        plan: the planned stacking run.
+        report: MuJoCo's report, ``None`` if IK failed (``failure`` says why).
+        failure: why the plan was not simulated, else ``""``.
+        errors: box -> distance of its final centre from its target, (horizontal, vertical) [m].
+    """
+
+    out_dir: Path
+    rows: tuple[dict[str, Any], ...]
+    skills: dict[int, Skill]
+    plan: StackPlan
+    report: CheckReport | None
+    failure: str
+    errors: dict[str, tuple[float, float]]
+
+    @property
+    def discrete(self) -> int:
+        """Dimensions learned as discrete (the bar: all of them)."""
+        return sum(1 for r in self.rows if r["pattern"] == "discrete")
+
+    @property
+    def stacked(self) -> bool:
+        """Every box within tolerance of its target."""
+        return bool(self.errors) and all(
+            h <= TOLERANCE_XY and v <= TOLERANCE_Z for h, v in self.errors.values()
+        )
+
+    @property
+    def passed(self) -> bool:
+        """The bar: all dimensions discrete, the stack built, MuJoCo's verdict PASS."""
+        return (
+            self.discrete == len(self.rows)
+            and self.stacked
+            and self.report is not None
+            and self.report.passed
+        )
+
+
+def run_stacking(
+    out_dir: str | os.PathLike[str],
+    *,
+    budget: int = 40,
+    seed: int = 0,
+    smoke: bool = False,
+    demonstrations: Mapping[int, Demonstration] | None = None,
+    positions: Mapping[str, Sequence[float]] | None = None,
+    order: Sequence[str] = DEFAULT_ORDER,
+    progress: ProgressCallback | None = None,
+) -> StackingResult:
+    """Run experiment 2 and write its report folder (see the module docstring).
+
+    Args:
+        out_dir: the report folder (replaced if it exists; written only if the run succeeds).
+        budget: evaluations of the Bayesian search per dimension.
+        seed: the seed of every search.
+        smoke: a quick setting for tests: four demonstrations, at most 8 evaluations, no frames.
+        demonstrations: number (from 1) -> demonstration (``x, y, z`` of the box centre, table
+            frame); default the project's synthetic set of eight.
+        positions: box -> (x, y) of its new position; default :data:`DEFAULT_POSITIONS`.
+        order: the stack from the bottom up; default :data:`DEFAULT_ORDER`.
+        progress: ``progress(message, fraction)``.
+
+    Returns:
+        The :class:`StackingResult`; the report is ``out_dir/report.md``.
+    """
+    if demonstrations is None:
+        count = 4 if smoke else 8
+        demos = {i + 1: stacking_demonstration(i) for i in range(count)}
+    else:
+        demos = dict(demonstrations)
+        if not demos:
+            raise InvalidParameterError("demonstrations is empty")
+    where = dict(DEFAULT_POSITIONS if positions is None else positions)
+    budget = min(budget, 8) if smoke else budget
+    stages = Stages([("learn", 10.0 * len(demos)), ("ik", 3.0), ("mujoco", 6.0)], progress)
+    skills: dict[int, Skill] = {}
+    for i, key in enumerate(sorted(demos)):
+        stages.update("learn", i, len(demos), f"demonstration {key}")
+        skills[key] = learn(demos[key], budget=budget, seed=seed, n_jobs=1)
+    rows = tuple(pattern_rows({(0, k): s for k, s in skills.items()}, {0: _all_discrete()}))
+    plan = plan_stack(skills, where, order)
+    robot = Robot.for_task("ur5", "table")
+    scene = Scene(robot, "table")
+    _place_at_reset(scene, where)
+    failure, report, ik = "", None, None
+    stages.update("ik", 0, 1)
+    try:
+        ik = solve_ik(robot, plan.t, plan.tcp, task_frame="table", progress=stages.callback("ik"))
+    except UnreachableError as exc:
+        failure = " ".join(str(exc).split())
+    if ik is not None:
+        report = check_trajectory(
+            scene,
+            ik.trajectory,
+            target_positions=ik.target_positions,
+            grasps=plan.grasps,
+            n_frames=0 if smoke else 5,
+            progress=stages.callback("mujoco"),
+        )
+    errors = {}
+    if report is not None:
+        for box, target in plan.targets.items():
+            d = report.boxes[box] - target
+            errors[box] = (float(np.hypot(d[0], d[1])), float(abs(d[2])))
+    result = StackingResult(Path(out_dir), rows, skills, plan, report, failure, errors)
+    with staged_folder(out_dir) as folder:
+        _write(folder, result, demos, scene, ik, budget, seed, smoke)
+    stages.done()
+    return result
+
+
+def _all_discrete() -> dict[str, str]:
+    return {"x": "discrete", "y": "discrete", "z": "discrete"}
+
+
+def _place_at_reset(scene: Scene, positions: Mapping[str, Sequence[float]]) -> None:
+    """Put the boxes at their new positions in the initial state (the check resets to it)."""
+    m = scene.model
+    frame = scene.robot.task_frame("table")
+    for box, xy in positions.items():
+        if box not in scene.box_names:
+            raise InvalidParameterError(f"unknown box {box!r}; valid: {list(scene.box_names)}")
+        p = np.array([float(xy[0]), float(xy[1]), 0.025])
+        world = frame.rotation @ p + frame.translation
+        adr = m.jnt_qposadr[m.body_jntadr[m.body(scene.prefix + box).id]]
+        m.qpos0[adr : adr + 3] = world
+        m.qpos0[adr + 3 : adr + 7] = [1.0, 0.0, 0.0, 0.0]
+    scene.reset()
+
+
+def _write(
+    folder: Path,
+    result: StackingResult,
+    demos: Mapping[int, Demonstration],
+    scene: Scene,
+    ik: Any,
+    budget: int,
+    seed: int,
+    smoke: bool,
+) -> None:
+    report = Report(folder, "Experiment 2: stack boxes (paper Sec. III-B)")
+    rows = result.rows
+    report.text(
+        f"{len(demos)} demonstrations of putting one box onto another learned (budget {budget} "
+        f"evaluations per dimension, seed {seed}); x, y, z of the box centre in the table frame."
+    )
+    report.heading("Table III: pattern and optimal parameters")
+    report.text(table_iii_markdown(rows))
+    report.table("table_iii", list(rows), show=False)
+    from .._files import atomic_write
+
+    with atomic_write(folder / "table_iii.md") as fh:
+        fh.write(table_iii_markdown(rows) + "\n")
+    report.text(f"**Dimensions learned as discrete: {result.discrete} of {len(rows)}.**")
+    for key, skill in result.skills.items():
+        skill.save(folder / f"skill_demo{key}.json")
+    report.figure(
+        "convergence",
+        plot_convergence({f"D{k}": s for k, s in result.skills.items()}, title="BO"),
+        "best epsilon so far over the Bayesian search, every dimension",
+    )
+    move0 = result.plan.moves[0]
+    report.figure(
+        "learning",
+        plot_learning(
+            result.skills[move0.skill],
+            demos[move0.skill],
+            move0.path,
+            title=f"demonstration {move0.skill} and its generalisation to the first move",
+        ),
+        "demonstration, reproduction and generalisation (the first move of the stack)",
+    )
+    report.heading("Stacking four boxes")
+    moves = [
+        {
+            "box": m.box,
+            "skill (demonstration)": m.skill,
+            "start": np.round(m.start, 3).tolist(),
+            "goal": np.round(m.goal, 3).tolist(),
+            "peak z [m]": float(m.path.Y[:, 2].max()),
+            "final": np.round(result.report.boxes[m.box], 4).tolist() if result.report else None,
+            "error xy [mm]": 1e3 * result.errors[m.box][0] if result.errors else None,
+            "error z [mm]": 1e3 * result.errors[m.box][1] if result.errors else None,
+        }
+        for m in result.plan.moves
+    ]
+    report.table("moves", moves, caption="the moves, bottom of the stack first")
+    verdict = (
+        f"not simulated: {result.failure}"
+        if result.report is None
+        else ("PASS" if result.report.passed else "FAIL: " + "; ".join(result.report.reasons))
+    )
+    report.text(f"MuJoCo verdict: **{verdict}**. Stack built: **{result.stacked}**.")
+    if result.report is not None:
+        report.text("```\n" + result.report.summary() + "\n```")
+        boxes = result.report.boxes
+        report.figure(
+            "stack",
+            plot_stack(
+                [(m.box, m.path.Y) for m in result.plan.moves],
+                boxes,
+                result.plan.targets,
+                title="the carried boxes' paths",
+            ),
+            "top view and height of the generalised box paths; final and target positions",
+        )
+        if result.report.frames:
+            try:
+                paths = render_frames(scene, result.report.frames, folder, prefix="stack_frame")
+                names = [p.name for p in paths]
+                report.text("MuJoCo frames: " + " ".join(f"![{n}]({n})" for n in names))
+            except ToolboxError as exc:  # no OpenGL context
+                report.text(f"*frames not rendered: {exc}*")
+    if ik is not None:
+        write_joint_csv(ik.trajectory, folder / "stack_joints.csv")
+        write_joint_json(ik.trajectory, folder / "stack_joints.json")
+        report.link("stack_joints.csv", "joint trajectory (CSV)")
+        report.link("stack_joints.json", "joint trajectory (ROS JointTrajectory as JSON)")
+        report.text("")
+    report.heading("Bar (issue 6)")
+    report.table(
+        "bar",
+        [
+            {
+                "measure": "dimensions discrete",
+                "value": f"{result.discrete}/{len(rows)}",
+                "bar": f"{len(rows)}/{len(rows)}",
+                "met": result.discrete == len(rows),
+            },
+            {
+                "measure": "four-box stack built, no collision",
+                "value": verdict[:60],
+                "bar": "PASS, every box in place",
+                "met": result.stacked and verdict == "PASS",
+            },
+        ],
+    )
+    report.json(
+        "results",
+        {
+            "experiment": "stacking",
+            "budget": budget,
+            "seed": seed,
+            "smoke": smoke,
+            "discrete": result.discrete,
+            "dimensions": len(rows),
+            "table_iii": list(rows),
+            "moves": moves,
+            "verdict": verdict,
+            "stacked": result.stacked,
+            "tolerance_m": {"xy": TOLERANCE_XY, "z": TOLERANCE_Z},
+            "passed": result.passed,
+        },
+    )
+    report.write()

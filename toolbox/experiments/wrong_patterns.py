@@ -1,0 +1,282 @@
+"""The wrong-pattern study (paper Sec. IV-A, Fig. 10-12).
+
+The first demonstration of each wiping mode is learned twice: with the patterns the analysis finds
+(the right ones) and with the opposite pattern forced on each dimension (mode 1: x rhythmic, y
+discrete; mode 2: x discrete, y rhythmic). Both skills get the same request to wipe the same new
+words area (:func:`toolbox.experiments.wiping.wipe_request`, read by each skill with its own
+patterns) and both run on the UR5 in MuJoCo. Measured, per mode:
+
+- the reproduction error of each skill against the demonstration (RMS over the samples, per
+  dimension): the paper's conclusion (1), a wrong pattern still repeats the demonstration;
+- the RMS distance of the wrong-pattern generalisation from the right-pattern one (the desired
+  path, "DT" in the paper's Fig. 12): conclusions (2) and (3);
+- the fraction of the words area each wiped: conclusion (4), the task fails.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..demonstration import Demonstration
+from ..exceptions import InvalidParameterError
+from ..learning import learn
+from ..robot import Robot, Scene
+from ..skill import Skill
+from .data import whiteboard_demonstration
+from .plots import plot_board
+from .progress import ProgressCallback, Stages
+from .report import Report, staged_folder
+from .whiteboard import DEFAULT_AREAS
+from .wipe import WipeOutcome, wipe_new_area
+from .wiping import MODES, WordsArea, wipe_request
+
+__all__ = ["WrongPatternCase", "WrongPatternResult", "opposite_patterns", "run_wrong_patterns"]
+
+#: the wrong-pattern skill must wipe at least this much less of the area (absolute fraction)
+WORSE_BY = 0.10
+
+
+def opposite_patterns(mode: int) -> dict[str, str]:
+    """The opposite of the demonstrated pattern of each dimension of ``mode``."""
+    if mode not in MODES:
+        raise InvalidParameterError(f"mode must be 1 or 2, got {mode!r}")
+    flip = {"discrete": "rhythmic", "rhythmic": "discrete"}
+    return {name: flip[p] for name, p in MODES[mode].items()}
+
+
+def reproduction_rmse(skill: Skill, demo: Demonstration) -> dict[str, float]:
+    """RMS difference [m] between the skill's reproduction and the demonstration, per dimension.
+
+    The reproduction (on the skill's time base) is interpolated at the demonstration's samples.
+    """
+    rep = skill.reproduce()
+    return {
+        name: float(
+            np.sqrt(np.mean((np.interp(demo.t, rep.t, rep.column(name)) - demo.column(name)) ** 2))
+        )
+        for name in skill.names
+    }
+
+
+def path_rms(a: Demonstration, b: Demonstration) -> dict[str, float]:
+    """RMS difference [m] of two paths per dimension, ``b`` interpolated at ``a``'s samples."""
+    return {
+        name: float(np.sqrt(np.mean((a.column(name) - np.interp(a.t, b.t, b.column(name))) ** 2)))
+        for name in a.names
+    }
+
+
+@dataclass(frozen=True, eq=False)
+class WrongPatternCase:
+    """One mode learned with the right and with the wrong patterns.
+
+    Attributes:
+        mode: 1 or 2.
+        right, wrong: the two skills sent to the words area and run.
+        reproduction_right, reproduction_wrong: reproduction RMS error per dimension [m].
+        deviation: RMS distance of the wrong generalisation from the right one per dimension [m].
+    """
+
+    mode: int
+    right: WipeOutcome
+    wrong: WipeOutcome
+    right_skill: Skill
+    wrong_skill: Skill
+    reproduction_right: dict[str, float]
+    reproduction_wrong: dict[str, float]
+    deviation: dict[str, float]
+
+    @property
+    def worse(self) -> bool:
+        """The wrong patterns wipe at least :data:`WORSE_BY` less of the area."""
+        return self.wrong.coverage <= self.right.coverage - WORSE_BY
+
+    def row(self) -> dict[str, Any]:
+        """One line of the summary table."""
+        mm = 1e3
+        return {
+            "mode": self.mode,
+            "wrong patterns": ", ".join(
+                f"{d.name} {d.pattern}" for d in self.wrong_skill.dimensions
+            ),
+            "reproduction RMS right [mm]": mm * max(self.reproduction_right.values()),
+            "reproduction RMS wrong [mm]": mm * max(self.reproduction_wrong.values()),
+            "GT-DT RMS x [mm]": mm * self.deviation["x"],
+            "GT-DT RMS y [mm]": mm * self.deviation["y"],
+            "MuJoCo coverage right [%]": 100 * self.right.coverage,
+            "MuJoCo coverage wrong [%]": 100 * self.wrong.coverage,
+            "path coverage wrong [%]": 100 * self.wrong.run.path_coverage,
+            "path off the area right [%]": 100 * self.right.run.off_area,
+            "path off the area wrong [%]": 100 * self.wrong.run.off_area,
+            "MuJoCo right": self.right.run.verdict()[:40],
+            "MuJoCo wrong": self.wrong.run.verdict()[:40],
+        }
+
+
+@dataclass(frozen=True, eq=False)
+class WrongPatternResult:
+    """What :func:`run_wrong_patterns` measured: one :class:`WrongPatternCase` per mode."""
+
+    out_dir: Path
+    cases: dict[int, WrongPatternCase]
+
+    @property
+    def passed(self) -> bool:
+        """The bar: in every mode the wrong patterns wipe measurably less (>= 10 points)."""
+        return bool(self.cases) and all(c.worse for c in self.cases.values())
+
+
+def run_wrong_patterns(
+    out_dir: str | os.PathLike[str],
+    *,
+    budget: int = 40,
+    seed: int = 0,
+    smoke: bool = False,
+    demonstrations: Mapping[int, Demonstration] | None = None,
+    areas: Mapping[int, WordsArea] | None = None,
+    progress: ProgressCallback | None = None,
+) -> WrongPatternResult:
+    """Run the wrong-pattern study and write its report folder (see the module docstring).
+
+    Args:
+        out_dir: the report folder (replaced if it exists; written only if the run succeeds).
+        budget: evaluations of the Bayesian search per dimension.
+        seed: the seed of every search.
+        smoke: a quick setting for tests: at most 8 evaluations, no rendered frames.
+        demonstrations: mode -> demonstration (``x``, ``y``); default the first of each mode.
+        areas: mode -> new words area; default the whiteboard experiment's.
+        progress: ``progress(message, fraction)``.
+
+    Returns:
+        The :class:`WrongPatternResult`; the report is ``out_dir/report.md``.
+    """
+    demos = (
+        {m: whiteboard_demonstration(m, 0) for m in MODES}
+        if demonstrations is None
+        else dict(demonstrations)
+    )
+    if not demos or any(m not in MODES for m in demos):
+        raise InvalidParameterError(f"demonstrations are keyed by mode 1 or 2, got {list(demos)}")
+    areas = dict(DEFAULT_AREAS if areas is None else areas)
+    budget = min(budget, 8) if smoke else budget
+    modes = sorted(demos)
+    stages = Stages(
+        [(f"mode {m} {what}", w) for m in modes for what, w in (("learn", 20.0), ("robot", 8.0))],
+        progress,
+    )
+    robot = Robot.for_task("ur5", "whiteboard")
+    scene = Scene(robot, "whiteboard")
+    cases: dict[int, WrongPatternCase] = {}
+    with staged_folder(out_dir) as folder:
+        report = Report(folder, "Wrong patterns (paper Sec. IV-A, Fig. 10-12)")
+        report.text(
+            "The first demonstration of each mode, learned with the patterns the analysis finds "
+            "and with the opposite pattern forced on each dimension; both skills get the same "
+            f"request to wipe the same new words area. Budget {budget}, seed {seed}."
+        )
+        for mode in modes:
+            demo = demos[mode]
+            stages.update(f"mode {mode} learn", 0, 2, "(right patterns)")
+            right = learn(demo, budget=budget, seed=seed, n_jobs=1)
+            stages.update(f"mode {mode} learn", 1, 2, "(wrong patterns)")
+            wrong = learn(
+                demo, budget=budget, seed=seed, n_jobs=1, patterns=opposite_patterns(mode)
+            )
+            request = wipe_request(mode, areas[mode], demo)
+            report.heading(f"Mode {mode}: right patterns")
+            kw: dict[str, Any] = {
+                "robot": robot,
+                "scene": scene,
+                "report": report,
+                "request": request,
+                "n_frames": 0 if smoke else 3,
+            }
+            stages.update(f"mode {mode} robot", 0, 2)
+            ok = wipe_new_area(
+                right,
+                demo,
+                mode,
+                areas[mode],
+                label=f"mode{mode}_right",
+                title=f"Mode {mode}, right patterns",
+                **kw,
+            )
+            report.heading(f"Mode {mode}: wrong patterns")
+            stages.update(f"mode {mode} robot", 1, 2)
+            bad = wipe_new_area(
+                wrong,
+                demo,
+                mode,
+                areas[mode],
+                label=f"mode{mode}_wrong",
+                title=f"Mode {mode}, wrong patterns",
+                desired=ok.generalized,
+                **kw,
+            )
+            cases[mode] = WrongPatternCase(
+                mode,
+                ok,
+                bad,
+                right,
+                wrong,
+                reproduction_rmse(right, demo),
+                reproduction_rmse(wrong, demo),
+                path_rms(ok.generalized, bad.generalized),
+            )
+            if bad.request.dropped:
+                report.text(
+                    "Not applicable to the wrong-pattern skill: " + "; ".join(bad.request.dropped)
+                )
+            report.figure(
+                f"mode{mode}_task",
+                plot_board(
+                    areas[mode],
+                    [
+                        ("DT: right patterns (MuJoCo)", ok.run.tool_xy, ok.run.touching),
+                        ("GT: wrong patterns", bad.run.tool_xy, bad.run.touching),
+                    ],
+                    title=f"Mode {mode}: right {100 * ok.coverage:.1f}% vs wrong "
+                    f"{100 * bad.coverage:.1f}% of the words area",
+                    mask=bad.run.mask,
+                ),
+                f"Mode {mode} (Fig. 12): the task-space paths; shading: what the wrong-pattern "
+                "skill wiped (blue) and missed (red)",
+            )
+        result = WrongPatternResult(Path(out_dir), cases)
+        report.heading("Summary")
+        report.table("summary", [c.row() for c in cases.values()], caption="right vs wrong")
+        report.text(
+            f"Bar: the wrong patterns must wipe at least {100 * WORSE_BY:.0f} points less of the "
+            f"words area in every mode: **{'met' if result.passed else 'NOT met'}**."
+        )
+        report.json(
+            "results",
+            {
+                "experiment": "wrong_patterns",
+                "budget": budget,
+                "seed": seed,
+                "smoke": smoke,
+                "cases": {
+                    str(m): {
+                        **c.row(),
+                        "reproduction_rmse_right_m": c.reproduction_right,
+                        "reproduction_rmse_wrong_m": c.reproduction_wrong,
+                        "deviation_rms_m": c.deviation,
+                        "right": c.right.summary(),
+                        "wrong": c.wrong.summary(),
+                        "worse": c.worse,
+                    }
+                    for m, c in cases.items()
+                },
+                "passed": result.passed,
+            },
+        )
+        report.write()
+    stages.done()
+    return result
