@@ -17,7 +17,7 @@ between MuJoCo (w, x, y, z) and Pinocchio (x, y, z, w) only in :mod:`toolbox.rob
 """
 
 from ..exceptions import RobotError, UnreachableError
-from .check import CheckReport, Collision, GraspEvent, check_trajectory
+from .check import check_trajectory
 from .config import (
     RobotConfig,
     SceneConfig,
@@ -37,6 +37,7 @@ from .export import read_joint_csv, read_joint_json, to_ros_dict, write_joint_cs
 from .ik import IKResult, solve_ik, targets_in_base
 from .model import Robot
 from .render import render_frames
+from .report import CheckReport, Collision, GraspEvent
 from .scene import Scene
 from .trajectory import JointTrajectory
 

@@ -10,9 +10,6 @@ compensated, like a real arm's controller. The scene file is placed at its task 
 from __future__ import annotations
 
 import fnmatch
-import re
-import xml.etree.ElementTree as ET
-from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -21,6 +18,7 @@ from numpy.typing import ArrayLike, NDArray
 from .exceptions import SceneError, UnknownNameError
 from .model import Robot
 from .transforms import mujoco_quat
+from .urdf import disabled_pairs, urdf_for_mujoco
 
 __all__ = ["Scene"]
 
@@ -29,37 +27,6 @@ TCP_SITE = "tcp"
 TOOL_BODY = "tool_body"
 TOOL_JOINT = "tool_compliance"
 TOOL_FACE_SITE = "tool_face"
-
-
-def _urdf_for_mujoco(urdf: Path) -> str:
-    share = next((p for p in urdf.parents if p.name == "example-robot-data"), None)
-    text = urdf.read_text(encoding="utf-8")
-    if share is not None:
-        text = text.replace("package://example-robot-data/", f"{share}/")
-    text = re.sub(r"<visual>.*?</visual>", "", text, flags=re.S)
-    compiler = (
-        '<compiler strippath="false" fusestatic="false" discardvisual="true" '
-        'balanceinertia="true"/>'
-    )
-    return text.replace("</robot>", f"<mujoco>{compiler}</mujoco></robot>")
-
-
-def _disabled_pairs(model: str) -> list[tuple[str, str]]:
-    import example_robot_data as erd
-
-    loader = erd.ROBOTS[model]
-    if not getattr(loader, "srdf_filename", None):
-        return []
-    srdf = (
-        Path(erd.getModelPath(loader.path))
-        / loader.path
-        / loader.srdf_subpath
-        / loader.srdf_filename
-    )
-    if not srdf.is_file():
-        return []
-    root = ET.parse(srdf).getroot()
-    return [(e.attrib["link1"], e.attrib["link2"]) for e in root.iter("disable_collisions")]
 
 
 class Scene:
@@ -98,7 +65,7 @@ class Scene:
         self.scene = None if scene is None else robot.config.scene(scene)
         self.prefix = "" if self.scene is None else f"{self.scene.name}/"
         try:
-            spec = mujoco.MjSpec.from_string(_urdf_for_mujoco(robot.urdf))
+            spec = mujoco.MjSpec.from_string(urdf_for_mujoco(robot.urdf))
         except ValueError as exc:
             raise SceneError(f"MuJoCo cannot load {robot.urdf}: {exc}") from None
         spec.compiler.discardvisual = False  # keep the scene's decor (the URDF's visuals are gone)
@@ -108,7 +75,7 @@ class Scene:
         for body in spec.bodies:
             if body.name != "world":
                 body.gravcomp = 1.0
-        for a, b in _disabled_pairs(robot.config.model):
+        for a, b in disabled_pairs(robot.config.model):
             if a in robot_bodies and b in robot_bodies:
                 spec.add_exclude(bodyname1=a, bodyname2=b)
         self._add_tool(spec)
