@@ -1,0 +1,134 @@
+"""``dmp-toolbox demo whiteboard|stack|wrong-pattern|capture -o DIR``: the paper's experiments."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+from typing import Any
+
+__all__ = ["EXPERIMENTS", "add_parser", "run"]
+
+#: experiment name -> (function in toolbox.experiments, one-line description)
+EXPERIMENTS: dict[str, tuple[str, str]] = {
+    "whiteboard": (
+        "run_whiteboard",
+        "experiment 1: learn the 10 wiping demonstrations (Table II), wipe a new words area",
+    ),
+    "stack": (
+        "run_stacking",
+        "experiment 2: learn the 8 stacking demonstrations (Table III), stack four boxes",
+    ),
+    "wrong-pattern": (
+        "run_wrong_patterns",
+        "Sec. IV-A: the wiping skills learned with the opposite patterns, and what fails",
+    ),
+    "capture": (
+        "run_capture",
+        "experiment 1 from the bundled video: capture, learn, generalise, run on the UR5",
+    ),
+}
+
+
+def add_parser(subparsers: Any) -> None:
+    """Register the ``demo`` sub-command."""
+    p: argparse.ArgumentParser = subparsers.add_parser(
+        "demo",
+        help="run one of the paper's experiments end to end and write its report folder",
+        description=(
+            "Run one of the paper's experiments end to end (learning, generalisation, inverse "
+            "kinematics onto the UR5, MuJoCo) and write its report folder DIR: report.md with "
+            "the tables and plots, CSV, JSON and PNG files and the joint trajectories. "
+            + " ".join(f"{name}: {text}." for name, (_, text) in EXPERIMENTS.items())
+        ),
+    )
+    p.add_argument("experiment", choices=list(EXPERIMENTS), help="which experiment")
+    p.add_argument("-o", "--output", metavar="DIR", required=True, help="report folder to write")
+    p.add_argument(
+        "--budget", type=int, default=40, help="BO evaluations per dimension (default 40)"
+    )
+    p.add_argument("--seed", type=int, default=0, help="seed of the searches (default 0)")
+    p.add_argument(
+        "--smoke",
+        action="store_true",
+        help="a quick run with tiny budgets (also when DMP_TOOLBOX_SMOKE=1)",
+    )
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the experiment; exit 0 if it met its bar, 1 if it ran but fell short."""
+    from .. import experiments
+    from ..exceptions import InvalidParameterError
+
+    if args.budget < 2:
+        raise InvalidParameterError(f"--budget must be an integer >= 2, got {args.budget}")
+    if args.seed < 0:
+        raise InvalidParameterError(f"--seed must be a non-negative integer, got {args.seed}")
+    smoke = bool(args.smoke) or os.environ.get("DMP_TOOLBOX_SMOKE") == "1"
+    function = getattr(experiments, EXPERIMENTS[args.experiment][0])
+    bar = None
+    if not args.quiet:
+        from tqdm import tqdm
+
+        bar = tqdm(
+            total=100,
+            unit="%",
+            desc=args.experiment,
+            file=sys.stderr,
+            leave=False,
+            bar_format="{desc}: {percentage:3.0f}%|{bar}| {elapsed} {postfix}",
+        )
+
+    shown: list[Any] = [None]
+
+    def progress(message: str, fraction: float) -> None:
+        state = (round(100 * fraction), message[:50])
+        if bar is not None and state != shown[0]:  # redraw only when something changed
+            shown[0] = state
+            bar.n = state[0]
+            bar.set_postfix_str(state[1], refresh=False)
+            bar.refresh()
+
+    start = time.perf_counter()
+    try:
+        result = function(
+            args.output, budget=args.budget, seed=args.seed, smoke=smoke, progress=progress
+        )
+    finally:
+        if bar is not None:
+            bar.close()
+    elapsed = time.perf_counter() - start
+    print(_summary(args.experiment, result))
+    print(f"report: {os.path.join(args.output, 'report.md')} ({elapsed:.0f} s)")
+    print("bar met" if result.passed else "bar NOT met")
+    return 0 if result.passed else 1
+
+
+def _summary(name: str, result: Any) -> str:
+    if name == "whiteboard":
+        cov = ", ".join(f"mode {m} {100 * c:.1f}%" for m, c in result.coverages.items())
+        return f"patterns right: {result.patterns_right}/{result.n_dimensions}; coverage: {cov}"
+    if name == "stack":
+        verdict = (
+            "not simulated"
+            if result.report is None
+            else ("PASS" if result.report.passed else "FAIL")
+        )
+        return (
+            f"discrete: {result.discrete}/{len(result.rows)}; stack built: {result.stacked}; "
+            f"MuJoCo: {verdict}"
+        )
+    if name == "wrong-pattern":
+        return "; ".join(
+            f"mode {m}: coverage right {100 * c.right.coverage:.1f}% wrong "
+            f"{100 * c.wrong.coverage:.1f}%"
+            for m, c in result.cases.items()
+        )
+    o = result.outcome
+    return (
+        f"mode {result.mode}; {result.skill.describe()}\n"
+        f"coverage {100 * o.coverage:.1f}%; MuJoCo: {o.run.verdict()}"
+    )
