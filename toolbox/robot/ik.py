@@ -149,9 +149,19 @@ def solve_ik(
     if np.shape(positions)[:1] != tt.shape:
         raise InvalidParameterError(f"positions must have {tt.size} rows (one per time stamp)")
     P, R = targets_in_base(robot, positions, rotations, task_frame=task_frame)
-    for name, v in (("damping", damping), ("position_tolerance", position_tolerance)):
+    positive = {
+        "damping": damping,
+        "position_tolerance": position_tolerance,
+        "orientation_tolerance": orientation_tolerance,
+    }
+    for name, v in positive.items():
         if not v > 0:
             raise InvalidParameterError(f"{name} must be > 0, got {v}")
+    if max_iterations < 1 or first_iterations < 1:
+        raise InvalidParameterError(
+            f"max_iterations and first_iterations must be >= 1, got {max_iterations}, "
+            f"{first_iterations}"
+        )
     q = (
         robot.start_configuration(task_frame)
         if q_start is None
