@@ -131,3 +131,15 @@ def test_failed_evaluations_are_recorded_as_inf_and_avoided() -> None:
     h = r.history
     assert np.isinf(h.epsilon[h.alpha_z > 10.0]).all() and (h.alpha_z > 10.0).any()
     assert math.isfinite(r.epsilon) and r.alpha_z <= 10.0 and r.epsilon < 1.05
+
+
+def test_silent_by_default(capsys) -> None:
+    import warnings
+
+    optimize(Bowl(), budget=6, seed=0)  # imports and first-use warnings of the libraries
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        optimize(Bowl(), budget=14, seed=0)
+    assert [str(w.message) for w in caught] == []
+    out = capsys.readouterr()
+    assert out.out == "" and out.err == ""
