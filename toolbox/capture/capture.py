@@ -73,6 +73,10 @@ class CaptureResult:
     reference: ReferencePose | None
     start_time: float
 
+    def __post_init__(self) -> None:
+        for arr in (self.times, self.detected, self.reprojection_error):
+            arr.flags.writeable = False
+
     def summary(self) -> str:
         """One line for a log: frames, detections, filled gaps, flips."""
         seen = int(self.detected.sum())

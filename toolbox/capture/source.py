@@ -75,15 +75,18 @@ class FrameSource:
         capture = cv2.VideoCapture(str(self.path))
         try:
             last = -math.inf
+            fallback = False
             k = 0
             while True:
                 ok, image = capture.read()
                 if not ok or image is None:
                     break
                 stamp = capture.get(cv2.CAP_PROP_POS_MSEC) / 1000.0
-                if self._use_fps or not math.isfinite(stamp) or stamp <= last:
-                    self._use_fps = True  # container stamps unusable: fall back for good
+                if self._use_fps:
                     stamp = k / self.fps
+                elif fallback or not math.isfinite(stamp) or stamp <= last:
+                    fallback = True  # container stamps unusable: one frame period from here on
+                    stamp = 0.0 if k == 0 else last + 1.0 / self.fps
                 last = stamp
                 if image.ndim == 3:
                     image = cv2.cvtColor(image, cv2.COLOR_BGR2GRAY)
