@@ -5,7 +5,7 @@ the analytic log expected improvement (BoTorch ``LogExpectedImprovement``; with 
 step and a noise-free objective it is qLogEI without Monte-Carlo error) is evaluated on every nfs
 times a grid of alpha_z, the best few nfs are kept, and at each of them alpha_z is refined
 continuously by a batched zoom (successively finer 1-D grids around the best point, to about
-1e-5 of the log range; a gradient method through the GP costs a hundred times more here).
+1e-4 of the log range; L-BFGS-B through the GP with autograd cost three times as much here).
 No rounding of a relaxed integer ever happens: each candidate is an admissible nfs by
 construction.
 """
@@ -117,7 +117,7 @@ def _refine_alpha(
 
     Each level evaluates ``_ZOOM_POINTS`` points across one grid spacing either side of the
     current best and divides the spacing by ``_ZOOM_POINTS // 2``: after ``_ZOOM_LEVELS`` levels
-    x_alpha is resolved to about 1e-5 of the log range. Batched and derivative-free: a few
+    x_alpha is resolved to about 1e-4 of the log range. Batched and derivative-free: a few
     posterior evaluations in all, against hundreds for a gradient method through the GP.
     """
     best = starts.clone()
