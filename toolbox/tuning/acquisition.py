@@ -117,8 +117,8 @@ def _refine_alpha(
 
     Each level evaluates ``_ZOOM_POINTS`` points across one grid spacing either side of the
     current best and divides the spacing by ``_ZOOM_POINTS // 2``: after ``_ZOOM_LEVELS`` levels
-    x_alpha is resolved to about 1e-4 of the log range. Batched and derivative-free: a few
-    posterior evaluations in all, against hundreds for a gradient method through the GP.
+    x_alpha is resolved to about 1e-4 of the log range. Batched and derivative-free: four
+    posterior calls in all (L-BFGS-B through the GP made 7 to 9 forward-backward passes).
     """
     best = starts.clone()
     with torch.no_grad():
