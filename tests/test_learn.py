@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
 import pytest
 
@@ -109,3 +111,21 @@ def test_bad_arguments(mode1: tb.Demonstration, kwargs: dict, error: type, match
 def test_not_a_demonstration() -> None:
     with pytest.raises(InvalidParameterError, match="Demonstration"):
         tb.learn(np.zeros((10, 2)))  # type: ignore[arg-type]
+
+
+def test_rhythmic_label_without_a_period_falls_back_to_discrete(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """If the analysis says rhythmic but no period can be estimated, learn a discrete model."""
+    import toolbox.analysis as analysis
+    from toolbox.exceptions import PatternAmbiguityWarning
+
+    def says_rhythmic(t: np.ndarray, y: np.ndarray) -> object:
+        return SimpleNamespace(pattern="rhythmic")
+
+    monkeypatch.setattr(analysis, "analyze_pattern", says_rhythmic)
+    t = np.linspace(0.0, 2.0, 101)
+    demo = tb.Demonstration(t, 0.2 * (t / 2) ** 2 * (3 - t), ("z",))
+    with pytest.warns(PatternAmbiguityWarning, match="no period"):
+        skill = tb.learn(demo, budget=BUDGET, preprocess=False)
+    assert skill["z"].pattern == "discrete"
