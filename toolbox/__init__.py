@@ -36,6 +36,13 @@ _EXPORTS: dict[str, str] = {
     "DimensionSkill": "toolbox.skill",
     "load_skill": "toolbox.skill",
     "SkillLibrary": "toolbox.library",
+    "capture_video": "toolbox.capture",
+    "load_camera": "toolbox.capture",
+    "CameraModel": "toolbox.capture",
+    "Robot": "toolbox.robot",
+    "solve_ik": "toolbox.robot",
+    "check_trajectory": "toolbox.robot",
+    "JointTrajectory": "toolbox.robot",
     "ToolboxError": "toolbox.exceptions",
     "ToolboxWarning": "toolbox.exceptions",
 }
@@ -44,11 +51,13 @@ __all__ = ["__version__", *sorted(_EXPORTS)]
 
 if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
     from .analysis import PatternAnalysis, analyze_pattern, recognition
+    from .capture import CameraModel, capture_video, load_camera
     from .demonstration import Demonstration
     from .dmp import DiscreteDMP, RhythmicDMP, epsilon
     from .exceptions import ToolboxError, ToolboxWarning
     from .learning import learn
     from .library import SkillLibrary
+    from .robot import JointTrajectory, Robot, check_trajectory, solve_ik
     from .skill import DimensionSkill, Skill, load_skill
     from .tuning import OptimizationResult, optimize
 
