@@ -6,7 +6,7 @@ The data flow, one subpackage a stage::
     analyze_pattern: discrete or rhythmic, per dimension                  toolbox.analysis
     DiscreteDMP / RhythmicDMP, epsilon (Eq. 9-12)                         toolbox.dmp
     optimize: BoTorch search of (alpha_z, nfs)                            toolbox.tuning
-    learn -> Skill (verified by virtual generalisation, Eq. 13)           toolbox.learning, toolbox.skill
+    learn -> Skill (verified by virtual generalisation, Eq. 13)           toolbox.learning, .skill
     Skill.generalize -> Cartesian path -> IK -> MuJoCo check -> export    toolbox.robot
 
 Public names are imported lazily, so ``import toolbox`` stays fast and the command line starts
@@ -47,7 +47,32 @@ _EXPORTS: dict[str, str] = {
     "ToolboxWarning": "toolbox.exceptions",
 }
 
-__all__ = ["__version__", *sorted(_EXPORTS)]
+__all__ = [
+    "CameraModel",
+    "Demonstration",
+    "DimensionSkill",
+    "DiscreteDMP",
+    "JointTrajectory",
+    "OptimizationResult",
+    "PatternAnalysis",
+    "RhythmicDMP",
+    "Robot",
+    "Skill",
+    "SkillLibrary",
+    "ToolboxError",
+    "ToolboxWarning",
+    "__version__",
+    "analyze_pattern",
+    "capture_video",
+    "check_trajectory",
+    "epsilon",
+    "learn",
+    "load_camera",
+    "load_skill",
+    "optimize",
+    "recognition",
+    "solve_ik",
+]
 
 if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
     from .analysis import PatternAnalysis, analyze_pattern, recognition
