@@ -2,22 +2,23 @@
 
 The cases (each a generator of :mod:`toolbox.datasets.signals` with randomised parameters):
 
-=================  =========  ============================================================
-case               pattern    what it is
-=================  =========  ============================================================
-``rhythmic``       rhythmic   strokes from rest: jitter, amplitude drift, harmonics, ramp-in
-``rhythmic_drift`` rhythmic   the same with a drifting, swaying anchor
-``reach``          discrete   minimum-jerk reach between rests, slow wobble
-``lift``           discrete   rise and fall: lift, hold, lower onto a different height
-``still``          discrete   near-still: a tiny reach and sway buried in the noise
-``coupled_reach``  discrete   slow reach with a small oscillation from another dimension
-=================  =========  ============================================================
+==================  ========  ==============================================================
+case                pattern   what it is
+==================  ========  ==============================================================
+``rhythmic``        rhythmic  strokes from rest: jitter, amplitude drift, harmonics, ramp-in
+``rhythmic_drift``  rhythmic  the same with a drifting, swaying anchor
+``reach``           discrete  minimum-jerk reach between rests, slow wobble
+``lift``            discrete  rise and fall: lift, hold, lower onto a different height
+``still``           discrete  near-still: a tiny reach and sway buried in the noise
+``coupled_reach``   discrete  slow reach with a small oscillation from another dimension
+==================  ========  ==============================================================
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from ..exceptions import InvalidParameterError
 from .signals import (
     SyntheticSignal,
     coupled_reach_signal,
@@ -128,7 +129,7 @@ def _one(rng: np.random.Generator, case: str, rate_hz: float, noise_m: float) ->
             noise_m=noise_m,
             seed=seed,
         )
-    raise ValueError(f"unknown case {case!r}; known: {', '.join(CASES)}")
+    raise InvalidParameterError(f"unknown case {case!r}; known: {', '.join(CASES)}")
 
 
 def pattern_family(
@@ -145,6 +146,8 @@ def pattern_family(
     Returns:
         The signals; ``.pattern`` holds the true label and ``.case`` the generator.
     """
+    if not isinstance(n, int | np.integer) or n < 0:
+        raise InvalidParameterError(f"n must be a non-negative integer, got {n!r}")
     rng = np.random.default_rng(seed)
     return [_one(rng, CASES[i % len(CASES)], rate_hz, noise_m) for i in range(n)]
 
