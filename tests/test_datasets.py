@@ -154,3 +154,16 @@ def test_families_are_seeded_and_cover_the_cases() -> None:
     for s in rhythmic_family(20, seed=5, min_cycles=3.0, max_jitter=0.0):
         # at least 3 periods after the rest (<= 1 s) and the ramp-in (<= 0.75 period)
         assert s.period is not None and (s.t[-1] - 1.0) / s.period >= 3.0 - 0.75
+
+
+def test_generator_arguments_are_checked() -> None:
+    for call in (
+        lambda: rhythmic_signal(period=0.0),
+        lambda: rhythmic_signal(jitter=-0.1),
+        lambda: reach_signal(duration=float("inf")),
+        lambda: lift_signal(up=0.0),
+        lambda: still_signal(rate_hz=-30.0),
+        lambda: pattern_family(-1),
+    ):
+        with pytest.raises(InvalidParameterError):
+            call()

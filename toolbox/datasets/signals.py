@@ -14,6 +14,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
+from ..exceptions import InvalidParameterError
 from .profiles import jittered_phase, minimum_jerk, smoothstep, time_base
 
 __all__ = [
@@ -51,6 +52,19 @@ class SyntheticSignal(NamedTuple):
     period: float | None = None
     anchor: float | None = None
     amplitude: float | None = None
+
+
+def _check(*, positive: dict[str, float], nonneg: dict[str, float]) -> None:
+    """Raise InvalidParameterError unless every ``positive`` value is > 0 and ``nonneg`` >= 0."""
+    for name, value in (*positive.items(), *nonneg.items()):
+        if not isinstance(value, int | float | np.floating) or not np.isfinite(value):
+            raise InvalidParameterError(f"{name} must be a finite number, got {value!r}")
+    for name, value in positive.items():
+        if value <= 0:
+            raise InvalidParameterError(f"{name} must be > 0, got {value!r}")
+    for name, value in nonneg.items():
+        if value < 0:
+            raise InvalidParameterError(f"{name} must be >= 0, got {value!r}")
 
 
 def _wobble(
@@ -116,6 +130,18 @@ def rhythmic_signal(
     Returns:
         The :class:`SyntheticSignal` (pattern "rhythmic") with its true period, anchor, amplitude.
     """
+    _check(
+        positive=dict(period=period, cycles=cycles, rate_hz=rate_hz),
+        nonneg=dict(
+            amplitude=amplitude,
+            rest=rest,
+            ramp=ramp,
+            jitter=jitter,
+            wobble=wobble,
+            wobble_period=wobble_period,
+            noise_m=noise_m,
+        ),
+    )
     rng = np.random.default_rng(seed)
     duration = rest + cycles * period
     t = time_base(duration, rate_hz)
@@ -190,6 +216,10 @@ def reach_signal(
     Returns:
         The :class:`SyntheticSignal` (pattern "discrete").
     """
+    _check(
+        positive=dict(duration=duration, rate_hz=rate_hz, wobble_period=wobble_period),
+        nonneg=dict(rest_before=rest_before, rest_after=rest_after, wobble=wobble, noise_m=noise_m),
+    )
     rng = np.random.default_rng(seed)
     t = time_base(rest_before + duration + rest_after, rate_hz)
     clean = start + (goal - start) * minimum_jerk((t - rest_before) / duration)
@@ -231,6 +261,10 @@ def lift_signal(
     Returns:
         The :class:`SyntheticSignal` (pattern "discrete").
     """
+    _check(
+        positive=dict(up=up, down=down, rate_hz=rate_hz),
+        nonneg=dict(hold=hold, rest_before=rest_before, rest_after=rest_after, noise_m=noise_m),
+    )
     rng = np.random.default_rng(seed)
     t = time_base(rest_before + up + hold + down + rest_after, rate_hz)
     rise = (peak - start) * minimum_jerk((t - rest_before) / up)
@@ -267,6 +301,10 @@ def still_signal(
     Returns:
         The :class:`SyntheticSignal` (pattern "discrete").
     """
+    _check(
+        positive=dict(duration=duration, rate_hz=rate_hz, wobble_period=wobble_period),
+        nonneg=dict(wobble=wobble, noise_m=noise_m),
+    )
     rng = np.random.default_rng(seed)
     t = time_base(duration, rate_hz)
     clean = position + shift * minimum_jerk((t - 0.2 * duration) / (0.6 * duration))
@@ -309,6 +347,16 @@ def coupled_reach_signal(
     Returns:
         The :class:`SyntheticSignal` (pattern "discrete").
     """
+    _check(
+        positive=dict(duration=duration, period=period, rate_hz=rate_hz),
+        nonneg=dict(
+            rest_before=rest_before,
+            rest_after=rest_after,
+            coupling=coupling,
+            jitter=jitter,
+            noise_m=noise_m,
+        ),
+    )
     rng = np.random.default_rng(seed)
     t = time_base(rest_before + duration + rest_after, rate_hz)
     u = (t - rest_before) / duration
