@@ -27,7 +27,7 @@ from .whiteboard import COVERAGE_BAR, DEFAULT_AREAS
 from .wipe import WipeOutcome, wipe_new_area
 from .wiping import MODES, WordsArea
 
-__all__ = ["CaptureRunResult", "SAMPLES", "run_capture"]
+__all__ = ["SAMPLES", "CaptureRunResult", "run_capture"]
 
 #: the bundled sample: video, camera file and the path the video was rendered from
 SAMPLES = Path(__file__).resolve().parents[2] / "data" / "samples"

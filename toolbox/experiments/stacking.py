@@ -20,15 +20,12 @@ from typing import Any
 import numpy as np
 
 from ..demonstration import Demonstration
-from ..exceptions import InvalidParameterError, ToolboxError, UnreachableError
+from ..exceptions import InvalidParameterError, ToolboxError
 from ..learning import learn
 from ..robot import (
     CheckReport,
-    Robot,
     Scene,
-    check_trajectory,
     render_frames,
-    solve_ik,
     write_joint_csv,
     write_joint_json,
 )
@@ -38,6 +35,7 @@ from .plots import plot_convergence, plot_learning, plot_stack
 from .progress import ProgressCallback, Stages
 from .report import Report, staged_folder
 from .stack_plan import StackPlan, plan_stack
+from .stack_run import execute_stack
 from .tables import pattern_rows, table_iii_markdown
 
 __all__ = [
@@ -148,53 +146,17 @@ def run_stacking(
         skills[key] = learn(demos[key], budget=budget, seed=seed, n_jobs=1)
     rows = tuple(pattern_rows({(0, k): s for k, s in skills.items()}, {0: _all_discrete()}))
     plan = plan_stack(skills, where, order)
-    robot = Robot.for_task("ur5", "table")
-    scene = Scene(robot, "table")
-    _place_at_reset(scene, where)
-    failure, report, ik = "", None, None
     stages.update("ik", 0, 1)
-    try:
-        ik = solve_ik(robot, plan.t, plan.tcp, task_frame="table", progress=stages.callback("ik"))
-    except UnreachableError as exc:
-        failure = " ".join(str(exc).split())
-    if ik is not None:
-        report = check_trajectory(
-            scene,
-            ik.trajectory,
-            target_positions=ik.target_positions,
-            grasps=plan.grasps,
-            n_frames=0 if smoke else 5,
-            progress=stages.callback("mujoco"),
-        )
-    errors = {}
-    if report is not None:
-        for box, target in plan.targets.items():
-            d = report.boxes[box] - target
-            errors[box] = (float(np.hypot(d[0], d[1])), float(abs(d[2])))
-    result = StackingResult(Path(out_dir), rows, skills, plan, report, failure, errors)
+    run = execute_stack(plan, where, n_frames=0 if smoke else 5, stages=stages)
+    result = StackingResult(Path(out_dir), rows, skills, plan, run.report, run.failure, run.errors)
     with staged_folder(out_dir) as folder:
-        _write(folder, result, demos, scene, ik, budget, seed, smoke)
+        _write(folder, result, demos, run.scene, run.ik, budget, seed, smoke)
     stages.done()
     return result
 
 
 def _all_discrete() -> dict[str, str]:
     return {"x": "discrete", "y": "discrete", "z": "discrete"}
-
-
-def _place_at_reset(scene: Scene, positions: Mapping[str, Sequence[float]]) -> None:
-    """Put the boxes at their new positions in the initial state (the check resets to it)."""
-    m = scene.model
-    frame = scene.robot.task_frame("table")
-    for box, xy in positions.items():
-        if box not in scene.box_names:
-            raise InvalidParameterError(f"unknown box {box!r}; valid: {list(scene.box_names)}")
-        p = np.array([float(xy[0]), float(xy[1]), 0.025])
-        world = frame.rotation @ p + frame.translation
-        adr = m.jnt_qposadr[m.body_jntadr[m.body(scene.prefix + box).id]]
-        m.qpos0[adr : adr + 3] = world
-        m.qpos0[adr + 3 : adr + 7] = [1.0, 0.0, 0.0, 0.0]
-    scene.reset()
 
 
 def _write(
