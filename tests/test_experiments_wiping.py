@@ -68,6 +68,7 @@ def test_a_discrete_skill_drops_the_amplitude_and_says_so() -> None:
         return "path"
 
     dims = {"x": SimpleNamespace(pattern="rhythmic"), "y": SimpleNamespace(pattern="discrete")}
+
     class FakeSkill:
         def __getitem__(self, name: str) -> SimpleNamespace:
             return dims[name]
@@ -118,7 +119,9 @@ def test_a_zigzag_wipes_its_area_in_mujoco() -> None:
 def test_an_unreachable_path_is_not_run_and_wipes_nothing() -> None:
     robot, scene = whiteboard()
     demo = mode1_demo(rate=100.0)
-    far = tb.Demonstration(demo.t, demo.Y + [0.0, 1.5], ("x", "y"))  # 1.5 m above the board
+    far = tb.Demonstration(
+        demo.t, demo.Y + np.array([0.0, 1.5]), ("x", "y")
+    )  # 1.5 m above the board
     run = run_on_board(far, WordsArea(0.1, 1.6, 0.4, 1.8), robot=robot, scene=scene)
     assert not run.simulated and not run.passed
     assert run.coverage == 0.0 and "out of reach" in run.failure

@@ -1,0 +1,100 @@
+"""The report writer: staged folders (nothing left on failure), tables, JSON, the Markdown page."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from toolbox.exceptions import FileFormatError
+from toolbox.experiments import Report, staged_folder
+from toolbox.experiments.progress import Stages
+from toolbox.experiments.report import to_json_value
+from toolbox.experiments.tables import cell, table_ii_markdown
+
+
+def test_a_failed_block_leaves_no_folder(tmp_path: Path) -> None:
+    out = tmp_path / "report"
+    with pytest.raises(RuntimeError), staged_folder(out) as folder:
+        (folder / "half.csv").write_text("a")
+        raise RuntimeError("boom")
+    assert not out.exists()
+    assert list(tmp_path.iterdir()) == []  # no staging folder left either
+
+
+def test_a_finished_block_replaces_an_old_report(tmp_path: Path) -> None:
+    out = tmp_path / "report"
+    out.mkdir()
+    (out / "old.txt").write_text("old")
+    with staged_folder(out) as folder:
+        (folder / "new.txt").write_text("new")
+        assert not (out / "new.txt").exists()  # nothing visible until the end
+    assert sorted(p.name for p in out.iterdir()) == ["new.txt"]
+    assert [p.name for p in tmp_path.iterdir()] == ["report"]
+
+
+def test_staged_folder_refuses_bad_destinations(tmp_path: Path) -> None:
+    with (
+        pytest.raises(FileFormatError, match="does not exist"),
+        staged_folder(tmp_path / "missing" / "report"),
+    ):
+        pass
+    (tmp_path / "file").write_text("x")
+    with pytest.raises(FileFormatError, match="is a file"), staged_folder(tmp_path / "file"):
+        pass
+
+
+def test_report_files_and_page(tmp_path: Path) -> None:
+    from matplotlib.figure import Figure
+
+    report = Report(tmp_path, "Title")
+    rows = [{"name": "x", "value": 1.5, "ok": True}, {"name": "y", "value": float("nan"), "ok": 0}]
+    report.table("numbers", rows, caption="some numbers")
+    report.json("data", {"a": np.float64(2.0), "b": np.arange(3), "c": float("inf")})
+    fig = Figure()
+    fig.subplots().plot([0, 1], [0, 1])
+    report.figure("plot", fig, "a line")
+    page = report.write().read_text()
+    with open(tmp_path / "numbers.csv", newline="") as fh:
+        assert list(csv.reader(fh)) == [
+            ["name", "value", "ok"],
+            ["x", "1.5", "True"],
+            ["y", "", "0"],
+        ]
+    assert json.loads((tmp_path / "data.json").read_text()) == {"a": 2.0, "b": [0, 1, 2], "c": None}
+    assert (tmp_path / "plot.png").read_bytes()[:4] == b"\x89PNG"
+    assert page.startswith("# Title")
+    assert "| x | 1.5 | yes |" in page and "| y | - | 0 |" in page
+    assert "![a line](plot.png)" in page
+
+
+def test_json_values() -> None:
+    assert to_json_value({"t": (np.int64(1), np.bool_(True)), "p": Path("a")}) == {
+        "t": [1, True],
+        "p": "a",
+    }
+
+
+def test_table_ii_layout_marks_wrong_patterns() -> None:
+    assert cell("discrete", 3.1749, 138) == "Discrete (3.17, 138)"
+    rows = [
+        {"mode": 1, "demonstration": 1, "dimension": "x", "expected": "discrete",
+         "pattern": "discrete", "cell": "Discrete (3.17, 138)"},
+        {"mode": 1, "demonstration": 1, "dimension": "y", "expected": "rhythmic",
+         "pattern": "discrete", "cell": "Discrete (1.00, 20)"},
+    ]  # fmt: skip
+    text = table_ii_markdown(rows)
+    assert "| 1 | Discrete (3.17, 138) | Discrete (1.00, 20) **(wrong)** | - | - |" in text
+
+
+def test_stages_report_one_overall_fraction() -> None:
+    seen: list[tuple[str, float]] = []
+    stages = Stages([("a", 1.0), ("b", 3.0)], lambda m, f: seen.append((m, f)))
+    stages.update("a", 1, 2)
+    stages.callback("b", "note")(2, 4)
+    stages.update("unknown", 1, 1)
+    stages.done()
+    assert seen == [("a", 0.125), ("b note", 0.625), ("done", 1.0)]
