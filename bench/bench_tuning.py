@@ -10,11 +10,12 @@ epsilon (Eq. 9-12, k = 1) in the paper's bounds:
   evaluations as BO used in total (search + scan + polish).
 
 Prints one row per demonstration and a summary; ``--quick`` runs 4 demonstrations with a coarse
-grid (a smoke test). ``--parsimonious TOL [TOL ...]`` instead compares, on the same
-demonstrations, the paper's choice with ``objective="parsimonious"`` at each tolerance (no grid).
-Usage::
+grid (a smoke test); ``--camera`` takes raw-recording-like signals instead
+(``toolbox.datasets.pattern_family`` at 30 Hz with 1 mm noise, preprocessed as ``learn`` does).
+``--parsimonious TOL [TOL ...]`` instead compares, on the same demonstrations, the paper's choice
+with ``objective="parsimonious"`` at each tolerance (no grid). Usage::
 
-    .venv/bin/python bench/bench_tuning.py [--quick] [--n 20] [--out results.json]
+    .venv/bin/python bench/bench_tuning.py [--quick] [--n 20] [--camera] [--out results.json]
     .venv/bin/python bench/bench_tuning.py --parsimonious 0.05 0.5
 """
 
@@ -78,6 +79,20 @@ def demonstrations(n: int, rate_hz: float) -> list[tuple[str, np.ndarray, np.nda
     return out
 
 
+def camera_demonstrations(n: int) -> list[tuple[str, np.ndarray, np.ndarray]]:
+    """Raw-recording-like signals: toolbox.datasets.pattern_family at 30 Hz with 1 mm noise,
+    preprocessed as learn() does by default (Butterworth, spline to 1 kHz); true pattern."""
+    from toolbox.datasets import pattern_family
+    from toolbox.demonstration import Demonstration
+    from toolbox.learning.preprocessing import Preprocessing, preprocess
+
+    out = []
+    for sig in pattern_family(n, seed=7, rate_hz=30.0, noise_m=0.001):
+        demo, _ = preprocess(Demonstration(sig.t, sig.y), Preprocessing())
+        out.append((sig.pattern, demo.t, demo.Y[:, 0]))
+    return out
+
+
 def parsimony(n_demo: int, rate_hz: float, tolerances: list[float]) -> None:
     print(f"{'demo':>4} {'pattern':>9} {'paper nfs':>9} " + " ".join(
         f"{'nfs@' + format(tol, 'g'):>8} {'eps ratio':>9} {'+evals':>6} {'cpu s':>5}"
@@ -112,6 +127,9 @@ def main() -> None:
     parser.add_argument("--rate", type=float, default=1000.0, help="sampling rate [Hz]")
     parser.add_argument("--out", default=None, help="write the rows as JSON here")
     parser.add_argument("--parsimonious", type=float, nargs="+", default=None, metavar="TOL")
+    parser.add_argument(
+        "--camera", action="store_true", help="datasets.pattern_family at 30 Hz, preprocessed"
+    )
     args = parser.parse_args()
     torch.set_num_threads(1)
     if args.parsimonious:
@@ -125,7 +143,8 @@ def main() -> None:
         f"{'RS40/grid':>9} {'RSn/grid':>8} {'BO s':>5} {'cpu s':>5}"
     )
     print(header)
-    for i, (pattern, t, y) in enumerate(demonstrations(n_demo, args.rate)):
+    demos = camera_demonstrations(n_demo) if args.camera else demonstrations(n_demo, args.rate)
+    for i, (pattern, t, y) in enumerate(demos):
         obj = FitObjective(pattern, t, y)
         wall, cpu = time.perf_counter(), time.process_time()
         r = optimize(obj, budget=40, seed=0)
