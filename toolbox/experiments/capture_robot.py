@@ -21,7 +21,7 @@ from ..skill import Skill
 from .exceptions import ExperimentError
 from .plots import plot_convergence
 from .progress import ProgressCallback, Stages
-from .report import Report, staged_folder
+from .report import Report, check_destination, staged_folder
 from .tables import pattern_rows
 from .whiteboard import COVERAGE_BAR, DEFAULT_AREAS
 from .wipe import WipeOutcome, wipe_new_area
@@ -108,6 +108,7 @@ def run_capture(
     """
     from ..capture import capture_video
 
+    check_destination(out_dir)
     budget = min(budget, 8) if smoke else budget
     stages = Stages([("capture", 12.0), ("learn", 12.0), ("robot", 6.0)], progress)
     captured = capture_video(

@@ -24,7 +24,7 @@ import numpy as np
 from .._files import atomic_write
 from ..exceptions import FileFormatError
 
-__all__ = ["Report", "staged_folder", "to_json_value"]
+__all__ = ["Report", "check_destination", "staged_folder", "to_json_value"]
 
 
 def to_json_value(value: Any) -> Any:
@@ -58,12 +58,8 @@ def _cell(value: Any) -> str:
     return str(value)
 
 
-@contextlib.contextmanager
-def staged_folder(out_dir: str | os.PathLike[str]) -> Iterator[Path]:
-    """A fresh folder to write a report into; moved to ``out_dir`` only if the block succeeds.
-
-    Args:
-        out_dir: the report folder. Its parent must exist; an existing ``out_dir`` is replaced.
+def check_destination(out_dir: str | os.PathLike[str]) -> Path:
+    """Check before any work that a report can be written to ``out_dir``; returns it as a path.
 
     Raises:
         FileFormatError: the parent folder does not exist, or ``out_dir`` is a file.
@@ -74,6 +70,21 @@ def staged_folder(out_dir: str | os.PathLike[str]) -> Iterator[Path]:
         raise FileFormatError(f"cannot write the report into {dest}: {parent} does not exist")
     if dest.exists() and not dest.is_dir():
         raise FileFormatError(f"cannot write the report into {dest}: it is a file")
+    return dest
+
+
+@contextlib.contextmanager
+def staged_folder(out_dir: str | os.PathLike[str]) -> Iterator[Path]:
+    """A fresh folder to write a report into; moved to ``out_dir`` only if the block succeeds.
+
+    Args:
+        out_dir: the report folder. Its parent must exist; an existing ``out_dir`` is replaced.
+
+    Raises:
+        FileFormatError: the parent folder does not exist, or ``out_dir`` is a file.
+    """
+    dest = check_destination(out_dir)
+    parent = dest.parent if str(dest.parent) else Path(".")
     try:
         stage = Path(tempfile.mkdtemp(prefix=f".{dest.name}.", suffix=".tmp", dir=parent))
     except OSError as exc:

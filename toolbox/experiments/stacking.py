@@ -33,7 +33,7 @@ from ..skill import Skill
 from .data import stacking_demonstration
 from .plots import plot_convergence, plot_learning, plot_stack
 from .progress import ProgressCallback, Stages
-from .report import Report, staged_folder
+from .report import Report, check_destination, staged_folder
 from .stack_plan import StackPlan, plan_stack
 from .stack_run import execute_stack
 from .tables import pattern_rows, table_iii_markdown
@@ -130,6 +130,7 @@ def run_stacking(
     Returns:
         The :class:`StackingResult`; the report is ``out_dir/report.md``.
     """
+    check_destination(out_dir)
     if demonstrations is None:
         count = 4 if smoke else 8
         demos = {i + 1: stacking_demonstration(i) for i in range(count)}

@@ -23,7 +23,7 @@ from ..skill import Skill
 from .data import whiteboard_demonstration
 from .plots import plot_convergence
 from .progress import ProgressCallback, Stages
-from .report import Report, staged_folder
+from .report import Report, check_destination, staged_folder
 from .tables import pattern_rows, table_ii_markdown
 from .wipe import WipeOutcome, wipe_new_area
 from .wiping import MODES, WordsArea
@@ -107,6 +107,7 @@ def run_whiteboard(
     Returns:
         The :class:`WhiteboardResult`; the report is ``out_dir/report.md``.
     """
+    check_destination(out_dir)
     demos = _demonstrations(demonstrations, smoke)
     areas = dict(DEFAULT_AREAS if areas is None else areas)
     modes = sorted({m for m, _ in demos})

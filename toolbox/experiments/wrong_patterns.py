@@ -31,7 +31,7 @@ from ..skill import Skill
 from .data import whiteboard_demonstration
 from .plots import plot_board
 from .progress import ProgressCallback, Stages
-from .report import Report, staged_folder
+from .report import Report, check_destination, staged_folder
 from .whiteboard import DEFAULT_AREAS
 from .wipe import WipeOutcome, wipe_new_area
 from .wiping import MODES, WordsArea, wipe_request
@@ -156,6 +156,7 @@ def run_wrong_patterns(
     Returns:
         The :class:`WrongPatternResult`; the report is ``out_dir/report.md``.
     """
+    check_destination(out_dir)
     demos = (
         {m: whiteboard_demonstration(m, 0) for m in MODES}
         if demonstrations is None

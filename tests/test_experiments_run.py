@@ -1,0 +1,65 @@
+"""The experiments end to end in their quick setting, and the ``demo`` command.
+
+One demonstration each and tiny budgets keep this fast; the full runs and their numbers are in the
+report folders that ``dmp-toolbox demo ...`` writes (see docs/benchmarks/experiments.rst).
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+from pathlib import Path
+
+import pytest
+
+import toolbox as tb
+from toolbox.cli import main
+from toolbox.datasets import whiteboard_demo
+from toolbox.experiments import run_whiteboard, run_wrong_patterns
+
+
+@functools.cache
+def mode1() -> tb.Demonstration:
+    return whiteboard_demo(1, 0)
+
+
+def test_whiteboard_report_for_one_demonstration(tmp_path: Path) -> None:
+    out = tmp_path / "wb"
+    result = run_whiteboard(out, budget=5, smoke=True, demonstrations={(1, 1): mode1()})
+    assert result.patterns_right == result.n_dimensions == 2
+    outcome = result.outcomes[1]
+    assert outcome.run.passed, outcome.run.verdict()
+    assert outcome.coverage >= 0.95
+    names = {p.name for p in out.iterdir()}
+    for name in ("report.md", "table_ii.csv", "table_ii.md", "results.json", "bar.csv",
+                 "mode1_joints.csv", "mode1_joints.json", "mode1_board.png",
+                 "mode1_learning.png", "convergence.png", "skill_mode1_demo1.json"):  # fmt: skip
+        assert name in names, name
+    data = json.loads((out / "results.json").read_text())
+    assert data["patterns_right"] == 2 and data["outcomes"]["1"]["coverage"] >= 0.95
+    assert "Discrete (" in (out / "table_ii.md").read_text()
+    tb.load_skill(out / "skill_mode1_demo1.json")  # the saved skill loads
+
+
+def test_wrong_patterns_reproduce_but_fail_the_task(tmp_path: Path) -> None:
+    result = run_wrong_patterns(tmp_path / "wp", budget=5, smoke=True, demonstrations={1: mode1()})
+    case = result.cases[1]
+    assert [d.pattern for d in case.wrong_skill.dimensions] == ["rhythmic", "discrete"]
+    assert max(case.reproduction_wrong.values()) < 0.005  # the demonstration is still repeated
+    assert case.right.coverage >= 0.95
+    assert case.wrong.coverage <= case.right.coverage - 0.10  # the task fails
+    assert max(case.deviation.values()) > 0.02  # far from the desired path
+    assert result.passed
+
+
+def test_demo_command_rejects_bad_input_and_writes_nothing(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "report"
+    assert main(["demo", "stack", "-o", str(out), "--budget", "1", "--quiet"]) == 2
+    assert "budget" in capsys.readouterr().err
+    assert main(["demo", "whiteboard", "-o", str(tmp_path / "no" / "dir"), "--quiet"]) == 2
+    assert "does not exist" in capsys.readouterr().err
+    assert not out.exists() and not (tmp_path / "no").exists()
+    with pytest.raises(SystemExit):
+        main(["demo", "dance", "-o", str(out)])
