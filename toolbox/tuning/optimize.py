@@ -8,6 +8,7 @@ import numbers
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ..exceptions import InvalidParameterError
 from .bayes import ProgressCallback, bayes_search
 from .exceptions import InvalidBudgetError, ObjectiveError
 from .objective import Recorder, TuningObjective, make_objective
@@ -97,7 +98,7 @@ def optimize(
         )
     seed = _count(seed, "seed", minimum=0)
     if objective not in OBJECTIVES:
-        raise InvalidBudgetError(
+        raise InvalidParameterError(
             f"unknown objective {objective!r}; accepted: {', '.join(map(repr, OBJECTIVES))}"
         )
     tol = _tolerance(tolerance)
