@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from toolbox import Demonstration
-from toolbox.analysis import PatternAnalysis, analyze_pattern
+from toolbox.analysis import PatternAnalysis, analyze_pattern, estimate_noise
 from toolbox.datasets import CASES, lift_signal, pattern_family, rhythmic_signal, still_signal
 from toolbox.exceptions import (
     InvalidParameterError,
@@ -50,6 +50,29 @@ def test_family_accuracy_resampled_to_1khz() -> None:
     for s in signals:
         demo = Demonstration(s.t, s.y).resample(1000.0)
         correct += _quiet(demo.t, demo.Y[:, 0]).pattern == s.pattern
+    assert correct / len(signals) >= 0.99
+
+
+def test_estimate_noise_on_raw_and_resampled() -> None:
+    # measured 0.65-1.32 of the true 1 mm over 300 signals of all cases
+    for s in pattern_family(60, seed=8):
+        assert 0.5e-3 <= estimate_noise(s.t, s.y) <= 1.5e-3, s.case
+        dense = Demonstration(s.t, s.y).resample(1000.0)
+        assert 0.5e-3 <= estimate_noise(dense.t, dense.Y[:, 0]) <= 1.5e-3, s.case
+    t = np.arange(0.0, 4.0, 1.0 / 30.0)
+    assert estimate_noise(t, np.sin(t)) < 1e-5
+    with pytest.raises(ShapeMismatchError):
+        estimate_noise(t, np.column_stack([t, t]))
+
+
+def test_smoothed_flow_with_noise_of_the_raw_recording() -> None:
+    # the learning flow: smooth and resample, analyse the copy with the raw recording's noise
+    signals = pattern_family(60, seed=31)
+    correct = 0
+    for s in signals:
+        demo = Demonstration(s.t, s.y).smooth(5.0).resample(1000.0)
+        pa = _quiet(demo.t, demo.Y[:, 0], noise=estimate_noise(s.t, s.y))
+        correct += pa.pattern == s.pattern
     assert correct / len(signals) >= 0.99
 
 

@@ -3,11 +3,19 @@
 - :func:`analyze_pattern` decides, for one dimension, whether a demonstration is a discrete
   (point-to-point) or a rhythmic (periodic) movement: the paper's repeat test and extremum
   analysis (Algorithm 1, lines 1-12 and 29-37), made robust to raw recordings.
+- :func:`estimate_noise` measures the noise of a raw recording, for :func:`analyze_pattern` on a
+  smoothed copy (``noise=``).
 - :func:`recognition` is the cosine similarity of two DMP weight vectors (Eq. 13), used to verify
   a model by virtual generalisation (lines 15-28) and to recognise movements in a library.
 """
 
-from .pattern import PatternAnalysis, analyze_pattern
+from .pattern import PatternAnalysis, analyze_pattern, estimate_noise
 from .recognition import ZeroWeightsError, recognition
 
-__all__ = ["PatternAnalysis", "ZeroWeightsError", "analyze_pattern", "recognition"]
+__all__ = [
+    "PatternAnalysis",
+    "ZeroWeightsError",
+    "analyze_pattern",
+    "estimate_noise",
+    "recognition",
+]

@@ -18,7 +18,7 @@ outcome is part of the returned evidence:
   removes the noise that would add spurious extrema. Dense signals are first block-averaged to
   at most 120 Hz.
 - **Noise floor.** The noise :math:`\sigma` is estimated from the raw samples (median absolute
-  residual from a local quadratic fit). A dimension whose range is below ``noise_floor``
+  residual from a local quartic fit over 0.3 s). A dimension whose range is below ``noise_floor``
   :math:`\cdot\,\sigma` moves mostly by noise: discrete, whatever the two tests say.
 - **"Reached again, away from its neighbourhood."** The value :math:`y_i` is reached at :math:`j`
   when the signal comes within ``tolerance`` :math:`\cdot R` of it (or crosses it between two
@@ -52,7 +52,7 @@ from ..demonstration.validation import as_signal, as_time
 from ..dmp.period import NoPeriodError, estimate_period
 from ..exceptions import InvalidParameterError, PatternAmbiguityWarning, ShapeMismatchError
 
-__all__ = ["PatternAnalysis", "analyze_pattern"]
+__all__ = ["PatternAnalysis", "analyze_pattern", "estimate_noise"]
 
 #: Fewest samples accepted.
 MIN_SAMPLES = 12
@@ -60,6 +60,8 @@ MIN_SAMPLES = 12
 MAX_RATE_HZ = 120.0
 #: The noise is measured on the signal subsampled to at most this rate [Hz] (camera rates).
 NOISE_RATE_HZ = 30.0
+#: Order of the local polynomial whose residual measures the noise (over ~0.3 s, >= 9 samples).
+NOISE_ORDER = 4
 #: An edge extremum whose stroke is below this fraction of the median stroke is a ramp stroke.
 RAMP_STROKE = 0.9
 #: Relative margin to a threshold below which a call is doubtful.
@@ -150,17 +152,44 @@ def _noise_sigma(y: NDArray[np.float64], dt: float) -> float:
     The signal is first subsampled (every k-th sample) to at most :data:`NOISE_RATE_HZ`: a camera
     recording resampled to 1 kHz by a spline has its noise correlated over the original steps, and
     the original rate is the one where the noise is white. Then the median absolute residual from
-    a local quadratic fit over ~0.2 s (at least 5 samples), scaled to a Gaussian sigma.
+    a local quartic fit over ~0.3 s (at least 9 samples), scaled to a Gaussian sigma.
     """
     k = max(int(np.floor(1.0 / (NOISE_RATE_HZ * dt))), 1)
     y, dt = y[::k], dt * k
-    w = max(5, round(0.2 / dt) | 1)
+    w = max(9, round(0.3 / dt) | 1)
     if y.size <= w:
         return 0.0
-    resid = y - signal.savgol_filter(y, w, 2, mode="interp")
-    centre = float(signal.savgol_coeffs(w, 2)[w // 2])
+    resid = y - signal.savgol_filter(y, w, NOISE_ORDER, mode="interp")
+    centre = float(signal.savgol_coeffs(w, NOISE_ORDER)[w // 2])
     mad = float(np.median(np.abs(resid - np.median(resid))))
     return 1.4826 * mad / float(np.sqrt(max(1.0 - centre, 1e-6)))
+
+
+def estimate_noise(t: ArrayLike, y: ArrayLike) -> float:
+    """Estimate the measurement noise of a raw (unsmoothed) recording.
+
+    The signal is put on a uniform grid, subsampled to at most 30 Hz (a camera rate; the noise of
+    a recording resampled by a spline is white only at its original rate), and the median absolute
+    residual from a local quartic fit over about 0.3 s is scaled to a Gaussian standard
+    deviation. Use it on the raw demonstration and pass the result as ``noise`` to
+    :func:`analyze_pattern` when analysing a smoothed copy.
+
+    Args:
+        t: time stamps, shape (T,), strictly increasing [s].
+        y: values, shape (T,) or (T, 1) [m or rad].
+
+    Returns:
+        The noise standard deviation [units of y]; 0 for a signal too short to tell.
+
+    Raises:
+        DemonstrationError: (a subclass) bad ``t`` or ``y``.
+    """
+    t_in = as_time(t, min_samples=MIN_SAMPLES)
+    y_in = as_signal(y, t_in.size, what="y")
+    if y_in.shape[1] != 1:
+        raise ShapeMismatchError(f"estimate_noise takes one dimension, got y of shape {y_in.shape}")
+    tu, yu = _uniform(t_in, y_in[:, 0])
+    return _noise_sigma(yu, float(tu[1] - tu[0]))
 
 
 def _smooth(y: NDArray[np.float64], dt: float, cutoff_hz: float) -> NDArray[np.float64]:
