@@ -7,10 +7,13 @@ words area (:func:`toolbox.experiments.wiping.wipe_request`, read by each skill 
 patterns) and both run on the UR5 in MuJoCo. Measured, per mode:
 
 - the reproduction error of each skill against the demonstration (RMS over the samples, per
-  dimension): the paper's conclusion (1), a wrong pattern still repeats the demonstration;
+  dimension, also without the first 1.5 s of rest and ramp-in, which a periodic model cannot
+  repeat): the paper's conclusion (1), a wrong pattern still repeats the demonstration;
 - the RMS distance of the wrong-pattern generalisation from the right-pattern one (the desired
   path, "DT" in the paper's Fig. 12): conclusions (2) and (3);
-- the fraction of the words area each wiped: conclusion (4), the task fails.
+- the fraction of the words area each wiped in MuJoCo (0 when the path is out of the robot's reach
+  and cannot run), beside the fraction the planned path would sweep if it could be followed and
+  the share of the path that wipes outside the area: conclusion (4), the task fails.
 """
 
 from __future__ import annotations
@@ -40,6 +43,8 @@ __all__ = ["WrongPatternCase", "WrongPatternResult", "opposite_patterns", "run_w
 
 #: the wrong-pattern skill must wipe at least this much less of the area (absolute fraction)
 WORSE_BY = 0.10
+#: the demonstrations rest 0.5 s, then ramp in over half a period: left out of the steady error [s]
+RAMP_IN_S = 1.5
 
 
 def opposite_patterns(mode: int) -> dict[str, str]:
@@ -50,15 +55,19 @@ def opposite_patterns(mode: int) -> dict[str, str]:
     return {name: flip[p] for name, p in MODES[mode].items()}
 
 
-def reproduction_rmse(skill: Skill, demo: Demonstration) -> dict[str, float]:
+def reproduction_rmse(skill: Skill, demo: Demonstration, *, skip: float = 0.0) -> dict[str, float]:
     """RMS difference [m] between the skill's reproduction and the demonstration, per dimension.
 
-    The reproduction (on the skill's time base) is interpolated at the demonstration's samples.
+    The reproduction (on the skill's time base) is interpolated at the demonstration's samples;
+    the first ``skip`` seconds are left out (e.g. the rest and ramp-in before the strokes).
     """
     rep = skill.reproduce()
+    keep = demo.t >= demo.t[0] + skip
     return {
         name: float(
-            np.sqrt(np.mean((np.interp(demo.t, rep.t, rep.column(name)) - demo.column(name)) ** 2))
+            np.sqrt(
+                np.mean((np.interp(demo.t, rep.t, rep.column(name)) - demo.column(name))[keep] ** 2)
+            )
         )
         for name in skill.names
     }
@@ -81,6 +90,8 @@ class WrongPatternCase:
         right, wrong: the two skills sent to the words area and run.
         reproduction_right, reproduction_wrong: reproduction RMS error per dimension [m].
         deviation: RMS distance of the wrong generalisation from the right one per dimension [m].
+        steady_right, steady_wrong: reproduction RMS error after the first :data:`RAMP_IN_S`
+            seconds (the rest and the ramp-in of the strokes) [m].
     """
 
     mode: int
@@ -91,6 +102,8 @@ class WrongPatternCase:
     reproduction_right: dict[str, float]
     reproduction_wrong: dict[str, float]
     deviation: dict[str, float]
+    steady_right: dict[str, float]
+    steady_wrong: dict[str, float]
 
     @property
     def worse(self) -> bool:
@@ -107,6 +120,8 @@ class WrongPatternCase:
             ),
             "reproduction RMS right [mm]": mm * max(self.reproduction_right.values()),
             "reproduction RMS wrong [mm]": mm * max(self.reproduction_wrong.values()),
+            f"same after {RAMP_IN_S:g} s, right [mm]": mm * max(self.steady_right.values()),
+            f"same after {RAMP_IN_S:g} s, wrong [mm]": mm * max(self.steady_wrong.values()),
             "GT-DT RMS x [mm]": mm * self.deviation["x"],
             "GT-DT RMS y [mm]": mm * self.deviation["y"],
             "MuJoCo coverage right [%]": 100 * self.right.coverage,
@@ -229,6 +244,8 @@ def run_wrong_patterns(
                 reproduction_rmse(right, demo),
                 reproduction_rmse(wrong, demo),
                 path_rms(ok.generalized, bad.generalized),
+                reproduction_rmse(right, demo, skip=RAMP_IN_S),
+                reproduction_rmse(wrong, demo, skip=RAMP_IN_S),
             )
             if bad.request.dropped:
                 report.text(
@@ -269,6 +286,8 @@ def run_wrong_patterns(
                         "reproduction_rmse_right_m": c.reproduction_right,
                         "reproduction_rmse_wrong_m": c.reproduction_wrong,
                         "deviation_rms_m": c.deviation,
+                        "reproduction_rmse_steady_right_m": c.steady_right,
+                        "reproduction_rmse_steady_wrong_m": c.steady_wrong,
                         "right": c.right.summary(),
                         "wrong": c.wrong.summary(),
                         "worse": c.worse,
