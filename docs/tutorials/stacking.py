@@ -1,0 +1,73 @@
+"""Tutorial: experiment 2 of the paper, stack boxes (Sec. III-B, Table III).
+
+Eight demonstrations of moving one box onto another are learned (x, y and z of the box, every
+one of them discrete, z lifting and lowering); then four boxes are stacked in a given order from
+new positions by generalising the skills to new starts and goals, on the UR5 in MuJoCo. Run it
+from the repository root (``DMP_TOOLBOX_SMOKE=1``: four demonstrations, small budgets)::
+
+    .venv/bin/python docs/tutorials/stacking.py
+
+It writes the experiment's report folder into ``out/tutorials/stacking/`` (or
+``$DMP_TOOLBOX_OUT/stacking``) and ends with assertions on its results;
+``tests/test_tutorials.py`` runs it.
+"""
+
+# tutorial-requires: toolbox.experiments toolbox.learning toolbox.robot
+
+# %% setup
+import os
+from pathlib import Path
+
+import numpy as np
+
+from toolbox.experiments import DEFAULT_ORDER, DEFAULT_POSITIONS, run_stacking
+from toolbox.experiments.data import stacking_demonstration
+
+SMOKE = os.environ.get("DMP_TOOLBOX_SMOKE") == "1"
+OUT = Path(os.environ.get("DMP_TOOLBOX_OUT", "out/tutorials")) / "stacking"
+
+# %% demonstrations
+# A demonstration is the box centre's path in the table frame (z up from the table top): lifted,
+# carried and lowered onto another box. Every dimension is point-to-point, even z, which rises and
+# falls: discrete, although it returns near where it started.
+demo = stacking_demonstration(0)
+start, goal = demo.Y[0], demo.Y[-1]
+print(f"{demo.names}: {demo.t.size} samples over {demo.duration:.1f} s")
+print(f"from {np.round(start, 3)} to {np.round(goal, 3)} m, lifted {np.ptp(demo.Y[:, 2]):.3f} m")
+
+# %% task
+# The new task: four boxes at new places, stacked bottom-up in this order.
+for box, xy in DEFAULT_POSITIONS.items():
+    print(f"{box} at {xy} m")
+print("stack, bottom up:", " < ".join(DEFAULT_ORDER))
+
+# %% run
+# Learn the demonstrations (Table III), then carry each box with the skill whose demonstrated move
+# is most like its own, generalised to the box's start and its place on the stack; grasp and
+# release are a weld switched on and off in MuJoCo.
+result = run_stacking(OUT, seed=0, smoke=SMOKE)
+
+# %% table
+for row in result.rows:
+    print(
+        f"demo {row['demonstration']} {row['dimension']}: {row['pattern']:8s} "
+        f"alpha_z={row['alpha_z']:7.3f} nfs={row['nfs']:3d} verified={row['verified']}"
+    )
+print(f"discrete: {result.discrete} of {len(result.rows)} dimensions")
+
+# %% robot
+for move in result.plan.moves:
+    print(f"{move.box}: skill of demonstration {move.skill}, {np.round(move.goal, 3)} m")
+for box, (horizontal, vertical) in result.errors.items():
+    print(
+        f"{box} ends {1000 * horizontal:.1f} mm off its place, {1000 * vertical:.1f} mm in height"
+    )
+print(result.report.summary() if result.report is not None else result.failure)
+
+# %% results
+assert len(result.rows) == 3 * (4 if SMOKE else 8), len(result.rows)
+assert result.discrete == len(result.rows)  # the paper: 24 of 24 discrete
+assert result.report is not None and result.report.passed, result.failure  # MuJoCo's verdict
+assert not result.report.collisions
+assert result.stacked, result.errors  # every box within 1 cm / 5 mm of its place
+assert (OUT / "report.md").exists()
