@@ -1,14 +1,24 @@
-"""The library of movements: a folder of skill files, and recognition of a new demonstration.
+r"""The library of movements: a folder of skill files, and recognition of a new demonstration.
 
 The paper stores every verified model "in the library of motions" and, following Ijspeert et al.
 (2013), uses the DMP weights to recognise movements: topologically similar trajectories are fit by
 similar weight vectors, compared with Eq. 13, :math:`r = w_a^T w_b / (|w_a| |w_b|)`.
 
-:meth:`SkillLibrary.recognize` refits each dimension of the new demonstration with the stored
-skill's pattern and (alpha_z, nfs) (a rhythmic refit estimates the demonstration's own period),
-compares the weights with the stored ones by Eq. 13 and scores the skill by the mean :math:`r` over
-its dimensions, matched by name. A rhythmic skill dimension whose counterpart shows no period scores
-``r = 0``.
+:meth:`SkillLibrary.recognize` applies each stored skill's preprocessing to the new demonstration,
+refits each dimension with the stored pattern and (alpha_z, nfs) (a rhythmic refit estimates the
+demonstration's own period), compares the weights with the stored ones by Eq. 13 and scores the
+skill by the mean :math:`r` over its dimensions, matched by name. Two choices beyond the paper:
+
+- rhythmic weights are compared at the best cyclic shift (the basis functions are evenly spaced
+  in phase, so a shift by one is a change of the phase origin by :math:`2\pi / nfs`: where a
+  demonstration starts in its cycle says nothing about the movement);
+- a dimension whose counterpart the pattern analysis (:func:`toolbox.analysis.analyze_pattern`)
+  gives another pattern than the skill's scores :math:`r = 0`, as does a rhythmic one whose
+  counterpart shows no period: weights of different models are not comparable.
+
+Slow discrete motions are recognised poorly at the default 5 Hz cutoff: their forcing target is
+:math:`\tau^2` times the acceleration, which camera noise dominates (see
+``docs/benchmarks/learn.rst``); learn skills for recognition with a low cutoff.
 """
 
 from __future__ import annotations
@@ -154,7 +164,7 @@ class SkillLibrary:
 
 
 def _similarities(skill: Skill, demo: Demonstration) -> dict[str, float]:
-    from .analysis import recognition
+    from .analysis import analyze_pattern, recognition
     from .dmp import DiscreteDMP, RhythmicDMP
     from .learning.preprocessing import Preprocessing, preprocess
 
@@ -167,9 +177,15 @@ def _similarities(skill: Skill, demo: Demonstration) -> dict[str, float]:
     for d in skill.dimensions:
         y = data.column(d.name)
         try:
+            if str(analyze_pattern(data.t, y).pattern) != d.pattern:
+                sims[d.name] = 0.0
+                continue
             model = DiscreteDMP if d.pattern == "discrete" else RhythmicDMP
-            w_b = model(alpha_z=d.alpha_z, nfs=d.nfs).fit(data.t, y).weights_
-            r = float(recognition(d.weights, np.asarray(w_b, dtype=np.float64)))
+            w_b = np.asarray(model(alpha_z=d.alpha_z, nfs=d.nfs).fit(data.t, y).weights_)
+            if d.pattern == "rhythmic":  # the phase origin is arbitrary: best cyclic shift
+                r = max(float(recognition(d.weights, np.roll(w_b, k))) for k in range(d.nfs))
+            else:
+                r = float(recognition(d.weights, w_b))
         except ToolboxError:  # e.g. no period in the demonstration for a rhythmic skill
             r = 0.0
         sims[d.name] = r if np.isfinite(r) else 0.0
