@@ -25,8 +25,9 @@ def mode1() -> tb.Demonstration:
 
 def test_whiteboard_report_for_one_demonstration(tmp_path: Path) -> None:
     out = tmp_path / "wb"
-    result = run_whiteboard(out, budget=5, smoke=True, demonstrations={(1, 1): mode1()})
-    assert result.patterns_right == result.n_dimensions == 2
+    demos = {(1, 1): mode1(), (1, 2): whiteboard_demo(1, 1)}
+    result = run_whiteboard(out, budget=5, smoke=True, demonstrations=demos)
+    assert result.patterns_right == result.n_dimensions == 4
     outcome = result.outcomes[1]
     assert outcome.run.passed, outcome.run.verdict()
     assert outcome.coverage >= 0.95
@@ -36,8 +37,11 @@ def test_whiteboard_report_for_one_demonstration(tmp_path: Path) -> None:
                  "mode1_learning.png", "convergence.png", "skill_mode1_demo1.json"):  # fmt: skip
         assert name in names, name
     data = json.loads((out / "results.json").read_text())
-    assert data["patterns_right"] == 2 and data["outcomes"]["1"]["coverage"] >= 0.95
+    assert data["patterns_right"] == 4 and data["outcomes"]["1"]["coverage"] >= 0.95
     assert "Discrete (" in (out / "table_ii.md").read_text()
+    assert [r["demonstration"] for r in result.all_runs] == [1, 2]  # every skill run once
+    assert result.all_runs[0]["coverage [%]"] == pytest.approx(100 * outcome.coverage)
+    assert result.all_runs[1]["coverage [%]"] >= 95.0, result.all_runs[1]
     tb.load_skill(out / "skill_mode1_demo1.json")  # the saved skill loads
 
 

@@ -20,13 +20,14 @@ from ..exceptions import InvalidParameterError
 from ..learning import learn
 from ..robot import Robot, Scene
 from ..skill import Skill
+from .board import run_on_board
 from .data import whiteboard_demonstration
 from .plots import plot_convergence
 from .progress import ProgressCallback, Stages
 from .report import Report, check_destination, staged_folder
 from .tables import pattern_rows, table_ii_markdown
-from .wipe import WipeOutcome, wipe_new_area
-from .wiping import MODES, WordsArea
+from .wipe import MODE_YAW, WipeOutcome, wipe_new_area
+from .wiping import MODES, WordsArea, generalize_request, wipe_request
 
 __all__ = ["COVERAGE_BAR", "DEFAULT_AREAS", "WhiteboardResult", "run_whiteboard"]
 
@@ -51,12 +52,15 @@ class WhiteboardResult:
             dimension, expected and learned pattern, alpha_z, nfs, epsilon, verified.
         skills: ``(mode, demonstration number)`` -> the learned skill.
         outcomes: mode -> the new words area wiped by that mode's first skill.
+        all_runs: every skill sent to its mode's words area (mode, demonstration, coverage,
+            MuJoCo verdict), the first ones included.
     """
 
     out_dir: Path
     rows: tuple[dict[str, Any], ...]
     skills: dict[tuple[int, int], Skill]
     outcomes: dict[int, WipeOutcome]
+    all_runs: tuple[dict[str, Any], ...] = ()
 
     @property
     def patterns_right(self) -> int:
@@ -169,7 +173,14 @@ def run_whiteboard(
                 f"Words area {tuple(round(v, 3) for v in o.area.rectangle)} m: "
                 f"**{100 * o.coverage:.1f}% wiped** in MuJoCo; verdict **{o.run.verdict()}**."
             )
-        result = WhiteboardResult(Path(out_dir), rows, skills, outcomes)
+        others = _other_skills(skills, demos, areas, outcomes, robot, scene)
+        report.heading("Every skill sent to its mode's words area")
+        report.table(
+            "coverage_all",
+            others,
+            caption="each learned skill generalised to the new words area and run in MuJoCo",
+        )
+        result = WhiteboardResult(Path(out_dir), rows, skills, outcomes, tuple(others))
         report.heading("Bar (issue 6)")
         bar = [
             {
@@ -200,6 +211,7 @@ def run_whiteboard(
                 "dimensions": len(rows),
                 "table_ii": list(rows),
                 "outcomes": {str(m): o.summary() for m, o in outcomes.items()},
+                "all_runs": others,
                 "passed": result.passed,
             },
         )
@@ -223,6 +235,38 @@ def _demonstrations(
         return demos
     count = 1 if smoke else 5
     return {(m, i + 1): whiteboard_demonstration(m, i) for m in MODES for i in range(count)}
+
+
+def _other_skills(
+    skills: Mapping[tuple[int, int], Skill],
+    demos: Mapping[tuple[int, int], Demonstration],
+    areas: Mapping[int, WordsArea],
+    outcomes: Mapping[int, WipeOutcome],
+    robot: Robot,
+    scene: Scene,
+) -> list[dict[str, Any]]:
+    """Send every skill to its mode's words area (the first ones are already in ``outcomes``)."""
+    rows = []
+    for (mode, number), skill in sorted(skills.items()):
+        first = outcomes.get(mode)
+        if first is not None and number == min(d for m, d in skills if m == mode):
+            run = first.run  # already run, with its plots
+        else:
+            path, _ = generalize_request(
+                skill, wipe_request(mode, areas[mode], demos[(mode, number)])
+            )
+            run = run_on_board(
+                path, areas[mode], robot=robot, scene=scene, yaw=MODE_YAW[mode], n_frames=0
+            )
+        rows.append(
+            {
+                "mode": mode,
+                "demonstration": number,
+                "coverage [%]": 100 * run.coverage,
+                "MuJoCo": run.verdict()[:60],
+            }
+        )
+    return rows
 
 
 def _write_table_files(report: Report, rows: tuple[dict[str, Any], ...]) -> None:
