@@ -62,6 +62,9 @@ print(f"patterns right: {result.patterns_right} of {result.n_dimensions}")
 for mode, outcome in result.outcomes.items():
     wiped = 100 * outcome.coverage
     print(f"mode {mode}: {wiped:.1f} % of the words area wiped; {outcome.run.verdict()}")
+# Every learned skill, not only the first of each mode, is sent to its mode's words area as well:
+for run in result.all_runs:
+    print(run)
 print("report:", sorted(p.name for p in OUT.iterdir()))
 
 # %% results
@@ -70,4 +73,5 @@ assert result.patterns_right == result.n_dimensions  # the paper: 20 of 20
 assert set(result.outcomes) == {1, 2}
 assert all(o.run.passed for o in result.outcomes.values())  # MuJoCo's verdict
 assert all(o.coverage >= COVERAGE_BAR for o in result.outcomes.values()), result.coverages
+assert len(result.all_runs) == len(result.skills)  # every skill was sent to the board
 assert (OUT / "report.md").exists()
