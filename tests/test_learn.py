@@ -101,6 +101,8 @@ def test_preprocess_off_keeps_the_samples() -> None:
         ({"patterns": ["x"]}, InvalidParameterError, "map"),
         ({"objective": "fast"}, InvalidParameterError, "parsimonious"),
         ({"n_jobs": 0}, InvalidParameterError, "n_jobs"),
+        ({"threshold": 0.0}, InvalidParameterError, "threshold"),
+        ({"threshold": "0.1"}, InvalidParameterError, "threshold"),
     ],
 )
 def test_bad_arguments(mode1: tb.Demonstration, kwargs: dict, error: type, match: str) -> None:

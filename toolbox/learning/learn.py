@@ -13,25 +13,20 @@ limited to one thread per worker); all share the preprocessed demonstration's ti
 
 from __future__ import annotations
 
-import concurrent.futures as cf
-import multiprocessing
 import os
-import warnings
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
-from queue import Empty
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from ..demonstration import Demonstration
-from ..exceptions import InvalidParameterError, NamesMismatchError, PatternAmbiguityWarning
-from ..skill import DimensionSkill, Skill
-from ..skill.model import dimension_from_dmp
+from ..exceptions import InvalidParameterError, NamesMismatchError
+from ..skill import Skill
+from .dimension import Job
 from .preprocessing import Preprocessing
 from .preprocessing import preprocess as preprocess_demo
-from .verification import DEFAULT_THRESHOLD, virtual_generalization
+from .verification import DEFAULT_THRESHOLD
+from .workers import run_jobs
 
 __all__ = ["ProgressCallback", "learn"]
 
@@ -40,115 +35,6 @@ ProgressCallback = Callable[[int, int], None]
 
 PATTERNS = ("discrete", "rhythmic")
 OBJECTIVES = ("paper", "parsimonious")
-
-
-@dataclass(frozen=True)
-class _Job:
-    """Everything one worker needs to learn one dimension (picklable)."""
-
-    name: str
-    t: NDArray[np.float64]
-    y: NDArray[np.float64]
-    forced: str | None
-    budget: int
-    seed: int
-    k: tuple[float, float, float]
-    objective: str
-    threshold: float
-
-
-def _objective(
-    pattern: str, t: NDArray[np.float64], y: NDArray[np.float64], k: Any, *, forced: bool
-) -> tuple[str, Any]:
-    """The pattern to fit and its DMP fit objective.
-
-    A rhythmic model needs a period. When none can be estimated: if the pattern was forced (the
-    paper's wrong-pattern study) the whole demonstration is taken as one period; if the analysis
-    chose "rhythmic" but the period estimate disagrees, the dimension falls back to "discrete"
-    with a :class:`~toolbox.exceptions.PatternAmbiguityWarning`.
-    """
-    from ..dmp import FitObjective
-    from ..dmp.period import NoPeriodError
-
-    try:
-        return pattern, FitObjective(pattern, t, y, k=k)
-    except NoPeriodError:
-        if pattern != "rhythmic":  # pragma: no cover - a discrete objective needs no period
-            raise
-        if forced:
-            return pattern, FitObjective(pattern, t, y, k=k, period=float(t[-1] - t[0]))
-        warnings.warn(
-            "the pattern analysis found a rhythmic motion but no period could be estimated; "
-            "learning it as discrete",
-            PatternAmbiguityWarning,
-            stacklevel=3,
-        )
-        return "discrete", FitObjective("discrete", t, y, k=k)
-
-
-def _learn_one(job: _Job, progress: Callable[[], None] | None = None) -> DimensionSkill:
-    """Alg. 1 on one dimension."""
-    from ..analysis import analyze_pattern
-    from ..tuning import optimize
-
-    analysis = analyze_pattern(job.t, job.y)
-    pattern, obj = _objective(
-        job.forced or str(analysis.pattern), job.t, job.y, job.k, forced=job.forced is not None
-    )
-    res = optimize(
-        obj,
-        budget=job.budget,
-        seed=job.seed,
-        k=job.k,
-        objective=job.objective,
-        progress=None if progress is None else (lambda *_: progress()),
-    )
-    dmp = res.dmp
-    ver = virtual_generalization(
-        pattern,
-        dmp,
-        job.t,
-        job.y,
-        threshold=job.threshold,
-        demo_pattern=str(analysis.pattern),
-        forced=job.forced is not None,
-    )
-    h = res.history
-    history = np.column_stack([h.alpha_z, h.nfs, h.epsilon]) if len(h) else np.zeros((0, 3))
-    return dimension_from_dmp(
-        job.name,
-        dmp,
-        cost=float(res.epsilon),
-        verification=ver,
-        history=history,
-        polished=bool(res.polished),
-    )
-
-
-#: in a worker process: the queue its progress ticks go to (set by :func:`_worker_init`)
-_QUEUE: Any = None
-#: in a worker process: the BLAS thread limit, kept alive for the worker's lifetime
-_LIMITS: Any = None
-
-
-def _worker_init(queue: Any = None) -> None:
-    """One thread per worker process for torch and BLAS: the dimensions already use the cores.
-
-    OpenBLAS threads spin while they wait, so two workers with two BLAS threads each on two
-    cores slow each other down several times over.
-    """
-    import torch
-    from threadpoolctl import threadpool_limits  # a dependency of botorch
-
-    global _QUEUE, _LIMITS
-    _QUEUE = queue
-    torch.set_num_threads(1)
-    _LIMITS = threadpool_limits(limits=1)
-
-
-def _worker_learn(job: _Job) -> DimensionSkill:
-    queue = _QUEUE
-    return _learn_one(job, None if queue is None else (lambda: queue.put(1)))
 
 
 def _check_args(
@@ -221,11 +107,15 @@ def learn(
         The :class:`~toolbox.skill.Skill`.
 
     Raises:
-        InvalidParameterError: a bad budget, seed, k, pattern, objective or n_jobs.
+        InvalidParameterError: a bad budget, seed, k, pattern, objective, threshold or n_jobs.
         NamesMismatchError: ``patterns`` names an unknown dimension.
         DemonstrationError: the (preprocessed) demonstration cannot be learned (too short...).
     """
     kk, forced = _check_args(demo, budget, seed, k, patterns, objective)
+    if isinstance(threshold, bool) or not isinstance(threshold, int | float):
+        raise InvalidParameterError(f"threshold must be a number in (0, 1), got {threshold!r}")
+    if not 0.0 < threshold < 1.0:
+        raise InvalidParameterError(f"threshold must lie in (0, 1), got {threshold!r}")
     if n_jobs is not None and (
         isinstance(n_jobs, bool) or not isinstance(n_jobs, int) or n_jobs < 1
     ):
@@ -236,7 +126,7 @@ def learn(
         settings = Preprocessing() if preprocess else Preprocessing.off()
     data, used = preprocess_demo(demo, settings)
     jobs = [
-        _Job(
+        Job(
             name,
             data.t,
             data.Y[:, i].copy(),
@@ -250,7 +140,7 @@ def learn(
         for i, name in enumerate(data.names)
     ]
     workers = min(len(jobs), os.cpu_count() or 1) if n_jobs is None else min(n_jobs, len(jobs))
-    dims = _run(jobs, workers, progress)
+    dims = run_jobs(jobs, workers, progress)
     return Skill(
         dimensions=tuple(dims),
         t=data.t,
@@ -264,39 +154,3 @@ def learn(
             "patterns": dict(forced),
         },
     )
-
-
-def _run(jobs: list[_Job], workers: int, progress: ProgressCallback | None) -> list[DimensionSkill]:
-    total = sum(j.budget for j in jobs)
-    done = [0]
-
-    def tick() -> None:
-        done[0] += 1
-        if progress is not None:
-            progress(min(done[0], total), total)
-
-    if workers <= 1 or len(jobs) == 1:
-        return [_learn_one(job, tick if progress is not None else None) for job in jobs]
-    ctx = multiprocessing.get_context(
-        "fork" if "fork" in multiprocessing.get_all_start_methods() else None
-    )
-    queue = ctx.Queue() if progress is not None else None
-    results: dict[int, DimensionSkill] = {}
-    with cf.ProcessPoolExecutor(
-        max_workers=workers, mp_context=ctx, initializer=_worker_init, initargs=(queue,)
-    ) as pool:
-        futures = {pool.submit(_worker_learn, job): i for i, job in enumerate(jobs)}
-        pending = set(futures)
-        while pending:
-            finished, pending = cf.wait(pending, timeout=0.2)
-            while queue is not None and not queue.empty():
-                try:
-                    queue.get_nowait()
-                except Empty:  # a race with empty()
-                    break
-                tick()
-            for fut in finished:
-                results[futures[fut]] = fut.result()
-    if progress is not None:
-        progress(total, total)
-    return [results[i] for i in range(len(jobs))]

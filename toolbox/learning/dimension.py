@@ -1,0 +1,101 @@
+"""Algorithm 1 on one dimension: pattern analysis, BO of (alpha_z, nfs), virtual generalisation."""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..exceptions import PatternAmbiguityWarning
+from ..skill import DimensionSkill
+from ..skill.model import dimension_from_dmp
+from .verification import virtual_generalization
+
+__all__ = ["Job", "learn_dimension"]
+
+
+@dataclass(frozen=True)
+class Job:
+    """Everything one worker needs to learn one dimension (picklable)."""
+
+    name: str
+    t: NDArray[np.float64]
+    y: NDArray[np.float64]
+    forced: str | None
+    budget: int
+    seed: int
+    k: tuple[float, float, float]
+    objective: str
+    threshold: float
+
+
+def _objective(
+    pattern: str, t: NDArray[np.float64], y: NDArray[np.float64], k: Any, *, forced: bool
+) -> tuple[str, Any]:
+    """The pattern to fit and its DMP fit objective.
+
+    A rhythmic model needs a period. When none can be estimated: if the pattern was forced (the
+    paper's wrong-pattern study) the whole demonstration is taken as one period; if the analysis
+    chose "rhythmic" but the period estimate disagrees, the dimension falls back to "discrete"
+    with a :class:`~toolbox.exceptions.PatternAmbiguityWarning`.
+    """
+    from ..dmp import FitObjective
+    from ..dmp.period import NoPeriodError
+
+    try:
+        return pattern, FitObjective(pattern, t, y, k=k)
+    except NoPeriodError:
+        if pattern != "rhythmic":  # pragma: no cover - a discrete objective needs no period
+            raise
+        if forced:
+            return pattern, FitObjective(pattern, t, y, k=k, period=float(t[-1] - t[0]))
+        warnings.warn(
+            "the pattern analysis found a rhythmic motion but no period could be estimated; "
+            "learning it as discrete",
+            PatternAmbiguityWarning,
+            stacklevel=3,
+        )
+        return "discrete", FitObjective("discrete", t, y, k=k)
+
+
+def learn_dimension(job: Job, progress: Callable[[], None] | None = None) -> DimensionSkill:
+    """Alg. 1 on one dimension."""
+    from ..analysis import analyze_pattern
+    from ..tuning import optimize
+
+    analysis = analyze_pattern(job.t, job.y)
+    pattern, obj = _objective(
+        job.forced or str(analysis.pattern), job.t, job.y, job.k, forced=job.forced is not None
+    )
+    res = optimize(
+        obj,
+        budget=job.budget,
+        seed=job.seed,
+        k=job.k,
+        objective=job.objective,
+        progress=None if progress is None else (lambda *_: progress()),
+    )
+    dmp = res.dmp
+    ver = virtual_generalization(
+        pattern,
+        dmp,
+        job.t,
+        job.y,
+        threshold=job.threshold,
+        demo_pattern=str(analysis.pattern),
+        forced=job.forced is not None,
+    )
+    h = res.history
+    history = np.column_stack([h.alpha_z, h.nfs, h.epsilon]) if len(h) else np.zeros((0, 3))
+    return dimension_from_dmp(
+        job.name,
+        dmp,
+        cost=float(res.epsilon),
+        verification=ver,
+        history=history,
+        polished=bool(res.polished),
+    )
