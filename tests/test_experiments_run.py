@@ -67,3 +67,17 @@ def test_demo_command_rejects_bad_input_and_writes_nothing(
     assert not out.exists() and not (tmp_path / "no").exists()
     with pytest.raises(SystemExit):
         main(["demo", "dance", "-o", str(out)])
+
+
+def test_demo_capture_runs_the_main_job(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """The main job in its quick setting: video -> skill -> UR5 in MuJoCo -> report folder."""
+    out = tmp_path / "report"
+    assert main(["demo", "capture", "-o", str(out), "--smoke", "--quiet"]) == 0
+    assert "bar met" in capsys.readouterr().out
+    data = json.loads((out / "results.json").read_text())
+    assert data["mode"] == 1 and data["outcome"]["mujoco_passed"]
+    assert data["outcome"]["coverage"] >= 0.95
+    assert max(data["capture_rmse_m"].values()) < 0.005  # the capture is within 5 mm RMS
+    for name in ("report.md", "demonstration.csv", "skill.json", "wipe_joints.csv",
+                 "wipe_joints.json", "wipe_board.png", "parameters.csv"):  # fmt: skip
+        assert (out / name).is_file(), name
