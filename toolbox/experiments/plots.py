@@ -73,6 +73,8 @@ def plot_convergence(skills: Mapping[str, Skill], *, title: str) -> Any:
     """
     fig = _figure(8.0, 3.6)
     ax = fig.subplots()
+    many = sum(len(s.dimensions) for s in skills.values()) > 8
+    seen: set[str] = set()
     for label, skill in skills.items():
         for d in skill.dimensions:
             h = np.asarray(d.history)
@@ -80,12 +82,19 @@ def plot_convergence(skills: Mapping[str, Skill], *, title: str) -> Any:
                 continue
             eps = np.where(np.isfinite(h[:, 2]), h[:, 2], np.nan)
             best = np.fmin.accumulate(eps)
-            ax.plot(np.arange(1, best.size + 1), best, lw=1.0, label=f"{label} {d.name}")
+            x = np.arange(1, best.size + 1)
+            if many:  # one colour per pattern, one legend entry per pattern
+                name = d.pattern if d.pattern not in seen else None
+                seen.add(d.pattern)
+                color = "C0" if d.pattern == "discrete" else "C1"
+                ax.plot(x, best, lw=0.9, color=color, alpha=0.8, label=name)
+            else:
+                ax.plot(x, best, lw=1.0, label=f"{label} {d.name} ({d.pattern})")
     ax.set_yscale("log")
     ax.set_xlabel("evaluation")
     ax.set_ylabel("best epsilon so far")
     ax.grid(alpha=0.3, which="both")
-    if len(ax.lines) <= 12:
+    if ax.lines:
         ax.legend(fontsize=7, ncol=2)
     ax.set_title(title, fontsize=10)
     return fig
