@@ -106,3 +106,17 @@ def test_saved_skill_reproduces_identically(skill: Skill, tmp_path: Path) -> Non
     np.testing.assert_array_equal(
         back.generalize(goal={"x": 0.9}).Y, skill.generalize(goal={"x": 0.9}).Y
     )
+
+
+@pytest.mark.parametrize(
+    "kwargs", [{"goal": {"x": 1e300}}, {"goal": {"x": 1e308}}, {"duration": 1e-300}]
+)
+def test_generalize_far_out_of_scale_never_crashes(skill: Skill, kwargs: dict) -> None:
+    """Either finite numbers or a ToolboxError, never an OverflowError or a NaN trajectory."""
+    from toolbox.exceptions import ToolboxError
+
+    try:
+        out = skill.generalize(**kwargs)
+    except ToolboxError:
+        return
+    assert np.all(np.isfinite(out.Y))

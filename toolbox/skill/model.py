@@ -14,6 +14,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..demonstration import Demonstration
+from ..exceptions import InvalidParameterError, ToolboxError
 from .dimension_skill import DimensionSkill, Verification
 
 __all__ = ["build_dmp", "dimension_from_dmp", "fitted_state", "rollout_dimension"]
@@ -110,5 +111,19 @@ def rollout_dimension(
     amplitude: float | None = None,
     duration: float | None = None,
 ) -> Demonstration:
-    """Roll one dimension out (see :meth:`toolbox.skill.Skill.generalize`); shape (T', 1)."""
-    return build_dmp(d, t).rollout(goal=goal, start=start, amplitude=amplitude, duration=duration)
+    """Roll one dimension out (see :meth:`toolbox.skill.Skill.generalize`); shape (T', 1).
+
+    Raises:
+        InvalidParameterError: the numbers overflow (a new goal or duration far out of scale).
+    """
+    dmp = build_dmp(d, t)
+    try:
+        with np.errstate(all="ignore"):
+            return dmp.rollout(goal=goal, start=start, amplitude=amplitude, duration=duration)
+    except (ArithmeticError, ValueError) as exc:
+        if isinstance(exc, ToolboxError):
+            raise
+        raise InvalidParameterError(
+            f"cannot roll out dimension {d.name!r}: the numbers overflow ({exc}); check the "
+            "goal, start, amplitude and duration against the demonstrated ones"
+        ) from exc

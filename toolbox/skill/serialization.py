@@ -52,6 +52,10 @@ MAX_HISTORY = 10_000
 MAX_SAMPLES = 10**7
 MAX_TIME_VALUES = 2 * 10**6
 MAX_SETTINGS = 32
+#: Largest alpha_z accepted (the paper's search stops at 50) [-].
+MAX_ALPHA_Z = 1e4
+#: Durations and periods accepted: from 1 ms to about 11 days [s].
+MIN_SECONDS, MAX_SECONDS = 1e-3, 1e6
 
 
 # --- writing ------------------------------------------------------------------------------------
@@ -129,6 +133,13 @@ def save_skill(skill: Skill, path: str | os.PathLike[str]) -> None:
 
 
 # --- reading ------------------------------------------------------------------------------------
+def _within(value: float, where: str, hi: float, lo: float = 0.0) -> float:
+    lo = MIN_SECONDS if hi == MAX_SECONDS else lo
+    if not lo <= value <= hi:
+        raise SkillFileError(f"{where} must lie in [{lo:g}, {hi:g}], got {value!r}")
+    return value
+
+
 def _time_from(obj: Any) -> np.ndarray:
     if isinstance(obj, dict) and "values" in obj:
         c = Checker(obj, "time", {"values"})
@@ -185,6 +196,8 @@ def _dimension_from(obj: Any, i: int) -> DimensionSkill:
         raise SkillFileError(f"{where}.weights has {weights.size} entries; nfs says {nfs}")
     rhythmic = pattern == "rhythmic"
     period = c.number("period", positive=True, nullable=not rhythmic)
+    if period is not None:
+        _within(period, f"{where}.period", MAX_SECONDS)
     anchor = c.number("anchor", nullable=not rhythmic)
     amplitude = c.number("amplitude", positive=True, nullable=not rhythmic)
     if not rhythmic and (period, anchor, amplitude) != (None, None, None):
@@ -209,13 +222,13 @@ def _dimension_from(obj: Any, i: int) -> DimensionSkill:
     return DimensionSkill(
         name=c.string("name"),
         pattern=pattern,  # type: ignore[arg-type]
-        alpha_z=c.real("alpha_z", positive=True),
+        alpha_z=_within(c.real("alpha_z", positive=True), f"{where}.alpha_z", MAX_ALPHA_Z),
         nfs=nfs,
         weights=weights,
         cost=c.real("cost"),
         start=c.real("start"),
         goal=c.real("goal"),
-        duration=c.real("duration", positive=True),
+        duration=_within(c.real("duration", positive=True), f"{where}.duration", MAX_SECONDS),
         period=period,
         anchor=anchor,
         amplitude=amplitude,
