@@ -7,6 +7,7 @@ down one box higher), so the robot side is tested without learning.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -15,7 +16,12 @@ import toolbox as tb
 from toolbox.exceptions import InvalidParameterError
 from toolbox.experiments.stack_plan import BOX, choose_skill, plan_stack
 from toolbox.experiments.stack_run import execute_stack
-from toolbox.experiments.stacking import DEFAULT_ORDER, DEFAULT_POSITIONS, TOLERANCE_XY
+from toolbox.experiments.stacking import (
+    DEFAULT_ORDER,
+    DEFAULT_POSITIONS,
+    TOLERANCE_XY,
+    run_stacking,
+)
 
 
 @dataclass
@@ -98,3 +104,13 @@ def test_boxes_left_where_they_were_are_not_stacked() -> None:
     assert set(moved) == set(DEFAULT_ORDER[1:]), run.errors
     for box in DEFAULT_ORDER[1:]:
         np.testing.assert_allclose(run.report.boxes[box][:2], DEFAULT_POSITIONS[box], atol=0.01)
+
+
+def test_run_stacking_refuses_a_bad_task_before_learning(tmp_path: Path) -> None:
+    with pytest.raises(InvalidParameterError, match="unknown boxes"):
+        run_stacking(tmp_path / "s", positions={**DEFAULT_POSITIONS, "box_9": (0.0, 0.0)})
+    with pytest.raises(InvalidParameterError, match="at least two"):
+        run_stacking(tmp_path / "s", order=("box_0",))
+    with pytest.raises(InvalidParameterError, match=r"\(x, y\)"):
+        run_stacking(tmp_path / "s", positions={**DEFAULT_POSITIONS, "box_0": ("a", 0.0)})
+    assert not (tmp_path / "s").exists()

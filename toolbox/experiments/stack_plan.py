@@ -25,7 +25,7 @@ from ..exceptions import InvalidParameterError
 from ..robot import GraspEvent
 from ..skill import Skill
 
-__all__ = ["BOX", "Move", "StackPlan", "choose_skill", "plan_stack"]
+__all__ = ["BOX", "Move", "StackPlan", "check_stack_task", "choose_skill", "plan_stack"]
 
 #: edge of the cubic boxes [m] (robots/scenes/table.xml)
 BOX = 0.05
@@ -100,6 +100,27 @@ def _min_jerk(
     return np.linspace(0.0, duration, n), p0 + (p1 - p0) * s[:, None]
 
 
+def check_stack_task(positions: Mapping[str, Sequence[float]], order: Sequence[str]) -> None:
+    """Check a stacking task before any work.
+
+    Raises:
+        InvalidParameterError: fewer than two boxes, a repeated box, a box without a position, or
+            a position that is not two finite numbers.
+    """
+    if isinstance(order, str) or len(order) < 2 or len(set(order)) != len(order):
+        raise InvalidParameterError(f"order must name at least two different boxes, got {order!r}")
+    missing = [b for b in order if b not in positions]
+    if missing:
+        raise InvalidParameterError(f"no position for {missing}; positions has {list(positions)}")
+    for box, xy in positions.items():
+        try:
+            ok = len(xy) >= 2 and bool(np.all(np.isfinite(np.asarray(xy[:2], dtype=float))))
+        except (TypeError, ValueError):
+            ok = False
+        if not ok:
+            raise InvalidParameterError(f"position of {box!r} must be (x, y) in metres, got {xy!r}")
+
+
 def plan_stack(
     skills: Mapping[int, Skill],
     positions: Mapping[str, Sequence[float]],
@@ -121,11 +142,7 @@ def plan_stack(
     Raises:
         InvalidParameterError: fewer than two boxes, a box without a position, a repeated box.
     """
-    if len(order) < 2 or len(set(order)) != len(order):
-        raise InvalidParameterError(f"order must name at least two different boxes, got {order}")
-    missing = [b for b in order if b not in positions]
-    if missing:
-        raise InvalidParameterError(f"no position for {missing}; positions has {list(positions)}")
+    check_stack_task(positions, order)
     if not skills:
         raise InvalidParameterError("no skills to stack with")
     base = np.array([*positions[order[0]][:2], BOX / 2])

@@ -34,7 +34,7 @@ from .data import stacking_demonstration
 from .plots import plot_convergence, plot_learning, plot_stack
 from .progress import ProgressCallback, Stages
 from .report import Report, check_destination, staged_folder
-from .stack_plan import StackPlan, plan_stack
+from .stack_plan import StackPlan, check_stack_task, plan_stack
 from .stack_run import execute_stack
 from .tables import pattern_rows, table_iii_markdown
 
@@ -139,6 +139,12 @@ def run_stacking(
         if not demos:
             raise InvalidParameterError("demonstrations is empty")
     where = dict(DEFAULT_POSITIONS if positions is None else positions)
+    check_stack_task(where, order)
+    unknown = sorted(set(where) - set(DEFAULT_POSITIONS))
+    if unknown:
+        raise InvalidParameterError(
+            f"unknown boxes {unknown}; the table scene has {sorted(DEFAULT_POSITIONS)}"
+        )
     budget = min(budget, 8) if smoke else budget
     stages = Stages([("learn", 10.0 * len(demos)), ("ik", 3.0), ("mujoco", 6.0)], progress)
     skills: dict[int, Skill] = {}
