@@ -172,3 +172,15 @@ def test_movement_primitives_canonical_alpha_z_is_fixed() -> None:
         _source_dir("movement_primitives") / "dmp" / "_dmp.py", "DMP"
     )
     assert r"-\ln 0.01 \approx 4.61" in (DOCS / "notation.rst").read_text()
+
+
+def test_every_public_name_is_in_the_api_index() -> None:
+    """The table of ``tb.<name>`` on docs/api/index.rst lists exactly the lazy exports."""
+    listed = set(
+        re.findall(r":(?:class|func):`tb\.(\w+) <", (DOCS / "api" / "index.rst").read_text())
+    )
+    exported = set(toolbox._EXPORTS)
+    assert listed == exported, (
+        f"run '.venv/bin/python docs/api/update_pages.py': missing {sorted(exported - listed)}, "
+        f"stale {sorted(listed - exported)}"
+    )

@@ -153,6 +153,22 @@ def page_text(title: str, intro: str, modules: list[str]) -> str:
     return "\n".join(lines)
 
 
+def public_names_table() -> str:
+    """A list-table of the top-level names (``tb.<name>``) with links to their definitions."""
+    sys.path.insert(0, str(PACKAGE.parent))
+    import toolbox
+
+    rows = []
+    for name in sorted(toolbox._EXPORTS, key=str.lower):
+        obj = getattr(toolbox, name)
+        role = "class" if isinstance(obj, type) else "func"
+        summary = (obj.__doc__ or "").strip().splitlines()[0].rstrip(".") if obj.__doc__ else ""
+        target = f"{obj.__module__}.{obj.__qualname__}"
+        rows.append(f"   * - :{role}:`tb.{name} <{target}>`\n     - {summary}\n")
+    head = "   :header-rows: 1\n   :widths: 30 70\n\n   * - name\n     - what it is\n"
+    return ".. list-table::\n" + head + "".join(rows)
+
+
 def main() -> None:
     """Write every page that has modules, and the toctree of the index."""
     tracked = tracked_files() if "--tracked" in sys.argv[1:] else None
@@ -174,6 +190,11 @@ def main() -> None:
         written.append(page)
     index = HERE / "index.rst"
     head = index.read_text().split(".. toctree::")[0]
+    start, end = ".. public-names-start\n", ".. public-names-end\n"
+    if start in head and end in head:
+        before, rest = head.split(start)
+        after = rest.split(end)[1]
+        head = f"{before}{start}\n{public_names_table()}\n{end}{after}"
     toc = "".join(f"   {page}\n" for page in written)
     index.write_text(f"{head}.. toctree::\n   :maxdepth: 2\n\n{toc}")
     print("pages:", ", ".join(written))
