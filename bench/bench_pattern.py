@@ -6,6 +6,8 @@ the repeat test with y_i == y_j meaning |y_i - y_j| <= 2 % of the range and i !=
 minimum of the raw samples (scipy.signal.argrelextrema), spreads compared with 25 % of the range;
 rhythmic if c/m > 0.7 and the extrema are alike. Also the robust analysis with the paper's tests
 only: the robustness steps switched off where a parameter allows (no noise floor, no smoothing).
+And the analysis of a copy smoothed at 5 Hz and resampled to 1 kHz (the learning preprocessing),
+without and with the noise of the raw recording (``estimate_noise``) given.
 
 Period (``toolbox.dmp.period.estimate_period``) against two common estimators: the FFT peak of
 the detrended signal (zero-padded 16x, parabolic interpolation) and the first autocorrelation
@@ -27,7 +29,7 @@ import numpy as np
 from scipy import signal
 
 from toolbox import Demonstration
-from toolbox.analysis import analyze_pattern
+from toolbox.analysis import analyze_pattern, estimate_noise
 from toolbox.datasets import CASES, pattern_family, rhythmic_family
 from toolbox.dmp import period as period_module
 from toolbox.dmp.period import estimate_period
@@ -72,9 +74,11 @@ def autocorrelation_period(t: np.ndarray, y: np.ndarray) -> float:
 def bench_pattern(n: int) -> None:
     print(f"== pattern: {n} signals per setting ({n // len(CASES)} per case), 30 Hz, 1 mm noise")
     signals = pattern_family(n, seed=1)
-    settings = {
+    settings: dict[str, object] = {
         "analyze_pattern": lambda s: analyze_pattern(s.t, s.y).pattern,
-        "analyze_pattern, 1 kHz": None,
+        "analyze_pattern, 1 kHz": "1k",
+        "smoothed 5 Hz + 1 kHz": "smooth",
+        "same, noise of raw given": "smooth+noise",
         "no floor, no smoothing": lambda s: (
             analyze_pattern(s.t, s.y, noise_floor=0.0, smooth_hz=1e6).pattern
         ),
@@ -84,13 +88,17 @@ def bench_pattern(n: int) -> None:
         hits: dict[str, list[bool]] = collections.defaultdict(list)
         cpu = 0.0
         for s in signals:
-            if fn is None:
-                demo = Demonstration(s.t, s.y).resample(1000.0)
+            if isinstance(fn, str):
+                demo = Demonstration(s.t, s.y)
+                if fn.startswith("smooth"):
+                    demo = demo.smooth(5.0)
+                demo = demo.resample(1000.0)
+                noise = estimate_noise(s.t, s.y) if fn.endswith("noise") else None
                 start = time.process_time()
-                call = analyze_pattern(demo.t, demo.Y[:, 0]).pattern
+                call = analyze_pattern(demo.t, demo.Y[:, 0], noise=noise).pattern
             else:
                 start = time.process_time()
-                call = fn(s)
+                call = fn(s)  # type: ignore[operator]
             cpu += time.process_time() - start
             hits[s.case].append(call == s.pattern)
         total = sum(sum(v) for v in hits.values())

@@ -264,7 +264,7 @@ def analyze_pattern(
     tolerance: float = 0.02,
     excursion: float = 0.25,
     prominence: float = 0.25,
-    noise_floor: float = 12.0,
+    noise_floor: float = 16.0,
     smooth_hz: float = 4.0,
     noise: float | None = None,
     seed: int = 0,
