@@ -184,3 +184,18 @@ def test_every_public_name_is_in_the_api_index() -> None:
         f"run '.venv/bin/python docs/api/update_pages.py': missing {sorted(exported - listed)}, "
         f"stale {sorted(listed - exported)}"
     )
+
+
+def test_tutorial_pages_show_every_cell() -> None:
+    """Every ``# %%`` cell of a tutorial script is shown on its page (nothing runs unseen)."""
+    problems = []
+    for script in sorted((DOCS / "tutorials").glob("*.py")):
+        page = script.with_suffix(".rst")
+        if not page.exists():
+            continue  # reported by test_every_tutorial_script_is_shown_on_a_page
+        cells = [
+            line.strip() for line in script.read_text().splitlines() if line.startswith("# %%")
+        ]
+        shown = {m.strip() for m in re.findall(r":start-after: (.+)$", page.read_text(), re.M)}
+        problems += [f"{page.name} does not show {cell!r}" for cell in cells if cell not in shown]
+    assert not problems, problems
