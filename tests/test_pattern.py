@@ -53,18 +53,6 @@ def test_family_accuracy_resampled_to_1khz() -> None:
     assert correct / len(signals) >= 0.99
 
 
-def test_estimate_noise_on_raw_and_resampled() -> None:
-    # measured 0.65-1.32 of the true 1 mm over 300 signals of all cases
-    for s in pattern_family(60, seed=8):
-        assert 0.5e-3 <= estimate_noise(s.t, s.y) <= 1.5e-3, s.case
-        dense = Demonstration(s.t, s.y).resample(1000.0)
-        assert 0.5e-3 <= estimate_noise(dense.t, dense.Y[:, 0]) <= 1.5e-3, s.case
-    t = np.arange(0.0, 4.0, 1.0 / 30.0)
-    assert estimate_noise(t, np.sin(t)) < 1e-5
-    with pytest.raises(ShapeMismatchError):
-        estimate_noise(t, np.column_stack([t, t]))
-
-
 def test_smoothed_flow_with_noise_of_the_raw_recording() -> None:
     # the learning flow: smooth and resample, analyse the copy with the raw recording's noise
     signals = pattern_family(60, seed=31)

@@ -9,7 +9,8 @@
   a model by virtual generalisation (lines 15-28) and to recognise movements in a library.
 """
 
-from .pattern import PatternAnalysis, analyze_pattern, estimate_noise
+from .noise import estimate_noise
+from .pattern import PatternAnalysis, analyze_pattern
 from .recognition import ZeroWeightsError, recognition
 
 __all__ = [

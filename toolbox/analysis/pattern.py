@@ -45,25 +45,18 @@ import warnings
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
-from scipy import signal
+from numpy.typing import ArrayLike
 
 from ..demonstration.validation import as_signal, as_time
 from ..dmp.period import NoPeriodError, estimate_period
 from ..exceptions import InvalidParameterError, PatternAmbiguityWarning, ShapeMismatchError
+from .criteria import compared, extrema, repeat_ratio
+from .noise import MIN_SAMPLES, block_mean, noise_sigma, smooth, uniform_grid
 
-__all__ = ["PatternAnalysis", "analyze_pattern", "estimate_noise"]
+__all__ = ["PatternAnalysis", "analyze_pattern"]
 
-#: Fewest samples accepted.
-MIN_SAMPLES = 12
 #: Dense uniform signals are block-averaged down to at most this rate first [Hz].
 MAX_RATE_HZ = 120.0
-#: The noise is measured on the signal subsampled to at most this rate [Hz] (camera rates).
-NOISE_RATE_HZ = 30.0
-#: Order of the local polynomial whose residual measures the noise (over ~0.3 s, >= 9 samples).
-NOISE_ORDER = 4
-#: An edge extremum whose stroke is below this fraction of the median stroke is a ramp stroke.
-RAMP_STROKE = 0.9
 #: Relative margin to a threshold below which a call is doubtful.
 DOUBT = 0.2
 #: Margin of the repeat ratio to ``threshold_1`` below which a call is doubtful.
@@ -120,137 +113,6 @@ def _check_fraction(value: float, name: str, *, low: float = 0.0, high: float = 
     if not low < float(value) <= high:
         raise InvalidParameterError(f"{name} must be in ({low:g}, {high:g}], got {value!r}")
     return float(value)
-
-
-def _uniform(
-    t: NDArray[np.float64], y: NDArray[np.float64]
-) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """The signal on a uniform grid of its median step (unchanged if already uniform)."""
-    steps = np.diff(t)
-    dt = float(np.median(steps))
-    if np.max(np.abs(steps - dt)) > 1e-3 * dt:
-        n = int(np.floor((t[-1] - t[0]) / dt)) + 1
-        tu = t[0] + dt * np.arange(n)
-        t, y = tu, np.interp(tu, t, y)
-    return t, y
-
-
-def _block_mean(
-    t: NDArray[np.float64], y: NDArray[np.float64], rate_hz: float
-) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Block means of a uniform signal down to at most ``rate_hz``."""
-    q = int(np.floor(1.0 / (rate_hz * float(t[1] - t[0]))))
-    if q < 2 or t.size // q < MIN_SAMPLES:
-        return t, y
-    n = (t.size // q) * q
-    return t[:n].reshape(-1, q).mean(axis=1), y[:n].reshape(-1, q).mean(axis=1)
-
-
-def _noise_sigma(y: NDArray[np.float64], dt: float) -> float:
-    """Noise standard deviation of a uniform signal.
-
-    The signal is first subsampled (every k-th sample) to at most :data:`NOISE_RATE_HZ`: a camera
-    recording resampled to 1 kHz by a spline has its noise correlated over the original steps, and
-    the original rate is the one where the noise is white. Then the median absolute residual from
-    a local quartic fit over ~0.3 s (at least 9 samples), scaled to a Gaussian sigma.
-    """
-    k = max(int(np.floor(1.0 / (NOISE_RATE_HZ * dt))), 1)
-    y, dt = y[::k], dt * k
-    w = max(9, round(0.3 / dt) | 1)
-    if y.size <= w:
-        return 0.0
-    resid = y - signal.savgol_filter(y, w, NOISE_ORDER, mode="interp")
-    centre = float(signal.savgol_coeffs(w, NOISE_ORDER)[w // 2])
-    mad = float(np.median(np.abs(resid - np.median(resid))))
-    return 1.4826 * mad / float(np.sqrt(max(1.0 - centre, 1e-6)))
-
-
-def estimate_noise(t: ArrayLike, y: ArrayLike) -> float:
-    """Estimate the measurement noise of a raw (unsmoothed) recording.
-
-    The signal is put on a uniform grid, subsampled to at most 30 Hz (a camera rate; the noise of
-    a recording resampled by a spline is white only at its original rate), and the median absolute
-    residual from a local quartic fit over about 0.3 s is scaled to a Gaussian standard
-    deviation. Use it on the raw demonstration and pass the result as ``noise`` to
-    :func:`analyze_pattern` when analysing a smoothed copy.
-
-    Args:
-        t: time stamps, shape (T,), strictly increasing [s].
-        y: values, shape (T,) or (T, 1) [m or rad].
-
-    Returns:
-        The noise standard deviation [units of y]; 0 for a signal too short to tell.
-
-    Raises:
-        DemonstrationError: (a subclass) bad ``t`` or ``y``.
-    """
-    t_in = as_time(t, min_samples=MIN_SAMPLES)
-    y_in = as_signal(y, t_in.size, what="y")
-    if y_in.shape[1] != 1:
-        raise ShapeMismatchError(f"estimate_noise takes one dimension, got y of shape {y_in.shape}")
-    tu, yu = _uniform(t_in, y_in[:, 0])
-    return _noise_sigma(yu, float(tu[1] - tu[0]))
-
-
-def _smooth(y: NDArray[np.float64], dt: float, cutoff_hz: float) -> NDArray[np.float64]:
-    nyquist = 0.5 / dt
-    if cutoff_hz >= 0.9 * nyquist or y.size < 15:
-        return y.copy()
-    sos = signal.butter(2, cutoff_hz / nyquist, output="sos")
-    return np.asarray(signal.sosfiltfilt(sos, y), dtype=float)
-
-
-def _repeat_ratio(
-    y: NDArray[np.float64], picks: NDArray[np.intp], tol: float, away: float
-) -> float:
-    """Fraction of the picked samples whose value is reached again after an excursion."""
-    count = 0
-    for i in picks:
-        d = y - y[i]
-        ad = np.abs(d)
-        reached = ad <= tol
-        reached[:-1] |= d[:-1] * d[1:] < 0.0  # crossed between j and j+1
-        fwd = np.maximum.accumulate(ad[i:])
-        if np.any(reached[i:] & (fwd >= away)):
-            count += 1
-            continue
-        bwd = np.maximum.accumulate(ad[i::-1])
-        if np.any(reached[i::-1] & (bwd >= away)):
-            count += 1
-    return count / max(picks.size, 1)
-
-
-def _extrema(
-    y: NDArray[np.float64], prominence: float
-) -> tuple[NDArray[np.intp], NDArray[np.bool_]]:
-    """Indices of the prominent extrema in time order, and which of them are maxima."""
-    hi, _ = signal.find_peaks(y, prominence=prominence)
-    lo, _ = signal.find_peaks(-y, prominence=prominence)
-    idx = np.concatenate([hi, lo])
-    is_max = np.concatenate([np.ones(hi.size, bool), np.zeros(lo.size, bool)])
-    order = np.argsort(idx)
-    return idx[order], is_max[order]
-
-
-def _compared(
-    t: NDArray[np.float64], y: NDArray[np.float64], idx: NDArray[np.intp]
-) -> tuple[NDArray[np.bool_], NDArray[np.float64]]:
-    """Which extrema are compared (edge ramp strokes left out), and their drift-free values."""
-    keep = np.ones(idx.size, bool)
-    values = y[idx]
-    if idx.size >= 3:
-        strokes = np.abs(np.diff(values))
-        median = float(np.median(strokes))
-        if strokes[0] < RAMP_STROKE * median:
-            keep[0] = False
-        if strokes[-1] < RAMP_STROKE * median:
-            keep[-1] = False
-    mids_t = 0.5 * (t[idx[1:]] + t[idx[:-1]])
-    mids_v = 0.5 * (values[1:] + values[:-1])
-    if mids_t.size >= 2:
-        slope, intercept = np.polyfit(mids_t, mids_v, 1)
-        values = values - (slope * t[idx] + intercept)
-    return keep, values
 
 
 def analyze_pattern(
@@ -320,14 +182,14 @@ def analyze_pattern(
             f"analyze_pattern takes one dimension, shape (T,) or (T, 1); got y of shape "
             f"{y_in.shape}: analyse each column on its own"
         )
-    tu, yu = _uniform(t_in, y_in[:, 0])
+    tu, yu = uniform_grid(t_in, y_in[:, 0])
     if noise is None:
-        sigma = _noise_sigma(yu, float(tu[1] - tu[0]))
+        sigma = noise_sigma(yu, float(tu[1] - tu[0]))
     else:
         sigma = _check_fraction(noise, "noise", low=-1e-300, high=np.inf)
-    tu, yu = _block_mean(tu, yu, MAX_RATE_HZ)
+    tu, yu = block_mean(tu, yu, MAX_RATE_HZ)
     dt = float(tu[1] - tu[0])
-    ys = _smooth(yu, dt, cutoff)
+    ys = smooth(yu, dt, cutoff)
     value_range = float(np.ptp(ys))
     above = value_range > 0.0 and value_range >= floor * sigma
 
@@ -335,12 +197,12 @@ def analyze_pattern(
     rng = np.random.default_rng(seed)
     picks = np.sort(rng.choice(ys.size, size=min(int(m), ys.size), replace=False))
     tol = max(tol_f * value_range, 2.0 * sigma)
-    ratio = _repeat_ratio(ys, picks, tol, exc_f * value_range) if value_range > 0 else 0.0
+    ratio = repeat_ratio(ys, picks, tol, exc_f * value_range) if value_range > 0 else 0.0
     repeat_ok = ratio > th1
 
     # 2. extremum analysis (lines 29-37)
     idx, is_max = (
-        _extrema(ys, prom_f * value_range)
+        extrema(ys, prom_f * value_range)
         if value_range > 0
         else (
             np.zeros(0, np.intp),
@@ -350,7 +212,7 @@ def analyze_pattern(
     max_spread = min_spread = float("inf")
     extremum_ok = False
     if idx.size >= 3:
-        keep, values = _compared(tu, ys, idx)
+        keep, values = compared(tu, ys, idx)
         ma, mi = values[keep & is_max], values[keep & ~is_max]
         if ma.size >= 1 and mi.size >= 1:
             max_spread = float(np.ptp(ma)) / value_range

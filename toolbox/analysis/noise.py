@@ -1,0 +1,103 @@
+"""Preparing a raw recording for the pattern analysis: uniform grid, smoothing, noise level.
+
+- :func:`estimate_noise` measures the measurement noise of a raw (unsmoothed) recording; the
+  noise floor of :func:`~toolbox.analysis.analyze_pattern` is a multiple of it.
+- The private helpers put a signal on a uniform grid, block-average dense signals and smooth with
+  a zero-phase Butterworth filter.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy import signal
+
+from ..demonstration.validation import as_signal, as_time
+from ..exceptions import ShapeMismatchError
+
+__all__ = ["estimate_noise"]
+
+#: Fewest samples accepted.
+MIN_SAMPLES = 12
+#: The noise is measured on the signal subsampled to at most this rate [Hz] (camera rates).
+NOISE_RATE_HZ = 30.0
+#: Order of the local polynomial whose residual measures the noise (over ~0.3 s, >= 9 samples).
+NOISE_ORDER = 4
+
+
+def uniform_grid(
+    t: NDArray[np.float64], y: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The signal on a uniform grid of its median step (unchanged if already uniform)."""
+    steps = np.diff(t)
+    dt = float(np.median(steps))
+    if np.max(np.abs(steps - dt)) > 1e-3 * dt:
+        n = int(np.floor((t[-1] - t[0]) / dt)) + 1
+        tu = t[0] + dt * np.arange(n)
+        t, y = tu, np.interp(tu, t, y)
+    return t, y
+
+
+def block_mean(
+    t: NDArray[np.float64], y: NDArray[np.float64], rate_hz: float
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Block means of a uniform signal down to at most ``rate_hz``."""
+    q = int(np.floor(1.0 / (rate_hz * float(t[1] - t[0]))))
+    if q < 2 or t.size // q < MIN_SAMPLES:
+        return t, y
+    n = (t.size // q) * q
+    return t[:n].reshape(-1, q).mean(axis=1), y[:n].reshape(-1, q).mean(axis=1)
+
+
+def noise_sigma(y: NDArray[np.float64], dt: float) -> float:
+    """Noise standard deviation of a uniform signal.
+
+    The signal is first subsampled (every k-th sample) to at most :data:`NOISE_RATE_HZ`: a camera
+    recording resampled to 1 kHz by a spline has its noise correlated over the original steps, and
+    the original rate is the one where the noise is white. Then the median absolute residual from
+    a local quartic fit over ~0.3 s (at least 9 samples), scaled to a Gaussian sigma.
+    """
+    k = max(int(np.floor(1.0 / (NOISE_RATE_HZ * dt))), 1)
+    y, dt = y[::k], dt * k
+    w = max(9, round(0.3 / dt) | 1)
+    if y.size <= w:
+        return 0.0
+    resid = y - signal.savgol_filter(y, w, NOISE_ORDER, mode="interp")
+    centre = float(signal.savgol_coeffs(w, NOISE_ORDER)[w // 2])
+    mad = float(np.median(np.abs(resid - np.median(resid))))
+    return 1.4826 * mad / float(np.sqrt(max(1.0 - centre, 1e-6)))
+
+
+def estimate_noise(t: ArrayLike, y: ArrayLike) -> float:
+    """Estimate the measurement noise of a raw (unsmoothed) recording.
+
+    The signal is put on a uniform grid, subsampled to at most 30 Hz (a camera rate; the noise of
+    a recording resampled by a spline is white only at its original rate), and the median absolute
+    residual from a local quartic fit over about 0.3 s is scaled to a Gaussian standard
+    deviation. Use it on the raw demonstration and pass the result as ``noise`` to
+    :func:`analyze_pattern` when analysing a smoothed copy.
+
+    Args:
+        t: time stamps, shape (T,), strictly increasing [s].
+        y: values, shape (T,) or (T, 1) [m or rad].
+
+    Returns:
+        The noise standard deviation [units of y]; 0 for a signal too short to tell.
+
+    Raises:
+        DemonstrationError: (a subclass) bad ``t`` or ``y``.
+    """
+    t_in = as_time(t, min_samples=MIN_SAMPLES)
+    y_in = as_signal(y, t_in.size, what="y")
+    if y_in.shape[1] != 1:
+        raise ShapeMismatchError(f"estimate_noise takes one dimension, got y of shape {y_in.shape}")
+    tu, yu = uniform_grid(t_in, y_in[:, 0])
+    return noise_sigma(yu, float(tu[1] - tu[0]))
+
+
+def smooth(y: NDArray[np.float64], dt: float, cutoff_hz: float) -> NDArray[np.float64]:
+    nyquist = 0.5 / dt
+    if cutoff_hz >= 0.9 * nyquist or y.size < 15:
+        return y.copy()
+    sos = signal.butter(2, cutoff_hz / nyquist, output="sos")
+    return np.asarray(signal.sosfiltfilt(sos, y), dtype=float)
