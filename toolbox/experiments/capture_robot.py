@@ -190,6 +190,26 @@ def run_capture(
         result = CaptureRunResult(
             Path(out_dir), demo, rmse, skill, mode, outcome, len(captured.missing_frames)
         )
+        report.heading("Bar (issue 6)")
+        right = sum(1 for r in rows if r["pattern"] == r["expected"])
+        report.table(
+            "bar",
+            [
+                {
+                    "measure": "patterns right",
+                    "value": f"{right}/{len(rows)}",
+                    "bar": f"{len(rows)}/{len(rows)}",
+                    "met": right == len(rows),
+                },
+                {
+                    "measure": "words area wiped in MuJoCo",
+                    "value": f"{100 * outcome.coverage:.1f}% ({outcome.run.verdict()[:40]})",
+                    "bar": f">= {100 * COVERAGE_BAR:.0f}%, PASS",
+                    "met": result.passed,
+                },
+            ],
+            caption="measured against the bar",
+        )
         report.json(
             "results",
             {
