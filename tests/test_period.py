@@ -33,6 +33,13 @@ def test_clean_sinusoid_is_exact() -> None:
     assert est.correlation > 0.95
 
 
+def test_phase_of_the_fundamental() -> None:
+    t = np.arange(0.0, 8.0, 1.0 / 30.0)
+    est = estimate_period(t, 0.1 + 0.05 * np.cos(2 * np.pi * t / 1.3 - 0.7))
+    assert est.active_start == pytest.approx(0.0)
+    assert est.phase == pytest.approx(0.7, abs=1e-3)
+
+
 def test_amplitude_is_half_peak_to_peak_with_harmonics() -> None:
     # a strong 2nd harmonic: half peak-to-peak of the waveform, and not the half period
     t = np.arange(0.0, 8.0, 1.0 / 30.0)

@@ -94,8 +94,9 @@ class PeriodEstimate(NamedTuple):
         coarse_period: the autocorrelation estimate before refinement [s].
         active_start: start of the active span (after the ramp-in from rest) [s].
         active_end: end of the active span [s].
-        phase: phase of the fundamental at ``active_start`` [rad], in [0, 2 pi): the fitted
-            fundamental is ``cos(2 pi (t - active_start) / period - phase)`` up to its amplitude.
+        phase: phase of the fitted fundamental at ``active_start`` [rad], in [0, 2 pi): it is
+            ``cos(omega (t - active_start) - phase)`` up to its amplitude, with ``omega`` the
+            fitted angular frequency (within 10 %, typically 0.1 %, of ``2 pi / period``).
     """
 
     period: float
@@ -300,9 +301,10 @@ def estimate_period(
     """
     if not isinstance(harmonics, int | np.integer) or not 1 <= int(harmonics) <= 20:
         raise InvalidParameterError(f"harmonics must be an integer in [1, 20], got {harmonics!r}")
-    if not np.isfinite(min_periods) or min_periods < 1.0:
+    numbers = int | float | np.integer | np.floating
+    if not isinstance(min_periods, numbers) or not (np.isfinite(min_periods) and min_periods >= 1):
         raise InvalidParameterError(f"min_periods must be a number >= 1.0, got {min_periods!r}")
-    if not 0.0 < min_correlation < 1.0:
+    if not isinstance(min_correlation, numbers) or not 0.0 < min_correlation < 1.0:
         raise InvalidParameterError(
             f"min_correlation must be a number in (0, 1), got {min_correlation!r}"
         )
@@ -359,7 +361,7 @@ def estimate_period(
     omega = float(res.x) if float(res.fun) <= costs[j] else float(grid[j])
     period = 2.0 * np.pi / omega
     coef, resid = fit(omega)
-    # 4. mean period over whole cycles: from the first to the last crossing of the trend
+    # 4. mean period over whole cycles: from the first to the last crossing of the midline
     wave_x = ys - coef[0] - coef[1] * centred
     phi = np.linspace(0.0, 2.0 * np.pi, 2048, endpoint=False)
     wave = np.zeros_like(phi)
