@@ -14,7 +14,7 @@ import pytest
 
 import toolbox as tb
 from toolbox.exceptions import InvalidParameterError
-from toolbox.experiments.stack_plan import BOX, choose_skill, plan_stack
+from toolbox.experiments.stack_plan import BOX, choose_skill, clearances, plan_stack
 from toolbox.experiments.stack_run import execute_stack
 from toolbox.experiments.stacking import (
     DEFAULT_ORDER,
@@ -114,3 +114,16 @@ def test_run_stacking_refuses_a_bad_task_before_learning(tmp_path: Path) -> None
     with pytest.raises(InvalidParameterError, match=r"\(x, y\)"):
         run_stacking(tmp_path / "s", positions={**DEFAULT_POSITIONS, "box_0": ("a", 0.0)})
     assert not (tmp_path / "s").exists()
+
+
+def test_clearances_see_a_box_in_the_way() -> None:
+    skills = {1: Carry((0.2, 0.2)), 2: Carry((-0.2, 0.2)), 3: Carry((0.2, -0.2))}
+    plan = plan_stack(skills, DEFAULT_POSITIONS, DEFAULT_ORDER)
+    gaps = clearances(plan, DEFAULT_POSITIONS)
+    assert set(gaps) == set(DEFAULT_ORDER[1:])
+    for gap in gaps.values():
+        assert gap.others > 0.02  # at least 2 cm from every box it does not land on
+        assert gap.landing == pytest.approx(0.0, abs=1e-9)  # sets down exactly on the box below
+    crowded = {**DEFAULT_POSITIONS, "box_3": (-0.12, -0.10)}  # 3 cm beside box_0's start
+    plan = plan_stack(skills, crowded, DEFAULT_ORDER)
+    assert clearances(plan, crowded)["box_0"].others < 0.0  # box_0 would hit box_3 on the way

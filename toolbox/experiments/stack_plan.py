@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -25,7 +26,16 @@ from ..exceptions import InvalidParameterError
 from ..robot import GraspEvent
 from ..skill import Skill
 
-__all__ = ["BOX", "Move", "StackPlan", "check_stack_task", "choose_skill", "plan_stack"]
+__all__ = [
+    "BOX",
+    "Clearance",
+    "Move",
+    "StackPlan",
+    "check_stack_task",
+    "choose_skill",
+    "clearances",
+    "plan_stack",
+]
 
 #: edge of the cubic boxes [m] (robots/scenes/table.xml)
 BOX = 0.05
@@ -191,3 +201,47 @@ def plan_stack(
         add(*_min_jerk(top, here, ASCEND_S, rate_hz))
     t = np.concatenate(pieces_t)
     return StackPlan(t, np.concatenate(pieces_p), tuple(grasps), tuple(moves), targets)
+
+
+class Clearance(NamedTuple):
+    """How close a carried box comes to the other boxes along its planned path.
+
+    Attributes:
+        others: smallest gap to every box except the one it lands on [m]; negative: they would
+            overlap (a collision on the way).
+        landing: smallest gap to the box it lands on [m]: 0 when it sets down exactly, negative
+            when the planned path presses into it (the contact in MuJoCo stops it).
+    """
+
+    others: float
+    landing: float
+
+
+def clearances(plan: StackPlan, positions: Mapping[str, Sequence[float]]) -> dict[str, Clearance]:
+    """The :class:`Clearance` of each carry of ``plan``.
+
+    The boxes are axis-aligned cubes of edge :data:`BOX`; two are apart by
+    ``max(|dx|, |dy|, |dz|) - BOX`` (negative: they overlap). The other boxes are where they are at
+    the time of the move: the stack built so far and the boxes not yet moved.
+
+    Args:
+        plan: the stacking plan.
+        positions: box -> (x, y) where it lies at the start [m].
+
+    Returns:
+        Box -> the :class:`Clearance` of its carry.
+    """
+    where = {b: np.array([*map(float, xy[:2]), BOX / 2]) for b, xy in positions.items()}
+    out: dict[str, Clearance] = {}
+    for move in plan.moves:
+        below = move.goal - _z(BOX)
+        gap = {
+            b: float(np.min(np.max(np.abs(move.path.Y - p), axis=1) - BOX))
+            for b, p in where.items()
+            if b != move.box
+        }
+        land = [g for b, g in gap.items() if np.allclose(where[b], below, atol=1e-9)]
+        rest = [g for b, g in gap.items() if not np.allclose(where[b], below, atol=1e-9)]
+        out[move.box] = Clearance(min(rest, default=float("inf")), min(land, default=float("inf")))
+        where[move.box] = move.goal
+    return out

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -34,7 +34,7 @@ from .data import stacking_demonstration
 from .plots import plot_convergence, plot_learning, plot_stack
 from .progress import ProgressCallback, Stages
 from .report import Report, check_destination, staged_folder
-from .stack_plan import StackPlan, check_stack_task, plan_stack
+from .stack_plan import Clearance, StackPlan, check_stack_task, clearances, plan_stack
 from .stack_run import execute_stack
 from .tables import pattern_rows, table_iii_markdown
 
@@ -70,6 +70,8 @@ class StackingResult:
         report: MuJoCo's report, ``None`` if IK failed (``failure`` says why).
         failure: why the plan was not simulated, else ``""``.
         errors: box -> distance of its final centre from its target, (horizontal, vertical) [m].
+        clearances: box -> how close its planned carry comes to the other boxes
+            (:func:`toolbox.experiments.stack_plan.clearances`).
     """
 
     out_dir: Path
@@ -79,6 +81,7 @@ class StackingResult:
     report: CheckReport | None
     failure: str
     errors: dict[str, tuple[float, float]]
+    clearances: dict[str, Clearance] = field(default_factory=dict)
 
     @property
     def discrete(self) -> int:
@@ -93,11 +96,17 @@ class StackingResult:
         )
 
     @property
+    def clear(self) -> bool:
+        """No carried box would overlap another box on the way (its landing aside)."""
+        return all(c.others > 0.0 for c in self.clearances.values())
+
+    @property
     def passed(self) -> bool:
-        """The bar: all dimensions discrete, the stack built, MuJoCo's verdict PASS."""
+        """The bar: all dimensions discrete, the stack built, no collision (MuJoCo PASS, clear)."""
         return (
             self.discrete == len(self.rows)
             and self.stacked
+            and self.clear
             and self.report is not None
             and self.report.passed
         )
@@ -155,7 +164,10 @@ def run_stacking(
     plan = plan_stack(skills, where, order)
     stages.update("ik", 0, 1)
     run = execute_stack(plan, where, n_frames=0 if smoke else 5, stages=stages)
-    result = StackingResult(Path(out_dir), rows, skills, plan, run.report, run.failure, run.errors)
+    gaps = clearances(plan, where)
+    result = StackingResult(
+        Path(out_dir), rows, skills, plan, run.report, run.failure, run.errors, gaps
+    )
     with staged_folder(out_dir) as folder:
         _write(folder, result, demos, run.scene, run.ik, budget, seed, smoke)
     stages.done()
@@ -219,6 +231,8 @@ def _write(
             "final": np.round(result.report.boxes[m.box], 4).tolist() if result.report else None,
             "error xy [mm]": 1e3 * result.errors[m.box][0] if result.errors else None,
             "error z [mm]": 1e3 * result.errors[m.box][1] if result.errors else None,
+            "gap to other boxes [mm]": 1e3 * result.clearances[m.box].others,
+            "landing gap [mm]": 1e3 * result.clearances[m.box].landing,
         }
         for m in result.plan.moves
     ]
@@ -228,7 +242,14 @@ def _write(
         if result.report is None
         else ("PASS" if result.report.passed else "FAIL: " + "; ".join(result.report.reasons))
     )
-    report.text(f"MuJoCo verdict: **{verdict}**. Stack built: **{result.stacked}**.")
+    report.text(
+        f"MuJoCo verdict: **{verdict}**. Stack built: **{result.stacked}**. On the way no carried "
+        f"box comes near another one: **{result.clear}** (gap to the other boxes along the "
+        "planned path; the landing gap is negative where the path presses into the box below, "
+        "which the contact in MuJoCo stops). MuJoCo counts as collisions the robot's links "
+        "touching anything and the gripper touching the table; gripper-box and box-box contacts "
+        "are allowed, so a knocked box would show in the final positions."
+    )
     if result.report is not None:
         report.text("```\n" + result.report.summary() + "\n```")
         boxes = result.report.boxes
@@ -268,8 +289,8 @@ def _write(
             {
                 "measure": "four-box stack built, no collision",
                 "value": verdict[:60],
-                "bar": "PASS, every box in place",
-                "met": result.stacked and verdict == "PASS",
+                "bar": "PASS, every box in place, clear on the way",
+                "met": result.stacked and result.clear and verdict == "PASS",
             },
         ],
     )
@@ -286,6 +307,7 @@ def _write(
             "moves": moves,
             "verdict": verdict,
             "stacked": result.stacked,
+            "clear": result.clear,
             "tolerance_m": {"xy": TOLERANCE_XY, "z": TOLERANCE_Z},
             "passed": result.passed,
         },
