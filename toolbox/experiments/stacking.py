@@ -244,7 +244,7 @@ def _write(
     )
     report.text(
         f"MuJoCo verdict: **{verdict}**. Stack built: **{result.stacked}**. On the way no carried "
-        f"box comes near another one: **{result.clear}** (gap to the other boxes along the "
+        f"box overlaps another one: **{result.clear}** (gap to the other boxes along the "
         "planned path; the landing gap is negative where the path presses into the box below, "
         "which the contact in MuJoCo stops). MuJoCo counts as collisions the robot's links "
         "touching anything and the gripper touching the table; gripper-box and box-box contacts "
