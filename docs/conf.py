@@ -75,3 +75,15 @@ html_theme_options = {
     "sidebar_width": "240px",
 }
 html_sidebars = {"**": ["about.html", "navigation.html", "relations.html", "searchbox.html"]}
+
+# Keep numpy's aliases as written: expanded, ArrayLike is a union of numpy's private types.
+autodoc_type_aliases = {
+    "ArrayLike": "numpy.typing.ArrayLike",
+    "NDArray": "numpy.typing.NDArray",
+}
+
+# Sphinx 9 prints an alias inside a union (``ArrayLike | None``) by its repr,
+# "TypeAliasForwardRef('numpy.typing.ArrayLike') | None"; print its name instead.
+from sphinx.util.inspect import TypeAliasForwardRef  # noqa: E402
+
+TypeAliasForwardRef.__repr__ = lambda self: str(self.name)  # type: ignore[method-assign]
