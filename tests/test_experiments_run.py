@@ -81,3 +81,19 @@ def test_demo_capture_runs_the_main_job(tmp_path: Path, capsys: pytest.CaptureFi
     for name in ("report.md", "demonstration.csv", "skill.json", "wipe_joints.csv",
                  "wipe_joints.json", "wipe_board.png", "parameters.csv"):  # fmt: skip
         assert (out / name).is_file(), name
+
+
+def test_a_capture_of_neither_mode_is_refused() -> None:
+    from types import SimpleNamespace
+
+    from toolbox.experiments import ExperimentError
+    from toolbox.experiments.capture_robot import _mode_of
+
+    def skill(x: str, y: str) -> SimpleNamespace:
+        dims = (SimpleNamespace(name="x", pattern=x), SimpleNamespace(name="y", pattern=y))
+        return SimpleNamespace(dimensions=dims)
+
+    assert _mode_of(skill("discrete", "rhythmic")) == 1  # type: ignore[arg-type]
+    assert _mode_of(skill("rhythmic", "discrete")) == 2  # type: ignore[arg-type]
+    with pytest.raises(ExperimentError, match="neither wiping mode"):
+        _mode_of(skill("discrete", "discrete"))  # type: ignore[arg-type]

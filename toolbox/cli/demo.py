@@ -42,6 +42,10 @@ def add_parser(subparsers: Any) -> None:
             "the tables and plots, CSV, JSON and PNG files and the joint trajectories. "
             + " ".join(f"{name}: {text}." for name, (_, text) in EXPERIMENTS.items())
         ),
+        epilog=(
+            "Exit code 0 if the experiment met its bar (see the report's 'Bar' table), 1 if it "
+            "ran but fell short, 2 on bad input (nothing written)."
+        ),
     )
     p.add_argument("experiment", choices=list(EXPERIMENTS), help="which experiment")
     p.add_argument("-o", "--output", metavar="DIR", required=True, help="report folder to write")
