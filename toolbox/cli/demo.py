@@ -112,9 +112,15 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _summary(name: str, result: Any) -> str:
+    from ..experiments.tables import table_ii_markdown, table_iii_markdown
+
     if name == "whiteboard":
         cov = ", ".join(f"mode {m} {100 * c:.1f}%" for m, c in result.coverages.items())
-        return f"patterns right: {result.patterns_right}/{result.n_dimensions}; coverage: {cov}"
+        return (
+            "Table II: Pattern (alpha_z, nfs)\n"
+            + table_ii_markdown(result.rows)
+            + f"\npatterns right: {result.patterns_right}/{result.n_dimensions}; coverage: {cov}"
+        )
     if name == "stack":
         verdict = (
             "not simulated"
@@ -122,7 +128,9 @@ def _summary(name: str, result: Any) -> str:
             else ("PASS" if result.report.passed else "FAIL")
         )
         return (
-            f"discrete: {result.discrete}/{len(result.rows)}; stack built: {result.stacked}; "
+            "Table III: Pattern (alpha_z, nfs)\n"
+            + table_iii_markdown(result.rows)
+            + f"\ndiscrete: {result.discrete}/{len(result.rows)}; stack built: {result.stacked}; "
             f"MuJoCo: {verdict}"
         )
     if name == "wrong-pattern":
