@@ -125,5 +125,6 @@ def test_an_unreachable_path_is_not_run_and_wipes_nothing() -> None:
     run = run_on_board(far, WordsArea(0.1, 1.6, 0.4, 1.8), robot=robot, scene=scene)
     assert not run.simulated and not run.passed
     assert run.coverage == 0.0 and "out of reach" in run.failure
+    assert not run.mask.any() and run.path_mask.shape == run.mask.shape
     assert run.verdict().startswith("not simulated")
     assert run.off_area == pytest.approx(1.0)  # every sample is off the board

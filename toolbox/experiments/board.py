@@ -56,7 +56,9 @@ class BoardRun:
             could not be run).
         path_coverage: fraction the planned path would wipe if followed exactly, in [0, 1].
         off_area: fraction of the planned path's samples wiping outside the words area.
-        mask: the wiped cells of the area (ny, nx), rows along y (MuJoCo's, else the path's).
+        mask: the cells of the area the robot wiped in MuJoCo (ny, nx), rows along y (none if
+            the path could not run).
+        path_mask: the cells the planned path would wipe if followed exactly (ny, nx).
         tool_xy: the eraser centre on the board (N, 2) [m] (MuJoCo's, or the path's if not
             simulated). touching: (N,) whether the eraser touched the board there.
         simulated: whether the coverage comes from MuJoCo.
@@ -70,6 +72,7 @@ class BoardRun:
     path_coverage: float
     off_area: float
     mask: NDArray[np.bool_]
+    path_mask: NDArray[np.bool_]
     tool_xy: NDArray[np.float64]
     touching: NDArray[np.bool_]
 
@@ -138,7 +141,8 @@ def run_on_board(
     except UnreachableError as exc:
         why = " ".join(str(exc).split())
         pc = float(path_mask.mean())
-        return BoardRun(cart, None, None, why, 0.0, pc, off, path_mask, plan.Y, on_board)
+        none = np.zeros_like(path_mask)
+        return BoardRun(cart, None, None, why, 0.0, pc, off, none, path_mask, plan.Y, on_board)
     report = check_trajectory(
         scene,
         ik.trajectory,
@@ -160,6 +164,7 @@ def run_on_board(
         float(path_mask.mean()),
         off,
         mask,
+        path_mask,
         on_board[:, :2],
         report.touching.copy(),
     )
