@@ -38,7 +38,12 @@ def test_history_is_complete_and_in_order(bowl_run) -> None:
     # every call the objective saw is in the history, in order, with its value
     # (the polish's evaluations go through value_and_grad, the rest through __call__)
     assert len(h) == r.n_evaluations == len(obj.calls) + (h.stage == "polish").sum()
-    assert (h.stage == "scan").sum() == 16
+    # the scans: every nfs within 8 of the search's best, and 16 alpha_z at the chosen nfs
+    scan = h.stage == "scan"
+    first = ~np.isin(h.stage, ["scan", "polish"])
+    b = int(h.nfs[first][np.argmin(h.epsilon[first])])
+    assert set(range(b - 8, b + 9)) <= set(h.nfs[scan].tolist()) | {b}
+    assert (h.nfs[scan] == r.nfs).sum() >= 16
     called = h.stage != "polish"
     assert [
         (float(a), int(n)) for a, n in zip(h.alpha_z[called], h.nfs[called], strict=True)

@@ -46,9 +46,9 @@ def optimize(
     The search runs over ``log alpha_z`` (continuous) and ``nfs`` (integer): a scrambled Sobol
     design of ``n_initial`` points, then GP-BO with log expected improvement, maximised
     exhaustively over nfs and continuously over alpha_z, for ``budget`` evaluations in all. Then
-    alpha_z is refined at the best nfs (``polish=True``): a 16-point log scan, then L-BFGS-B with
-    the objective's exact gradient. Torch runs on one thread in float64; the same arguments and
-    seed give the same result.
+    the result is refined (``polish=True``): the 8 nfs either side of the best are checked, then a
+    16-point log scan of alpha_z, then L-BFGS-B on alpha_z with the objective's exact gradient.
+    Torch runs on one thread in float64; the same arguments and seed give the same result.
 
     Args:
         problem: a pattern, ``"discrete"`` or ``"rhythmic"`` (then ``t`` and ``y`` are required and
@@ -71,8 +71,9 @@ def optimize(
         tolerance: the relative tolerance of ``"parsimonious"`` (0.05: within 5 %), ``>= 0``.
         n_initial: size of the initial design; ``None``: a quarter of the budget, at least 5
             and at most 10 (10 for the default budget).
-        polish: refine alpha_z at the best nfs after the search: a log-spaced scan of 16 values,
-            then L-BFGS-B with the exact gradient (``objective.value_and_grad``).
+        polish: refine the result after the search: the nfs within 8 of the best (at the best
+            alpha_z), a log-spaced scan of 16 alpha_z, then L-BFGS-B on alpha_z with the exact
+            gradient (``objective.value_and_grad``); see :func:`.polish.scan_and_polish`.
         progress: called as ``progress(i, budget, best_epsilon)`` after each evaluation of the
             search; ``None`` (default) is silent.
 
@@ -116,7 +117,7 @@ def optimize(
         report = scan_and_polish(recorder, space, alpha_z=alpha, nfs=nfs, epsilon=eps)
     else:
         report = _not_polished(alpha, nfs, eps)
-    best_alpha, best_nfs, best_eps = report.alpha_after, nfs, report.epsilon_after
+    best_alpha, best_nfs, best_eps = report.alpha_after, report.nfs, report.epsilon_after
 
     if objective == "parsimonious":
         choice = smallest_within_tolerance(

@@ -5,8 +5,8 @@ derivative d epsilon / d alpha_z (CasADi AD in :class:`toolbox.dmp.FitObjective`
 the local minimum: L-BFGS-B (scipy) on ``u = log alpha_z`` within the log bounds, minimising
 ``epsilon / epsilon_0`` (scale-free) with gradient ``alpha_z * d epsilon / d alpha_z / epsilon_0``.
 The result never gets worse: the polish keeps the start when it finds nothing better. After the
-search, :func:`scan_and_polish` first evaluates a short log-spaced scan of alpha_z at the best nfs
-and polishes from the better of the scan's best and the search's best.
+search, :func:`scan_and_polish` first checks the nfs next to the best and a short log-spaced scan
+of alpha_z, then polishes from the best point seen.
 """
 
 from __future__ import annotations
@@ -21,12 +21,15 @@ from .objective import Recorder
 from .result import PolishReport
 from .space import SearchSpace
 
-__all__ = ["METHOD", "SCAN_POINTS", "polish_alpha", "scan_and_polish"]
+__all__ = ["METHOD", "NFS_WINDOW", "SCAN_POINTS", "polish_alpha", "scan_and_polish"]
 
 METHOD = "L-BFGS-B on log alpha_z, exact gradient of the objective"
 
 #: alpha_z values of the scan that precedes the polish (log-spaced over the bounds)
 SCAN_POINTS = 16
+
+#: nfs values either side of the search's best that are checked before the polish
+NFS_WINDOW = 8
 
 #: relative value the line search sees where the objective failed (rejected as a step)
 _FAILED = 1e6
@@ -119,13 +122,18 @@ def scan_and_polish(
     nfs: int,
     epsilon: float,
     n_scan: int = SCAN_POINTS,
+    nfs_window: int = NFS_WINDOW,
 ) -> PolishReport:
-    """A log-spaced scan of alpha_z at ``nfs``, then the gradient polish from the better start.
+    """The nfs neighbours, a log-spaced scan of alpha_z, then the gradient polish.
 
-    epsilon in alpha_z can hold a narrow dip beside a cliff (where the DMP turns stiff), which a
-    GP over both parameters resolves poorly with a small budget; the scan costs ``n_scan`` fast
-    numeric evaluations. The report's ``*_before`` fields are the search's best, so
-    ``improvement`` counts scan and gradient together.
+    Two cheap checks precede the polish, each with fast numeric evaluations. epsilon is not smooth
+    in nfs: single values can sit a few percent below their neighbours (basis functions in step
+    with the sampling), which no smooth surrogate predicts; so every nfs within ``nfs_window`` of
+    the best is evaluated at the best alpha_z, and the best of them kept. epsilon in alpha_z can
+    hold a narrow dip beside a cliff (where the DMP turns stiff), which the GP resolves poorly with
+    a small budget; so ``n_scan`` log-spaced alpha_z are evaluated at that nfs. The gradient polish
+    starts from the best point seen. The report's ``*_before`` fields are the search's best, so
+    ``improvement`` counts all three steps together.
 
     Args:
         recorder: evaluates the objective and keeps the history (scan points are ``"scan"``).
@@ -134,20 +142,28 @@ def scan_and_polish(
         nfs: the search's best nfs.
         epsilon: epsilon there.
         n_scan: scan points (0: none).
+        nfs_window: how many nfs either side of the best are checked (0: none).
 
     Returns:
-        The :class:`PolishReport` of the gradient polish (``done=False`` without a gradient).
+        The :class:`PolishReport` of the gradient polish (``done=False`` without a gradient); its
+        ``nfs`` is the nfs finally chosen.
     """
     start_alpha, start_eps = float(alpha_z), float(epsilon)
+    lo, hi = space.nfs_bounds
+    window = [n for n in range(nfs - nfs_window, nfs + nfs_window + 1) if lo <= n <= hi]
+    for n in window:
+        value = recorder(start_alpha, n, "scan")
+        if value < start_eps:
+            nfs, start_eps = n, value
     for trial in np.geomspace(*space.alpha_bounds, int(n_scan)) if n_scan > 0 else ():
         value = recorder(float(trial), nfs, "scan")
         if value < start_eps:
             start_alpha, start_eps = float(trial), value
     report = polish_alpha(recorder, space, alpha_z=start_alpha, nfs=nfs, epsilon=start_eps)
-    method = f"{n_scan}-point alpha_z scan, then {report.method}" if n_scan > 0 else report.method
+    method = f"nfs +-{nfs_window} and {n_scan}-point alpha_z scans, then {report.method}"
     return report._replace(
         method=method,
         alpha_before=float(alpha_z),
         epsilon_before=float(epsilon),
-        n_evaluations=report.n_evaluations + int(n_scan),
+        n_evaluations=report.n_evaluations + int(n_scan) + len(window),
     )
