@@ -130,6 +130,9 @@ def main() -> None:
     parser.add_argument(
         "--camera", action="store_true", help="datasets.pattern_family at 30 Hz, preprocessed"
     )
+    parser.add_argument(
+        "--grid-from", default=None, help="reuse the grid optima of an --out file of a former run"
+    )
     args = parser.parse_args()
     torch.set_num_threads(1)
     if args.parsimonious:
@@ -137,6 +140,10 @@ def main() -> None:
         return
     n_demo, n_alpha, nfs_step = (4, 12, 8) if args.quick else (args.n, 60, 1)
     rows = []
+    cached = {}
+    if args.grid_from:
+        with open(args.grid_from, encoding="utf-8") as fh:
+            cached = {r["demo"]: r for r in json.load(fh)}
     header = (
         f"{'demo':>4} {'pattern':>9} {'T':>5} {'grid eps':>10} {'(a, nfs)':>14} "
         f"{'BO40/grid':>9} {'BO/grid':>8} {'(a, nfs)':>14} {'evals':>5} "
@@ -151,7 +158,11 @@ def main() -> None:
         wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
         search = np.isin(r.history.stage, ["initial", "bayes"])
         bo40 = float(r.history.epsilon[search].min())
-        g_eps, g_a, g_n = grid_optimum(obj, n_alpha, nfs_step)
+        old = cached.get(i)
+        if old is not None and old["T"] == len(t) and old["pattern"] == pattern:
+            g_eps, g_a, g_n = old["grid"], old["grid_alpha"], old["grid_nfs"]
+        else:
+            g_eps, g_a, g_n = grid_optimum(obj, n_alpha, nfs_step)
         rs40 = random_search(obj, 40, seed=i)
         rsn = random_search(obj, r.n_evaluations, seed=i)
         row = {
