@@ -34,6 +34,7 @@ extensions = [
     "sphinx.ext.mathjax",
     "sphinx.ext.viewcode",
     "clihelp",
+    "reexports",
 ]
 
 templates_path: list[str] = []
