@@ -9,7 +9,8 @@ interleaved, and prints the median wall times and their ratio.
 
 With ``--study`` it measures instead the virtual generalisation on the 10 whiteboard
 demonstrations (paper Sec. IV-A): each dimension with its right pattern and forced to the wrong
-one, at fixed (alpha_z, nfs) = (10, 50), default preprocessing. It prints Eq. 13 against the
+one, at fixed (alpha_z, nfs) = (10, 50), default preprocessing, the generalisations re-analysed
+as recordings (``recording=``, as ``learn`` does). It prints Eq. 13 against the
 reproduction's refit (the verdict), Eq. 13 against the learned weights (the paper's literal
 reading) and the pattern re-analysis of the generalised trajectories.
 """
@@ -60,12 +61,15 @@ def study() -> None:
     counts = {True: [0, 0], False: [0, 0]}
     for mode in (1, 2):
         for index in range(5):
-            data = preprocess(whiteboard_demo(mode, index), Preprocessing())[0]
+            raw = whiteboard_demo(mode, index)
+            data = preprocess(raw, Preprocessing())[0]
             for name in ("x", "y"):
                 y = data.column(name)
+                rec = (raw.t, raw.column(name))
                 for right in (True, False):
                     pattern = truth[mode][name] if right else flip[truth[mode][name]]
-                    ver = virtual_generalization(pattern, _model(pattern, data.t, y), data.t, y)
+                    model = _model(pattern, data.t, y)
+                    ver = virtual_generalization(pattern, model, data.t, y, recording=rec)
                     counts[right][0] += ver.verified
                     counts[right][1] += 1
                     seen = "/".join(sorted(set(ver.generalized_patterns)))

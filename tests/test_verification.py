@@ -81,6 +81,27 @@ def test_learn_with_forced_wrong_patterns_is_not_verified() -> None:
     assert skill.settings["patterns"] == WRONG[1]
 
 
+def test_near_still_dimension_is_discrete_and_verified() -> None:
+    """A box lifted straight up barely moves sideways: 1 mm sway and noise, learned as discrete.
+
+    The smooth rollouts of such a dimension look rhythmic to an analysis made for noisy
+    recordings; the re-analysis sees them as recordings (raw time base, the demo's residual).
+    """
+    from toolbox.datasets import reach_signal, still_signal
+
+    reach = reach_signal(duration=3.0, rate_hz=30.0, seed=1)
+    for seed in (1, 2, 3):
+        still = still_signal(duration=4.0, rate_hz=30.0, seed=seed)
+        n = min(reach.t.size, still.t.size)
+        demo = tb.Demonstration(
+            reach.t[:n], np.column_stack([reach.y[:n], still.y[:n]]), ("x", "z")
+        )
+        skill = tb.learn(demo, budget=6, preprocess=FAST, n_jobs=1)
+        assert skill["z"].pattern == "discrete"
+        assert skill["z"].verified, skill["z"].verification
+        assert skill.verified
+
+
 def test_bad_arguments() -> None:
     data = _data(1)
     y = data.column("x")

@@ -31,6 +31,8 @@ class Job:
     k: tuple[float, float, float]
     objective: str
     threshold: float
+    raw_t: NDArray[np.float64] | None = None
+    raw_y: NDArray[np.float64] | None = None
 
 
 def _objective(
@@ -67,7 +69,9 @@ def learn_dimension(job: Job, progress: Callable[[], None] | None = None) -> Dim
     from ..analysis import analyze_pattern
     from ..tuning import optimize
 
-    analysis = analyze_pattern(job.t, job.y)
+    # the analysis is made for recordings as users give them (noise included): the raw samples
+    raw = (job.t, job.y) if job.raw_t is None or job.raw_y is None else (job.raw_t, job.raw_y)
+    analysis = analyze_pattern(*raw)
     pattern, obj = _objective(
         job.forced or str(analysis.pattern), job.t, job.y, job.k, forced=job.forced is not None
     )
@@ -88,6 +92,7 @@ def learn_dimension(job: Job, progress: Callable[[], None] | None = None) -> Dim
         threshold=job.threshold,
         demo_pattern=str(analysis.pattern),
         forced=job.forced is not None,
+        recording=None if job.raw_t is None or job.raw_y is None else (job.raw_t, job.raw_y),
     )
     h = res.history
     history = np.column_stack([h.alpha_z, h.nfs, h.epsilon]) if len(h) else np.zeros((0, 3))

@@ -136,6 +136,8 @@ def learn(
             kk,
             objective,
             float(threshold),
+            demo.t,
+            demo.Y[:, i].copy(),
         )
         for i, name in enumerate(data.names)
     ]

@@ -63,7 +63,10 @@ def _refit(pattern: str, dmp: Any, t: NDArray[np.float64], y: NDArray[np.float64
 
     alpha_z, nfs = float(dmp.alpha_z), int(dmp.nfs)
     if pattern == "discrete":
-        return DiscreteDMP(alpha_z=alpha_z, nfs=nfs).fit(t, y)
+        # the same scale rule as the model: g - y0, or the range when the model's start and goal
+        # (almost) coincide; else a new goal below the start flips the sign of the weights
+        same_rule = 0.0 if getattr(dmp, "scaling_", "goal") == "goal" else 1.0 - 1e-12
+        return DiscreteDMP(alpha_z=alpha_z, nfs=nfs, goal_tolerance=same_rule).fit(t, y)
     try:  # a new trajectory: its period is estimated from it, as for a demonstration
         return RhythmicDMP(alpha_z=alpha_z, nfs=nfs).fit(t, y)
     except ToolboxError:  # no period to be found: fall back on the model's own
@@ -110,6 +113,7 @@ def virtual_generalization(
     amplitude_factors: tuple[float, ...] = DEFAULT_AMPLITUDE_FACTORS,
     demo_pattern: str | None = None,
     forced: bool = False,
+    recording: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None,
 ) -> Verification:
     r"""Generalise a fitted DMP virtually, refit, and report Eq. 13 and the pattern re-analysis.
 
@@ -123,6 +127,12 @@ def virtual_generalization(
         amplitude_factors: rhythmic: new amplitude factors (each positive, not 1).
         demo_pattern: the analysis of the demonstration itself (reported; computed if ``None``).
         forced: whether ``pattern`` was forced by the caller (reported).
+        recording: the raw recording ``(t_raw, y_raw)`` of this dimension, shapes (T_raw,), if
+            ``t, y`` were preprocessed from it. The re-analysis then looks at each generalised
+            trajectory as a recording of it would look: sampled at ``t_raw``, with what the
+            preprocessing removed from the demonstration, ``y_raw - y(t_raw)`` (the measurement
+            noise), added back. Without it, smooth rollouts of near-still dimensions (a
+            millimetre of sway) look rhythmic to an analysis made for noisy recordings.
 
     Returns:
         The :class:`~toolbox.skill.Verification` evidence.
@@ -153,9 +163,16 @@ def virtual_generalization(
     sims: list[float] = []
     learned: list[float] = []
     pats: list[str] = []
+    if recording is not None:
+        t_raw = np.asarray(recording[0], dtype=np.float64).reshape(-1)
+        residual = np.asarray(recording[1], dtype=np.float64).reshape(-1)
+        residual = residual - np.interp(t_raw, t, y)  # what the preprocessing removed
     for run in runs:
         tg, yg = run.t, run.Y[:, 0]
-        pats.append(_analysed(tg, yg))
+        if recording is None:
+            pats.append(_analysed(tg, yg))
+        else:
+            pats.append(_analysed(t_raw, np.interp(t_raw, tg, yg) + residual))
         w_g = _weights(pattern, dmp, tg, yg)
         sims.append(_cosine(w_o, w_g))
         learned.append(_cosine(w_a, w_g))
@@ -167,6 +184,8 @@ def virtual_generalization(
         similarity_passed=all(abs(1.0 - r) < threshold for r in sims),
         generalized_patterns=tuple(pats),
         pattern_kept=all(p == pattern for p in pats),
-        demo_pattern=demo_pattern if demo_pattern is not None else _analysed(t, y),
+        demo_pattern=demo_pattern
+        if demo_pattern is not None
+        else _analysed(*((t, y) if recording is None else recording)),
         forced=forced,
     )
