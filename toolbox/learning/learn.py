@@ -2,10 +2,13 @@
 
 Per dimension (the paper: "the algorithm will be performed in each dimension"):
 
-1. pattern analysis (Alg. 1 lines 1-12, :func:`toolbox.analysis.analyze_pattern`), unless forced;
-2. Bayesian optimisation of (alpha_z, nfs) on epsilon (line 13, :func:`toolbox.tuning.optimize`);
+1. pattern analysis (Alg. 1 lines 1-12, :func:`toolbox.analysis.analyze_pattern`), unless forced,
+   on the recording as given (the analysis is made for raw, noisy samples);
+2. Bayesian optimisation of (alpha_z, nfs) on epsilon (line 13, :func:`toolbox.tuning.optimize`),
+   on the preprocessed demonstration;
 3. virtual generalisation and recognition (lines 15-28,
-   :func:`toolbox.learning.verification.virtual_generalization`).
+   :func:`toolbox.learning.verification.virtual_generalization`), on the preprocessed
+   demonstration, its re-analysis seeing the generalisations as recordings.
 
 Dimensions are independent, so with several of them they run in parallel worker processes (torch
 limited to one thread per worker); all share the preprocessed demonstration's time base.

@@ -29,7 +29,15 @@ with :func:`toolbox.analysis.analyze_pattern`, and the model's pattern must be *
 of them. A rhythmic model forced on a point-to-point motion generalises to a scaled single sweep,
 which the analysis calls discrete; a discrete model forced on an oscillation generalises to a
 scaled oscillation, which the analysis calls rhythmic. A dimension is verified only when both
-criteria hold.
+criteria hold. The analysis is made for recordings as users give them, noise included, so when
+the raw recording is known (``recording=``, as :func:`toolbox.learn` passes it) each
+generalisation is analysed as a recording of it would look: on the raw time base, with the
+measurement noise the preprocessing removed added back.
+
+Refits of a discrete model keep its scale rule (``g - y0``, or the demonstrated range for a
+motion that ends where it started, see :class:`toolbox.dmp.DiscreteDMP`): otherwise a new goal
+below the start switches the refit to ``g' - y0 < 0`` and flips the sign of the weights (r = -1
+for a model that generalises correctly).
 """
 
 from __future__ import annotations
