@@ -13,10 +13,12 @@ Prints one row per demonstration and a summary; ``--quick`` runs 4 demonstration
 grid (a smoke test); ``--camera`` takes raw-recording-like signals instead
 (``toolbox.datasets.pattern_family`` at 30 Hz with 1 mm noise, preprocessed as ``learn`` does).
 ``--parsimonious TOL [TOL ...]`` instead compares, on the same demonstrations, the paper's choice
-with ``objective="parsimonious"`` at each tolerance (no grid). Usage::
+with ``objective="parsimonious"`` at each tolerance (no grid); ``--speed`` times one call on a
+10 s demonstration at 1 kHz per pattern. Usage::
 
     .venv/bin/python bench/bench_tuning.py [--quick] [--n 20] [--camera] [--out results.json]
     .venv/bin/python bench/bench_tuning.py --parsimonious 0.05 0.5
+    .venv/bin/python bench/bench_tuning.py --speed
 """
 
 from __future__ import annotations
@@ -120,6 +122,31 @@ def parsimony(n_demo: int, rate_hz: float, tolerances: list[float]) -> None:
         )
 
 
+def speed() -> None:
+    t = np.linspace(0.0, 10.0, 10001)
+    signals = {
+        "discrete": 0.3 * np.tanh(t - 5) + 0.02 * np.sin(2 * t),
+        "rhythmic": 0.1 * np.sin(2 * np.pi * t / 1.3) + 0.02 * np.sin(4 * np.pi * t / 1.3 + 1),
+    }
+    for pattern, y in signals.items():
+        obj = FitObjective(pattern, t, y)
+        stamps: list[tuple[float, float]] = []
+        w0, c0 = time.perf_counter(), time.process_time()
+        r = optimize(
+            obj,
+            budget=40,
+            seed=0,
+            progress=lambda i, n, b, s=stamps: s.append((time.perf_counter(), time.process_time())),
+        )
+        w1, c1 = time.perf_counter(), time.process_time()
+        ws, cs = stamps[-1]
+        print(
+            f"{pattern}: total wall {w1 - w0:.2f} s cpu {c1 - c0:.2f} s; search (40 evaluations) "
+            f"wall {ws - w0:.2f} cpu {cs - c0:.2f}; polish wall {w1 - ws:.2f} cpu {c1 - cs:.2f} "
+            f"({r.polish.n_evaluations} evaluations); {r.summary()}"
+        )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="4 demos, coarse grid")
@@ -130,11 +157,15 @@ def main() -> None:
     parser.add_argument(
         "--camera", action="store_true", help="datasets.pattern_family at 30 Hz, preprocessed"
     )
+    parser.add_argument("--speed", action="store_true", help="time optimize on 10 s at 1 kHz")
     parser.add_argument(
         "--grid-from", default=None, help="reuse the grid optima of an --out file of a former run"
     )
     args = parser.parse_args()
     torch.set_num_threads(1)
+    if args.speed:
+        speed()
+        return
     if args.parsimonious:
         parsimony(args.n, args.rate, args.parsimonious)
         return
