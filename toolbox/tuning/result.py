@@ -20,7 +20,7 @@ class History(NamedTuple):
         epsilon: the objective's value (the paper's epsilon, Eq. 9-12), shape (n,); ``inf`` where
             the objective failed (a model that could not be fit or diverged).
         stage: where each evaluation came from, shape (n,): ``"initial"`` (space-filling design),
-            ``"bayes"`` (acquisition), ``"scan"`` (the alpha_z scan before the polish),
+            ``"bayes"`` (acquisition), ``"scan"`` (the nfs and alpha_z scans before the polish),
             ``"polish"`` (gradient refinement of alpha_z) or ``"parsimony"`` (the search for a
             smaller model).
     """
