@@ -13,7 +13,8 @@ scale) and ``nfs`` in [2, 200] (integer), the paper's bounds. Modules, one conce
 * :mod:`.objective`: the objective's call shape and the recorder of every evaluation;
 * :mod:`.gp`, :mod:`.acquisition`, :mod:`.bayes`: the GP surrogate, the mixed maximisation of
   log expected improvement, and the loop;
-* :mod:`.polish`: gradient refinement of alpha_z with the exact (CasADi) derivative;
+* :mod:`.polish`: the nfs and alpha_z checks after the search, and the gradient refinement of
+  alpha_z with the exact (CasADi) derivative;
 * :mod:`.parsimony`: the smallest model within a tolerance of the best;
 * :mod:`.result`: :class:`OptimizationResult`, :class:`History`, :class:`PolishReport`.
 """
