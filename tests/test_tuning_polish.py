@@ -48,3 +48,25 @@ def test_no_gradient_no_polish() -> None:
     rec = Recorder(NoGradient())
     rep = polish_alpha(rec, SearchSpace(), alpha_z=1.0, nfs=40, epsilon=rec(1.0, 40, "bayes"))
     assert not rep.done and rep.n_evaluations == 0 and rep.alpha_after == 1.0
+
+
+def test_an_isolated_dip_in_nfs_next_to_the_best_is_found() -> None:
+    from test_tuning_synthetic import Saturating
+
+    from toolbox.tuning import optimize
+
+    class Dip(Saturating):
+        """Saturating, with nfs = 195 5 % below its neighbours (as the DMP basis can make it)."""
+
+        def __call__(self, alpha_z: float, nfs: int) -> float:
+            return super().__call__(alpha_z, nfs) * (0.95 if nfs == 195 else 1.0)
+
+        def value_and_grad(self, alpha_z: float, nfs: int) -> tuple[float, float]:
+            value, grad = super().value_and_grad(alpha_z, nfs)
+            return (value * 0.95, grad * 0.95) if nfs == 195 else (value, grad)
+
+    r = optimize(Dip(), budget=15, seed=0)
+    assert r.nfs == 195 and r.epsilon == pytest.approx(0.95 * (1 + 50 / 195), rel=1e-6)
+    assert r.polish.nfs == 195 and r.polish.epsilon_before > r.epsilon
+    off = optimize(Dip(), budget=15, seed=0, polish=False)  # the search alone misses it
+    assert off.nfs != 195
