@@ -59,6 +59,15 @@ def test_learn_prints_one_line_per_dimension(
     )  # same seed, same skill
 
 
+def test_progress_bar_goes_to_stderr(work: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = work / "bar.json"
+    assert main(["learn", str(work / "demo.csv"), "-o", str(out), "--budget", "6",
+                 "--no-preprocess"]) == 0  # fmt: skip
+    captured = capsys.readouterr()
+    assert len(captured.out.strip().splitlines()) == 2  # the result only
+    assert "learn" in captured.err and "eval" in captured.err  # tqdm's bar
+
+
 def test_learn_bad_input(work: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out, fig = tmp_path / "s.json", tmp_path / "f.png"
     demo = str(work / "demo.csv")

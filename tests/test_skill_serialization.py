@@ -177,6 +177,10 @@ HOSTILE = {
     "duplicate name": lambda d: d["dimensions"][1].update(name="x"),
     "empty name": lambda d: d["dimensions"][1].update(name=""),
     "name not string": lambda d: d["dimensions"][1].update(name=3),
+    "history extra": lambda d: d["dimensions"][0]["history"].update(stage=["bayes"]),
+    "history huge": lambda d: d["dimensions"][0]["history"].update(
+        alpha_z=[1.0] * 10_001, nfs=[2] * 10_001, epsilon=[1.0] * 10_001
+    ),
     "history ragged": lambda d: d["dimensions"][0]["history"]["nfs"].pop(),
     "history nfs float": lambda d: d["dimensions"][0]["history"]["nfs"].__setitem__(0, 2.5),
     "verification extra": lambda d: d["dimensions"][0]["verification"].update(eval="1"),
