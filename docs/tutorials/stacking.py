@@ -25,6 +25,7 @@ from toolbox.experiments.data import stacking_demonstration
 
 SMOKE = os.environ.get("DMP_TOOLBOX_SMOKE") == "1"
 OUT = Path(os.environ.get("DMP_TOOLBOX_OUT", "out/tutorials")) / "stacking"
+OUT.parent.mkdir(parents=True, exist_ok=True)  # the experiment writes OUT itself
 
 # %% demonstrations
 # A demonstration is the box centre's path in the table frame (z up from the table top): lifted,

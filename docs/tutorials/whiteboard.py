@@ -24,6 +24,7 @@ from toolbox.experiments.data import whiteboard_demonstration
 
 SMOKE = os.environ.get("DMP_TOOLBOX_SMOKE") == "1"
 OUT = Path(os.environ.get("DMP_TOOLBOX_OUT", "out/tutorials")) / "whiteboard"
+OUT.parent.mkdir(parents=True, exist_ok=True)  # the experiment writes OUT itself
 
 # %% demonstrations
 # Mode 1: x moves across the board (discrete) while y wipes up and down (rhythmic). Mode 2: x wipes

@@ -23,6 +23,7 @@ from toolbox.experiments import run_wrong_patterns
 SMOKE = os.environ.get("DMP_TOOLBOX_SMOKE") == "1"
 BUDGET = 8 if SMOKE else 40  # evaluations of the search per dimension
 OUT = Path(os.environ.get("DMP_TOOLBOX_OUT", "out/tutorials")) / "wrong_patterns"
+OUT.parent.mkdir(parents=True, exist_ok=True)  # the experiment writes OUT itself
 
 # %% run
 # The study: both modes, right and wrong patterns, the same words area for both, in MuJoCo.
