@@ -1,8 +1,8 @@
 """One exception hierarchy for the whole toolbox, and a parallel one of warnings.
 
-Every bad input a user can give raises a subclass of :class:`ToolboxError` whose message says what was
-wrong and what is accepted. Where callers would expect a builtin (``ValueError``, ``OSError``...), the
-class also inherits from it, so ``except ValueError`` keeps working.
+Every bad input a user can give raises a subclass of :class:`ToolboxError` whose message says
+what was wrong and what is accepted. Where callers would expect a builtin (``ValueError``...),
+the class also inherits from it, so ``except ValueError`` keeps working.
 
 Subpackages add their own children (for example ``toolbox.capture``), always below these classes.
 """
@@ -25,9 +25,9 @@ __all__ = [
     "ShapeMismatchError",
     "SkillFileError",
     "TimeNotIncreasingError",
+    "TooFewSamplesError",
     "ToolboxError",
     "ToolboxWarning",
-    "TooFewSamplesError",
     "UnreachableError",
 ]
 

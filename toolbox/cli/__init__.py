@@ -25,7 +25,7 @@ def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every available sub-command."""
     parser = argparse.ArgumentParser(
         prog="dmp-toolbox",
-        description="Teach a robot a skill by showing it once: video or CSV -> DMP skill -> joints.",
+        description="Teach a robot a skill by showing it once: video or CSV -> skill -> joints.",
     )
     parser.add_argument("--version", action="version", version=f"dmp-toolbox {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
@@ -38,8 +38,6 @@ def build_parser() -> argparse.ArgumentParser:
             raise
         module.add_parser(sub)
     return parser
-
-
 
 
 def main(argv: Sequence[str] | None = None) -> int:
