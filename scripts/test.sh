@@ -4,8 +4,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh dev
 export MUJOCO_GL="${MUJOCO_GL:-egl}" MPLBACKEND=Agg DMP_TOOLBOX_SMOKE=1
-.venv/bin/ruff check .
-.venv/bin/ruff format --check .
+.venv/bin/ruff check --no-cache .
+.venv/bin/ruff format --check --no-cache .
 .venv/bin/mypy
 .venv/bin/python -m pytest -n 2 -q "$@"
 if [ -f docs/conf.py ]; then
