@@ -1,8 +1,9 @@
 """Run a stacking plan on the UR5 with its gripper in MuJoCo's table scene.
 
-The boxes are put at their start positions in the model's initial state (the check resets the
-simulation to it), the plan's TCP path is mapped through IK and simulated with its grasp schedule
-(a weld switched on and off), and each box's final centre is compared with its place in the stack.
+The boxes are put at their start positions with :meth:`Scene.place_box` (the placement is kept
+through the reset that the check does), the plan's TCP path is mapped through IK and simulated
+with its grasp schedule (a weld switched on and off), and each box's final centre is compared
+with its place in the stack.
 """
 
 from __future__ import annotations
@@ -58,7 +59,7 @@ def execute_stack(
     """
     robot = Robot.for_task("ur5", "table")
     scene = Scene(robot, "table")
-    _place_at_reset(scene, positions)
+    _place_boxes(scene, positions)
     stages = stages if stages is not None else Stages((), None)
     try:
         ik = solve_ik(robot, plan.t, plan.tcp, task_frame="table", progress=stages.callback("ik"))
@@ -79,16 +80,9 @@ def execute_stack(
     return StackRun(scene, ik, report, "", errors)
 
 
-def _place_at_reset(scene: Scene, positions: Mapping[str, Sequence[float]]) -> None:
-    """Put the boxes at their new positions in the initial state (the check resets to it)."""
-    m = scene.model
-    frame = scene.robot.task_frame("table")
+def _place_boxes(scene: Scene, positions: Mapping[str, Sequence[float]]) -> None:
+    """Put the boxes, upright and at rest, at (x, y) on the table; every reset starts from there."""
     for box, xy in positions.items():
         if box not in scene.box_names:
             raise InvalidParameterError(f"unknown box {box!r}; valid: {list(scene.box_names)}")
-        p = np.array([float(xy[0]), float(xy[1]), BOX / 2])
-        world = frame.rotation @ p + frame.translation
-        adr = m.jnt_qposadr[m.body_jntadr[m.body(scene.prefix + box).id]]
-        m.qpos0[adr : adr + 3] = world
-        m.qpos0[adr + 3 : adr + 7] = [1.0, 0.0, 0.0, 0.0]
-    scene.reset()
+        scene.place_box(box, [float(xy[0]), float(xy[1]), BOX / 2])

@@ -49,7 +49,7 @@ def check_trajectory(
 
     Args:
         scene: the robot in its scene (:class:`Scene`); reset to the trajectory's first sample and
-            velocity.
+            velocity, with the boxes where :meth:`Scene.place_box` put them (else the scene file's).
         trajectory: joint trajectory; its joint names must be the robot's (any order).
         target_positions: Cartesian TCP target in the base frame, (T, 3) on the trajectory's time
             base [m] (e.g. :attr:`IKResult.target_positions`), or ``None``.
