@@ -3,36 +3,24 @@ movement_primitives 0.9.1, discrete and rhythmic, interleaved in one run; median
 
     .venv/bin/python bench/bench_dmp.py [--repeats 9]
 
-movement_primitives 0.9.1 imports pytransform3d (for its Cartesian DMPs) at package import; that
-package is not a dependency here, so a stub is put in ``sys.modules`` (its 1-D ``DMP`` does not use
-it). movement_primitives has no rhythmic DMP; the rhythmic comparison is with pydmps only.
+The peers come with the ``bench`` extra (``bash scripts/setup.sh dev``). movement_primitives has no
+rhythmic DMP; the rhythmic comparison is with pydmps only.
 """
 
 from __future__ import annotations
 
 import argparse
 import statistics
-import sys
 import time
-import types
 from collections.abc import Callable
 
 import numpy as np
+import pydmps.dmp_discrete
+import pydmps.dmp_rhythmic
+from movement_primitives.dmp import DMP
 
 import toolbox as tb
 from toolbox.dmp import FitObjective, RhythmicDMP
-
-for _name in (
-    "pytransform3d",
-    *(f"pytransform3d.{m}" for m in ("rotations", "batch_rotations", "transformations")),
-):
-    _stub = types.ModuleType(_name)
-    _stub.__getattr__ = lambda attr: None  # type: ignore[method-assign]
-    sys.modules.setdefault(_name, _stub)
-
-import pydmps.dmp_discrete  # noqa: E402
-import pydmps.dmp_rhythmic  # noqa: E402
-from movement_primitives.dmp import DMP  # noqa: E402
 
 T, NFS, ALPHA = 10_000, 200, 25.0
 PERIOD = 1.25
