@@ -213,3 +213,15 @@ def test_bad_state(discrete):
             DiscreteDMP(20.0, 30).set_state({**state, key: value})
     with pytest.raises(InvalidParameterError, match="dict"):
         DiscreteDMP(20.0, 30).set_state([1, 2])  # type: ignore[arg-type]
+
+
+def test_from_state_rebuilds_an_independent_model(discrete):
+    dmp = DiscreteDMP(20.0, 30).fit(*discrete, name="x")
+    state = {**dmp.state(), "weights": dmp.weights_, "t": dmp.t_}  # arrays, not lists
+    back = DiscreteDMP.from_state(state, alpha_z=20.0, nfs=30)
+    assert back.alpha_z == 20.0 and back.nfs == 30 and back.scaling_ == dmp.scaling_
+    assert np.array_equal(back.rollout(start=0.1).Y, dmp.rollout(start=0.1).Y)
+    back.weights_[0] += 1.0  # the rebuilt model owns its arrays
+    assert back.weights_[0] == dmp.weights_[0] + 1.0
+    with pytest.raises(InvalidParameterError, match="weights"):
+        DiscreteDMP.from_state(state, alpha_z=20.0, nfs=31)

@@ -164,6 +164,23 @@ class Primitive:
         self._basis_cache = None
         return self
 
+    @classmethod
+    def from_state(cls, state: dict[str, Any], **params: Any) -> Self:
+        """A fitted model rebuilt from stored numbers: ``cls(**params).set_state(state)``.
+
+        Args:
+            state: the fields of :meth:`state` (lists or arrays; ``weights`` of length nfs).
+            params: the constructor's arguments (``alpha_z``, ``nfs``, ...), which the state
+                does not hold.
+
+        Returns:
+            The fitted model; its rollouts equal those of the model the state was taken from.
+
+        Raises:
+            InvalidParameterError: a bad parameter, or a missing or malformed field.
+        """
+        return cls(**params).set_state(state)
+
     # --- rollout ------------------------------------------------------------------------------
     def _times(self, t: ArrayLike | None, stretch: float) -> NDArray[np.float64]:
         assert self.t_ is not None  # set by fit; callers check require_fitted

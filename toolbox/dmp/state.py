@@ -45,7 +45,7 @@ def check_state(state: Any, pattern: str, nfs: int) -> dict[str, Any]:
         raise InvalidParameterError("DMP state: 'scaling' must be 'goal' or 'range'")
     for key, length in (("weights", nfs), ("t", None)):
         try:
-            arr = np.asarray(state.get(key), dtype=float)
+            arr = np.array(state.get(key), dtype=float)  # a copy: the model owns it
         except (TypeError, ValueError):
             raise InvalidParameterError(f"DMP state: {key!r} must be a list of numbers") from None
         if arr.ndim != 1 or not np.all(np.isfinite(arr)) or (length and arr.size != length):

@@ -75,31 +75,31 @@ def dimension_from_dmp(
 
 
 def build_dmp(d: DimensionSkill, t: NDArray[np.float64]) -> Any:
-    """A fitted DMP equal to the one ``d`` was learned as, on the time base ``t`` (T,) [s]."""
-    from ..dmp import DiscreteDMP, RhythmicDMP, integration
+    """A fitted DMP equal to the one ``d`` was learned as, on the time base ``t`` (T,) [s].
+
+    The skill's numbers become the model's :meth:`~toolbox.dmp.DiscreteDMP.state` and the model
+    is rebuilt with :meth:`~toolbox.dmp.DiscreteDMP.from_state`.
+    """
+    from ..dmp import DiscreteDMP, RhythmicDMP
     from ..dmp.canonical import tau_of_period
 
-    dmp: Any
+    state: dict[str, Any] = {
+        "start": d.start,
+        "duration": d.duration,
+        "v0": d.v0,
+        "name": d.name,
+        "weights": d.weights,
+        "t": t,
+    }
     if d.pattern == "discrete":
-        dmp = DiscreteDMP(alpha_z=d.alpha_z, nfs=d.nfs)
-        dmp.goal_ = float(d.goal)
-        dmp.range_ = float(d.range if d.range is not None else 0.0)
-        dmp.scaling_ = d.scaling or "goal"
-        dmp.scale_ = dmp.goal_ - d.start if dmp.scaling_ == "goal" else dmp.range_
-    else:
-        dmp = RhythmicDMP(alpha_z=d.alpha_z, nfs=d.nfs, period=d.period)
-        dmp.period_ = float(d.period)  # type: ignore[arg-type]
-        dmp.anchor_ = float(d.anchor)  # type: ignore[arg-type]
-        dmp.amplitude_ = float(d.amplitude)  # type: ignore[arg-type]
-        dmp.tau_ = tau_of_period(dmp.period_)
-    dmp.start_ = float(d.start)
-    dmp.duration_ = float(d.duration)
-    dmp.v0_ = float(d.v0)
-    dmp.t_ = np.asarray(t, dtype=np.float64)
-    dmp.substeps_ = dmp.substeps or integration.default_substeps(dmp.t_)
-    dmp.name_ = d.name
-    dmp.weights_ = np.array(d.weights, dtype=np.float64)
-    return dmp
+        scaling = d.scaling or "goal"
+        rng = float(d.range if d.range is not None else 0.0)
+        scale = d.goal - d.start if scaling == "goal" else rng
+        state.update(goal=d.goal, range=rng, scaling=scaling, scale=scale)
+        return DiscreteDMP.from_state(state, alpha_z=d.alpha_z, nfs=d.nfs)
+    period = float(d.period)  # type: ignore[arg-type]
+    state.update(period=period, anchor=d.anchor, amplitude=d.amplitude, tau=tau_of_period(period))
+    return RhythmicDMP.from_state(state, alpha_z=d.alpha_z, nfs=d.nfs, period=period)
 
 
 def rollout_dimension(
