@@ -163,6 +163,4 @@ class DiscreteDMP(Primitive):
             NotFittedError: before :meth:`fit`. InvalidParameterError: non-finite overrides or a
                 non-positive duration.
         """
-        problem = self.problem(goal, start, amplitude, duration)
-        times = self._times(t, problem.tau / self.duration_)
-        return self._simulate(times, problem, self.substeps_for(t))
+        return self._simulate(t, self.problem(goal, start, amplitude, duration), self.duration_)

@@ -194,11 +194,17 @@ class Primitive:
             return self.substeps_
         return self.substeps or integration.default_substeps(np.asarray(t, dtype=float))
 
-    def _simulate(
-        self, t_out: NDArray[np.float64], problem: Problem, substeps: int
-    ) -> Demonstration:
+    def _simulate(self, t: ArrayLike | None, problem: Problem, fitted_tau: float) -> Demonstration:
+        """The rollout of ``problem`` on ``t`` (None: the fitted grid, stretched as tau is).
+
+        Args:
+            t: explicit time stamps, shape (T,) [s], or None.
+            problem: the rollout's numbers (:meth:`problem`).
+            fitted_tau: tau of the fit [s] (``problem.tau / fitted_tau`` stretches the grid).
+        """
         assert self.weights_ is not None
-        m = substeps
+        t_out = self._times(t, problem.tau / fitted_tau)
+        m = self.substeps_for(t)
         fine = integration.fine_grid(t_out, m)
         t_rel = fine - fine[0]
         a, tau = self.alpha_z, problem.tau

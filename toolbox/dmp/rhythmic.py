@@ -169,6 +169,4 @@ class RhythmicDMP(Primitive):
             exact velocity and acceleration.
         """
         require_fitted(self)
-        problem = self.problem(goal, start, amplitude, duration)
-        times = self._times(t, problem.tau / self.tau_)
-        return self._simulate(times, problem, self.substeps_for(t))
+        return self._simulate(t, self.problem(goal, start, amplitude, duration), self.tau_)
