@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from ..exceptions import FileFormatError, InvalidParameterError
+from ._common import check_output, progress_bar
 
 __all__ = ["add_parser", "run"]
 
@@ -71,12 +72,7 @@ def add_parser(subparsers: Any) -> None:
 
 
 def _check_output(path: str) -> Path:
-    out = Path(path)
-    folder = out.parent if str(out.parent) else Path(".")
-    if not folder.is_dir():
-        raise FileFormatError(f"cannot write {out}: folder {folder} does not exist")
-    if out.is_dir():
-        raise FileFormatError(f"cannot write {out}: it is a folder")
+    out = check_output(path)
     if out.suffix.lower() not in (".csv", ".npz"):
         raise FileFormatError(f"cannot write {out}: the output must end in .csv or .npz")
     return out
@@ -95,18 +91,7 @@ def run(args: argparse.Namespace) -> int:
                 f"--columns {' '.join(args.columns)}: give distinct names from {' '.join(valid)}"
             )
     camera = load_camera(args.camera)
-    bar = None
-    if not args.quiet:
-        from tqdm import tqdm
-
-        bar = tqdm(total=None, unit="frame", desc="capture", file=sys.stderr, leave=False)
-
-    def progress(done: int, total: int) -> None:
-        if bar is not None:
-            bar.total = total
-            bar.update(done - bar.n)
-
-    try:
+    with progress_bar(args.quiet, desc="capture", unit="frame") as progress:
         result = capture_video(
             args.video,
             camera,
@@ -121,9 +106,6 @@ def run(args: argparse.Namespace) -> int:
             orientation=args.orientation,
             progress=progress,
         )
-    finally:
-        if bar is not None:
-            bar.close()
     demo = result.demonstration
     if args.columns:
         demo = demo.select(args.columns)

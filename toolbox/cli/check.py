@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 from typing import Any
+
+from ._common import progress_bar
 
 __all__ = ["add_parser", "run"]
 
@@ -76,18 +77,7 @@ def run(args: argparse.Namespace) -> int:
         t_target, positions = cartesian_positions(args.target, task_frame)
         base, _ = targets_in_base(robot, positions, task_frame=task_frame)
         target = np.column_stack([np.interp(trajectory.t, t_target, base[:, i]) for i in range(3)])
-    bar: Any = None
-    if not args.quiet:
-        from tqdm import tqdm
-
-        bar = tqdm(total=1, desc="MuJoCo", unit="step", file=sys.stderr, leave=False)
-
-    def progress(done: int, total: int) -> None:
-        if bar is not None:
-            bar.total = total
-            bar.update(done - bar.n)
-
-    try:
+    with progress_bar(args.quiet, desc="MuJoCo", unit="step", total=1) as progress:
         report = check_trajectory(
             scene,
             trajectory,
@@ -95,9 +85,6 @@ def run(args: argparse.Namespace) -> int:
             n_frames=args.n_frames if args.frames else 0,
             progress=progress,
         )
-    finally:
-        if bar is not None:
-            bar.close()
     print(report.summary())
     if args.frames is not None:
         paths = render_frames(scene, report.frames, args.frames)

@@ -3,11 +3,10 @@
 from __future__ import annotations
 
 import argparse
-import sys
-from pathlib import Path
 from typing import Any
 
-from ..exceptions import FileFormatError, InvalidParameterError
+from ..exceptions import InvalidParameterError
+from ._common import check_output, progress_bar
 
 __all__ = ["add_parser", "run"]
 
@@ -48,42 +47,20 @@ def add_parser(subparsers: Any) -> None:
     p.set_defaults(run=run)
 
 
-def _check_output(path: str, what: str) -> Path:
-    out = Path(path)
-    folder = out.parent if str(out.parent) else Path(".")
-    if not folder.is_dir():
-        raise FileFormatError(f"cannot write {what} {out}: folder {folder} does not exist")
-    if out.is_dir():
-        raise FileFormatError(f"cannot write {what} {out}: it is a folder")
-    return out
-
-
 def run(args: argparse.Namespace) -> int:
     """Learn, then write the skill (and the figure) only if everything succeeded."""
     from ..demonstration import Demonstration
     from ..learning import learn
 
-    out = _check_output(args.output, "the skill")
+    out = check_output(args.output, "the skill")
     plot = None
     if args.plot is not None:
-        plot = _check_output(args.plot, "the figure")
+        plot = check_output(args.plot, "the figure")
         if plot.suffix.lower().lstrip(".") not in PLOT_FORMATS:
             accepted = ", ".join("." + f for f in PLOT_FORMATS)
             raise InvalidParameterError(f"--plot {plot}: the suffix must be one of {accepted}")
     demo = Demonstration.from_csv(args.demo)
-    bar = None
-    if not args.quiet:
-        from tqdm import tqdm
-
-        bar = tqdm(total=None, unit="eval", desc="learn", file=sys.stderr, leave=False)
-
-    def progress(done: int, total: int) -> None:
-        if bar is not None:
-            bar.total = total
-            bar.n = done
-            bar.refresh()
-
-    try:
+    with progress_bar(args.quiet, desc="learn", unit="eval") as progress:
         skill = learn(
             demo,
             budget=args.budget,
@@ -92,9 +69,6 @@ def run(args: argparse.Namespace) -> int:
             n_jobs=args.jobs,
             progress=progress,
         )
-    finally:
-        if bar is not None:
-            bar.close()
     image = None
     if plot is not None:  # rendered before anything is written: a failure leaves no file
         from ..plotting import figure_bytes, plot_skill

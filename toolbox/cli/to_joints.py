@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from ._common import progress_bar
 
 __all__ = ["add_parser", "cartesian_positions", "run"]
 
@@ -63,21 +64,8 @@ def run(args: argparse.Namespace) -> int:
         raise TrajectoryFileError(f"output {args.output} must end in .csv or .json")
     t, positions = cartesian_positions(args.trajectory, args.task_frame)
     robot = Robot.for_task(args.robot, args.task_frame)
-    bar: Any = None
-    if not args.quiet:
-        from tqdm import tqdm
-
-        bar = tqdm(total=t.size, desc="IK", unit="sample", file=sys.stderr, leave=False)
-
-    def progress(done: int, total: int) -> None:
-        if bar is not None:
-            bar.update(done - bar.n)
-
-    try:
+    with progress_bar(args.quiet, desc="IK", unit="sample", total=t.size) as progress:
         result = solve_ik(robot, t, positions, task_frame=args.task_frame, progress=progress)
-    finally:
-        if bar is not None:
-            bar.close()
     if suffix == ".json":
         write_joint_json(result.trajectory, args.output)
     else:
