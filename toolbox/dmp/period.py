@@ -43,8 +43,8 @@ Definitions of the outputs (the conventions the rhythmic DMP uses):
   series over one period, trend excluded). For a noise-free, strictly periodic signal this is half
   of the signal's own peak-to-peak; for noisy data it is not inflated by the noise.
 
-This module depends only on numpy, scipy and :mod:`toolbox.exceptions` /
-:mod:`toolbox.demonstration.validation`.
+Steps 3 and 4 are in :mod:`toolbox.dmp.period_refine`. The two modules depend only on numpy,
+scipy and :mod:`toolbox.exceptions` / :mod:`toolbox.demonstration.validation`.
 """
 
 from __future__ import annotations
@@ -53,10 +53,11 @@ from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy import ndimage, optimize, signal
+from scipy import ndimage, signal
 
 from ..demonstration.validation import as_signal, as_time
 from ..exceptions import ConstantSignalError, InvalidParameterError, ShapeMismatchError
+from .period_refine import fit_fourier, mean_period
 
 __all__ = ["NoPeriodError", "PeriodEstimate", "estimate_period"]
 
@@ -64,10 +65,6 @@ __all__ = ["NoPeriodError", "PeriodEstimate", "estimate_period"]
 MIN_SAMPLES = 12
 #: Uniform signals sampled faster than this are block-averaged down to it first [Hz].
 MAX_RATE_HZ = 120.0
-#: The crossing period replaces the fitted one if they agree within this fraction.
-AGREE = 0.1
-#: A crossing counts only after the stroke reached this fraction of the fitted extreme.
-ARM = 0.5
 #: Autocorrelation peaks are searched at lags up to this fraction of the duration (>= 1.5 periods).
 MAX_LAG_FRACTION = 2.0 / 3.0
 #: A peak within this fraction of the highest autocorrelation peak is taken if it comes earlier.
@@ -196,76 +193,6 @@ def _active_span(x: NDArray[np.float64], window: int) -> tuple[int, int]:
     return int(active[0]), int(active[-1])
 
 
-def _design(s: NDArray[np.float64], omega: float, harmonics: int) -> NDArray[np.float64]:
-    """Columns: linear trend, then per harmonic cos and sin.
-
-    ``s`` is the time on the active span scaled to [-0.5, 0.5]; ``omega`` is in rad per unit of s.
-    """
-    cols = [np.ones_like(s), s]
-    for k in range(1, harmonics + 1):
-        cols += [np.cos(k * omega * s), np.sin(k * omega * s)]
-    return np.column_stack(cols)
-
-
-def _midline(
-    x: NDArray[np.float64], t: NDArray[np.float64], period: float, height: float
-) -> NDArray[np.float64]:
-    """The moving centre of an oscillation: midpoints of consecutive maxima and minima.
-
-    Extrema are those of ``x`` (lightly smoothed over a tenth of a period) with a prominence of at
-    least half ``height`` (the fitted peak-to-peak); each pair of neighbours gives its mean value
-    at its mean time, and the midline interpolates them (constant beyond the first and last).
-    """
-    dt = float(t[1] - t[0])
-    smooth = ndimage.uniform_filter1d(x, size=max(round(0.1 * period / dt), 1), mode="nearest")
-    hi, _ = signal.find_peaks(smooth, prominence=0.5 * height)
-    lo, _ = signal.find_peaks(-smooth, prominence=0.5 * height)
-    ext = np.sort(np.concatenate([hi, lo]))
-    if ext.size < 2:
-        return np.zeros_like(x)
-    mids_t = 0.5 * (t[ext[1:]] + t[ext[:-1]])
-    mids_v = 0.5 * (smooth[ext[1:]] + smooth[ext[:-1]])
-    return np.interp(t, mids_t, mids_v)
-
-
-def _crossings(x: NDArray[np.float64], t: NDArray[np.float64], level: float) -> NDArray[np.float64]:
-    """Times of the upward zero crossings of ``x``, with hysteresis: re-armed below ``-level``."""
-    times: list[float] = []
-    armed = False
-    for i in range(1, x.size):
-        if x[i - 1] < -level:
-            armed = True
-        if armed and x[i - 1] < 0.0 <= x[i]:
-            frac = -x[i - 1] / (x[i] - x[i - 1])
-            times.append(float(t[i - 1] + frac * (t[i] - t[i - 1])))
-            armed = False
-    return np.asarray(times)
-
-
-def _crossing_period(
-    x: NDArray[np.float64], t: NDArray[np.float64], arms: tuple[float, float], guess: float
-) -> tuple[float, int]:
-    """Mean period from the first to the last crossing of zero, up and down averaged.
-
-    An upward crossing counts only after ``x`` went below ``-arms[0]``, a downward one only after
-    it went above ``arms[1]`` (strokes of the ramp-in and noise add no crossings). For each
-    direction the time from the first to the last crossing is divided by the whole number of
-    cycles nearest to it at ``guess``. A slowly moving anchor delays the crossings of one
-    direction as much as it advances those of the other, so the two directions' periods are
-    averaged. Returns the period and the fewest cycles a direction saw (0: fall back to ``guess``).
-    """
-    periods, counts = [], []
-    for sign, arm in ((1.0, arms[0]), (-1.0, arms[1])):
-        times = _crossings(sign * x, t, arm)
-        n = round(float(times[-1] - times[0]) / guess) if times.size >= 2 else 0
-        if n >= 1:
-            periods.append(float(times[-1] - times[0]) / n)
-            counts.append(n)
-    if not periods:
-        return guess, 0
-    return float(np.mean(periods)), min(counts)
-
-
 def estimate_period(
     t: ArrayLike,
     y: ArrayLike,
@@ -340,38 +267,10 @@ def estimate_period(
     s = ts - ts[0]
     nyquist_k = int(np.floor(0.25 * coarse / dt))  # K-th harmonic below half the Nyquist frequency
     k_max = max(1, min(int(harmonics), nyquist_k))
-    centred = s / max(span, 1e-12) - 0.5  # time on [-0.5, 0.5], well conditioned
-
-    def fit(omega: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        design = _design(centred, omega * span, k_max)
-        coef, *_ = np.linalg.lstsq(design, ys, rcond=None)
-        return np.asarray(coef, dtype=float), ys - design @ coef
-
-    def cost(omega: float) -> float:
-        r = fit(omega)[1]
-        return float(r @ r)
-
-    w0 = 2.0 * np.pi / coarse
-    cycles = max(span / coarse, 1.0)
-    grid = w0 * (1.0 + np.arange(-0.1, 0.1 + 1e-12, 1.0 / (16.0 * cycles)))
-    costs = np.array([cost(float(w)) for w in grid])
-    j = int(np.argmin(costs))
-    lo, hi = float(grid[max(j - 1, 0)]), float(grid[min(j + 1, grid.size - 1)])
-    res = optimize.minimize_scalar(cost, bounds=(lo, hi), method="bounded")
-    omega = float(res.x) if float(res.fun) <= costs[j] else float(grid[j])
-    period = 2.0 * np.pi / omega
-    coef, resid = fit(omega)
+    fit = fit_fourier(ts, ys, coarse, k_max)
     # 4. mean period over whole cycles: from the first to the last crossing of the midline
-    wave_x = ys - coef[0] - coef[1] * centred
-    phi = np.linspace(0.0, 2.0 * np.pi, 2048, endpoint=False)
-    wave = np.zeros_like(phi)
-    for k in range(1, k_max + 1):
-        wave += coef[2 * k] * np.cos(k * phi) + coef[2 * k + 1] * np.sin(k * phi)
-    arms = (-ARM * float(np.min(wave)), ARM * float(np.max(wave)))
-    wave_x = wave_x - _midline(wave_x, ts, period, float(np.ptp(wave)))
-    p_cross, n_cross = _crossing_period(wave_x, ts, arms, period)
-    if n_cross >= 1 and abs(p_cross - period) <= AGREE * period:
-        period = p_cross
+    period = mean_period(ts, ys, fit)
+    omega, coef, resid, wave = fit.omega, fit.coef, fit.resid, fit.wave
 
     n_periods = span / period
     if n_periods < min_periods:

@@ -1,0 +1,185 @@
+r"""Refinement of a coarse period (steps 3 and 4 of :func:`toolbox.dmp.period.estimate_period`).
+
+- :func:`fit_fourier`: a linear trend plus a Fourier series with the frequency free, fitted by
+  variable projection around the coarse period.
+- :func:`mean_period`: the mean of the jittered cycles, timed by hysteresis crossings of the
+  moving centre of the oscillation (the midline through the midpoints of neighbouring extrema).
+
+See the module docstring of :mod:`toolbox.dmp.period` for the method.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy import ndimage, optimize, signal
+
+__all__ = ["FourierFit", "fit_fourier", "mean_period"]
+
+#: The crossing period replaces the fitted one if they agree within this fraction.
+AGREE = 0.1
+#: A crossing counts only after the stroke reached this fraction of the fitted extreme.
+ARM = 0.5
+
+
+class FourierFit(NamedTuple):
+    """The trend + Fourier fit of :func:`fit_fourier` on the active span of N samples.
+
+    Attributes:
+        omega: fitted angular frequency [rad/s].
+        coef: coefficients, shape (2 + 2K,): the trend c0, c1 (c1 per unit of ``centred``), then
+            a_k, b_k of the cos and sin of harmonic k = 1..K [units of y].
+        resid: residual of the fit, shape (N,) [units of y].
+        centred: the span's time scaled to [-0.5, 0.5], shape (N,).
+        wave: the fitted periodic component (trend excluded) over one period, on 2048 equally
+            spaced phases in [0, 2 pi), shape (2048,) [units of y].
+    """
+
+    omega: float
+    coef: NDArray[np.float64]
+    resid: NDArray[np.float64]
+    centred: NDArray[np.float64]
+    wave: NDArray[np.float64]
+
+
+def _design(s: NDArray[np.float64], omega: float, harmonics: int) -> NDArray[np.float64]:
+    """Columns: linear trend, then per harmonic cos and sin.
+
+    ``s`` is the time on the active span scaled to [-0.5, 0.5]; ``omega`` is in rad per unit of s.
+    """
+    cols = [np.ones_like(s), s]
+    for k in range(1, harmonics + 1):
+        cols += [np.cos(k * omega * s), np.sin(k * omega * s)]
+    return np.column_stack(cols)
+
+
+def fit_fourier(
+    ts: NDArray[np.float64], ys: NDArray[np.float64], coarse: float, harmonics: int
+) -> FourierFit:
+    """Fit a linear trend plus ``harmonics`` Fourier terms with the frequency free.
+
+    For each frequency the coefficients are linear least squares; the frequency minimises the
+    residual over a grid of +-10 % of ``2 pi / coarse`` and then by a bounded scalar search.
+
+    Args:
+        ts: time stamps of the active span, shape (N,), uniform [s].
+        ys: values, shape (N,) [units of y].
+        coarse: the coarse period [s], > 0.
+        harmonics: number of Fourier terms K, >= 1.
+
+    Returns:
+        The :class:`FourierFit`.
+    """
+    span = float(ts[-1] - ts[0])
+    s = ts - ts[0]
+    centred = s / max(span, 1e-12) - 0.5  # time on [-0.5, 0.5], well conditioned
+
+    def fit(omega: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        design = _design(centred, omega * span, harmonics)
+        coef, *_ = np.linalg.lstsq(design, ys, rcond=None)
+        return np.asarray(coef, dtype=float), ys - design @ coef
+
+    def cost(omega: float) -> float:
+        r = fit(omega)[1]
+        return float(r @ r)
+
+    w0 = 2.0 * np.pi / coarse
+    cycles = max(span / coarse, 1.0)
+    grid = w0 * (1.0 + np.arange(-0.1, 0.1 + 1e-12, 1.0 / (16.0 * cycles)))
+    costs = np.array([cost(float(w)) for w in grid])
+    j = int(np.argmin(costs))
+    lo, hi = float(grid[max(j - 1, 0)]), float(grid[min(j + 1, grid.size - 1)])
+    res = optimize.minimize_scalar(cost, bounds=(lo, hi), method="bounded")
+    omega = float(res.x) if float(res.fun) <= costs[j] else float(grid[j])
+    coef, resid = fit(omega)
+    phi = np.linspace(0.0, 2.0 * np.pi, 2048, endpoint=False)
+    wave = np.zeros_like(phi)
+    for k in range(1, harmonics + 1):
+        wave += coef[2 * k] * np.cos(k * phi) + coef[2 * k + 1] * np.sin(k * phi)
+    return FourierFit(omega, coef, resid, centred, wave)
+
+
+def _midline(
+    x: NDArray[np.float64], t: NDArray[np.float64], period: float, height: float
+) -> NDArray[np.float64]:
+    """The moving centre of an oscillation: midpoints of consecutive maxima and minima.
+
+    Extrema are those of ``x`` (lightly smoothed over a tenth of a period) with a prominence of at
+    least half ``height`` (the fitted peak-to-peak); each pair of neighbours gives its mean value
+    at its mean time, and the midline interpolates them (constant beyond the first and last).
+    """
+    dt = float(t[1] - t[0])
+    smooth = ndimage.uniform_filter1d(x, size=max(round(0.1 * period / dt), 1), mode="nearest")
+    hi, _ = signal.find_peaks(smooth, prominence=0.5 * height)
+    lo, _ = signal.find_peaks(-smooth, prominence=0.5 * height)
+    ext = np.sort(np.concatenate([hi, lo]))
+    if ext.size < 2:
+        return np.zeros_like(x)
+    mids_t = 0.5 * (t[ext[1:]] + t[ext[:-1]])
+    mids_v = 0.5 * (smooth[ext[1:]] + smooth[ext[:-1]])
+    return np.interp(t, mids_t, mids_v)
+
+
+def _crossings(x: NDArray[np.float64], t: NDArray[np.float64], level: float) -> NDArray[np.float64]:
+    """Times of the upward zero crossings of ``x``, with hysteresis: re-armed below ``-level``."""
+    times: list[float] = []
+    armed = False
+    for i in range(1, x.size):
+        if x[i - 1] < -level:
+            armed = True
+        if armed and x[i - 1] < 0.0 <= x[i]:
+            frac = -x[i - 1] / (x[i] - x[i - 1])
+            times.append(float(t[i - 1] + frac * (t[i] - t[i - 1])))
+            armed = False
+    return np.asarray(times)
+
+
+def _crossing_period(
+    x: NDArray[np.float64], t: NDArray[np.float64], arms: tuple[float, float], guess: float
+) -> tuple[float, int]:
+    """Mean period from the first to the last crossing of zero, up and down averaged.
+
+    An upward crossing counts only after ``x`` went below ``-arms[0]``, a downward one only after
+    it went above ``arms[1]`` (strokes of the ramp-in and noise add no crossings). For each
+    direction the time from the first to the last crossing is divided by the whole number of
+    cycles nearest to it at ``guess``. A slowly moving anchor delays the crossings of one
+    direction as much as it advances those of the other, so the two directions' periods are
+    averaged. Returns the period and the fewest cycles a direction saw (0: fall back to ``guess``).
+    """
+    periods, counts = [], []
+    for sign, arm in ((1.0, arms[0]), (-1.0, arms[1])):
+        times = _crossings(sign * x, t, arm)
+        n = round(float(times[-1] - times[0]) / guess) if times.size >= 2 else 0
+        if n >= 1:
+            periods.append(float(times[-1] - times[0]) / n)
+            counts.append(n)
+    if not periods:
+        return guess, 0
+    return float(np.mean(periods)), min(counts)
+
+
+def mean_period(ts: NDArray[np.float64], ys: NDArray[np.float64], fit: FourierFit) -> float:
+    """The mean period of the cycles, timed by crossings of the midline (step 4).
+
+    An upward crossing counts only after the stroke went below :data:`ARM` times the fitted
+    minimum, a downward one after it went above :data:`ARM` times the fitted maximum. The result
+    replaces the fitted period ``2 pi / fit.omega`` only if both agree within :data:`AGREE`.
+
+    Args:
+        ts: time stamps of the active span, shape (N,), uniform [s].
+        ys: values, shape (N,) [units of y].
+        fit: the :func:`fit_fourier` result on the same span.
+
+    Returns:
+        The mean period [s].
+    """
+    period = 2.0 * np.pi / fit.omega
+    wave_x = ys - fit.coef[0] - fit.coef[1] * fit.centred
+    arms = (-ARM * float(np.min(fit.wave)), ARM * float(np.max(fit.wave)))
+    wave_x = wave_x - _midline(wave_x, ts, period, float(np.ptp(fit.wave)))
+    p_cross, n_cross = _crossing_period(wave_x, ts, arms, period)
+    if n_cross >= 1 and abs(p_cross - period) <= AGREE * period:
+        period = p_cross
+    return period
