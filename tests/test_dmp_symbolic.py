@@ -26,18 +26,14 @@ def _models():
 @pytest.mark.parametrize("case", range(4))
 def test_casadi_rollout_equals_numeric(case):
     dmp, t, _ = _models()[case]
-    p = dmp.problem()
     a, w = ca.MX.sym("a"), ca.MX.sym("w", dmp.nfs)
     expr = symbolic.simulate_expr(
         dmp.pattern,
+        dmp.problem(),
         t=t,
         substeps=dmp.substeps_,
         alpha_z=a,
         weights=w,
-        tau=p.tau,
-        goal=p.goal,
-        x0=p.x0,
-        scale=p.scale,
         alpha_value=dmp.alpha_z,
     )
     fn = ca.Function("rollout", [a, w], list(expr))

@@ -140,19 +140,9 @@ def epsilon_gradient(
     require_fitted(dmp)
     tt, demo = _demo(t, y)
     a, w = ca.MX.sym("alpha_z"), ca.MX.sym("weights", dmp.nfs)
-    problem = dmp.problem()
     m = dmp.substeps_for(tt)
     states = symbolic.simulate_expr(
-        dmp.pattern,
-        t=tt,
-        substeps=m,
-        alpha_z=a,
-        weights=w,
-        tau=problem.tau,
-        goal=problem.goal,
-        x0=problem.x0,
-        scale=problem.scale,
-        alpha_value=dmp.alpha_z,
+        dmp.pattern, dmp.problem(), t=tt, substeps=m, alpha_z=a, weights=w, alpha_value=dmp.alpha_z
     )
     eps = symbolic.epsilon_expr(states, demo, check_k(k), check_smooth(smooth))
     fn = ca.Function("epsilon", [a, w], [eps, ca.gradient(eps, ca.vertcat(a, w))])

@@ -164,14 +164,11 @@ class FitObjective:
             )
             states = symbolic.simulate_expr(
                 self.pattern,
+                p,
                 t=self.t,
                 substeps=self._substeps,
                 alpha_z=a,
                 weights=w,
-                tau=p.tau,
-                goal=p.goal,
-                x0=p.x0,
-                scale=p.scale,
                 alpha_value=alpha_z,
             )
             eps = symbolic.epsilon_expr(states, self._demo, self.k, smooth)

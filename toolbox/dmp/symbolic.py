@@ -18,6 +18,7 @@ from numpy.typing import NDArray
 
 from .basis import discrete_layout, rhythmic_basis
 from .integration import casadi_step_maps, fine_grid, is_uniform
+from .primitive import Problem
 
 __all__ = [
     "SymBasis",
@@ -169,22 +170,21 @@ def rollout_expr(
 
 def simulate_expr(
     pattern: str,
+    problem: Problem,
     *,
     t: NDArray[np.float64],
     substeps: int,
     alpha_z: Any,
     weights: Any,
-    tau: float,
-    goal: float,
-    x0: tuple[float, float],
-    scale: float,
     alpha_value: float,
 ) -> tuple[Any, Any, Any]:
     """Forcing term and rollout on the samples ``t`` (integrated on a substepped grid).
 
-    ``alpha_value`` is the numeric alpha_z at which the graph will be evaluated (it fixes the
-    band layout of the basis, see :func:`basis_and_xi`).
+    ``problem`` gives tau, the goal, the initial state and the forcing term's scale (a model's
+    :meth:`~toolbox.dmp.DiscreteDMP.problem`). ``alpha_value`` is the numeric alpha_z at which
+    the graph will be evaluated (it fixes the band layout of the basis, see :func:`basis_and_xi`).
     """
+    tau, goal, x0, scale = problem.tau, problem.goal, problem.x0, problem.scale
     fine = fine_grid(t, substeps)
     basis, xi = basis_and_xi(
         pattern, fine - fine[0], tau, alpha_z, weights.shape[0], alpha_value=alpha_value
