@@ -100,6 +100,22 @@ def plot_convergence(skills: Mapping[str, Skill], *, title: str) -> Any:
     return fig
 
 
+def _shade(
+    ax: Any, area: WordsArea, cells: NDArray[np.bool_], *, cmap: str, vmax: float, alpha: float
+) -> None:
+    """Colour the ``cells`` (ny, nx) of ``area``'s grid with ``cmap`` at 1 / ``vmax``."""
+    ax.imshow(
+        np.where(cells, 1.0, np.nan),
+        extent=(area.x_min, area.x_max, area.y_min, area.y_max),
+        origin="lower",
+        cmap=cmap,
+        vmin=0.0,
+        vmax=vmax,
+        alpha=alpha,
+        aspect="auto",
+    )
+
+
 def plot_board(
     area: WordsArea,
     runs: Sequence[tuple[str, NDArray[np.float64], NDArray[np.bool_] | None]],
@@ -123,28 +139,10 @@ def plot_board(
     ax = fig.subplots()
     ax.add_patch(Rectangle(BOARD[:2], BOARD[2], BOARD[3], fill=False, ec="0.3", lw=1.5))
     if mask is not None:
-        ax.imshow(
-            np.where(mask, 1.0, np.nan),
-            extent=(area.x_min, area.x_max, area.y_min, area.y_max),
-            origin="lower",
-            cmap="Blues",
-            vmin=0.0,
-            vmax=2.0,
-            alpha=0.6,
-            aspect="auto",
-        )
+        _shade(ax, area, mask, cmap="Blues", vmax=2.0, alpha=0.6)  # wiped: light blue
         missed = ~mask
         if missed.any():
-            ax.imshow(
-                np.where(missed, 1.0, np.nan),
-                extent=(area.x_min, area.x_max, area.y_min, area.y_max),
-                origin="lower",
-                cmap="Reds",
-                vmin=0.0,
-                vmax=1.0,
-                alpha=0.8,
-                aspect="auto",
-            )
+            _shade(ax, area, missed, cmap="Reds", vmax=1.0, alpha=0.8)  # missed: red
     x0, y0, x1, y1 = area.rectangle
     ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, ec="k", ls="--", lw=1.2))
     if demo is not None:
