@@ -196,7 +196,11 @@ class Scene:
 
     # --- state ------------------------------------------------------------------------------
     def reset(self, q: ArrayLike | None = None) -> None:
-        """Reset the simulation, the driven joints at ``q`` (nq,) [rad] (default home), at rest."""
+        """Reset the simulation, the driven joints at ``q`` (nq,) [rad] (default home), at rest.
+
+        Boxes placed with :meth:`place_box` start where they were placed, the others where the
+        scene file puts them.
+        """
         mujoco.mj_resetData(self.model, self.data)
         q = self.robot.home if q is None else np.asarray(q, dtype=float)
         self.data.qpos[self.qpos_index] = q
