@@ -2,8 +2,8 @@
 
 - :func:`estimate_noise` measures the measurement noise of a raw (unsmoothed) recording; the
   noise floor of :func:`~toolbox.analysis.analyze_pattern` is a multiple of it.
-- The private helpers put a signal on a uniform grid, block-average dense signals and smooth with
-  a zero-phase Butterworth filter.
+- The private helpers smooth with a zero-phase Butterworth filter and measure the noise; the
+  uniform grid and the block means of dense signals are those of :mod:`toolbox.dmp.period`.
 """
 
 from __future__ import annotations
@@ -13,40 +13,15 @@ from numpy.typing import ArrayLike, NDArray
 from scipy import signal
 
 from ..demonstration.validation import as_signal, as_time
+from ..dmp.period import MIN_SAMPLES, uniform_grid
 from ..exceptions import ShapeMismatchError
 
 __all__ = ["estimate_noise"]
 
-#: Fewest samples accepted.
-MIN_SAMPLES = 12
 #: The noise is measured on the signal subsampled to at most this rate [Hz] (camera rates).
 NOISE_RATE_HZ = 30.0
 #: Order of the local polynomial whose residual measures the noise (over ~0.3 s, >= 9 samples).
 NOISE_ORDER = 4
-
-
-def uniform_grid(
-    t: NDArray[np.float64], y: NDArray[np.float64]
-) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """The signal on a uniform grid of its median step (unchanged if already uniform)."""
-    steps = np.diff(t)
-    dt = float(np.median(steps))
-    if np.max(np.abs(steps - dt)) > 1e-3 * dt:
-        n = int(np.floor((t[-1] - t[0]) / dt)) + 1
-        tu = t[0] + dt * np.arange(n)
-        t, y = tu, np.interp(tu, t, y)
-    return t, y
-
-
-def block_mean(
-    t: NDArray[np.float64], y: NDArray[np.float64], rate_hz: float
-) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Block means of a uniform signal down to at most ``rate_hz``."""
-    q = int(np.floor(1.0 / (rate_hz * float(t[1] - t[0]))))
-    if q < 2 or t.size // q < MIN_SAMPLES:
-        return t, y
-    n = (t.size // q) * q
-    return t[:n].reshape(-1, q).mean(axis=1), y[:n].reshape(-1, q).mean(axis=1)
 
 
 def noise_sigma(y: NDArray[np.float64], dt: float) -> float:

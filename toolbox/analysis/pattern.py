@@ -48,10 +48,10 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..demonstration.validation import as_signal, as_time
-from ..dmp.period import NoPeriodError, estimate_period
+from ..dmp.period import MIN_SAMPLES, NoPeriodError, block_mean, estimate_period, uniform_grid
 from ..exceptions import InvalidParameterError, PatternAmbiguityWarning, ShapeMismatchError
 from .criteria import compared, extrema, repeat_ratio
-from .noise import MIN_SAMPLES, block_mean, noise_sigma, smooth, uniform_grid
+from .noise import noise_sigma, smooth
 
 __all__ = ["PatternAnalysis", "analyze_pattern"]
 

@@ -118,10 +118,18 @@ def _as_series(t: ArrayLike, y: ArrayLike) -> tuple[NDArray[np.float64], NDArray
     return tt, yy[:, 0]
 
 
-def _uniform(
+def uniform_grid(
     t: NDArray[np.float64], y: NDArray[np.float64]
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """The signal on a uniform grid of the median step (unchanged if already uniform)."""
+    """The signal on a uniform grid of its median step (unchanged if already uniform).
+
+    Args:
+        t: time stamps, shape (T,), strictly increasing [s].
+        y: values, shape (T,).
+
+    Returns:
+        ``(t, y)`` on the uniform grid, shapes (T',) [s] and (T',).
+    """
     steps = np.diff(t)
     dt = float(np.median(steps))
     if np.max(np.abs(steps - dt)) <= 1e-3 * dt:
@@ -131,11 +139,22 @@ def _uniform(
     return tu, np.interp(tu, t, y)
 
 
-def _decimate(
-    t: NDArray[np.float64], y: NDArray[np.float64]
+def block_mean(
+    t: NDArray[np.float64], y: NDArray[np.float64], rate_hz: float
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Block means down to at most :data:`MAX_RATE_HZ` (a dense 1 kHz signal is needlessly slow)."""
-    q = int(np.floor(MAX_RATE_HZ**-1 / float(t[1] - t[0])))
+    """Block means of a uniform signal down to at most ``rate_hz`` (dense signals are slow).
+
+    Args:
+        t: uniform time stamps, shape (T,) [s].
+        y: values, shape (T,).
+        rate_hz: the highest rate kept [Hz]; a signal that would keep fewer than
+            :data:`MIN_SAMPLES` samples is returned unchanged.
+
+    Returns:
+        ``(t, y)``: the means of blocks of ``floor(1 / (rate_hz dt))`` samples (a trailing partial
+        block is dropped), or the input when that is less than 2.
+    """
+    q = int(np.floor(rate_hz**-1 / float(t[1] - t[0])))
     if q < 2 or t.size // q < MIN_SAMPLES:
         return t, y
     n = (t.size // q) * q
@@ -239,8 +258,8 @@ def estimate_period(
     scale = float(np.ptp(y_in))
     if scale <= 1e-12 * max(1.0, float(np.max(np.abs(y_in)))):
         raise ConstantSignalError("y is constant; a period needs an oscillating signal")
-    tu, yu = _uniform(t_in, y_in)
-    tu, yu = _decimate(tu, yu)
+    tu, yu = uniform_grid(t_in, y_in)
+    tu, yu = block_mean(tu, yu, MAX_RATE_HZ)
     dt = float(tu[1] - tu[0])
     n = tu.size
 
