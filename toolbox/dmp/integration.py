@@ -42,6 +42,7 @@ __all__ = [
     "default_substeps",
     "fine_grid",
     "is_uniform",
+    "output_states",
     "phi_functions",
     "rollout_loop",
     "rollout_numeric",
@@ -135,6 +136,19 @@ def casadi_step_maps(alpha_z: Any, tau: Any, h: Any) -> tuple[Any, ...]:
     return step_maps(alpha_z, tau, h, expm1=ca.expm1, where=ca.if_else, exp=ca.exp)
 
 
+def output_states(
+    xy: Any, xv: Any, f: Any, *, alpha_z: Any, tau: Any, goal: Any
+) -> tuple[Any, ...]:
+    """Position, velocity and acceleration from the state ``x = (y - g, v)`` and the forcing term.
+
+    Eq. 1-2 solved for the outputs: ``y = x_y + g``, ``dy/dt = v / tau`` and
+    ``d2y/dt2 = (-alpha_z beta_z x_y - alpha_z v + f) / tau^2``; numpy arrays or CasADi
+    expressions, all of one shape (the samples).
+    """
+    acc = (-(alpha_z**2) / 4.0 * xy - alpha_z * xv + f) / tau**2
+    return xy + goal, xv / tau, acc
+
+
 def rollout_numeric(
     *,
     alpha_z: float,
@@ -181,8 +195,7 @@ def rollout_numeric(
     ey += decay * (e0y + tk * (n11 * e0y + n12 * e0v))
     ev += decay * (e0v + tk * (n21 * e0y + n22 * e0v))
     xy, xv, f = (ey + g1y * forcing)[::every], (ev + g1v * forcing)[::every], forcing[::every]
-    acc = (-(alpha_z**2) / 4.0 * xy - alpha_z * xv + f) / tau**2
-    return States(xy + goal, xv / tau, acc)
+    return States(*output_states(xy, xv, f, alpha_z=alpha_z, tau=tau, goal=goal))
 
 
 def rollout_loop(
@@ -209,5 +222,4 @@ def rollout_loop(
         )
         xy[k + 1], xv[k + 1] = y, v
     xy, xv, ff = xy[::every], xv[::every], forcing[::every]
-    acc = (-(alpha_z**2) / 4.0 * xy - alpha_z * xv + ff) / tau**2
-    return States(xy + goal, xv / tau, acc)
+    return States(*output_states(xy, xv, ff, alpha_z=alpha_z, tau=tau, goal=goal))

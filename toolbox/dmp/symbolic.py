@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .basis import discrete_layout, rhythmic_basis
-from .integration import casadi_step_maps, fine_grid, is_uniform
+from .integration import casadi_step_maps, fine_grid, is_uniform, output_states
 from .primitive import Problem
 
 __all__ = [
@@ -164,8 +164,8 @@ def rollout_expr(
     states = ca.horzcat(ca.DM(x0), traj)[:, ::every]
     f = forcing[::every]
     xy, xv = states[0, :].T, states[1, :].T
-    acc = (-(alpha_z**2) / 4.0 * xy - alpha_z * xv + f) / tau**2
-    return xy + goal, xv / tau, acc
+    y, yd, ydd = output_states(xy, xv, f, alpha_z=alpha_z, tau=tau, goal=goal)
+    return y, yd, ydd
 
 
 def simulate_expr(
