@@ -78,6 +78,9 @@ def _refit(pattern: str, dmp: Any, t: NDArray[np.float64], y: NDArray[np.float64
     try:  # a new trajectory: its period is estimated from it, as for a demonstration
         return RhythmicDMP(alpha_z=alpha_z, nfs=nfs).fit(t, y)
     except ToolboxError:  # no period to be found: fall back on the model's own
+        # only the period: anchor and amplitude are estimated from the trajectory, as above. The
+        # model's amplitude r would misdescribe a trajectory of amplitude a r (and cannot change
+        # a cosine); its anchor moves learned_similarities by ~1e-4, not the verdict.
         return RhythmicDMP(alpha_z=alpha_z, nfs=nfs, period=float(dmp.period_)).fit(t, y)
 
 
