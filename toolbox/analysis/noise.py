@@ -12,9 +12,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import signal
 
-from ..demonstration.validation import as_signal, as_time
-from ..dmp.period import MIN_SAMPLES, uniform_grid
-from ..exceptions import ShapeMismatchError
+from ..dmp.period import as_series, uniform_grid
 
 __all__ = ["estimate_noise"]
 
@@ -62,11 +60,7 @@ def estimate_noise(t: ArrayLike, y: ArrayLike) -> float:
     Raises:
         DemonstrationError: (a subclass) bad ``t`` or ``y``.
     """
-    t_in = as_time(t, min_samples=MIN_SAMPLES)
-    y_in = as_signal(y, t_in.size, what="y")
-    if y_in.shape[1] != 1:
-        raise ShapeMismatchError(f"estimate_noise takes one dimension, got y of shape {y_in.shape}")
-    tu, yu = uniform_grid(t_in, y_in[:, 0])
+    tu, yu = uniform_grid(*as_series(t, y, caller="estimate_noise"))
     return noise_sigma(yu, float(tu[1] - tu[0]))
 
 

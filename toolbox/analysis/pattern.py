@@ -47,9 +47,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..demonstration.validation import as_signal, as_time
-from ..dmp.period import MIN_SAMPLES, NoPeriodError, block_mean, estimate_period, uniform_grid
-from ..exceptions import InvalidParameterError, PatternAmbiguityWarning, ShapeMismatchError
+from ..dmp.period import NoPeriodError, as_series, block_mean, estimate_period, uniform_grid
+from ..exceptions import InvalidParameterError, PatternAmbiguityWarning
 from .criteria import compared, extrema, repeat_ratio
 from .noise import noise_sigma, smooth
 
@@ -175,14 +174,8 @@ def analyze_pattern(
     prom_f = _check_fraction(prominence, "prominence")
     floor = _check_fraction(noise_floor, "noise_floor", low=-1e-300, high=np.inf)
     cutoff = _check_fraction(smooth_hz, "smooth_hz", high=np.inf)
-    t_in = as_time(t, min_samples=MIN_SAMPLES)
-    y_in = as_signal(y, t_in.size, what="y")
-    if y_in.shape[1] != 1:
-        raise ShapeMismatchError(
-            f"analyze_pattern takes one dimension, shape (T,) or (T, 1); got y of shape "
-            f"{y_in.shape}: analyse each column on its own"
-        )
-    tu, yu = uniform_grid(t_in, y_in[:, 0])
+    t_in, y_in = as_series(t, y, caller="analyze_pattern", hint=": analyse each column on its own")
+    tu, yu = uniform_grid(t_in, y_in)
     if noise is None:
         sigma = noise_sigma(yu, float(tu[1] - tu[0]))
     else:
@@ -260,7 +253,7 @@ def analyze_pattern(
     period: float | None = None
     if rhythmic:
         try:
-            period = estimate_period(t_in, y_in[:, 0]).period
+            period = estimate_period(t_in, y_in).period
         except NoPeriodError as exc:
             doubts.append(f"rhythmic, but no period could be estimated: {exc}")
     pattern = "rhythmic" if rhythmic else "discrete"

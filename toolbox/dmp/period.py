@@ -108,12 +108,29 @@ class PeriodEstimate(NamedTuple):
     phase: float
 
 
-def _as_series(t: ArrayLike, y: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+def as_series(
+    t: ArrayLike, y: ArrayLike, *, caller: str, hint: str = ""
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Validate one dimension of a recording: ``t`` and ``y`` as float arrays of shape (T,).
+
+    Args:
+        t: time stamps, shape (T,), strictly increasing, at least :data:`MIN_SAMPLES` [s].
+        y: values, shape (T,) or (T, 1).
+        caller: the function named in the error message.
+        hint: appended to the message of a ``y`` with more than one column.
+
+    Returns:
+        ``(t, y)``, shapes (T,) and (T,).
+
+    Raises:
+        DemonstrationError: (a subclass) non-finite values, too few samples, time not
+            increasing, shapes that disagree or more than one dimension.
+    """
     tt = as_time(t, min_samples=MIN_SAMPLES)
     yy = as_signal(y, tt.size, what="y")
     if yy.shape[1] != 1:
         raise ShapeMismatchError(
-            f"estimate_period takes one dimension, shape (T,) or (T, 1); got y of shape {yy.shape}"
+            f"{caller} takes one dimension, shape (T,) or (T, 1); got y of shape {yy.shape}{hint}"
         )
     return tt, yy[:, 0]
 
@@ -254,7 +271,7 @@ def estimate_period(
         raise InvalidParameterError(
             f"min_correlation must be a number in (0, 1), got {min_correlation!r}"
         )
-    t_in, y_in = _as_series(t, y)
+    t_in, y_in = as_series(t, y, caller="estimate_period")
     scale = float(np.ptp(y_in))
     if scale <= 1e-12 * max(1.0, float(np.max(np.abs(y_in)))):
         raise ConstantSignalError("y is constant; a period needs an oscillating signal")
