@@ -77,7 +77,8 @@ def _wobble(
 def _noisy(
     clean: NDArray[np.float64], noise_m: float, rng: np.random.Generator
 ) -> NDArray[np.float64]:
-    return clean + noise_m * rng.standard_normal(clean.size)
+    """``clean`` (any shape) plus Gaussian measurement noise of standard deviation ``noise_m``."""
+    return clean + noise_m * rng.standard_normal(clean.shape)
 
 
 def rhythmic_signal(

@@ -19,6 +19,7 @@ import numpy as np
 from ..demonstration import Demonstration
 from ..exceptions import InvalidParameterError
 from .profiles import minimum_jerk, time_base
+from .signals import _noisy
 from .whiteboard import _check_sampling
 
 __all__ = ["BOX_SIZE", "stacking_demo"]
@@ -99,5 +100,4 @@ def stacking_demo(
     z = z_start + (mv.peak - z_start) * up + (z_goal - mv.peak) * down + sway[2] * air
     xyz = np.column_stack([x, y, z])
     rng = np.random.default_rng(2000 + int(index) if seed is None else seed)
-    xyz = xyz + noise_m * rng.standard_normal(xyz.shape)
-    return Demonstration(t, xyz, names=("x", "y", "z"))
+    return Demonstration(t, _noisy(xyz, noise_m, rng), names=("x", "y", "z"))

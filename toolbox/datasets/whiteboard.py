@@ -20,7 +20,7 @@ import numpy as np
 
 from ..demonstration import Demonstration
 from ..exceptions import InvalidParameterError
-from .signals import coupled_reach_signal, rhythmic_signal
+from .signals import _noisy, coupled_reach_signal, rhythmic_signal
 
 __all__ = ["BOARD_X", "BOARD_Y", "whiteboard_demo"]
 
@@ -128,8 +128,7 @@ def whiteboard_demo(
     discrete, rhythmic = move.clean[:n], stroke.clean[:n]
     xy = np.column_stack([discrete, rhythmic] if mode == 1 else [rhythmic, discrete])
     rng = np.random.default_rng(geometry_seed if seed is None else seed)
-    xy = xy + noise_m * rng.standard_normal(xy.shape)
-    return Demonstration(stroke.t[:n], xy, names=("x", "y"))
+    return Demonstration(stroke.t[:n], _noisy(xy, noise_m, rng), names=("x", "y"))
 
 
 def _check_sampling(rate_hz: float, noise_m: float) -> None:
