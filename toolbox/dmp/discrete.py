@@ -6,7 +6,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..demonstration import Demonstration
-from ._checks import check_factor, check_positive, require_fitted
+from ._checks import check_factor
 from .basis import BandedBasis, discrete_basis
 from .canonical import discrete_phase
 from .primitive import Primitive, Problem
@@ -111,29 +111,19 @@ class DiscreteDMP(Primitive):
         self.scaling_ = "goal" if moves and self.goal_ != self.start_ else "range"
         self.scale_ = self.goal_ - self.start_ if self.scaling_ == "goal" else self.range_
         self.v0_ = self.duration_ * float(yd[0])
-        problem = self._problem(self.goal_, self.start_, 1.0, self.duration_)
+        problem = self._problem(None, None, 1.0, None)
         self.weights_ = self._fit_weights(tt, yy, yd, ydd, problem)
         return self
 
-    def _problem(self, goal: float, start: float, amplitude: float, tau: float) -> Problem:
-        scale = amplitude * ((goal - start) if self.scaling_ == "goal" else self.range_)
-        factor = scale / self.scale_  # nonzero: a moving goal or a positive range
-        return Problem(tau, goal, (start - goal, factor * self.v0_), scale)
-
-    def problem(
-        self,
-        goal: float | None = None,
-        start: float | None = None,
-        amplitude: float | None = None,
-        duration: float | None = None,
+    def _problem(
+        self, goal: float | None, start: float | None, amplitude: float, duration: float | None
     ) -> Problem:
-        """The rollout's numbers for the given overrides (see :meth:`rollout`)."""
-        require_fitted(self)
-        g = self.goal_ if goal is None else check_factor(goal, "goal")
-        y0 = self.start_ if start is None else check_factor(start, "start")
-        a = 1.0 if amplitude is None else check_factor(amplitude, "amplitude")
-        tau = self.duration_ if duration is None else check_positive(duration, "duration")
-        return self._problem(g, y0, a, tau)
+        g = self.goal_ if goal is None else goal
+        y0 = self.start_ if start is None else start
+        tau = self.duration_ if duration is None else duration
+        scale = amplitude * ((g - y0) if self.scaling_ == "goal" else self.range_)
+        factor = scale / self.scale_  # nonzero: a moving goal or a positive range
+        return Problem(tau, g, (y0 - g, factor * self.v0_), scale)
 
     def rollout(
         self,

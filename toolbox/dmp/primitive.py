@@ -10,7 +10,15 @@ from numpy.typing import ArrayLike, NDArray
 from ..demonstration import Demonstration
 from ..demonstration.validation import as_time
 from . import integration
-from ._checks import check_alpha_z, check_fit_data, check_nfs, check_positive, check_substeps
+from ._checks import (
+    check_alpha_z,
+    check_factor,
+    check_fit_data,
+    check_nfs,
+    check_positive,
+    check_substeps,
+    require_fitted,
+)
 from .basis import BandedBasis, normalized_forcing
 from .regression import RIDGE, check_regression, fit_weights
 
@@ -71,14 +79,10 @@ class Primitive:
         """The forcing term's phase factor (s for discrete, 1 for rhythmic), shape (T,)."""
         raise NotImplementedError
 
-    def problem(
-        self,
-        goal: float | None = None,
-        start: float | None = None,
-        amplitude: float | None = None,
-        duration: float | None = None,
+    def _problem(
+        self, goal: float | None, start: float | None, amplitude: float, duration: float | None
     ) -> Problem:
-        """The rollout's numbers for the given overrides (see ``rollout``)."""
+        """:meth:`problem` for checked overrides (None: as fitted; ``amplitude`` a factor)."""
         raise NotImplementedError
 
     def cached_basis(self, t_rel: NDArray[np.float64], tau: float, alpha_z: float) -> BandedBasis:
@@ -90,6 +94,27 @@ class Primitive:
         basis = self.basis(t_rel, tau, alpha_z)
         self._basis_cache = (key, t_rel, basis)
         return basis
+
+    def problem(
+        self,
+        goal: float | None = None,
+        start: float | None = None,
+        amplitude: float | None = None,
+        duration: float | None = None,
+    ) -> Problem:
+        """The rollout's numbers for the given overrides (see the model's ``rollout``).
+
+        Raises:
+            NotFittedError: before ``fit``. InvalidParameterError: non-finite overrides or a
+                non-positive duration.
+        """
+        require_fitted(self)
+        return self._problem(
+            None if goal is None else check_factor(goal, "goal"),
+            None if start is None else check_factor(start, "start"),
+            1.0 if amplitude is None else check_factor(amplitude, "amplitude"),
+            None if duration is None else check_positive(duration, "duration"),
+        )
 
     # --- fitting ------------------------------------------------------------------------------
     def _prepare(self, t: ArrayLike, y: ArrayLike, name: str | None) -> tuple[Any, ...]:
@@ -134,7 +159,6 @@ class Primitive:
         Raises:
             NotFittedError: before ``fit``.
         """
-        from ._checks import require_fitted
         from .state import FLOAT_FIELDS, STR_FIELDS
 
         require_fitted(self)
@@ -216,7 +240,3 @@ class Primitive:
         else:
             states = integration.rollout_loop(t_fine=fine, **args)  # type: ignore[arg-type]
         return Demonstration(t_out, states.y, (self.name_,), Yd=states.yd, Ydd=states.ydd)
-
-    @staticmethod
-    def _stretch(duration: float | None, fitted: float) -> float:
-        return 1.0 if duration is None else check_positive(duration, "duration") / fitted

@@ -7,7 +7,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..demonstration import Demonstration
 from ..exceptions import ConstantSignalError
-from ._checks import check_factor, check_positive, require_fitted
+from ._checks import check_factor, check_positive
 from .basis import BandedBasis, rhythmic_basis
 from .canonical import rhythmic_phase, tau_of_period
 from .primitive import Primitive, Problem
@@ -125,24 +125,16 @@ class RhythmicDMP(Primitive):
         self.duration_ = float(tt[-1] - tt[0])
         self.tau_ = tau_of_period(self.period_)
         self.v0_ = self.tau_ * float(yd[0])
-        problem = self.problem()
+        problem = self._problem(None, None, 1.0, None)
         self.weights_ = self._fit_weights(tt, yy, yd, ydd, problem)
         return self
 
-    def problem(
-        self,
-        goal: float | None = None,
-        start: float | None = None,
-        amplitude: float | None = None,
-        duration: float | None = None,
+    def _problem(
+        self, goal: float | None, start: float | None, amplitude: float, duration: float | None
     ) -> Problem:
-        """The rollout's numbers for the given overrides (see :meth:`rollout`)."""
-        if not hasattr(self, "tau_"):
-            require_fitted(self)
-        g = self.anchor_ if goal is None else check_factor(goal, "goal")
-        a = 1.0 if amplitude is None else check_factor(amplitude, "amplitude")
-        y0 = g + a * (self.start_ - self.anchor_) if start is None else check_factor(start, "start")
-        stretch = self._stretch(duration, self.duration_)
+        g, a = self.anchor_ if goal is None else goal, amplitude
+        y0 = g + a * (self.start_ - self.anchor_) if start is None else start
+        stretch = 1.0 if duration is None else duration / self.duration_
         return Problem(self.tau_ * stretch, g, (y0 - g, a * self.v0_), a * self.amplitude_)
 
     def rollout(
@@ -168,5 +160,4 @@ class RhythmicDMP(Primitive):
             A one-dimensional :class:`~toolbox.demonstration.Demonstration` with the integrator's
             exact velocity and acceleration.
         """
-        require_fitted(self)
         return self._simulate(t, self.problem(goal, start, amplitude, duration), self.tau_)
