@@ -103,9 +103,10 @@ def test_tutorial_pages_cite_existing_cells() -> None:
 
 def test_index_shows_the_readme_commands() -> None:
     readme = (ROOT / "README.md").read_text()
-    blocks = re.findall(r"```bash\n(.*?)```", readme, re.S)
+    section = readme.split("## Two commands", 1)[-1].split("\n## ", 1)[0]
+    blocks = re.findall(r"```bash\n(.*?)```", section, re.S)
     commands = [line.strip() for block in blocks for line in block.splitlines() if line.strip()]
-    assert commands, "README.md has no bash commands"
+    assert len(commands) == 2, f"README.md's 'Two commands' section has {commands}"
     index = (DOCS / "index.rst").read_text()
     missing = [c for c in commands if c not in index]
     assert not missing, f"README commands missing from docs/index.rst: {missing}"
