@@ -34,6 +34,7 @@ __all__ = [
     "EpsilonGradient",
     "check_k",
     "check_smooth",
+    "demo_states",
     "epsilon",
     "epsilon_gradient",
     "epsilon_of",
@@ -84,9 +85,18 @@ def epsilon_of(
     return float(sum(ki * np.abs(a - b).sum() for ki, a, b in zip(k, states, demo, strict=True)))
 
 
-def _demo(
+def demo_states(
     t: ArrayLike, y: ArrayLike
 ) -> tuple[NDArray[np.float64], tuple[NDArray[np.float64], ...]]:
+    """A checked demonstration dimension and what epsilon compares a rollout with.
+
+    Returns:
+        ``t`` (T,) and ``(y, yd, ydd)``, each (T,): the positions and their derivatives as
+        :class:`~toolbox.demonstration.Demonstration` computes them.
+
+    Raises:
+        DemonstrationError: (subclasses) as :meth:`toolbox.dmp.DiscreteDMP.fit`.
+    """
     tt, yy = check_fit_data(t, y)
     d = Demonstration(tt, yy)
     return tt, (yy, d.Yd[:, 0], d.Ydd[:, 0])
@@ -110,7 +120,7 @@ def epsilon(dmp: Any, t: ArrayLike, y: ArrayLike, k: Any = (1.0, 1.0, 1.0)) -> f
     """
     require_fitted(dmp)
     kk = check_k(k)
-    tt, demo = _demo(t, y)
+    tt, demo = demo_states(t, y)
     out = dmp.rollout(t=tt)
     return epsilon_of((out.Y[:, 0], out.Yd[:, 0], out.Ydd[:, 0]), demo, kk)
 
@@ -138,7 +148,7 @@ def epsilon_gradient(
         :class:`EpsilonGradient`.
     """
     require_fitted(dmp)
-    tt, demo = _demo(t, y)
+    tt, demo = demo_states(t, y)
     a, w = ca.MX.sym("alpha_z"), ca.MX.sym("weights", dmp.nfs)
     m = dmp.substeps_for(tt)
     states = symbolic.simulate_expr(

@@ -8,12 +8,11 @@ import casadi as ca
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..demonstration import Demonstration
 from ..exceptions import InvalidParameterError
 from . import integration, symbolic
-from ._checks import check_alpha_z, check_fit_data, check_nfs
+from ._checks import check_alpha_z, check_nfs
 from .basis import BandedBasis, discrete_layout
-from .cost import check_k, check_smooth, epsilon_of
+from .cost import check_k, check_smooth, demo_states, epsilon_of
 from .discrete import DiscreteDMP
 from .primitive import Primitive
 from .regression import check_regression, fit_weights
@@ -62,9 +61,8 @@ class FitObjective:
         self.pattern = pattern
         self.k = check_k(k)
         self.regression = check_regression(regression)
-        self.t, self.y = check_fit_data(t, y)
-        demo = Demonstration(self.t, self.y)
-        self._demo = (self.y, demo.Yd[:, 0], demo.Ydd[:, 0])
+        self.t, self._demo = demo_states(t, y)
+        self.y = self._demo[0]
         template: Primitive = (
             DiscreteDMP(nfs=2, regression=regression)
             if pattern == "discrete"
