@@ -261,7 +261,7 @@ def run_wrong_patterns(
                     ],
                     title=f"Mode {mode}: right {100 * ok.coverage:.1f}% vs wrong "
                     f"{100 * bad.coverage:.1f}% of the words area wiped in MuJoCo"
-                    + ("" if bad.run.simulated else " (wrong: out of reach, not run)"),
+                    + ("" if bad.run.simulated else "\n(wrong patterns: out of reach, not run)"),
                     mask=bad.run.mask,
                 ),
                 f"Mode {mode} (Fig. 12): the task-space paths; shading: what the wrong-pattern "
