@@ -91,6 +91,7 @@ def test_preprocess_off_keeps_the_samples() -> None:
     ("kwargs", "error", "match"),
     [
         ({"budget": 1}, InvalidParameterError, "budget"),
+        ({"budget": 4}, InvalidParameterError, "budget must be an integer >= 5"),
         ({"budget": 2.5}, InvalidParameterError, "budget"),
         ({"seed": -1}, InvalidParameterError, "seed"),
         ({"k": (1.0, 1.0)}, InvalidParameterError, "three"),

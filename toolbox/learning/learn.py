@@ -38,6 +38,8 @@ ProgressCallback = Callable[[int, int], None]
 
 PATTERNS = ("discrete", "rhythmic")
 OBJECTIVES = ("paper", "parsimonious")
+#: the smallest budget: the space-filling initial design of :func:`toolbox.tuning.optimize`
+MIN_BUDGET = 5
 
 
 def _check_args(
@@ -45,8 +47,11 @@ def _check_args(
 ) -> tuple[tuple[float, float, float], dict[str, str]]:
     if not isinstance(demo, Demonstration):
         raise InvalidParameterError(f"learn() takes a Demonstration, got {type(demo).__name__}")
-    if isinstance(budget, bool) or not isinstance(budget, int | np.integer) or budget < 2:
-        raise InvalidParameterError(f"budget must be an integer >= 2, got {budget!r}")
+    if isinstance(budget, bool) or not isinstance(budget, int | np.integer) or budget < MIN_BUDGET:
+        raise InvalidParameterError(
+            f"budget must be an integer >= {MIN_BUDGET} (the search's initial design alone takes "
+            f"{MIN_BUDGET} evaluations), got {budget!r}"
+        )
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise InvalidParameterError(f"seed must be a non-negative integer, got {seed!r}")
     try:
@@ -91,7 +96,7 @@ def learn(
 
     Args:
         demo: the recording, shape (T, D).
-        budget: objective evaluations of the Bayesian search per dimension.
+        budget: objective evaluations of the Bayesian search per dimension (at least 5).
         seed: seed of the search (the same for every dimension); same seed, same skill.
         k: weights (k1, k2, k3) of position, velocity and acceleration errors in epsilon (Eq. 9).
         patterns: force the pattern of some dimensions (name -> ``"discrete"`` | ``"rhythmic"``)
