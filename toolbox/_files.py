@@ -14,11 +14,15 @@ from .exceptions import FileFormatError
 __all__ = ["atomic_write"]
 
 
-def _umask() -> int:
-    """The process's file mode creation mask (read without changing it for long)."""
+def _read_umask() -> int:
+    """The process's file mode creation mask (``os.umask`` can only be read by setting it)."""
     mask = os.umask(0)
     os.umask(mask)
     return mask
+
+
+#: read once at import (single-threaded), so no write ever runs while the mask is briefly 0
+_UMASK = _read_umask()
 
 
 @contextlib.contextmanager
@@ -52,7 +56,7 @@ def atomic_write(path: str | os.PathLike[str], mode: str = "w") -> Iterator[IO[A
             yield fh
             fh.flush()
             os.fsync(fh.fileno())
-        os.chmod(tmp, 0o666 & ~_umask())
+        os.chmod(tmp, 0o666 & ~_UMASK)
         os.replace(tmp, dest)
     except BaseException:
         with contextlib.suppress(OSError):
