@@ -12,8 +12,7 @@ from toolbox.datasets import whiteboard_demo
 from toolbox.dmp import DiscreteDMP, RhythmicDMP
 from toolbox.exceptions import InvalidParameterError, SkillFileError
 from toolbox.learning import Preprocessing, preprocess
-from toolbox.skill import Verification
-from toolbox.skill.model import dimension_from_dmp
+from toolbox.skill import DimensionSkill, Verification
 
 #: Recognition compares weights, and the forcing target of a slow discrete motion is tau^2 times the
 #: acceleration: camera noise dominates it unless the cutoff is low. 1 Hz, spline to 100 Hz (speed).
@@ -41,7 +40,7 @@ def fixed_skill(demo: tb.Demonstration, patterns: dict[str, str]) -> tb.Skill:
         cls = DiscreteDMP if patterns[name] == "discrete" else RhythmicDMP
         dmp = cls(alpha_z=10.0, nfs=40).fit(data.t, y)
         ver = Verification((1.0,), (1.0,), 0.01, True, (patterns[name],), True, patterns[name])
-        dims.append(dimension_from_dmp(name, dmp, cost=0.0, verification=ver))
+        dims.append(DimensionSkill(name, dmp, cost=0.0, verification=ver))
     return tb.Skill(tuple(dims), data.t, preprocessing=FAST.to_dict())
 
 

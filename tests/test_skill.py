@@ -2,15 +2,16 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from toolbox.dmp import DiscreteDMP, RhythmicDMP
+from toolbox.dmp.state import dmp_from_state
 from toolbox.exceptions import InvalidParameterError, NamesMismatchError
-from toolbox.skill import Skill, Verification, load_skill
-from toolbox.skill.model import build_dmp, dimension_from_dmp
+from toolbox.skill import DimensionSkill, Skill, Verification, load_skill
 
 T = np.linspace(0.0, 4.0, 401)
 X = 0.1 + 0.3 * (10 * (T / 4) ** 3 - 15 * (T / 4) ** 4 + 6 * (T / 4) ** 5)  # min-jerk 0.1 -> 0.4
@@ -34,7 +35,7 @@ def fitted() -> dict[str, object]:
 @pytest.fixture(scope="module")
 def skill(fitted: dict[str, object]) -> Skill:
     dims = tuple(
-        dimension_from_dmp(n, d, cost=0.0, verification=_ver(d.pattern)) for n, d in fitted.items()
+        DimensionSkill(n, d, cost=0.0, verification=_ver(d.pattern)) for n, d in fitted.items()
     )  # type: ignore[attr-defined]
     return Skill(dims, T)
 
@@ -42,7 +43,7 @@ def skill(fitted: dict[str, object]) -> Skill:
 def test_rebuilt_dmp_rolls_out_exactly(fitted: dict[str, object], skill: Skill) -> None:
     for d in skill.dimensions:
         a = fitted[d.name].rollout(goal=None)  # type: ignore[attr-defined]
-        b = build_dmp(d, T).rollout()
+        b = dmp_from_state(json.loads(json.dumps(d.dmp.state()))).rollout()
         np.testing.assert_array_equal(a.Y, b.Y)
         np.testing.assert_array_equal(a.Yd, b.Yd)
     assert skill["w"].scaling == "range" and skill["x"].scaling == "goal"
@@ -120,3 +121,28 @@ def test_generalize_far_out_of_scale_never_crashes(skill: Skill, kwargs: dict) -
     except ToolboxError:
         return
     assert np.all(np.isfinite(out.Y))
+
+
+def test_skill_from_dmps_the_user_fitted(fitted: dict[str, object], tmp_path: Path) -> None:
+    """The scikit-learn route: fit DMPs, assemble a skill with real evidence, save, load."""
+    import toolbox as tb
+
+    demo = tb.Demonstration(T, np.column_stack([X, Y]), ("x", "y"))
+    dmps = {"x": fitted["x"], "y": fitted["y"]}
+    skill = tb.skill_from_dmps(demo, dmps)  # type: ignore[arg-type]
+    assert [d.pattern for d in skill.dimensions] == ["discrete", "rhythmic"]
+    assert skill.verified  # a min-jerk reach and a sine keep their patterns when generalised
+    assert skill["x"].cost == pytest.approx(tb.epsilon(fitted["x"], T, X))
+    skill.save(tmp_path / "s.json")
+    np.testing.assert_array_equal(
+        load_skill(tmp_path / "s.json").reproduce().Y, skill.reproduce().Y
+    )
+    fitted["x"].fit(T, 2 * X)  # type: ignore[attr-defined]  # refitting does not change the skill
+    np.testing.assert_array_equal(
+        load_skill(tmp_path / "s.json").reproduce().Y, skill.reproduce().Y
+    )
+    fitted["x"].fit(T, X, name="x")  # type: ignore[attr-defined]
+    with pytest.raises(NamesMismatchError, match="columns"):
+        tb.skill_from_dmps(demo, {"x": fitted["x"]})  # type: ignore[dict-item]
+    with pytest.raises(InvalidParameterError, match="time base"):
+        tb.skill_from_dmps(demo, {"x": DiscreteDMP().fit(T[:100], X[:100]), "y": fitted["y"]})  # type: ignore[dict-item]

@@ -11,8 +11,7 @@ import toolbox as tb
 from toolbox.dmp import DiscreteDMP, RhythmicDMP
 from toolbox.exceptions import FileFormatError
 from toolbox.plotting import default_generalization, plot_skill, save_figure
-from toolbox.skill import Verification
-from toolbox.skill.model import dimension_from_dmp
+from toolbox.skill import DimensionSkill, Verification
 
 T = np.linspace(0.0, 4.0, 201)
 
@@ -27,7 +26,7 @@ def skill_and_demo() -> tuple[tb.Skill, tb.Demonstration]:
         ("y", RhythmicDMP(10.0, 20).fit(T, y)),
     ):
         ver = Verification((1.0,), (1.0,), 0.01, True, (dmp.pattern,), True, dmp.pattern)
-        dims.append(dimension_from_dmp(name, dmp, cost=1.25, verification=ver))
+        dims.append(DimensionSkill(name, dmp, cost=1.25, verification=ver))
     return tb.Skill(tuple(dims), T), tb.Demonstration(T, np.column_stack([x, y]), ("x", "y"))
 
 

@@ -10,9 +10,11 @@ from typing import Any
 import numpy as np
 import pytest
 
+from toolbox.dmp import DiscreteDMP, RhythmicDMP
+from toolbox.dmp.state import MAX_NFS
 from toolbox.exceptions import SkillFileError
 from toolbox.skill import DimensionSkill, Skill, Verification, load_skill
-from toolbox.skill.serialization import MAX_NFS, skill_to_dict
+from toolbox.skill.serialization import skill_to_dict
 
 
 def _verification(pattern: str) -> Verification:
@@ -31,40 +33,31 @@ def _verification(pattern: str) -> Verification:
 
 def make_skill(n_samples: int = 201, seed: int = 0) -> Skill:
     rng = np.random.default_rng(seed)
+    t = np.linspace(0.0, 2.0, n_samples)
+    dx = DiscreteDMP.from_state(
+        {"alpha_z": 3.1700000000000017, "nfs": 7, "weights": rng.normal(size=7) * 1e3, "t": t,
+         "start": 0.1, "goal": 0.4, "duration": 2.0, "v0": 0.0123, "scaling": "goal",
+         "range": 0.35}
+    )  # fmt: skip
     x = DimensionSkill(
         name="x",
-        pattern="discrete",
-        alpha_z=3.1700000000000017,
-        nfs=7,
-        weights=rng.normal(size=7) * 1e3,
+        dmp=dx,
         cost=12.345678901234567,
-        start=0.1,
-        goal=0.4,
-        duration=2.0,
         verification=_verification("discrete"),
         history=np.column_stack([rng.uniform(0.01, 50, 5), rng.integers(2, 200, 5), rng.random(5)]),
         polished=True,
-        v0=0.0123,
-        scaling="goal",
-        range=0.35,
     )
+    dy = RhythmicDMP.from_state(
+        {"alpha_z": 23.98, "nfs": 5, "weights": rng.normal(size=5), "t": t, "start": 0.0,
+         "anchor": 0.02, "duration": 2.0, "period": 0.5012345, "amplitude": 0.1, "v0": 0.0}
+    )  # fmt: skip
     y = DimensionSkill(
         name="y",
-        pattern="rhythmic",
-        alpha_z=23.98,
-        nfs=5,
-        weights=rng.normal(size=5),
+        dmp=dy,
         cost=1.5,
-        start=0.0,
-        goal=0.02,
-        duration=2.0,
-        period=0.5012345,
-        anchor=0.02,
-        amplitude=0.1,
         verification=_verification("rhythmic"),
         history=np.array([[1.0, 5, np.inf], [2.0, 6, 0.5]]),
     )
-    t = np.linspace(0.0, 2.0, n_samples)
     return Skill(
         dimensions=(x, y),
         t=t,
@@ -108,7 +101,13 @@ def test_round_trip_is_exact(tmp_path: Path) -> None:
 def test_round_trip_non_uniform_time(tmp_path: Path) -> None:
     skill = make_skill()
     t = np.sort(np.random.default_rng(1).uniform(0, 2, 50))
-    odd = Skill(skill.dimensions, t, skill.preprocessing, skill.settings)
+    dims = [
+        DimensionSkill(
+            d.name, type(d.dmp).from_state({**d.dmp.state(), "t": t}), d.cost, d.verification
+        )
+        for d in skill.dimensions
+    ]
+    odd = Skill(tuple(dims), t, skill.preprocessing, skill.settings)
     odd.save(tmp_path / "s.json")
     data = json.loads((tmp_path / "s.json").read_text())
     assert "values" in data["time"]
@@ -118,7 +117,7 @@ def test_round_trip_non_uniform_time(tmp_path: Path) -> None:
 def test_file_is_plain_json_with_versions(tmp_path: Path) -> None:
     make_skill().save(tmp_path / "s.json")
     data = json.loads((tmp_path / "s.json").read_text())
-    assert data["schema_version"] == 1
+    assert data["schema_version"] == 2
     assert data["format"] == "dmp-toolbox skill"
     assert data["toolbox_version"]
     assert data["time"] == {"start": 0.0, "stop": 2.0, "n_samples": 201}
@@ -138,7 +137,7 @@ def _mutated(change: Any) -> dict[str, Any]:
 
 
 HOSTILE = {
-    "wrong version": lambda d: d.update(schema_version=2),
+    "wrong version": lambda d: d.update(schema_version=3),
     "version as bool": lambda d: d.update(schema_version=True),
     "wrong format": lambda d: d.update(format="something else"),
     "extra top key": lambda d: d.update(__class__="os.system"),
@@ -146,30 +145,52 @@ HOSTILE = {
     "no dimensions": lambda d: d.update(dimensions=[]),
     "dimensions not list": lambda d: d.update(dimensions={"x": 1}),
     "extra dimension key": lambda d: d["dimensions"][0].update(code="__import__('os')"),
-    "missing weights": lambda d: d["dimensions"][0].pop("weights"),
-    "weights wrong length": lambda d: d["dimensions"][0]["weights"].append(1.0),
-    "weights as string": lambda d: d["dimensions"][0].update(weights="1,2,3"),
-    "weight as string": lambda d: d["dimensions"][0]["weights"].__setitem__(0, "1.0"),
-    "weight as bool": lambda d: d["dimensions"][0]["weights"].__setitem__(0, True),
-    "weight nested": lambda d: d["dimensions"][0]["weights"].__setitem__(0, [1.0]),
-    "huge nfs": lambda d: d["dimensions"][0].update(nfs=10**12),
+    "missing weights": lambda d: d["dimensions"][0]["dmp"].pop("weights"),
+    "weights wrong length": lambda d: d["dimensions"][0]["dmp"]["weights"].append(1.0),
+    "weights as string": lambda d: d["dimensions"][0]["dmp"].update(weights="1,2,3"),
+    "weight as string": lambda d: d["dimensions"][0]["dmp"]["weights"].__setitem__(0, "1.0"),
+    "weight as bool": lambda d: d["dimensions"][0]["dmp"]["weights"].__setitem__(0, True),
+    "weight nested": lambda d: d["dimensions"][0]["dmp"]["weights"].__setitem__(0, [1.0]),
+    "huge nfs": lambda d: d["dimensions"][0]["dmp"].update(nfs=10**12),
     "huge weights": lambda d: d["dimensions"][0].update(
         nfs=MAX_NFS + 1, weights=[0.0] * (MAX_NFS + 1)
     ),
-    "nfs float": lambda d: d["dimensions"][0].update(nfs=7.0),
-    "nfs one": lambda d: d["dimensions"][0].update(nfs=1, weights=[1.0]),
-    "negative alpha": lambda d: d["dimensions"][0].update(alpha_z=-1.0),
-    "alpha string": lambda d: d["dimensions"][0].update(alpha_z="3"),
-    "alpha huge": lambda d: d["dimensions"][0].update(alpha_z=1e300),
-    "duration tiny": lambda d: d["dimensions"][0].update(duration=1e-300),
-    "period huge": lambda d: d["dimensions"][1].update(period=1e300),
-    "overflowing int": lambda d: d["dimensions"][0].update(alpha_z=10**400),
-    "unknown pattern": lambda d: d["dimensions"][0].update(pattern="chaotic"),
-    "rhythmic without period": lambda d: d["dimensions"][1].update(period=None),
-    "discrete with period": lambda d: d["dimensions"][0].update(period=1.0),
-    "discrete bad scaling": lambda d: d["dimensions"][0].update(scaling="exec"),
-    "discrete negative range": lambda d: d["dimensions"][0].update(range=-1.0),
-    "rhythmic with scaling": lambda d: d["dimensions"][1].update(scaling="goal"),
+    "nfs float": lambda d: d["dimensions"][0]["dmp"].update(nfs=7.0),
+    "nfs one": lambda d: d["dimensions"][0]["dmp"].update(nfs=1, weights=[1.0]),
+    "negative alpha": lambda d: d["dimensions"][0]["dmp"].update(alpha_z=-1.0),
+    "alpha string": lambda d: d["dimensions"][0]["dmp"].update(alpha_z="3"),
+    "alpha huge": lambda d: d["dimensions"][0]["dmp"].update(alpha_z=1e300),
+    "duration tiny": lambda d: d["dimensions"][0]["dmp"].update(duration=1e-300),
+    "period huge": lambda d: d["dimensions"][1]["dmp"].update(period=1e300),
+    "overflowing int": lambda d: d["dimensions"][0]["dmp"].update(alpha_z=10**400),
+    "unknown pattern": lambda d: d["dimensions"][0]["dmp"].update(pattern="chaotic"),
+    "rhythmic without period": lambda d: d["dimensions"][1]["dmp"].update(period=None),
+    "discrete with period": lambda d: d["dimensions"][0]["dmp"].update(period=1.0),
+    "dmp with t": lambda d: d["dimensions"][0]["dmp"].update(t=[0.0, 1.0]),
+    "dmp not object": lambda d: d["dimensions"][0].update(dmp=[1, 2]),
+    "weights 1e299": lambda d: d["dimensions"][0]["dmp"]["weights"].__setitem__(0, 1e299),
+    "weights 1e12": lambda d: d["dimensions"][0]["dmp"]["weights"].__setitem__(0, 1e12),
+    "amplitude zero": lambda d: d["dimensions"][1]["dmp"].update(amplitude=0.0),
+    "amplitude negative": lambda d: d["dimensions"][1]["dmp"].update(amplitude=-0.1),
+    "start huge": lambda d: d["dimensions"][0]["dmp"].update(start=1e200),
+    "scale zero": lambda d: d["dimensions"][0]["dmp"].update(goal=0.1),
+    "substeps huge": lambda d: d["dimensions"][0]["dmp"].update(substeps=10**9),
+    "time base 1e5 s": lambda d: d.update(time={"start": 0.0, "stop": 1e5, "n_samples": 2001}),
+    "time values 1e5 s": lambda d: d.update(time={"values": [0.0, 1.0, 1e5]}),
+    "preprocessing rate huge": lambda d: d["preprocessing"].update(rate_hz=1e12),
+    "preprocessing order huge": lambda d: d["preprocessing"].update(order=10**6),
+    "verified without evidence": lambda d: d["dimensions"][0]["verification"].update(
+        similarities=[0.5, 0.6]
+    ),
+    "pattern kept without evidence": lambda d: d["dimensions"][1]["verification"].update(
+        generalized_patterns=["discrete", "discrete"]
+    ),
+    "similarity not a cosine": lambda d: d["dimensions"][0]["verification"].update(
+        learned_similarities=[3.0, 1.0]
+    ),
+    "discrete bad scaling": lambda d: d["dimensions"][0]["dmp"].update(scaling="exec"),
+    "discrete negative range": lambda d: d["dimensions"][0]["dmp"].update(range=-1.0),
+    "rhythmic with scaling": lambda d: d["dimensions"][1]["dmp"].update(scaling="goal"),
     "huge samples": lambda d: d.update(time={"start": 0.0, "stop": 1.0, "n_samples": 10**12}),
     "time backwards": lambda d: d.update(time={"start": 1.0, "stop": 0.0, "n_samples": 10}),
     "time extra": lambda d: d["time"].update(step=0.1),
@@ -277,3 +298,51 @@ def test_save_is_atomic(tmp_path: Path) -> None:
     with pytest.raises(FileFormatError):
         make_skill().save(tmp_path / "no" / "such" / "folder.json")
     assert list(tmp_path.iterdir()) == []
+
+
+DATA = Path(__file__).parent / "data"
+
+
+def test_schema_1_file_still_loads_and_rolls_out_the_same() -> None:
+    """A skill file written before the fitted state moved into the DMP (schema 1)."""
+    from toolbox import Demonstration
+
+    skill = load_skill(DATA / "skill_schema_v1.json")
+    ref = Demonstration.from_csv(DATA / "skill_schema_v1_reproduce.csv")  # made by the old code
+    assert skill.names == ("x", "y") and [d.pattern for d in skill.dimensions] == [
+        "discrete",
+        "rhythmic",
+    ]
+    np.testing.assert_array_equal(skill.reproduce().Y, ref.Y)
+    assert skill.verified
+
+
+V1_HOSTILE = {
+    "weights 1e299": lambda d: d["dimensions"][0]["weights"].__setitem__(0, 1e299),
+    "amplitude zero": lambda d: d["dimensions"][1].update(amplitude=0.0),
+    "rhythmic with scaling": lambda d: d["dimensions"][1].update(scaling="goal"),
+    "discrete with period": lambda d: d["dimensions"][0].update(period=1.0),
+    "extra key": lambda d: d["dimensions"][0].update(dmp={}),
+    "time base 1e5 s": lambda d: d.update(time={"start": 0.0, "stop": 1e5, "n_samples": 2001}),
+}
+
+
+@pytest.mark.parametrize("case", sorted(V1_HOSTILE))
+def test_schema_1_hostile_fields_rejected(tmp_path: Path, case: str) -> None:
+    data = json.loads((DATA / "skill_schema_v1.json").read_text())
+    V1_HOSTILE[case](data)
+    with pytest.raises(SkillFileError):
+        load_skill(_write(tmp_path, data))
+
+
+def test_a_long_time_base_fails_fast(tmp_path: Path) -> None:
+    """A small file declaring a 1e5 s time base is refused before anything is allocated."""
+    import time
+
+    data = _mutated(lambda d: d.update(time={"start": 0.0, "stop": 1e5, "n_samples": 2001}))
+    path = _write(tmp_path, data)
+    assert path.stat().st_size < 20_000
+    t0 = time.perf_counter()
+    with pytest.raises(SkillFileError, match="one hour"):
+        load_skill(path)
+    assert time.perf_counter() - t0 < 1.0

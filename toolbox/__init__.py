@@ -32,6 +32,7 @@ _EXPORTS: dict[str, str] = {
     "optimize": "toolbox.tuning",
     "OptimizationResult": "toolbox.tuning",
     "learn": "toolbox.learning",
+    "skill_from_dmps": "toolbox.learning",
     "Skill": "toolbox.skill",
     "DimensionSkill": "toolbox.skill",
     "load_skill": "toolbox.skill",
@@ -71,6 +72,7 @@ __all__ = [
     "load_skill",
     "optimize",
     "recognition",
+    "skill_from_dmps",
     "solve_ik",
 ]
 
@@ -80,7 +82,7 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
     from .demonstration import Demonstration
     from .dmp import DiscreteDMP, RhythmicDMP, epsilon
     from .exceptions import ToolboxError, ToolboxWarning
-    from .learning import learn
+    from .learning import learn, skill_from_dmps
     from .library import SkillLibrary
     from .robot import JointTrajectory, Robot, check_trajectory, solve_ik
     from .skill import DimensionSkill, Skill, load_skill

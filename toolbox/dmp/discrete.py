@@ -109,11 +109,22 @@ class DiscreteDMP(Primitive):
         self.range_ = float(np.ptp(yy))
         moves = abs(self.goal_ - self.start_) >= self.goal_tolerance * self.range_
         self.scaling_ = "goal" if moves and self.goal_ != self.start_ else "range"
-        self.scale_ = self.goal_ - self.start_ if self.scaling_ == "goal" else self.range_
+        self._derive()
         self.v0_ = self.duration_ * float(yd[0])
         problem = self._problem(None, None, 1.0, None)
         self.weights_ = self._fit_weights(tt, yy, yd, ydd, problem)
         return self
+
+    def _derive(self) -> None:
+        """The scale S from the scale rule: ``g - y0`` (``"goal"``) or the range (``"range"``)."""
+        self.scale_ = self.goal_ - self.start_ if self.scaling_ == "goal" else self.range_
+        if self.scale_ == 0.0:
+            from ..exceptions import InvalidParameterError
+
+            raise InvalidParameterError(
+                f"DMP state: the scale is 0 (scaling {self.scaling_!r} with start {self.start_:g}, "
+                f"goal {self.goal_:g}, range {self.range_:g}); a nonzero g - y0 or range is needed"
+            )
 
     def _problem(
         self, goal: float | None, start: float | None, amplitude: float, duration: float | None

@@ -153,23 +153,38 @@ class Primitive:
         )
 
     # --- state ---------------------------------------------------------------------------------
+    def _derive(self) -> None:
+        """Set the attributes computed from the stored fields (the scale S, tau); see ``fit``."""
+        raise NotImplementedError
+
     def state(self) -> dict[str, Any]:
-        """The fitted state as JSON-safe values (floats, strings, lists); see :meth:`from_state`.
+        """The fitted state as JSON-safe values: what a rollout needs, nothing derived.
+
+        The keys are ``pattern``, ``alpha_z``, ``nfs``, ``substeps`` (the parameters a rollout
+        needs), ``name``, ``weights`` (nfs,), ``t`` (T,) [s] and the pattern's fitted fields
+        (:data:`toolbox.dmp.state.FIELDS`).
 
         Raises:
             NotFittedError: before ``fit``.
         """
-        from .state import FLOAT_FIELDS, STR_FIELDS
+        from .state import FIELDS
 
         require_fitted(self)
         assert self.t_ is not None and self.weights_ is not None
-        out: dict[str, Any] = {k: float(getattr(self, f"{k}_")) for k in FLOAT_FIELDS[self.pattern]}
-        out.update({k: str(getattr(self, f"{k}_")) for k in STR_FIELDS[self.pattern]})
+        out: dict[str, Any] = {
+            "pattern": self.pattern,
+            "alpha_z": self.alpha_z,
+            "nfs": self.nfs,
+            "substeps": self.substeps,
+        }
+        for f in FIELDS[self.pattern]:
+            value = getattr(self, f"{f.name}_")
+            out[f.name] = str(value) if f.choices is not None else float(value)
         out.update(name=self.name_, weights=self.weights_.tolist(), t=self.t_.tolist())
         return out
 
     def set_state(self, state: dict[str, Any]) -> Self:
-        """Restore a fitted state made by :meth:`state` (the parameters come from ``__init__``).
+        """Restore a fitted state made by :meth:`state`.
 
         Example: ``DiscreteDMP(alpha_z, nfs).set_state(json.loads(text))``.
 
@@ -177,12 +192,16 @@ class Primitive:
             self, fitted.
 
         Raises:
-            InvalidParameterError: a missing or malformed field.
+            InvalidParameterError: a missing, unknown, malformed or out-of-range field
+                (:func:`toolbox.dmp.state.check_state`), or a state of other parameters.
         """
         from .state import check_state
 
-        for key, value in check_state(state, self.pattern, self.nfs).items():
+        for key, value in check_state(
+            state, self.pattern, self.nfs, self.alpha_z, self.substeps
+        ).items():
             setattr(self, key, value)
+        self._derive()
         assert self.t_ is not None
         self.substeps_ = self.substeps or integration.default_substeps(self.t_)
         self._basis_cache = None
@@ -194,8 +213,8 @@ class Primitive:
 
         Args:
             state: the fields of :meth:`state` (lists or arrays; ``weights`` of length nfs).
-            params: the constructor's arguments (``alpha_z``, ``nfs``, ...), which the state
-                does not hold.
+            params: the constructor's arguments; ``alpha_z``, ``nfs`` and ``substeps`` default to
+                the state's.
 
         Returns:
             The fitted model; its rollouts equal those of the model the state was taken from.
@@ -203,6 +222,8 @@ class Primitive:
         Raises:
             InvalidParameterError: a bad parameter, or a missing or malformed field.
         """
+        if isinstance(state, dict):
+            params = {k: state[k] for k in ("alpha_z", "nfs", "substeps") if k in state} | params
         return cls(**params).set_state(state)
 
     # --- rollout ------------------------------------------------------------------------------

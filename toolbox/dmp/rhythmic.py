@@ -123,11 +123,15 @@ class RhythmicDMP(Primitive):
             raise ConstantSignalError("the signal does not oscillate (amplitude 0)")
         self.start_ = float(yy[0])
         self.duration_ = float(tt[-1] - tt[0])
-        self.tau_ = tau_of_period(self.period_)
+        self._derive()
         self.v0_ = self.tau_ * float(yd[0])
         problem = self._problem(None, None, 1.0, None)
         self.weights_ = self._fit_weights(tt, yy, yd, ydd, problem)
         return self
+
+    def _derive(self) -> None:
+        """Set tau = P / 2 pi from the period P [s]."""
+        self.tau_ = tau_of_period(self.period_)
 
     def _problem(
         self, goal: float | None, start: float | None, amplitude: float, duration: float | None

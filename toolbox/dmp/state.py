@@ -1,61 +1,277 @@
-"""The fitted state of a DMP as plain JSON-safe values, and back (for skill files)."""
+"""The fitted state of a DMP: every stored field declared once, with its bounds.
+
+:meth:`~toolbox.dmp.DiscreteDMP.state` writes, and :meth:`~toolbox.dmp.DiscreteDMP.set_state`
+reads (through :func:`check_state`), exactly the fields of :data:`FIELDS`; a skill file stores
+the same dict per dimension (:mod:`toolbox.skill.serialization`). Adding a fitted attribute is
+one entry in :data:`FIELDS` (plus the line of ``fit`` that sets it): ``state``, ``set_state``,
+the skill file and its validation follow from the table.
+
+Every number is range-checked, so that a hostile or corrupted state cannot make a rollout
+allocate without bound (a time base of 1e5 s, say) or overflow (weights of 1e299).
+"""
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from ..exceptions import InvalidParameterError
 
-__all__ = ["FLOAT_FIELDS", "STR_FIELDS", "check_state"]
+__all__ = [
+    "FIELDS",
+    "MAX_ALPHA_Z",
+    "MAX_DURATION",
+    "MAX_NFS",
+    "MAX_POSITION",
+    "MAX_SAMPLES",
+    "MAX_WEIGHT",
+    "MIN_DURATION",
+    "Field",
+    "check_state",
+    "check_time",
+    "dmp_from_state",
+]
 
-#: Fitted attributes (without the trailing underscore) stored as floats, per pattern.
-FLOAT_FIELDS: dict[str, tuple[str, ...]] = {
-    "discrete": ("start", "goal", "duration", "range", "scale", "v0"),
-    "rhythmic": ("period", "anchor", "amplitude", "start", "duration", "tau", "v0"),
+#: Largest |position| (start, goal, anchor, range, amplitude, scaled start velocity) [m].
+MAX_POSITION = 1e6
+#: Durations and periods accepted [s]: from 1 ms to one hour (a rollout integrates in steps of
+#: at most 2 ms, so the time base bounds the memory a rollout takes).
+MIN_DURATION, MAX_DURATION = 1e-3, 3600.0
+#: Largest |weight| accepted (weights are relative to the scale: a sane fit stays far below).
+MAX_WEIGHT = 1e9
+#: Largest alpha_z accepted (the paper's search stops at 50) [-].
+MAX_ALPHA_Z = 1e4
+#: Largest number of basis functions accepted.
+MAX_NFS = 10_000
+#: Largest number of time stamps accepted.
+MAX_SAMPLES = 4 * 10**6
+
+
+@dataclass(frozen=True)
+class Field:
+    """One fitted attribute (``<name>_`` on the model), as stored.
+
+    Attributes:
+        name: the key in the state (the attribute without its trailing underscore).
+        lo: smallest accepted value (numbers).
+        hi: largest accepted value (numbers).
+        open_lo: whether ``lo`` itself is refused (amplitude > 0).
+        choices: the accepted strings (a string field), else ``None``.
+    """
+
+    name: str
+    lo: float = -MAX_POSITION
+    hi: float = MAX_POSITION
+    open_lo: bool = False
+    choices: tuple[str, ...] | None = None
+
+    def check(self, value: Any) -> float | str:
+        """The value, checked; raises InvalidParameterError naming the field and the range."""
+        if self.choices is not None:
+            if value not in self.choices:
+                raise InvalidParameterError(
+                    f"DMP state: {self.name!r} must be one of {list(self.choices)}, "
+                    f"got {value!r:.60}"
+                )
+            return str(value)
+        if isinstance(value, bool) or not isinstance(value, int | float | np.floating):
+            raise InvalidParameterError(
+                f"DMP state: {self.name!r} must be a finite number, got {value!r:.60}"
+            )
+        v = float(value)
+        low_ok = v > self.lo if self.open_lo else v >= self.lo
+        if not (math.isfinite(v) and low_ok and v <= self.hi):
+            bracket = "(" if self.open_lo else "["
+            raise InvalidParameterError(
+                f"DMP state: {self.name!r} must be a finite number in "
+                f"{bracket}{self.lo:g}, {self.hi:g}], got {value!r:.60}"
+            )
+        return v
+
+
+#: The fitted attributes of each pattern (besides ``weights``, ``t`` and ``name``). Derived ones
+#: (the discrete scale S, the rhythmic tau) are not stored: the model recomputes them.
+FIELDS: dict[str, tuple[Field, ...]] = {
+    "discrete": (
+        Field("start"),
+        Field("goal"),
+        Field("duration", lo=MIN_DURATION, hi=MAX_DURATION),
+        Field("range", lo=0.0),
+        Field("scaling", choices=("goal", "range")),
+        Field("v0"),
+    ),
+    "rhythmic": (
+        Field("period", lo=MIN_DURATION, hi=MAX_DURATION),
+        Field("anchor"),
+        Field("amplitude", lo=0.0, open_lo=True),
+        Field("start"),
+        Field("duration", lo=MIN_DURATION, hi=MAX_DURATION),
+        Field("v0"),
+    ),
 }
-#: Fitted attributes stored as strings, per pattern.
-STR_FIELDS: dict[str, tuple[str, ...]] = {"discrete": ("scaling",), "rhythmic": ()}
+#: Keys of a state besides the fitted fields: the parameters a rollout needs, and the data.
+COMMON = ("pattern", "alpha_z", "nfs", "substeps", "name", "weights", "t")
+#: Keys an older state may hold, recomputed from the others (accepted and ignored).
+DERIVED = ("scale", "tau")
 
 
-def _float(state: dict[str, Any], key: str) -> float:
-    value = state.get(key)
-    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
-        raise InvalidParameterError(f"DMP state: {key!r} must be a finite number, got {value!r}")
-    return float(value)
+def _numbers(value: Any, where: str) -> NDArray[np.float64]:
+    """A 1-D float array from a list (items plain numbers, no bools or strings) or an array."""
+    if isinstance(value, list | tuple):
+        if not all(isinstance(v, int | float) and not isinstance(v, bool) for v in value):
+            raise InvalidParameterError(f"{where} must be a list of numbers")
+    elif not isinstance(value, np.ndarray) or value.dtype.kind not in "iuf":
+        raise InvalidParameterError(f"{where} must be a list of numbers")
+    try:
+        return np.array(value, dtype=np.float64)  # a copy: the model owns it
+    except (TypeError, ValueError, OverflowError):
+        raise InvalidParameterError(f"{where} must be a list of numbers") from None
 
 
-def check_state(state: Any, pattern: str, nfs: int) -> dict[str, Any]:
-    """Validate a state dict made by ``state()``; return the fitted attributes to set.
+def check_time(value: Any, where: str = "t") -> NDArray[np.float64]:
+    """A checked time base: a new array of shape (T,) [s].
+
+    2 to :data:`MAX_SAMPLES` finite, strictly increasing stamps spanning at most
+    :data:`MAX_DURATION` seconds.
 
     Raises:
-        InvalidParameterError: not a dict, a missing or malformed field, or weights of the wrong
-            length.
+        InvalidParameterError: anything else (the message names ``where``).
+    """
+    if isinstance(value, list | tuple) and len(value) > MAX_SAMPLES:
+        raise InvalidParameterError(f"{where} has {len(value)} samples; at most {MAX_SAMPLES}")
+    t = _numbers(value, where)
+    if t.ndim != 1 or not 2 <= t.size <= MAX_SAMPLES or not np.all(np.isfinite(t)):
+        raise InvalidParameterError(
+            f"{where} must be 2 to {MAX_SAMPLES} finite time stamps, got shape {t.shape}"
+        )
+    if np.any(np.diff(t) <= 0):
+        raise InvalidParameterError(f"{where} must increase strictly (>= 2 samples)")
+    if t[-1] - t[0] > MAX_DURATION or abs(t[0]) > 1e9:
+        raise InvalidParameterError(
+            f"{where} spans {t[-1] - t[0]:g} s from {t[0]:g} s; at most {MAX_DURATION:g} s "
+            "(one hour) from a start within 1e9 s are accepted"
+        )
+    return t
+
+
+def _weights(value: Any, nfs: int) -> NDArray[np.float64]:
+    w = _numbers(value, "DMP state: 'weights'")
+    if w.ndim != 1 or w.size != nfs or not np.all(np.isfinite(w)):
+        raise InvalidParameterError(
+            f"DMP state: 'weights' must be {nfs} finite numbers (nfs), got shape {w.shape}"
+        )
+    if np.any(np.abs(w) > MAX_WEIGHT):
+        raise InvalidParameterError(
+            f"DMP state: 'weights' must lie within +-{MAX_WEIGHT:g}, got up to "
+            f"{np.max(np.abs(w)):g} (a degenerate fit)"
+        )
+    return w
+
+
+def check_state(
+    state: Any, pattern: str, nfs: int, alpha_z: float | None = None, substeps: int | None = None
+) -> dict[str, Any]:
+    """Validate a state dict made by ``state()``; return the fitted attributes to set.
+
+    Args:
+        state: the dict (lists or arrays).
+        pattern: the model's pattern; the state's ``pattern``, if present, must match.
+        nfs: the model's number of basis functions (the length of ``weights``).
+        alpha_z: the model's alpha_z; the state's, if present, must match.
+        substeps: the model's substeps (None: automatic); the state's, if present, must match.
+
+    Returns:
+        ``{"<field>_": value}`` for every fitted field, ``weights_``, ``t_`` and ``name_``.
+
+    Raises:
+        InvalidParameterError: not a dict, an unknown, missing or out-of-range field, weights of
+            the wrong length, or parameters that differ from the model's.
     """
     if not isinstance(state, dict):
         raise InvalidParameterError(f"DMP state must be a dict, got {type(state).__name__}")
-    out: dict[str, Any] = {f"{k}_": _float(state, k) for k in FLOAT_FIELDS[pattern]}
-    for key in STR_FIELDS[pattern]:
-        if not isinstance(state.get(key), str):
-            raise InvalidParameterError(f"DMP state: {key!r} must be a string")
-        out[f"{key}_"] = state[key]
-    if out.get("scaling_", "goal") not in ("goal", "range"):
-        raise InvalidParameterError("DMP state: 'scaling' must be 'goal' or 'range'")
-    for key, length in (("weights", nfs), ("t", None)):
-        try:
-            arr = np.array(state.get(key), dtype=float)  # a copy: the model owns it
-        except (TypeError, ValueError):
-            raise InvalidParameterError(f"DMP state: {key!r} must be a list of numbers") from None
-        if arr.ndim != 1 or not np.all(np.isfinite(arr)) or (length and arr.size != length):
-            want = f"{length} finite numbers" if length else "a 1-D list of finite numbers"
-            raise InvalidParameterError(f"DMP state: {key!r} must be {want}")
-        out[f"{key}_"] = arr
-    if out["t_"].size < 2 or np.any(np.diff(out["t_"]) <= 0):
-        raise InvalidParameterError("DMP state: 't' must increase strictly (>= 2 samples)")
+    fields = FIELDS[pattern]
+    known = {f.name for f in fields} | set(COMMON) | set(DERIVED)
+    extra = sorted(str(k) for k in set(state) - known)
+    if extra:
+        raise InvalidParameterError(
+            f"DMP state has unknown keys {extra}; accepted: {sorted(known - set(DERIVED))}"
+        )
+    missing = sorted(f.name for f in fields if f.name not in state)
+    if missing:
+        raise InvalidParameterError(f"DMP state lacks the keys {missing}")
+    if state.get("pattern", pattern) != pattern:
+        raise InvalidParameterError(
+            f"DMP state is {state['pattern']!r:.30}; this model is {pattern!r}"
+        )
+    out: dict[str, Any] = {f"{f.name}_": f.check(state[f.name]) for f in fields}
+    out["weights_"] = _weights(state.get("weights"), nfs)
+    if state.get("substeps", substeps) != substeps:
+        raise InvalidParameterError(
+            f"DMP state: 'substeps' is {state['substeps']!r:.30}; the model has {substeps}"
+        )
+    if "nfs" in state and state["nfs"] != nfs:
+        raise InvalidParameterError(
+            f"DMP state: 'nfs' is {state['nfs']!r:.30}; the model has {nfs}"
+        )
+    if alpha_z is not None and "alpha_z" in state and state["alpha_z"] != alpha_z:
+        raise InvalidParameterError(
+            f"DMP state: 'alpha_z' is {state['alpha_z']!r:.30}; the model has {alpha_z}"
+        )
+    if "t" not in state:
+        raise InvalidParameterError("DMP state lacks the key 't' (the time base)")
+    out["t_"] = check_time(state["t"], "DMP state: 't'")
     name = state.get("name", "y")
-    if not isinstance(name, str) or not name:
-        raise InvalidParameterError("DMP state: 'name' must be a non-empty string")
+    if not isinstance(name, str) or not 0 < len(name) <= 200:
+        raise InvalidParameterError("DMP state: 'name' must be a string of 1 to 200 characters")
     out["name_"] = name
     return out
+
+
+def dmp_from_state(state: Any, t: Any = None) -> Any:
+    """The fitted DMP of a state that names its ``pattern``, ``alpha_z`` and ``nfs``.
+
+    A :class:`~toolbox.dmp.DiscreteDMP` or :class:`~toolbox.dmp.RhythmicDMP`, as
+    :meth:`~toolbox.dmp.DiscreteDMP.state` wrote it.
+
+    Args:
+        state: the dict.
+        t: the time base, shape (T,) [s], if the state does not hold it (a skill file stores it
+            once for all dimensions).
+
+    Raises:
+        InvalidParameterError: an unknown pattern, bad parameters or a bad field.
+    """
+    from .discrete import DiscreteDMP
+    from .rhythmic import RhythmicDMP
+
+    if not isinstance(state, dict):
+        raise InvalidParameterError(f"DMP state must be a dict, got {type(state).__name__}")
+    classes = {"discrete": DiscreteDMP, "rhythmic": RhythmicDMP}
+    cls = classes.get(state.get("pattern"))  # type: ignore[arg-type]
+    if cls is None:
+        raise InvalidParameterError(
+            f"DMP state: 'pattern' must be one of {sorted(classes)}, "
+            f"got {state.get('pattern')!r:.30}"
+        )
+    for key, lo, hi in (("alpha_z", 0.0, MAX_ALPHA_Z), ("nfs", 1, MAX_NFS)):
+        v = state.get(key)
+        bad = isinstance(v, bool) or not isinstance(v, int | float) or not lo < v <= hi
+        if bad or (key == "nfs" and not isinstance(v, int)):
+            kind = "an integer" if key == "nfs" else "a number"
+            raise InvalidParameterError(
+                f"DMP state: {key!r} must be {kind} in ({lo:g}, {hi:g}], got {v!r:.30}"
+            )
+    sub = state.get("substeps")
+    if sub is not None and (
+        isinstance(sub, bool) or not isinstance(sub, int) or not 1 <= sub <= 1000
+    ):
+        raise InvalidParameterError(
+            f"DMP state: 'substeps' must be null or an integer in [1, 1000], got {sub!r:.30}"
+        )
+    if t is not None:
+        state = {**state, "t": t}
+    return cls.from_state(state)  # type: ignore[attr-defined]

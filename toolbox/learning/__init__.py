@@ -2,12 +2,14 @@
 
 - :func:`learn`: preprocessing, then per dimension pattern analysis, BO of (alpha_z, nfs) and the
   virtual generalisation, into a :class:`toolbox.skill.Skill`.
+- :func:`skill_from_dmps`: a skill from DMPs you fitted yourself, with the same evidence.
 - :mod:`~toolbox.learning.preprocessing`: the paper's filter and resampling.
 - :mod:`~toolbox.learning.verification`: virtual generalisation and recognition (Eq. 13).
 """
 
+from .assemble import skill_from_dmps
 from .learn import learn
 from .preprocessing import Preprocessing, preprocess
 from .verification import virtual_generalization
 
-__all__ = ["Preprocessing", "learn", "preprocess", "virtual_generalization"]
+__all__ = ["Preprocessing", "learn", "preprocess", "skill_from_dmps", "virtual_generalization"]

@@ -12,7 +12,6 @@ from numpy.typing import NDArray
 
 from ..exceptions import PatternAmbiguityWarning
 from ..skill import DimensionSkill
-from ..skill.model import dimension_from_dmp
 from .verification import virtual_generalization
 
 __all__ = ["Job", "learn_dimension"]
@@ -96,7 +95,7 @@ def learn_dimension(job: Job, progress: Callable[[], None] | None = None) -> Dim
     )
     h = res.history
     history = np.column_stack([h.alpha_z, h.nfs, h.epsilon]) if len(h) else np.zeros((0, 3))
-    return dimension_from_dmp(
+    return DimensionSkill(
         job.name,
         dmp,
         cost=float(res.epsilon),

@@ -1,16 +1,25 @@
-"""One learned dimension of a skill: pattern, DMP parameters and the evidence behind them."""
+"""One learned dimension of a skill: its fitted DMP and the evidence behind it."""
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import TYPE_CHECKING, Literal, TypeAlias
 
 import numpy as np
 from numpy.typing import NDArray
 
+from ..dmp._checks import require_fitted
+from ..exceptions import InvalidParameterError
+
+if TYPE_CHECKING:
+    from ..dmp import DiscreteDMP, RhythmicDMP
+
 __all__ = ["DimensionSkill", "Pattern", "Verification"]
 
 Pattern = Literal["discrete", "rhythmic"]
+#: A fitted DMP of either pattern.
+DMP: TypeAlias = "DiscreteDMP | RhythmicDMP"
 
 
 @dataclass(frozen=True, eq=False)
@@ -66,57 +75,121 @@ class Verification:
 
 @dataclass(frozen=True, eq=False)
 class DimensionSkill:
-    """The DMP of one dimension and how it was chosen.
+    """The fitted DMP of one dimension and the evidence of how it was chosen.
+
+    The DMP holds the fitted state once (:meth:`~toolbox.dmp.DiscreteDMP.state`); the properties
+    below read it (a copy is taken, so refitting the model given does not change the skill).
 
     Attributes:
         name: the dimension's name (a column of the demonstration).
-        pattern: ``"discrete"`` or ``"rhythmic"``.
-        alpha_z: spring gain of the transformation system [-].
-        nfs: number of basis functions.
-        weights: forcing-term weights, shape (nfs,), read-only.
+        dmp: the fitted :class:`~toolbox.dmp.DiscreteDMP` or :class:`~toolbox.dmp.RhythmicDMP`.
         cost: epsilon (Eq. 9-12) of the chosen model on the (preprocessed) demonstration.
-        start: y0, the demonstration's first value [m].
-        goal: discrete: the goal g [m]; rhythmic: the anchor (the same as ``anchor``).
-        duration: the demonstration's duration [s], the DMP's time constant.
-        period: rhythmic: the oscillation period [s]; ``None`` if discrete.
-        anchor: rhythmic: the anchor g of the oscillation [m]; ``None`` if discrete.
-        amplitude: rhythmic: the amplitude r of the demonstration [m]; ``None`` if discrete.
-        v0: the scaled start velocity ``tau * y'(0)`` the rollout starts with [m].
-        scaling: discrete: the forcing term's scale rule, ``"goal"`` (``g - y0``) or ``"range"``
-            (the demonstrated range, for motions that end where they start); ``None`` if rhythmic.
-        range: discrete: the demonstrated peak-to-peak range [m]; ``None`` if rhythmic.
         verification: the virtual-generalisation evidence.
         history: the BO history, shape (n, 3): ``alpha_z, nfs, epsilon`` of each evaluation.
         polished: whether alpha_z was polished by a gradient method after BO.
     """
 
     name: str
-    pattern: Pattern
-    alpha_z: float
-    nfs: int
-    weights: NDArray[np.float64]
+    dmp: DMP
     cost: float
-    start: float
-    goal: float
-    duration: float
     verification: Verification
-    period: float | None = None
-    anchor: float | None = None
-    amplitude: float | None = None
-    v0: float = 0.0
-    scaling: str | None = None
-    range: float | None = None
     history: NDArray[np.float64] = field(default_factory=lambda: np.zeros((0, 3)))
     polished: bool = False
 
     def __post_init__(self) -> None:
-        w = np.array(self.weights, dtype=np.float64).reshape(-1)
-        w.flags.writeable = False
-        object.__setattr__(self, "weights", w)
+        from ..dmp import DiscreteDMP, RhythmicDMP
+
+        if not isinstance(self.dmp, DiscreteDMP | RhythmicDMP):
+            raise InvalidParameterError(
+                f"a DimensionSkill holds a fitted DiscreteDMP or RhythmicDMP, got "
+                f"{type(self.dmp).__name__}"
+            )
+        require_fitted(self.dmp)
+        own = copy.copy(self.dmp)  # the skill's own copy: refitting the given model changes nothing
+        own.weights_ = np.array(self.dmp.weights_, dtype=np.float64)
+        own.t_ = np.array(self.dmp.t_, dtype=np.float64)
+        own.name_ = self.name
+        object.__setattr__(self, "dmp", own)
         h = np.array(self.history, dtype=np.float64).reshape(-1, 3)
         h.flags.writeable = False
         object.__setattr__(self, "history", h)
 
+    # --- the fitted numbers, read from the DMP ----------------------------------------------------
+    @property
+    def pattern(self) -> Pattern:
+        """``"discrete"`` or ``"rhythmic"``."""
+        return "rhythmic" if self.dmp.pattern == "rhythmic" else "discrete"
+
+    @property
+    def alpha_z(self) -> float:
+        """Spring gain of the transformation system [-]."""
+        return float(self.dmp.alpha_z)
+
+    @property
+    def nfs(self) -> int:
+        """Number of basis functions."""
+        return int(self.dmp.nfs)
+
+    @property
+    def weights(self) -> NDArray[np.float64]:
+        """Forcing-term weights, shape (nfs,), read-only."""
+        w = np.array(self.dmp.weights_, dtype=np.float64)
+        w.flags.writeable = False
+        return w
+
+    @property
+    def start(self) -> float:
+        """y0, the demonstration's first value [m]."""
+        return float(self.dmp.start_)
+
+    @property
+    def goal(self) -> float:
+        """Discrete: the goal g [m]; rhythmic: the anchor (the same as ``anchor``)."""
+        value = self._fitted("anchor" if self.pattern == "rhythmic" else "goal")
+        assert value is not None  # a fitted model has both
+        return value
+
+    @property
+    def duration(self) -> float:
+        """The demonstration's duration [s]."""
+        return float(self.dmp.duration_)
+
+    @property
+    def period(self) -> float | None:
+        """Rhythmic: the oscillation period [s]; ``None`` if discrete."""
+        return self._fitted("period")
+
+    @property
+    def anchor(self) -> float | None:
+        """Rhythmic: the anchor g of the oscillation [m]; ``None`` if discrete."""
+        return self._fitted("anchor")
+
+    @property
+    def amplitude(self) -> float | None:
+        """Rhythmic: the amplitude r of the demonstration [m]; ``None`` if discrete."""
+        return self._fitted("amplitude")
+
+    @property
+    def v0(self) -> float:
+        """The scaled start velocity ``tau * y'(0)`` the rollout starts with [m]."""
+        return float(self.dmp.v0_)
+
+    @property
+    def scaling(self) -> str | None:
+        """Discrete: the scale rule, ``"goal"`` (``g - y0``) or ``"range"``; else ``None``."""
+        value = getattr(self.dmp, "scaling_", None)
+        return None if value is None else str(value)
+
+    @property
+    def range(self) -> float | None:
+        """Discrete: the demonstrated peak-to-peak range [m]; ``None`` if rhythmic."""
+        return self._fitted("range")
+
+    def _fitted(self, key: str) -> float | None:
+        value = getattr(self.dmp, f"{key}_", None)
+        return None if value is None else float(value)
+
+    # --- evidence ---------------------------------------------------------------------------------
     @property
     def verified(self) -> bool:
         """Whether the virtual generalisation verified the pattern (see :class:`Verification`)."""

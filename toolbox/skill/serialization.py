@@ -2,11 +2,18 @@
 
 A skill file is one JSON object::
 
-    {"format": "dmp-toolbox skill", "schema_version": 1, "toolbox_version": "0.1.0",
+    {"format": "dmp-toolbox skill", "schema_version": 2, "toolbox_version": "0.1.0",
      "time": {"start": 0.0, "stop": 10.0, "n_samples": 10001}      # or {"values": [...]}
      "preprocessing": {...}, "settings": {...},
-     "dimensions": [{"name": "x", "pattern": "discrete", "alpha_z": 3.2, "nfs": 138,
-                     "weights": [...], ..., "verification": {...}, "history": {...}}]}
+     "dimensions": [{"name": "x", "cost": 0.42, "polished": false,
+                     "dmp": {"pattern": "discrete", "alpha_z": 3.2, "nfs": 138, "substeps": null,
+                             "weights": [...], "start": 0.1, "goal": 0.7, ...},
+                     "verification": {...}, "history": {...}}]}
+
+The ``"dmp"`` object is the DMP's own :meth:`~toolbox.dmp.DiscreteDMP.state` (its fields and
+bounds are declared once, in :mod:`toolbox.dmp.state`), validated by the same
+:func:`~toolbox.dmp.state.check_state` that ``set_state`` uses. Schema 1 files (the fitted numbers
+side by side with the evidence) are still read.
 
 Loading never unpickles and never evaluates anything: the file is parsed by :func:`json.loads`
 (``NaN``/``Infinity`` and duplicate keys rejected), then every field is checked for its type, range
@@ -26,6 +33,7 @@ from typing import Any
 import numpy as np
 
 from .._files import atomic_write
+from ..dmp.state import FIELDS, MAX_DURATION, MAX_NFS, MAX_SAMPLES, check_time, dmp_from_state
 from ..exceptions import SkillFileError, ToolboxError
 from ._validation import MAX_NAME, Checker
 from .dimension_skill import DimensionSkill, Verification
@@ -42,20 +50,21 @@ __all__ = [
 ]
 
 FORMAT = "dmp-toolbox skill"
-SCHEMA_VERSION = 1
+#: The schema written. 2: each dimension stores its DMP's state (``"dmp"``, the dict of
+#: :meth:`toolbox.dmp.DiscreteDMP.state` without ``t`` and ``name``) beside the evidence.
+#: 1: the fitted numbers beside the evidence (still read).
+SCHEMA_VERSION = 2
+#: Schemas read.
+READABLE_SCHEMAS = (1, 2)
 #: Largest skill file read [bytes].
 MAX_FILE_BYTES = 64 * 2**20
 #: Limits that keep a hostile file from allocating without bound.
 MAX_DIMENSIONS = 64
-MAX_NFS = 10_000
 MAX_HISTORY = 10_000
-MAX_SAMPLES = 10**7
-MAX_TIME_VALUES = 2 * 10**6
 MAX_SETTINGS = 32
-#: Largest alpha_z accepted (the paper's search stops at 50) [-].
-MAX_ALPHA_Z = 1e4
-#: Durations and periods accepted: from 1 ms to about 11 days [s].
-MIN_SECONDS, MAX_SECONDS = 1e-3, 1e6
+#: Stored preprocessing: bounds of its rates [Hz] and filter order.
+MAX_RATE_HZ = 1e5
+MAX_FILTER_ORDER = 10
 
 
 # --- writing ------------------------------------------------------------------------------------
@@ -81,22 +90,12 @@ def _verification_to_dict(v: Verification) -> dict[str, Any]:
 
 
 def _dimension_to_dict(d: DimensionSkill) -> dict[str, Any]:
+    state = d.dmp.state()
+    del state["t"], state["name"]  # the skill stores the time base once, the name beside
     return {
         "name": d.name,
-        "pattern": d.pattern,
-        "alpha_z": float(d.alpha_z),
-        "nfs": int(d.nfs),
-        "weights": [float(w) for w in d.weights],
+        "dmp": state,
         "cost": float(d.cost),
-        "start": float(d.start),
-        "goal": float(d.goal),
-        "duration": float(d.duration),
-        "period": None if d.period is None else float(d.period),
-        "anchor": None if d.anchor is None else float(d.anchor),
-        "amplitude": None if d.amplitude is None else float(d.amplitude),
-        "v0": float(d.v0),
-        "scaling": d.scaling,
-        "range": None if d.range is None else float(d.range),
         "polished": bool(d.polished),
         "history": {
             "alpha_z": [float(v) for v in d.history[:, 0]],
@@ -133,26 +132,51 @@ def save_skill(skill: Skill, path: str | os.PathLike[str]) -> None:
 
 
 # --- reading ------------------------------------------------------------------------------------
-def _within(value: float, where: str, hi: float, lo: float = 0.0) -> float:
-    lo = MIN_SECONDS if hi == MAX_SECONDS else lo
-    if not lo <= value <= hi:
-        raise SkillFileError(f"{where} must lie in [{lo:g}, {hi:g}], got {value!r}")
-    return value
-
-
 def _time_from(obj: Any) -> np.ndarray:
+    """The time base, bounded before anything is allocated (see ``check_time``)."""
     if isinstance(obj, dict) and "values" in obj:
         c = Checker(obj, "time", {"values"})
-        t = c.array("values", MAX_TIME_VALUES)
+        t = c.array("values", MAX_SAMPLES)
     else:
         c = Checker(obj, "time", {"start", "stop", "n_samples"})
-        t = np.linspace(c.real("start"), c.real("stop"), c.integer("n_samples", 2, MAX_SAMPLES))
-    if t.size < 2 or not np.all(np.diff(t) > 0):
-        raise SkillFileError("time must hold at least 2 strictly increasing time stamps")
-    return t
+        start, stop = c.real("start"), c.real("stop")
+        n = c.integer("n_samples", 2, MAX_SAMPLES)
+        if not 0 < stop - start <= MAX_DURATION:
+            raise SkillFileError(
+                f"time spans {stop - start:g} s; from more than 0 to {MAX_DURATION:g} s (one hour) "
+                "accepted"
+            )
+        t = np.linspace(start, stop, n)
+    try:
+        return check_time(t, "time")
+    except ToolboxError as exc:
+        raise SkillFileError(str(exc)) from exc
 
 
-def _verification_from(obj: Any, where: str) -> Verification:
+def _preprocessing_from(obj: Any) -> dict[str, Any]:
+    """The stored preprocessing settings, their rates and order bounded."""
+    out = _plain_mapping(obj, "skill.preprocessing")
+    for key in ("cutoff_hz", "rate_hz", "applied_cutoff_hz"):
+        v = out.get(key)
+        if v is not None and (
+            isinstance(v, bool) or not isinstance(v, int | float) or not 0 < v <= MAX_RATE_HZ
+        ):
+            raise SkillFileError(
+                f"skill.preprocessing.{key} must be null or in (0, {MAX_RATE_HZ:g}] Hz, "
+                f"got {v!r:.30}"
+            )
+    order = out.get("order", 2)
+    if isinstance(order, bool) or not isinstance(order, int) or not 1 <= order <= MAX_FILTER_ORDER:
+        raise SkillFileError(
+            f"skill.preprocessing.order must be an integer in [1, {MAX_FILTER_ORDER}], "
+            f"got {order!r:.30}"
+        )
+    if not isinstance(out.get("enabled", True), bool):
+        raise SkillFileError("skill.preprocessing.enabled must be true or false")
+    return out
+
+
+def _verification_from(obj: Any, where: str, pattern: str) -> Verification:
     keys = {"settings", "similarities", "threshold", "similarity_passed", "generalized_patterns",
             "pattern_kept", "demo_pattern", "forced", "learned_similarities"}  # fmt: skip
     c = Checker(obj, where, keys)
@@ -170,47 +194,76 @@ def _verification_from(obj: Any, where: str) -> Verification:
         raise SkillFileError(
             f"{where}.generalized_patterns must list 'discrete' or 'rhythmic' once per setting"
         )
+    threshold = c.real("threshold", positive=True)
+    if not threshold < 1.0:
+        raise SkillFileError(f"{where}.threshold must lie in (0, 1), got {threshold!r}")
+    passed, kept = c.boolean("similarity_passed"), c.boolean("pattern_kept")
+    if passed != bool(np.all(np.abs(1.0 - sims) < threshold)):
+        raise SkillFileError(
+            f"{where}.similarity_passed is {passed} but the similarities {sims.tolist()} say "
+            f"otherwise (every |1 - r| must be below the threshold {threshold:g})"
+        )
+    if kept != all(p == pattern for p in pats):
+        raise SkillFileError(
+            f"{where}.pattern_kept is {kept} but the generalized patterns {pats} say otherwise "
+            f"(the model is {pattern})"
+        )
+    if not -1.0 - 1e-9 <= float(np.min(np.append(sims, learned), initial=0.0)) or not (
+        float(np.max(np.append(sims, learned), initial=0.0)) <= 1.0 + 1e-9
+    ):
+        raise SkillFileError(f"{where}: similarities are cosines, in [-1, 1]")
     return Verification(
         settings=tuple(float(v) for v in settings),
         similarities=tuple(float(v) for v in sims),
-        threshold=c.real("threshold", positive=True),
-        similarity_passed=c.boolean("similarity_passed"),
+        threshold=threshold,
+        similarity_passed=passed,
         generalized_patterns=tuple(pats),
-        pattern_kept=c.boolean("pattern_kept"),
+        pattern_kept=kept,
         demo_pattern=c.string("demo_pattern", ("discrete", "rhythmic")),
         forced=c.boolean("forced"),
         learned_similarities=tuple(float(v) for v in learned),
     )
 
 
-def _dimension_from(obj: Any, i: int) -> DimensionSkill:
-    where = f"dimensions[{i}]"
+def _v1_dimension(obj: Any, where: str) -> dict[str, Any]:
+    """A schema-1 dimension (the fitted numbers beside the evidence) in the schema-2 form."""
     keys = {"name", "pattern", "alpha_z", "nfs", "weights", "cost", "start", "goal", "duration",
             "period", "anchor", "amplitude", "v0", "scaling", "range", "polished", "history",
             "verification"}  # fmt: skip
-    c = Checker(obj, where, keys)
-    pattern = c.string("pattern", ("discrete", "rhythmic"))
-    nfs = c.integer("nfs", 2, MAX_NFS)
-    weights = c.array("weights", MAX_NFS)
-    if weights.size != nfs:
-        raise SkillFileError(f"{where}.weights has {weights.size} entries; nfs says {nfs}")
-    rhythmic = pattern == "rhythmic"
-    period = c.number("period", positive=True, nullable=not rhythmic)
-    if period is not None:
-        _within(period, f"{where}.period", MAX_SECONDS)
-    anchor = c.number("anchor", nullable=not rhythmic)
-    amplitude = c.number("amplitude", positive=True, nullable=not rhythmic)
-    if not rhythmic and (period, anchor, amplitude) != (None, None, None):
+    Checker(obj, where, keys)
+    pattern = obj["pattern"]
+    if pattern not in FIELDS:
+        raise SkillFileError(
+            f"{where}.pattern must be one of {sorted(FIELDS)}, got {pattern!r:.30}"
+        )
+    if pattern == "rhythmic" and (obj["scaling"], obj["range"]) != (None, None):
+        raise SkillFileError(f"{where}: a rhythmic dimension has null scaling and range")
+    if pattern == "discrete" and (obj["period"], obj["anchor"], obj["amplitude"]) != (None,) * 3:
         raise SkillFileError(f"{where}: a discrete dimension has null period, anchor and amplitude")
-    if rhythmic:
-        if obj["scaling"] is not None or obj["range"] is not None:
-            raise SkillFileError(f"{where}: a rhythmic dimension has null scaling and range")
-        scaling, span = None, None
-    else:
-        scaling = c.string("scaling", ("goal", "range"))
-        span = c.number("range")
-        if span is None or span < 0:
-            raise SkillFileError(f"{where}.range must be a number >= 0")
+    state = {f.name: obj[f.name] for f in FIELDS[pattern]}
+    state.update(pattern=pattern, alpha_z=obj["alpha_z"], nfs=obj["nfs"], weights=obj["weights"])
+    evidence = ("name", "cost", "polished", "history", "verification")
+    return {"dmp": state, **{k: obj[k] for k in evidence}}
+
+
+def _dimension_from(obj: Any, i: int, t: np.ndarray, schema: int) -> DimensionSkill:
+    where = f"dimensions[{i}]"
+    if schema == 1:
+        obj = _v1_dimension(obj, where)
+    c = Checker(obj, where, {"name", "dmp", "cost", "polished", "history", "verification"})
+    name = c.string("name")
+    dmp_state = obj["dmp"]
+    Checker(
+        dmp_state, f"{where}.dmp", set(), set(dmp_state) if isinstance(dmp_state, dict) else set()
+    )
+    if isinstance(dmp_state.get("weights"), list) and len(dmp_state["weights"]) > MAX_NFS:
+        raise SkillFileError(f"{where}.dmp.weights has more than {MAX_NFS} entries")
+    if "t" in dmp_state or "name" in dmp_state:
+        raise SkillFileError(f"{where}.dmp holds no 't' nor 'name' (the skill stores them)")
+    try:
+        dmp = dmp_from_state({**dmp_state, "name": name}, t)
+    except ToolboxError as exc:
+        raise SkillFileError(f"{where}.dmp: {exc}") from exc
     h = Checker(obj["history"], f"{where}.history", {"alpha_z", "nfs", "epsilon"})
     cols = [
         h.array("alpha_z", MAX_HISTORY),
@@ -220,24 +273,12 @@ def _dimension_from(obj: Any, i: int) -> DimensionSkill:
     if len({col.size for col in cols}) != 1:
         raise SkillFileError(f"{where}.history columns must have equal lengths")
     return DimensionSkill(
-        name=c.string("name"),
-        pattern=pattern,  # type: ignore[arg-type]
-        alpha_z=_within(c.real("alpha_z", positive=True), f"{where}.alpha_z", MAX_ALPHA_Z),
-        nfs=nfs,
-        weights=weights,
+        name=name,
+        dmp=dmp,
         cost=c.real("cost"),
-        start=c.real("start"),
-        goal=c.real("goal"),
-        duration=_within(c.real("duration", positive=True), f"{where}.duration", MAX_SECONDS),
-        period=period,
-        anchor=anchor,
-        amplitude=amplitude,
-        v0=c.real("v0"),
-        scaling=scaling,
-        range=span,
         polished=c.boolean("polished"),
         history=np.column_stack(cols) if cols[0].size else np.zeros((0, 3)),
-        verification=_verification_from(obj["verification"], f"{where}.verification"),
+        verification=_verification_from(obj["verification"], f"{where}.verification", dmp.pattern),
     )
 
 
@@ -277,20 +318,22 @@ def skill_from_dict(data: Any) -> Skill:
         raise SkillFileError(
             f"not a skill file: format is {data['format']!r:.60}, expected {FORMAT!r}"
         )
-    if isinstance(data["schema_version"], bool) or data["schema_version"] != SCHEMA_VERSION:
+    schema = data["schema_version"]
+    if isinstance(schema, bool) or schema not in READABLE_SCHEMAS:
         raise SkillFileError(
-            f"skill schema_version {data['schema_version']!r:.20} is not supported; this toolbox "
-            f"reads version {SCHEMA_VERSION}"
+            f"skill schema_version {schema!r:.20} is not supported; this toolbox reads versions "
+            f"{list(READABLE_SCHEMAS)}"
         )
     version = c.string("toolbox_version")
     dims = data["dimensions"]
     if not isinstance(dims, list) or not 1 <= len(dims) <= MAX_DIMENSIONS:
         raise SkillFileError(f"skill.dimensions must be a list of 1 to {MAX_DIMENSIONS} objects")
+    t = _time_from(data["time"])
     try:
         return Skill(
-            dimensions=tuple(_dimension_from(d, i) for i, d in enumerate(dims)),
-            t=_time_from(data["time"]),
-            preprocessing=_plain_mapping(data["preprocessing"], "skill.preprocessing"),
+            dimensions=tuple(_dimension_from(d, i, t, int(schema)) for i, d in enumerate(dims)),
+            t=t,
+            preprocessing=_preprocessing_from(data["preprocessing"]),
             settings=_plain_mapping(data["settings"], "skill.settings"),
             version=version,
         )

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 import os
 import sys
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -13,11 +13,24 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..demonstration import Demonstration
-from ..exceptions import InvalidParameterError, NamesMismatchError
+from ..exceptions import InvalidParameterError, NamesMismatchError, ToolboxError
 from .dimension_skill import DimensionSkill
-from .model import rollout_dimension
 
 __all__ = ["Skill"]
+
+
+def _guarded(name: str, rollout: Callable[[], Demonstration]) -> Demonstration:
+    """``rollout()``, its overflow reported as a bad input of dimension ``name``."""
+    try:
+        with np.errstate(all="ignore"):
+            return rollout()
+    except (ArithmeticError, ValueError) as exc:
+        if isinstance(exc, ToolboxError):
+            raise
+        raise InvalidParameterError(
+            f"cannot roll out dimension {name!r}: the numbers overflow ({exc}); check the "
+            "goal, start, amplitude and duration against the demonstrated ones"
+        ) from exc
 
 
 @dataclass(frozen=True, eq=False)
@@ -46,6 +59,18 @@ class Skill:
         object.__setattr__(self, "dimensions", tuple(self.dimensions))
         if not self.dimensions:
             raise InvalidParameterError("a skill needs at least one dimension")
+        for d in self.dimensions:
+            if not isinstance(d, DimensionSkill):
+                raise InvalidParameterError(
+                    f"a skill's dimensions are DimensionSkill objects, got {type(d).__name__}"
+                )
+            t_dim = d.dmp.t_
+            if t_dim is None or not np.array_equal(t_dim, t):
+                n = 0 if t_dim is None else t_dim.size
+                raise InvalidParameterError(
+                    f"dimension {d.name!r} was fitted on another time base than the skill's "
+                    f"({n} vs {t.size} samples); every dimension shares one"
+                )
         names = [d.name for d in self.dimensions]
         if len(set(names)) != len(names):
             raise NamesMismatchError(f"dimension names must be unique, got {names}")
@@ -142,13 +167,14 @@ class Skill:
                 f"duration must be a positive number of seconds, got {duration!r}"
             )
         outs = [
-            rollout_dimension(
-                d,
-                self.t,
-                goal=goals.get(d.name),
-                start=starts.get(d.name),
-                amplitude=amps.get(d.name),
-                duration=None if duration is None else float(duration),
+            _guarded(
+                d.name,
+                lambda d=d: d.dmp.rollout(  # type: ignore[misc]
+                    goal=goals.get(d.name),
+                    start=starts.get(d.name),
+                    amplitude=amps.get(d.name),
+                    duration=None if duration is None else float(duration),
+                ),
             )
             for d in self.dimensions
         ]
