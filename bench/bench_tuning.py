@@ -136,7 +136,7 @@ def speed() -> None:
             obj,
             budget=40,
             seed=0,
-            progress=lambda i, n, b, s=stamps: s.append((time.perf_counter(), time.process_time())),
+            progress=lambda i, n, s=stamps: s.append((time.perf_counter(), time.process_time())),
         )
         w1, c1 = time.perf_counter(), time.process_time()
         ws, cs = stamps[-1]

@@ -24,7 +24,7 @@ def test_period_estimated_once():
     obj = FitObjective("rhythmic", t, y)
     assert obj.period == pytest.approx(0.5, rel=0.01)
     model = obj.fitted(25.0, 20)
-    assert model.period_ == obj.period and model.anchor_ == obj.template.anchor_
+    assert model.period_ == obj.period and model.anchor_ == obj.anchor
     assert obj(25.0, 20) == pytest.approx(epsilon(model, t, y), rel=1e-9)
 
 

@@ -15,6 +15,7 @@ from toolbox.tuning import (
     ObjectiveError,
     TuningError,
     optimize,
+    optimize_fit,
 )
 
 
@@ -23,12 +24,12 @@ from toolbox.tuning import (
     [
         ({"budget": 3}, InvalidBudgetError, "smaller than the initial design of 5"),
         ({"budget": 6, "n_initial": 8}, InvalidBudgetError, "budget >= 8"),
-        ({"budget": 0}, InvalidBudgetError, "at least 1"),
+        ({"budget": 0}, InvalidBudgetError, ">= 1"),
         ({"budget": 4.5}, InvalidBudgetError, "integer"),
         ({"budget": True}, InvalidBudgetError, "integer"),
-        ({"n_initial": 0}, InvalidBudgetError, "at least 1"),
-        ({"seed": -1}, InvalidBudgetError, "seed"),
-        ({"seed": "a"}, InvalidBudgetError, "seed"),
+        ({"n_initial": 0}, InvalidBudgetError, ">= 1"),
+        ({"seed": -1}, InvalidParameterError, "seed must be an integer >= 0"),
+        ({"seed": "a"}, InvalidParameterError, "seed"),
         ({"alpha_bounds": (50.0, 0.01)}, InvalidBoundsError, "lo < hi"),
         ({"alpha_bounds": (0.0, 50.0)}, InvalidBoundsError, "positive"),
         ({"alpha_bounds": (-2.0, -1.0)}, InvalidBoundsError, "positive"),
@@ -38,7 +39,7 @@ from toolbox.tuning import (
         ({"objective": "aic"}, InvalidParameterError, "'paper', 'parsimonious'"),
         ({"tolerance": -0.1}, InvalidBudgetError, "tolerance"),
         ({"tolerance": math.inf}, InvalidBudgetError, "tolerance"),
-        ({"progress": 3}, ObjectiveError, "progress"),
+        ({"progress": 3}, InvalidParameterError, "progress"),
     ],
 )
 def test_bad_arguments(kwargs, error, match) -> None:
@@ -52,13 +53,20 @@ def test_bad_arguments(kwargs, error, match) -> None:
 def test_bad_problems() -> None:
     t, y = np.linspace(0, 1, 101), np.linspace(0, 1, 101) ** 2
     with pytest.raises(InvalidParameterError, match="'discrete', 'rhythmic'"):
-        optimize("periodic", t, y)
-    with pytest.raises(InvalidParameterError, match="required"):
-        optimize("discrete")
-    with pytest.raises(InvalidParameterError, match="only accepted with a pattern"):
-        optimize(Bowl(), t, y)
-    with pytest.raises(ObjectiveError, match="pattern name"):
+        optimize_fit("periodic", t, y)
+    with pytest.raises(ObjectiveError, match="optimize_fit"):
+        optimize("discrete")  # type: ignore[arg-type]
+    with pytest.raises(TypeError):
+        optimize(Bowl(), t, y)  # type: ignore[misc]
+    with pytest.raises(ObjectiveError, match="callable"):
         optimize(42)  # type: ignore[arg-type]
+
+
+def test_seed_errors_are_not_budget_errors() -> None:
+    """optimize(seed=-1) says what is wrong with the seed, as learn() does."""
+    with pytest.raises(InvalidParameterError, match="seed") as info:
+        optimize(Bowl(), seed=-1)
+    assert not isinstance(info.value, InvalidBudgetError)
 
 
 def test_objectives_that_misbehave() -> None:

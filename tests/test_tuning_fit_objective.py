@@ -13,7 +13,7 @@ import pytest
 from utils import discrete_demo, rhythmic_demo
 
 from toolbox.dmp import DiscreteDMP, FitObjective, RhythmicDMP
-from toolbox.tuning import optimize
+from toolbox.tuning import optimize_fit
 
 
 def _grid_min(obj: FitObjective, alphas: np.ndarray, nfs_values: range) -> float:
@@ -31,7 +31,7 @@ def _grid_min(obj: FitObjective, alphas: np.ndarray, nfs_values: range) -> float
 def test_bo_on_the_papers_epsilon(pattern, demo, cls) -> None:
     t, y = demo
     obj = FitObjective(pattern, t, y)
-    r = optimize(pattern, t, y, budget=25, seed=0, nfs_bounds=(2, 40))
+    r = optimize_fit(pattern, t, y, budget=25, seed=0, nfs_bounds=(2, 40))
     # a dense grid over the same space (all 39 nfs x 20 log-spaced alpha_z)
     best = _grid_min(obj, np.geomspace(0.01, 50.0, 20), range(2, 41))
     assert r.epsilon <= 1.02 * best, (r.summary(), best)
@@ -47,8 +47,8 @@ def test_bo_on_the_papers_epsilon(pattern, demo, cls) -> None:
 
 def test_parsimonious_on_the_papers_epsilon() -> None:
     t, y = discrete_demo(n=301)
-    paper = optimize("discrete", t, y, budget=20, seed=0, nfs_bounds=(2, 60))
-    r = optimize(
+    paper = optimize_fit("discrete", t, y, budget=20, seed=0, nfs_bounds=(2, 60))
+    r = optimize_fit(
         "discrete",
         t,
         y,

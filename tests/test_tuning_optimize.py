@@ -16,10 +16,8 @@ from toolbox.tuning import OptimizationResult, optimize
 @pytest.fixture(scope="module")
 def bowl_run() -> tuple[Bowl, OptimizationResult, list[tuple[int, int, float]]]:
     obj = Bowl()
-    ticks: list[tuple[int, int, float]] = []
-    result = optimize(
-        obj, budget=40, seed=0, progress=lambda i, n, best: ticks.append((i, n, best))
-    )
+    ticks: list[tuple[int, int]] = []
+    result = optimize(obj, budget=40, seed=0, progress=lambda i, n: ticks.append((i, n)))
     return obj, result, ticks
 
 
@@ -59,9 +57,8 @@ def test_history_is_complete_and_in_order(bowl_run) -> None:
     # the best is the history's best, after the polish
     assert r.epsilon == pytest.approx(h.epsilon.min(), rel=0, abs=0)
     # progress: once per search evaluation, counting up, with the running best
-    assert [i for i, _, _ in ticks] == list(range(1, 41))
-    assert all(n == 40 for _, n, _ in ticks)
-    assert np.allclose([b for _, _, b in ticks], h.best_so_far()[:40])
+    assert [i for i, _ in ticks] == list(range(1, 41))  # progress(done, total), one protocol
+    assert all(n == 40 for _, n in ticks)
 
 
 def test_result_fields(bowl_run) -> None:

@@ -8,20 +8,18 @@ import casadi as ca
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..exceptions import InvalidParameterError
+from ..validation import check_pattern
 from . import integration, symbolic
 from ._checks import check_alpha_z, check_nfs
-from .basis import BandedBasis, discrete_layout
+from .basis import BandedBasis, discrete_basis, discrete_layout, rhythmic_basis
+from .canonical import rhythmic_phase
 from .cost import check_k, check_smooth, demo_states, epsilon_of
 from .discrete import DiscreteDMP
 from .primitive import Primitive
 from .regression import check_regression, fit_weights
 from .rhythmic import RhythmicDMP
 
-__all__ = ["PATTERNS", "FitObjective"]
-
-#: The accepted values of ``pattern``.
-PATTERNS = ("discrete", "rhythmic")
+__all__ = ["FitObjective"]
 
 
 class FitObjective:
@@ -56,9 +54,7 @@ class FitObjective:
         period: float | None = None,
         regression: str = "lwr",
     ) -> None:
-        if pattern not in PATTERNS:
-            raise InvalidParameterError(f"pattern must be one of {list(PATTERNS)}, got {pattern!r}")
-        self.pattern = pattern
+        self.pattern = check_pattern(pattern).value
         self.k = check_k(k)
         self.regression = check_regression(regression)
         self.t, self._demo = demo_states(t, y)
@@ -68,8 +64,10 @@ class FitObjective:
             if pattern == "discrete"
             else RhythmicDMP(nfs=2, period=period, regression=regression)
         ).fit(self.t, self.y)
-        self.template = template
-        self.period = getattr(template, "period_", None)
+        self._template = template  # the fit of nfs = 2: start, goal, scale, period; never changed
+        self.period: float | None = getattr(template, "period_", None)
+        self.anchor: float | None = getattr(template, "anchor_", None)
+        self.amplitude: float | None = getattr(template, "amplitude_", None)
         self._problem = template.problem()
         self._substeps = integration.default_substeps(self.t)
         self._fine = integration.fine_grid(self.t, self._substeps)
@@ -83,14 +81,17 @@ class FitObjective:
 
     # --- numeric ------------------------------------------------------------------------------
     def _basis(self, rel: NDArray[np.float64], alpha_z: float, nfs: int) -> BandedBasis:
-        self.template.nfs = nfs
-        return self.template.basis(rel, self._problem.tau, alpha_z)
+        """The basis of ``nfs`` functions at times ``rel`` since the start (Eq. 4 or 7)."""
+        tau = self._problem.tau
+        if self.pattern == "discrete":
+            return discrete_basis(rel / tau, nfs, alpha_z)
+        return rhythmic_basis(rhythmic_phase(rel, tau), nfs)
 
     def _forcing_terms(
         self, alpha_z: float, nfs: int, target: NDArray[np.float64]
     ) -> NDArray[np.float64]:
         """Fitted forcing term on the fine grid for each column of ``target`` (T, K): (N, K)."""
-        p, tmpl = self._problem, self.template
+        p, tmpl = self._problem, self._template
         basis = self._basis(self._rel, alpha_z, nfs)
         xi = tmpl.xi(self._rel, p.tau, alpha_z) * p.scale
         w = fit_weights(basis, xi, target, regression=self.regression, ridge=tmpl.ridge)
@@ -133,13 +134,12 @@ class FitObjective:
         """The DMP fitted at (alpha_z, nfs); ``epsilon(obj.fitted(a, n), t, y) == obj(a, n)``."""
         if self.pattern == "discrete":
             return DiscreteDMP(alpha_z, nfs, regression=self.regression).fit(self.t, self.y)
-        tmpl = self.template
         return RhythmicDMP(
             alpha_z,
             nfs,
             period=self.period,
-            anchor=getattr(tmpl, "anchor_", None),
-            amplitude=getattr(tmpl, "amplitude_", None),
+            anchor=self.anchor,
+            amplitude=self.amplitude,
             regression=self.regression,
         ).fit(self.t, self.y)
 
@@ -158,7 +158,7 @@ class FitObjective:
             f0, f1, f2 = (ca.DM(v) for v in self._terms)
             target = f0 + a * f1 + a**2 * f2
             w = symbolic.weights_expr(
-                psi, xi * p.scale, target, regression=self.regression, ridge=self.template.ridge
+                psi, xi * p.scale, target, regression=self.regression, ridge=self._template.ridge
             )
             states = symbolic.simulate_expr(
                 self.pattern,

@@ -36,12 +36,12 @@ __all__ = [
     "dmp_from_state",
 ]
 
-#: Largest |position| (start, goal, anchor, range, amplitude, scaled start velocity) [m].
+#: Largest absolute position (start, goal, anchor, range, amplitude, scaled start velocity) [m].
 MAX_POSITION = 1e6
 #: Durations and periods accepted [s]: from 1 ms to one hour (a rollout integrates in steps of
 #: at most 2 ms, so the time base bounds the memory a rollout takes).
 MIN_DURATION, MAX_DURATION = 1e-3, 3600.0
-#: Largest |weight| accepted (weights are relative to the scale: a sane fit stays far below).
+#: Largest absolute weight accepted (weights are relative to the scale: a sane fit stays far below).
 MAX_WEIGHT = 1e9
 #: Largest alpha_z accepted (the paper's search stops at 50) [-].
 MAX_ALPHA_Z = 1e4

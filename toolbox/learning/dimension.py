@@ -78,9 +78,8 @@ def learn_dimension(job: Job, progress: Callable[[], None] | None = None) -> Dim
         obj,
         budget=job.budget,
         seed=job.seed,
-        k=job.k,
         objective=job.objective,
-        progress=None if progress is None else (lambda *_: progress()),
+        progress=None if progress is None else (lambda _done, _total: progress()),
     )
     dmp = res.dmp
     ver = virtual_generalization(

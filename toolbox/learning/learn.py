@@ -17,29 +17,30 @@ limited to one thread per worker); all share the preprocessed demonstration's ti
 from __future__ import annotations
 
 import os
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
-
-import numpy as np
 
 from ..demonstration import Demonstration
 from ..exceptions import InvalidParameterError, NamesMismatchError
+from ..progress import Progress, check_progress, stderr_progress
 from ..skill import Skill
+from ..validation import (
+    check_budget,
+    check_count,
+    check_flag,
+    check_k,
+    check_number,
+    check_objective,
+    check_pattern,
+    check_seed,
+)
 from .dimension import Job
 from .preprocessing import Preprocessing
 from .preprocessing import preprocess as preprocess_demo
 from .verification import DEFAULT_THRESHOLD
 from .workers import run_jobs
 
-__all__ = ["ProgressCallback", "learn"]
-
-#: ``progress(done, total)``: evaluations made so far over all dimensions, and their total.
-ProgressCallback = Callable[[int, int], None]
-
-PATTERNS = ("discrete", "rhythmic")
-OBJECTIVES = ("paper", "parsimonious")
-#: the smallest budget: the space-filling initial design of :func:`toolbox.tuning.optimize`
-MIN_BUDGET = 5
+__all__ = ["learn"]
 
 
 def _check_args(
@@ -47,21 +48,10 @@ def _check_args(
 ) -> tuple[tuple[float, float, float], dict[str, str]]:
     if not isinstance(demo, Demonstration):
         raise InvalidParameterError(f"learn() takes a Demonstration, got {type(demo).__name__}")
-    if isinstance(budget, bool) or not isinstance(budget, int | np.integer) or budget < MIN_BUDGET:
-        raise InvalidParameterError(
-            f"budget must be an integer >= {MIN_BUDGET} (the search's initial design alone takes "
-            f"{MIN_BUDGET} evaluations), got {budget!r}"
-        )
-    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
-        raise InvalidParameterError(f"seed must be a non-negative integer, got {seed!r}")
-    try:
-        kk = tuple(float(v) for v in k)
-    except (TypeError, ValueError):
-        raise InvalidParameterError(f"k must be three non-negative numbers, got {k!r}") from None
-    if len(kk) != 3 or not all(np.isfinite(v) and v >= 0 for v in kk) or not any(kk):
-        raise InvalidParameterError(f"k must be three non-negative numbers, not all 0, got {k!r}")
-    if objective not in OBJECTIVES:
-        raise InvalidParameterError(f"objective must be one of {OBJECTIVES}, got {objective!r}")
+    check_budget(budget)
+    check_seed(seed)
+    kk = check_k(k)
+    check_objective(objective)
     forced: dict[str, str] = {}
     if patterns is not None:
         if not isinstance(patterns, Mapping):
@@ -71,12 +61,8 @@ def _check_args(
                 raise NamesMismatchError(
                     f"patterns names unknown dimension {name!r}; valid names: {list(demo.names)}"
                 )
-            if pat not in PATTERNS:
-                raise InvalidParameterError(
-                    f"pattern of {name!r} must be one of {PATTERNS}, got {pat!r}"
-                )
-            forced[str(name)] = str(pat)
-    return (kk[0], kk[1], kk[2]), forced
+            forced[str(name)] = check_pattern(pat, f"pattern of {name!r}").value
+    return kk, forced
 
 
 def learn(
@@ -90,7 +76,8 @@ def learn(
     objective: str = "paper",
     threshold: float = DEFAULT_THRESHOLD,
     n_jobs: int | None = None,
-    progress: ProgressCallback | None = None,
+    progress: Progress | None = None,
+    verbose: bool = False,
 ) -> Skill:
     r"""Learn a skill from one demonstration (paper Alg. 1 on every dimension).
 
@@ -109,7 +96,10 @@ def learn(
         threshold: :math:`\text{threshold}_4` of the Eq. 13 test.
         n_jobs: worker processes over dimensions; ``None`` is one per dimension up to the number of
             CPUs, 1 runs in this process.
-        progress: called as ``progress(done, total)`` with evaluations made over all dimensions.
+        progress: called as ``progress(done, total)`` with evaluations made over all dimensions
+            (:class:`toolbox.progress.Progress`); ``None`` (default) is silent.
+        verbose: ``True`` writes ``learn: done/total`` to stderr at every tenth of the work (when
+            no ``progress`` is given); ``False`` (default) is quiet.
 
     Returns:
         The :class:`~toolbox.skill.Skill`.
@@ -120,14 +110,12 @@ def learn(
         DemonstrationError: the (preprocessed) demonstration cannot be learned (too short...).
     """
     kk, forced = _check_args(demo, budget, seed, k, patterns, objective)
-    if isinstance(threshold, bool) or not isinstance(threshold, int | float):
-        raise InvalidParameterError(f"threshold must be a number in (0, 1), got {threshold!r}")
-    if not 0.0 < threshold < 1.0:
-        raise InvalidParameterError(f"threshold must lie in (0, 1), got {threshold!r}")
-    if n_jobs is not None and (
-        isinstance(n_jobs, bool) or not isinstance(n_jobs, int) or n_jobs < 1
-    ):
-        raise InvalidParameterError(f"n_jobs must be a positive integer or None, got {n_jobs!r}")
+    check_number(threshold, "threshold", lo=0.0, hi=1.0, open_lo=True, open_hi=True)
+    if n_jobs is not None:
+        check_count(n_jobs, "n_jobs (None or)", minimum=1)
+    report = check_progress(progress)
+    if report is None and check_flag(verbose, "verbose"):
+        report = stderr_progress("learn")
     if isinstance(preprocess, Preprocessing):
         settings = preprocess
     else:
@@ -150,7 +138,7 @@ def learn(
         for i, name in enumerate(data.names)
     ]
     workers = min(len(jobs), os.cpu_count() or 1) if n_jobs is None else min(n_jobs, len(jobs))
-    dims = run_jobs(jobs, workers, progress)
+    dims = run_jobs(jobs, workers, report)
     return Skill(
         dimensions=tuple(dims),
         t=data.t,

@@ -1,6 +1,7 @@
 r"""Parameter optimisation of DMPs: the Bayesian search of (alpha_z, nfs) (paper Sec. II-B).
 
-For one dimension of a demonstration, :func:`optimize` minimises the paper's cost (Eq. 9-12)
+For one dimension of a demonstration, :func:`optimize_fit` (:func:`optimize` of its
+:class:`toolbox.dmp.FitObjective`) minimises the paper's cost (Eq. 9-12)
 
 .. math::
 
@@ -21,7 +22,7 @@ scale) and ``nfs`` in [2, 200] (integer), the paper's bounds. Modules, one conce
 
 from .exceptions import InvalidBoundsError, InvalidBudgetError, ObjectiveError, TuningError
 from .objective import TuningObjective
-from .optimize import OBJECTIVES, optimize
+from .optimize import OBJECTIVES, SearchOptions, optimize, optimize_fit
 from .result import History, OptimizationResult, PolishReport
 from .space import SearchSpace
 
@@ -33,8 +34,10 @@ __all__ = [
     "ObjectiveError",
     "OptimizationResult",
     "PolishReport",
+    "SearchOptions",
     "SearchSpace",
     "TuningError",
     "TuningObjective",
     "optimize",
+    "optimize_fit",
 ]

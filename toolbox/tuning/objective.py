@@ -15,16 +15,12 @@ from collections.abc import Callable
 from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
-from numpy.typing import ArrayLike
 
-from ..exceptions import InvalidParameterError, ToolboxError
+from ..exceptions import ToolboxError
 from .exceptions import ObjectiveError
 from .result import History
 
-__all__ = ["PATTERNS", "Recorder", "TuningObjective", "make_objective"]
-
-#: the patterns for which :func:`make_objective` builds a :class:`toolbox.dmp.FitObjective`
-PATTERNS = ("discrete", "rhythmic")
+__all__ = ["Recorder", "TuningObjective"]
 
 #: failures of a single evaluation that count as "this parameter pair is unusable" (epsilon = inf)
 _EVALUATION_FAILURES = (ToolboxError, ArithmeticError, np.linalg.LinAlgError)
@@ -37,59 +33,6 @@ class TuningObjective(Protocol):
     def __call__(self, alpha_z: float, nfs: int) -> float:
         """Epsilon of the model with spring gain ``alpha_z`` [1/s] and ``nfs`` basis functions."""
         ...
-
-
-def make_objective(
-    problem: TuningObjective | str,
-    t: ArrayLike | None,
-    y: ArrayLike | None,
-    *,
-    k: tuple[float, float, float],
-    period: float | None,
-    regression: str,
-) -> TuningObjective:
-    """Turn the first arguments of :func:`optimize` into an objective.
-
-    Args:
-        problem: an objective (used as is) or a pattern name, ``"discrete"`` or ``"rhythmic"``.
-        t: time stamps, shape (T,) [s]; only with a pattern name.
-        y: the demonstrated signal of one dimension, shape (T,); only with a pattern name.
-        k: the weights (k1, k2, k3) of Eq. 9.
-        period: the rhythmic period [s], ``None`` to estimate it from the signal.
-        regression: weight learning, ``"lwr"`` (the paper's) or what :mod:`toolbox.dmp` accepts.
-
-    Returns:
-        An object with the :class:`TuningObjective` call shape.
-
-    Raises:
-        InvalidParameterError: an unknown pattern, or ``t``/``y`` missing or given with an
-            objective.
-        ObjectiveError: ``problem`` is neither a pattern name nor callable.
-        DemonstrationError: ``t`` and ``y`` are not a usable signal (raised by toolbox.dmp).
-    """
-    if isinstance(problem, str):
-        if problem not in PATTERNS:
-            raise InvalidParameterError(
-                f"unknown pattern {problem!r}; accepted: {', '.join(map(repr, PATTERNS))}"
-            )
-        if t is None or y is None:
-            raise InvalidParameterError(
-                f"optimize({problem!r}, t, y): the time stamps t and the signal y are required"
-            )
-        from ..dmp import FitObjective  # the DMP layer, imported only when needed
-
-        return FitObjective(problem, t, y, k=k, period=period, regression=regression)
-    if not callable(problem):
-        raise ObjectiveError(
-            "the first argument of optimize must be a pattern name ('discrete' or 'rhythmic') "
-            "or an objective callable as objective(alpha_z, nfs) -> epsilon, "
-            f"got {type(problem).__name__}"
-        )
-    if t is not None or y is not None:
-        raise InvalidParameterError(
-            "t and y are only accepted with a pattern name; an objective already holds its data"
-        )
-    return problem
 
 
 class Recorder:

@@ -2,44 +2,93 @@
 
 from __future__ import annotations
 
-import math
-import numbers
+from typing import TypedDict, Unpack
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..exceptions import InvalidParameterError
-from .bayes import ProgressCallback, bayes_search
+from ..progress import Progress, check_progress
+from ..validation import (
+    MIN_BUDGET,
+    OBJECTIVES,
+    check_count,
+    check_number,
+    check_objective,
+    check_pattern,
+    check_seed,
+)
+from .bayes import bayes_search
 from .exceptions import InvalidBudgetError, ObjectiveError
-from .objective import Recorder, TuningObjective, make_objective
+from .objective import Recorder, TuningObjective
 from .parsimony import smallest_within_tolerance
 from .polish import polish_alpha, scan_and_polish
 from .result import OptimizationResult, PolishReport
 from .space import SearchSpace
 
-__all__ = ["OBJECTIVES", "optimize"]
+__all__ = ["OBJECTIVES", "SearchOptions", "optimize", "optimize_fit"]
 
-#: accepted values of ``objective=``
-OBJECTIVES = ("paper", "parsimonious")
+
+class SearchOptions(TypedDict, total=False):
+    """The search's keyword arguments, as :func:`optimize_fit` forwards them to :func:`optimize`."""
+
+    budget: int
+    seed: int
+    alpha_bounds: tuple[float, float]
+    nfs_bounds: tuple[int, int]
+    objective: str
+    tolerance: float
+    n_initial: int | None
+    polish: bool
+    progress: Progress | None
+
+
+def optimize_fit(
+    pattern: str,
+    t: ArrayLike,
+    y: ArrayLike,
+    *,
+    k: tuple[float, float, float] = (1.0, 1.0, 1.0),
+    period: float | None = None,
+    regression: str = "lwr",
+    **search: Unpack[SearchOptions],
+) -> OptimizationResult:
+    """:func:`optimize` on the DMP fit of one demonstrated dimension (a :class:`FitObjective`).
+
+    Args:
+        pattern: ``"discrete"`` or ``"rhythmic"``.
+        t: time stamps, shape (T,) [s].
+        y: one dimension of the demonstration, shape (T,).
+        k: (k1, k2, k3) of Eq. 9.
+        period: the rhythmic period [s]; ``None`` estimates it.
+        regression: weight learning of the DMP, ``"lwr"`` (the paper's) or ``"ridge"``.
+        search: the keyword arguments of :func:`optimize` (budget, seed, bounds, ...).
+
+    Returns:
+        As :func:`optimize`; ``result.dmp`` is the fitted model.
+
+    Raises:
+        InvalidParameterError: an unknown pattern, and as :func:`optimize`.
+        DemonstrationError: ``t`` and ``y`` are not a usable signal.
+    """
+    from ..dmp import FitObjective  # the DMP layer, imported only when needed
+
+    target = FitObjective(check_pattern(pattern), t, y, k=k, period=period, regression=regression)
+    return optimize(target, **search)
 
 
 def optimize(
-    problem: TuningObjective | str,
-    t: ArrayLike | None = None,
-    y: ArrayLike | None = None,
+    target: TuningObjective,
+    /,
     *,
     budget: int = 40,
     seed: int = 0,
     alpha_bounds: tuple[float, float] = (0.01, 50.0),
     nfs_bounds: tuple[int, int] = (2, 200),
-    k: tuple[float, float, float] = (1.0, 1.0, 1.0),
-    period: float | None = None,
-    regression: str = "lwr",
     objective: str = "paper",
     tolerance: float = 0.05,
     n_initial: int | None = None,
     polish: bool = True,
-    progress: ProgressCallback | None = None,
+    progress: Progress | None = None,
 ) -> OptimizationResult:
     """Find the DMP parameters (alpha_z, nfs) of least epsilon by Bayesian optimisation.
 
@@ -49,22 +98,16 @@ def optimize(
     the result is refined (``polish=True``): the 8 nfs either side of the best are checked, then a
     16-point log scan of alpha_z, then L-BFGS-B on alpha_z with the objective's exact gradient.
     Torch runs on one thread in float64; the same arguments and seed give the same result.
+    To search the fit of a demonstrated dimension, :func:`optimize_fit` builds the objective.
 
     Args:
-        problem: a pattern, ``"discrete"`` or ``"rhythmic"`` (then ``t`` and ``y`` are required and
-            a :class:`toolbox.dmp.FitObjective` is built), or an objective callable as
-            ``objective(alpha_z, nfs) -> epsilon`` (see :mod:`toolbox.tuning.objective`).
-        t: time stamps, shape (T,) [s] (with a pattern only).
-        y: one dimension of the demonstration, shape (T,) (with a pattern only).
+        target: the objective, callable as ``target(alpha_z, nfs) -> epsilon`` (see
+            :mod:`toolbox.tuning.objective`), e.g. a :class:`toolbox.dmp.FitObjective`.
         budget: evaluations of the Bayesian search (the paper's budget; the polish and the
             parsimonious stage add a few, counted in ``result.n_evaluations``).
-        seed: the seed of the Sobol design and the GP fits.
+        seed: the seed of the Sobol design and the GP fits, a non-negative integer.
         alpha_bounds: ``(lo, hi)`` of alpha_z, ``0 < lo < hi`` [1/s].
         nfs_bounds: ``(lo, hi)`` of nfs, integers with ``2 <= lo <= hi``.
-        k: (k1, k2, k3) of Eq. 9 (with a pattern only).
-        period: the rhythmic period [s]; ``None`` estimates it (with a pattern only).
-        regression: weight learning of the DMP, ``"lwr"`` (the paper's) or another method that
-            :class:`toolbox.dmp.FitObjective` accepts (with a pattern only).
         objective: ``"paper"``: least epsilon (Eq. 9). ``"parsimonious"``: the smallest nfs whose
             epsilon is at most ``(1 + tolerance)`` times the least epsilon found (see
             :mod:`toolbox.tuning.parsimony`).
@@ -74,8 +117,8 @@ def optimize(
         polish: refine the result after the search: the nfs within 8 of the best (at the best
             alpha_z), a log-spaced scan of 16 alpha_z, then L-BFGS-B on alpha_z with the exact
             gradient (``objective.value_and_grad``); see :func:`.polish.scan_and_polish`.
-        progress: called as ``progress(i, budget, best_epsilon)`` after each evaluation of the
-            search; ``None`` (default) is silent.
+        progress: called as ``progress(done, budget)`` after each evaluation of the search
+            (:class:`toolbox.progress.Progress`); ``None`` (default) is silent.
 
     Returns:
         The :class:`OptimizationResult`: the chosen parameters, weights and fitted model, the full
@@ -85,33 +128,34 @@ def optimize(
         InvalidBudgetError: budget, n_initial or tolerance out of range, or the budget smaller
             than the initial design.
         InvalidBoundsError: bounds not positive, reversed, not integer (nfs) or nfs below 2.
-        InvalidParameterError: an unknown pattern or objective name; ``t``/``y`` missing.
-        ObjectiveError: the objective is not callable, returns no number, or fails everywhere.
+        InvalidParameterError: a bad seed, an unknown objective name, a progress that is not
+            callable.
+        ObjectiveError: the target is not callable, returns no number, or fails everywhere.
     """
-    budget = _count(budget, "budget", minimum=1)
+    if isinstance(target, str) or not callable(target):
+        raise ObjectiveError(
+            "optimize() takes an objective callable as objective(alpha_z, nfs) -> epsilon, got "
+            f"{type(target).__name__}; for a demonstrated dimension use "
+            "optimize_fit(pattern, t, y, ...)"
+        )
+    budget = check_count(budget, "budget", minimum=1, error=InvalidBudgetError)
     if n_initial is None:
-        n_initial = min(10, max(5, budget // 4))
-    n_initial = _count(n_initial, "n_initial", minimum=1)
+        n_initial = min(10, max(MIN_BUDGET, budget // 4))
+    n_initial = check_count(n_initial, "n_initial", minimum=1, error=InvalidBudgetError)
     if budget < n_initial:
         raise InvalidBudgetError(
             f"budget {budget} is smaller than the initial design of {n_initial} points; "
             f"give budget >= {n_initial} (or a smaller n_initial)"
         )
-    seed = _count(seed, "seed", minimum=0)
-    if objective not in OBJECTIVES:
-        raise InvalidParameterError(
-            f"unknown objective {objective!r}; accepted: {', '.join(map(repr, OBJECTIVES))}"
-        )
-    tol = _tolerance(tolerance)
-    if progress is not None and not callable(progress):
-        raise ObjectiveError(
-            f"progress must be callable(i, budget, best) or None, got {progress!r}"
-        )
+    seed = check_seed(seed)
+    objective = check_objective(objective).value
+    tol = check_number(tolerance, "tolerance", lo=0.0, error=InvalidBudgetError)
+    report_to = check_progress(progress)
     space = SearchSpace(alpha_bounds=alpha_bounds, nfs_bounds=nfs_bounds)
-    target = make_objective(problem, t, y, k=k, period=period, regression=regression)
 
     recorder = Recorder(target)
-    bayes_search(recorder, space, budget=budget, n_initial=n_initial, seed=seed, progress=progress)
+    tick = None if report_to is None else (lambda i, n, _best: report_to(i, n))
+    bayes_search(recorder, space, budget=budget, n_initial=n_initial, seed=seed, progress=tick)
     alpha, nfs, eps = recorder.best()
     if polish:
         report = scan_and_polish(recorder, space, alpha_z=alpha, nfs=nfs, epsilon=eps)
@@ -142,7 +186,7 @@ def optimize(
         nfs=int(nfs),
         epsilon=float(eps),
         weights=None if weights is None else np.asarray(weights, dtype=np.float64).copy(),
-        pattern=problem if isinstance(problem, str) else getattr(target, "pattern", None),
+        pattern=getattr(target, "pattern", None),
         dmp=dmp,
         history=recorder.history(),
         polish=report,
@@ -163,21 +207,3 @@ def _not_polished(alpha: float, nfs: int, eps: float) -> PolishReport:
 def _fitted(target: TuningObjective, alpha: float, nfs: int) -> object:
     fitted = getattr(target, "fitted", None)
     return None if fitted is None else fitted(alpha, nfs)
-
-
-def _count(value: object, what: str, *, minimum: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        raise InvalidBudgetError(f"{what} must be an integer, got {value!r}")
-    if int(value) < minimum:
-        raise InvalidBudgetError(f"{what} must be at least {minimum}, got {int(value)}")
-    return int(value)
-
-
-def _tolerance(value: object) -> float:
-    try:
-        tol = float(value)  # type: ignore[arg-type]
-    except (TypeError, ValueError) as exc:
-        raise InvalidBudgetError(f"tolerance must be a number >= 0, got {value!r}") from exc
-    if not math.isfinite(tol) or tol < 0.0:
-        raise InvalidBudgetError(f"tolerance must be a finite number >= 0, got {tol!r}")
-    return tol
