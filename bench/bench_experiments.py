@@ -17,7 +17,13 @@ from pathlib import Path
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
-from toolbox.experiments import run_capture, run_stacking, run_whiteboard, run_wrong_patterns
+from toolbox.experiments import (
+    ExperimentSettings,
+    run_capture,
+    run_stacking,
+    run_whiteboard,
+    run_wrong_patterns,
+)
 
 LIMIT_S = 300.0  # the main job's limit (issue 6)
 
@@ -37,7 +43,7 @@ def main() -> None:
         ("wrong-pattern", run_wrong_patterns),
     ):
         start = time.perf_counter()
-        result = fn(out / name.split()[0], budget=args.budget, seed=0)
+        result = fn(out / name.split()[0], ExperimentSettings(budget=args.budget, seed=0))
         wall = time.perf_counter() - start
         if name.startswith("capture"):
             o = result.outcome

@@ -11,9 +11,9 @@ import pytest
 
 from toolbox.exceptions import FileFormatError
 from toolbox.experiments import Report, staged_folder
-from toolbox.experiments.progress import Stages
-from toolbox.experiments.report import to_json_value
-from toolbox.experiments.tables import cell, table_ii_markdown
+from toolbox.experiments.shared.parameter_tables import cell, table_ii_markdown
+from toolbox.experiments.shared.progress import Stages
+from toolbox.experiments.shared.report_folder import to_json_value
 
 
 def test_a_failed_block_leaves_no_folder(tmp_path: Path) -> None:

@@ -15,7 +15,10 @@ import pytest
 import toolbox as tb
 from toolbox.cli import main
 from toolbox.datasets import whiteboard_demo
-from toolbox.experiments import run_whiteboard, run_wrong_patterns
+from toolbox.experiments import ExperimentSettings, run_whiteboard, run_wrong_patterns
+
+#: the quick setting of these tests: budget 5, no rendering
+QUICK = ExperimentSettings(budget=5, render=False)
 
 
 @functools.cache
@@ -26,7 +29,7 @@ def mode1() -> tb.Demonstration:
 def test_whiteboard_report_for_one_demonstration(tmp_path: Path) -> None:
     out = tmp_path / "wb"
     demos = {(1, 1): mode1(), (1, 2): whiteboard_demo(1, 1)}
-    result = run_whiteboard(out, budget=5, smoke=True, demonstrations=demos)
+    result = run_whiteboard(out, QUICK, demonstrations=demos)
     assert result.patterns_right == result.n_dimensions == 4
     outcome = result.outcomes[1]
     assert outcome.run.passed, outcome.run.verdict()
@@ -46,7 +49,7 @@ def test_whiteboard_report_for_one_demonstration(tmp_path: Path) -> None:
 
 
 def test_wrong_patterns_reproduce_but_fail_the_task(tmp_path: Path) -> None:
-    result = run_wrong_patterns(tmp_path / "wp", budget=5, smoke=True, demonstrations={1: mode1()})
+    result = run_wrong_patterns(tmp_path / "wp", QUICK, demonstrations={1: mode1()})
     case = result.cases[1]
     assert [d.pattern for d in case.wrong_skill.dimensions] == ["rhythmic", "discrete"]
     assert max(case.reproduction_wrong.values()) < 0.005  # the demonstration is still repeated
@@ -72,7 +75,7 @@ def test_demo_command_rejects_bad_input_and_writes_nothing(
 def test_demo_capture_runs_the_main_job(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """The main job in its quick setting: video -> skill -> UR5 in MuJoCo -> report folder."""
     out = tmp_path / "report"
-    assert main(["demo", "capture", "-o", str(out), "--smoke", "--quiet"]) == 0
+    assert main(["demo", "capture", "-o", str(out), "--quick", "--quiet"]) == 0
     assert "bar met" in capsys.readouterr().out
     data = json.loads((out / "results.json").read_text())
     assert data["mode"] == 1 and data["outcome"]["mujoco_passed"]
@@ -87,7 +90,7 @@ def test_a_capture_of_neither_mode_is_refused() -> None:
     from types import SimpleNamespace
 
     from toolbox.experiments import ExperimentError
-    from toolbox.experiments.capture_robot import _mode_of
+    from toolbox.experiments.capture_to_robot.experiment import _mode_of
 
     def skill(x: str, y: str) -> SimpleNamespace:
         dims = (SimpleNamespace(name="x", pattern=x), SimpleNamespace(name="y", pattern=y))

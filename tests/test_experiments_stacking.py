@@ -14,13 +14,14 @@ import pytest
 
 import toolbox as tb
 from toolbox.exceptions import InvalidParameterError
-from toolbox.experiments.stack_plan import BOX, choose_skill, clearances, plan_stack
-from toolbox.experiments.stack_run import execute_stack
-from toolbox.experiments.stacking import (
+from toolbox.experiments.stacking import run_stacking
+from toolbox.experiments.stacking.execution import execute_stack
+from toolbox.experiments.stacking.plan import choose_skill, clearances, plan_stack
+from toolbox.experiments.stacking.task import (
+    BOX,
     DEFAULT_ORDER,
     DEFAULT_POSITIONS,
     TOLERANCE_XY,
-    run_stacking,
 )
 
 

@@ -11,7 +11,7 @@ import pytest
 import toolbox as tb
 from toolbox.exceptions import InvalidParameterError
 from toolbox.experiments import WordsArea, generalize_request, run_on_board, wipe_request
-from toolbox.experiments.board import board_rotation
+from toolbox.experiments.shared.board_geometry import board_rotation
 from toolbox.experiments.wrong_patterns import opposite_patterns
 from toolbox.robot import Robot, Scene
 

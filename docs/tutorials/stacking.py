@@ -20,10 +20,19 @@ from pathlib import Path
 
 import numpy as np
 
-from toolbox.experiments import DEFAULT_ORDER, DEFAULT_POSITIONS, run_stacking
-from toolbox.experiments.data import stacking_demonstration
+from toolbox.experiments import (
+    DEFAULT_ORDER,
+    DEFAULT_POSITIONS,
+    ExperimentSettings,
+    run_stacking,
+    stacking_demonstration,
+)
 
 SMOKE = os.environ.get("DMP_TOOLBOX_SMOKE") == "1"
+# the full run: eight demonstrations, budget 40; quick: four, budget 8, no frames
+SETTINGS = (
+    ExperimentSettings(budget=8, demonstrations=4, render=False) if SMOKE else ExperimentSettings()
+)
 OUT = Path(os.environ.get("DMP_TOOLBOX_OUT", "out/tutorials")) / "stacking"
 OUT.parent.mkdir(parents=True, exist_ok=True)  # the experiment writes OUT itself
 
@@ -46,7 +55,7 @@ print("stack, bottom up:", " < ".join(DEFAULT_ORDER))
 # Learn the demonstrations (Table III), then carry each box with the skill whose demonstrated move
 # is most like its own, generalised to the box's start and its place on the stack; grasp and
 # release are a weld switched on and off in MuJoCo.
-result = run_stacking(OUT, seed=0, smoke=SMOKE)
+result = run_stacking(OUT, SETTINGS)
 
 # %% table
 for row in result.rows:

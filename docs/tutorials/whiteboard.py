@@ -19,10 +19,20 @@ from pathlib import Path
 
 import numpy as np
 
-from toolbox.experiments import COVERAGE_BAR, DEFAULT_AREAS, MODES, run_whiteboard
-from toolbox.experiments.data import whiteboard_demonstration
+from toolbox.experiments import (
+    DEFAULT_AREAS,
+    MIN_COVERAGE,
+    MODES,
+    ExperimentSettings,
+    run_whiteboard,
+    whiteboard_demonstration,
+)
 
 SMOKE = os.environ.get("DMP_TOOLBOX_SMOKE") == "1"
+# the full run: five demonstrations per mode, budget 40; quick: one per mode, budget 8, no frames
+SETTINGS = (
+    ExperimentSettings(budget=8, demonstrations=1, render=False) if SMOKE else ExperimentSettings()
+)
 OUT = Path(os.environ.get("DMP_TOOLBOX_OUT", "out/tutorials")) / "whiteboard"
 OUT.parent.mkdir(parents=True, exist_ok=True)  # the experiment writes OUT itself
 
@@ -47,7 +57,7 @@ for mode, area in DEFAULT_AREAS.items():
 # Learn every demonstration (pattern, BO of alpha_z and nfs, verification), tabulate Table II,
 # generalise the first skill of each mode to its words area, IK onto the UR5, run in MuJoCo and
 # measure the wiped fraction of the area. The report folder is written only if the run succeeds.
-result = run_whiteboard(OUT, seed=0, smoke=SMOKE)
+result = run_whiteboard(OUT, SETTINGS)
 
 # %% table
 # Table II in long form: one row per learned dimension.
@@ -73,6 +83,6 @@ assert result.n_dimensions == (4 if SMOKE else 20), result.n_dimensions
 assert result.patterns_right == result.n_dimensions  # the paper: 20 of 20
 assert set(result.outcomes) == {1, 2}
 assert all(o.run.passed for o in result.outcomes.values())  # MuJoCo's verdict
-assert all(o.coverage >= COVERAGE_BAR for o in result.outcomes.values()), result.coverages
+assert all(o.coverage >= MIN_COVERAGE for o in result.outcomes.values()), result.coverages
 assert len(result.all_runs) == len(result.skills)  # every skill was sent to the board
 assert (OUT / "report.md").exists()

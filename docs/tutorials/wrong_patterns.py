@@ -18,16 +18,17 @@ It writes the study's report folder into ``out/tutorials/wrong_patterns/`` (or
 import os
 from pathlib import Path
 
-from toolbox.experiments import run_wrong_patterns
+from toolbox.experiments import ExperimentSettings, run_wrong_patterns
 
 SMOKE = os.environ.get("DMP_TOOLBOX_SMOKE") == "1"
 BUDGET = 8 if SMOKE else 40  # evaluations of the search per dimension
+SETTINGS = ExperimentSettings(budget=BUDGET, seed=0, render=not SMOKE)
 OUT = Path(os.environ.get("DMP_TOOLBOX_OUT", "out/tutorials")) / "wrong_patterns"
 OUT.parent.mkdir(parents=True, exist_ok=True)  # the experiment writes OUT itself
 
 # %% run
 # The study: both modes, right and wrong patterns, the same words area for both, in MuJoCo.
-result = run_wrong_patterns(OUT, budget=BUDGET, seed=0, smoke=SMOKE)
+result = run_wrong_patterns(OUT, SETTINGS)
 
 # %% force
 # The wrong skill of mode 1 was learned as

@@ -8,7 +8,7 @@ import sys
 import time
 from typing import Any
 
-__all__ = ["EXPERIMENTS", "add_parser", "run"]
+__all__ = ["EXPERIMENTS", "QUICK_DEMONSTRATIONS", "add_parser", "quick_settings", "run"]
 
 #: experiment name -> (function in toolbox.experiments, one-line description)
 EXPERIMENTS: dict[str, tuple[str, str]] = {
@@ -54,9 +54,12 @@ def add_parser(subparsers: Any) -> None:
     )
     p.add_argument("--seed", type=int, default=0, help="seed of the searches (default 0)")
     p.add_argument(
-        "--smoke",
+        "--quick",
         action="store_true",
-        help="a quick run with tiny budgets (also when DMP_TOOLBOX_SMOKE=1)",
+        help=(
+            "a quick run: budget at most 8, fewer demonstrations, no rendering "
+            "(also when DMP_TOOLBOX_SMOKE=1)"
+        ),
     )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(run=run)
@@ -66,12 +69,21 @@ def run(args: argparse.Namespace) -> int:
     """Run the experiment; exit 0 if it met its bar, 1 if it ran but fell short."""
     from .. import experiments
     from ..exceptions import InvalidParameterError
+    from ..learning.learn import MIN_BUDGET
 
-    if args.budget < 2:
-        raise InvalidParameterError(f"--budget must be an integer >= 2, got {args.budget}")
+    if args.budget < MIN_BUDGET:
+        raise InvalidParameterError(
+            f"--budget must be an integer >= {MIN_BUDGET} (the search's initial design alone "
+            f"takes {MIN_BUDGET} evaluations), got {args.budget}"
+        )
     if args.seed < 0:
         raise InvalidParameterError(f"--seed must be a non-negative integer, got {args.seed}")
-    smoke = bool(args.smoke) or os.environ.get("DMP_TOOLBOX_SMOKE") == "1"
+    quick = bool(args.quick) or os.environ.get("DMP_TOOLBOX_SMOKE") == "1"
+    settings = (
+        quick_settings(args.experiment, args.budget, args.seed)
+        if quick
+        else experiments.ExperimentSettings(budget=args.budget, seed=args.seed)
+    )
     function = getattr(experiments, EXPERIMENTS[args.experiment][0])
     bar = None
     if not args.quiet:
@@ -98,9 +110,7 @@ def run(args: argparse.Namespace) -> int:
 
     start = time.perf_counter()
     try:
-        result = function(
-            args.output, budget=args.budget, seed=args.seed, smoke=smoke, progress=progress
-        )
+        result = function(args.output, settings, progress=progress)
     finally:
         if bar is not None:
             bar.close()
@@ -111,8 +121,28 @@ def run(args: argparse.Namespace) -> int:
     return 0 if result.passed else 1
 
 
+#: demonstrations learned per set in a quick run (per wiping mode for the whiteboard)
+QUICK_DEMONSTRATIONS = {"whiteboard": 1, "stack": 4}
+
+
+def quick_settings(experiment: str, budget: int, seed: int) -> Any:
+    """The settings of ``demo EXPERIMENT --quick``: budget <= 8, fewer demonstrations, no frames.
+
+    Returns:
+        An :class:`toolbox.experiments.ExperimentSettings`.
+    """
+    from ..experiments import ExperimentSettings
+
+    return ExperimentSettings(
+        budget=min(budget, 8),
+        seed=seed,
+        demonstrations=QUICK_DEMONSTRATIONS.get(experiment),
+        render=False,
+    )
+
+
 def _summary(name: str, result: Any) -> str:
-    from ..experiments.tables import table_ii_markdown, table_iii_markdown
+    from ..experiments.shared.parameter_tables import table_ii_markdown, table_iii_markdown
 
     if name == "whiteboard":
         cov = ", ".join(f"mode {m} {100 * c:.1f}%" for m, c in result.coverages.items())

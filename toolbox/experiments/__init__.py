@@ -1,34 +1,47 @@
-"""The paper's experiments end to end: learn from demonstrations, generalise, run in MuJoCo, report.
+"""The paper's experiments end to end: an application of the library, never imported by it.
 
-- :func:`run_whiteboard`: experiment 1, clean the whiteboard (Sec. III-A, Table II).
-- :func:`run_stacking`: experiment 2, stack boxes (Sec. III-B, Table III).
-- :func:`run_wrong_patterns`: the wrong-pattern study (Sec. IV-A, Fig. 10-12).
-- :func:`run_capture`: the bundled video, captured, learned, generalised and executed.
+One subpackage per experiment, each with an ``experiment.py`` holding its ``run_*`` function and
+result, and ``shared/`` for what several of them use:
 
-Each writes a report folder (Markdown page, CSV, JSON, PNG, joint trajectories) and returns a frozen
-dataclass with the measured numbers.
+- :func:`run_whiteboard` (:mod:`.whiteboard`): experiment 1, clean the whiteboard (Sec. III-A,
+  Table II).
+- :func:`run_stacking` (:mod:`.stacking`): experiment 2, stack boxes (Sec. III-B, Table III).
+- :func:`run_wrong_patterns` (:mod:`.wrong_patterns`): the wrong-pattern study (Sec. IV-A,
+  Fig. 10-12).
+- :func:`run_capture` (:mod:`.capture_to_robot`): the bundled video, captured, learned,
+  generalised and executed.
+- :mod:`.shared`: the board and its wiping task (geometry, the request, the run with its
+  coverage), the report folder, the parameter tables, the figures, progress.
+
+Each takes the report folder and an :class:`ExperimentSettings` (budget, seed, how many
+demonstrations, rendering), writes the report folder (Markdown page, CSV, JSON, PNG, joint
+trajectories) and returns a frozen dataclass with the measured numbers.
 """
 
-from .board import BoardRun, run_on_board
-from .capture_robot import CaptureRunResult, run_capture
+from .capture_to_robot import CaptureRunResult, run_capture
 from .exceptions import ExperimentError
-from .progress import ProgressCallback
-from .report import Report, staged_folder
+from .settings import ExperimentSettings
+from .shared.board_geometry import MODES, WordsArea
+from .shared.board_run import BoardRun, run_on_board
+from .shared.demonstrations import stacking_demonstration, whiteboard_demonstration
+from .shared.progress import ProgressCallback
+from .shared.report_folder import Report, staged_folder
+from .shared.wipe_new_area import WipeOutcome, wipe_new_area
+from .shared.wipe_request import WipeRequest, generalize_request, wipe_request
 from .stacking import DEFAULT_ORDER, DEFAULT_POSITIONS, StackingResult, run_stacking
-from .whiteboard import COVERAGE_BAR, DEFAULT_AREAS, WhiteboardResult, run_whiteboard
-from .wipe import WipeOutcome, wipe_new_area
-from .wiping import MODES, WipeRequest, WordsArea, generalize_request, wipe_request
+from .whiteboard import DEFAULT_AREAS, MIN_COVERAGE, WhiteboardResult, run_whiteboard
 from .wrong_patterns import WrongPatternCase, WrongPatternResult, run_wrong_patterns
 
 __all__ = [
-    "COVERAGE_BAR",
     "DEFAULT_AREAS",
     "DEFAULT_ORDER",
     "DEFAULT_POSITIONS",
+    "MIN_COVERAGE",
     "MODES",
     "BoardRun",
     "CaptureRunResult",
     "ExperimentError",
+    "ExperimentSettings",
     "ProgressCallback",
     "Report",
     "StackingResult",
@@ -44,7 +57,9 @@ __all__ = [
     "run_stacking",
     "run_whiteboard",
     "run_wrong_patterns",
+    "stacking_demonstration",
     "staged_folder",
+    "whiteboard_demonstration",
     "wipe_new_area",
     "wipe_request",
 ]

@@ -9,8 +9,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from ..demonstration import Demonstration
-from .exceptions import ExperimentError
+from ...demonstration import Demonstration
+from ..exceptions import ExperimentError
 
 __all__ = ["stacking_demonstration", "whiteboard_demonstration"]
 
@@ -23,7 +23,7 @@ def _as_demo(value: Any, names: tuple[str, ...], what: str) -> Demonstration:
 
 
 def _dataset(name: str) -> Any:
-    from .. import datasets
+    from ... import datasets
 
     fn = getattr(datasets, name, None)
     if fn is None:

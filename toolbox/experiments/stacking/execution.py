@@ -13,10 +13,11 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..exceptions import InvalidParameterError, UnreachableError
-from ..robot import CheckReport, IKResult, Robot, Scene, check_trajectory, solve_ik
-from .progress import Stages
-from .stack_plan import BOX, StackPlan
+from ...exceptions import InvalidParameterError, UnreachableError
+from ...robot import CheckReport, IKResult, Robot, Scene, check_trajectory, solve_ik
+from ..shared.progress import Stages
+from .plan import StackPlan
+from .task import BOX
 
 __all__ = ["StackRun", "execute_stack"]
 

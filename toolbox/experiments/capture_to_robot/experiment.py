@@ -8,36 +8,27 @@ nfs per dimension), generalised to a new area of words, mapped onto the UR5 and 
 
 from __future__ import annotations
 
+import dataclasses
 import os
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
+from ...demonstration import Demonstration
+from ...learning import learn
+from ...robot import Robot, Scene
+from ...skill import Skill
+from ..exceptions import ExperimentError
+from ..settings import ExperimentSettings
+from ..shared.board_geometry import MODES, WordsArea
+from ..shared.parameter_tables import pattern_rows
+from ..shared.progress import ProgressCallback, Stages
+from ..shared.report_folder import Report, check_destination, staged_folder
+from ..shared.skill_figures import plot_convergence
+from ..shared.wipe_new_area import WipeOutcome, wipe_new_area
+from ..whiteboard.task import DEFAULT_AREAS, MIN_COVERAGE
+from .sample import SAMPLE_SETTINGS, SAMPLES, capture_error
 
-from ..demonstration import Demonstration
-from ..learning import learn
-from ..robot import Robot, Scene
-from ..skill import Skill
-from .exceptions import ExperimentError
-from .plots import plot_convergence
-from .progress import ProgressCallback, Stages
-from .report import Report, check_destination, staged_folder
-from .tables import pattern_rows
-from .whiteboard import COVERAGE_BAR, DEFAULT_AREAS
-from .wipe import WipeOutcome, wipe_new_area
-from .wiping import MODES, WordsArea
-
-__all__ = ["SAMPLES", "CaptureRunResult", "run_capture"]
-
-#: the bundled sample: video, camera file and the path the video was rendered from
-SAMPLES = Path(__file__).resolve().parents[2] / "data" / "samples"
-#: the sample's tags: tool tag 8 cm; reference tag id 1, 10 cm, task origin at (0.1, 0.08, 0) in it
-SAMPLE_SETTINGS = {
-    "tag_size": 0.08,
-    "reference_tag_id": 1,
-    "reference_tag_size": 0.1,
-    "reference_origin": (0.1, 0.08, 0.0),
-}
+__all__ = ["CaptureRunResult", "run_capture"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -66,7 +57,7 @@ class CaptureRunResult:
     @property
     def passed(self) -> bool:
         """MuJoCo passes and at least 95 % of the words area is wiped."""
-        return self.outcome.run.passed and self.outcome.coverage >= COVERAGE_BAR
+        return self.outcome.run.passed and self.outcome.coverage >= MIN_COVERAGE
 
 
 def _mode_of(skill: Skill) -> int:
@@ -82,10 +73,8 @@ def _mode_of(skill: Skill) -> int:
 
 def run_capture(
     out_dir: str | os.PathLike[str],
+    settings: ExperimentSettings | None = None,
     *,
-    budget: int = 40,
-    seed: int = 0,
-    smoke: bool = False,
     area: WordsArea | None = None,
     progress: ProgressCallback | None = None,
 ) -> CaptureRunResult:
@@ -93,9 +82,7 @@ def run_capture(
 
     Args:
         out_dir: the report folder (replaced if it exists; written only if the run succeeds).
-        budget: evaluations of the Bayesian search per dimension.
-        seed: the seed of the search.
-        smoke: a quick setting for tests: at most 8 evaluations, no rendered frames.
+        settings: budget, seed, rendering; default :class:`ExperimentSettings` () (the full run).
         area: the new words area; default the whiteboard experiment's area of the captured mode.
         progress: ``progress(message, fraction)``.
 
@@ -106,10 +93,11 @@ def run_capture(
         ExperimentError: the captured motion shows neither wiping mode's patterns.
         CaptureError: the video cannot be captured (see :mod:`toolbox.capture`).
     """
-    from ..capture import capture_video
+    from ...capture import capture_video
 
+    settings = ExperimentSettings() if settings is None else settings
+    budget, seed = settings.budget, settings.seed
     check_destination(out_dir)
-    budget = min(budget, 8) if smoke else budget
     stages = Stages([("capture", 12.0), ("learn", 12.0), ("robot", 6.0)], progress)
     captured = capture_video(
         SAMPLES / "wipe_mode1.mp4",
@@ -118,7 +106,7 @@ def run_capture(
         **SAMPLE_SETTINGS,  # type: ignore[arg-type]
     )
     demo = captured.demonstration.select(("x", "y"))
-    rmse = _capture_error(demo)
+    rmse = capture_error(demo)
     stages.update("learn", 0, 1)
     skill = learn(demo, budget=budget, seed=seed, progress=stages.callback("learn"))
     mode = _mode_of(skill)
@@ -177,13 +165,13 @@ def run_capture(
             report=report,
             label="wipe",
             title="Captured wipe",
-            n_frames=0 if smoke else 4,
+            n_frames=settings.frames(4),
             progress=stages.callback("robot"),
         )
         report.text(
             f"Words area {tuple(round(v, 3) for v in target.rectangle)} m: "
             f"**{100 * outcome.coverage:.1f}% wiped** in MuJoCo "
-            f"(bar {100 * COVERAGE_BAR:.0f}%); verdict **{outcome.run.verdict()}**."
+            f"(bar {100 * MIN_COVERAGE:.0f}%); verdict **{outcome.run.verdict()}**."
         )
         if outcome.run.report is not None:
             report.text("```\n" + outcome.run.report.summary() + "\n```")
@@ -204,7 +192,7 @@ def run_capture(
                 {
                     "measure": "words area wiped in MuJoCo",
                     "value": f"{100 * outcome.coverage:.1f}% ({outcome.run.verdict()[:40]})",
-                    "bar": f">= {100 * COVERAGE_BAR:.0f}%, PASS",
+                    "bar": f">= {100 * MIN_COVERAGE:.0f}%, PASS",
                     "met": result.passed,
                 },
             ],
@@ -216,7 +204,7 @@ def run_capture(
                 "experiment": "capture",
                 "budget": budget,
                 "seed": seed,
-                "smoke": smoke,
+                "settings": dataclasses.asdict(settings),
                 "frames": captured.n_frames,
                 "missing_frames": len(captured.missing_frames),
                 "capture_rmse_m": rmse,
@@ -229,18 +217,3 @@ def run_capture(
         report.write()
     stages.done()
     return result
-
-
-def _capture_error(demo: Demonstration) -> dict[str, float]:
-    truth_file = SAMPLES / "wipe_mode1_truth.csv"
-    if not truth_file.is_file():
-        return {}
-    truth = Demonstration.from_csv(truth_file)
-    return {
-        name: float(
-            np.sqrt(
-                np.mean((demo.column(name) - np.interp(demo.t, truth.t, truth.column(name))) ** 2)
-            )
-        )
-        for name in ("x", "y")
-    }

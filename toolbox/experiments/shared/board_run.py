@@ -21,26 +21,12 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from ..demonstration import Demonstration
-from ..exceptions import UnreachableError
-from ..robot import CheckReport, IKResult, Robot, Scene, check_trajectory, coverage_mask, solve_ik
-from .wiping import WordsArea
+from ...demonstration import Demonstration
+from ...exceptions import UnreachableError
+from ...robot import CheckReport, IKResult, Robot, Scene, check_trajectory, coverage_mask, solve_ik
+from .board_geometry import BOARD_AREA, WordsArea, board_rotation
 
-__all__ = ["BoardRun", "board_rotation", "run_on_board"]
-
-#: the board's working area in the whiteboard frame [m] (robots/scenes/whiteboard.xml)
-BOARD_AREA = (0.0, 0.0, 0.6, 0.45)
-
-
-def board_rotation(yaw: float) -> NDArray[np.float64]:
-    """Tool orientation in the whiteboard frame: facing the board, long side at ``yaw`` from x.
-
-    The configuration's tool orientation (``tool_rpy`` = rotation by pi about x: the tool's z axis
-    into the board) turned by ``yaw`` [rad] about the board's normal.
-    """
-    c, s = np.cos(yaw), np.sin(yaw)
-    face = np.diag([1.0, -1.0, -1.0])  # rotation by pi about x
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]) @ face
+__all__ = ["BoardRun", "run_on_board"]
 
 
 @dataclass(frozen=True, eq=False)

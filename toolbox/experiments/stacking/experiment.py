@@ -2,15 +2,16 @@
 
 Learn the eight demonstrations of moving one box onto another (x, y, z of the box, all discrete),
 tabulate (alpha_z, nfs) per dimension as the paper's Table III, then stack four boxes in a given
-order from new positions: each box is carried by the skill whose demonstration is most like its move
-(:mod:`toolbox.experiments.stack_plan`), generalised to the new start and goal, mapped onto the UR5
-with its gripper and run in MuJoCo, where grasp and release are a weld switched on and off.
+order from new positions: each box is carried by the skill whose demonstration is most like its
+move (:mod:`toolbox.experiments.stacking.plan`), generalised to the new start and goal, mapped onto
+the UR5 with its gripper and run in MuJoCo, where grasp and release are a weld switched on and off.
 Success: every box ends within tolerance of its place in the stack and MuJoCo reports no collision,
 no limit violated.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -19,43 +20,29 @@ from typing import Any
 
 import numpy as np
 
-from ..demonstration import Demonstration
-from ..exceptions import InvalidParameterError, ToolboxError
-from ..learning import learn
-from ..robot import (
+from ...demonstration import Demonstration
+from ...exceptions import InvalidParameterError, ToolboxError
+from ...learning import learn
+from ...robot import (
     CheckReport,
     Scene,
     render_frames,
     write_joint_csv,
     write_joint_json,
 )
-from ..skill import Skill
-from .data import stacking_demonstration
-from .plots import plot_convergence, plot_learning, plot_stack
-from .progress import ProgressCallback, Stages
-from .report import Report, check_destination, staged_folder
-from .stack_plan import Clearance, StackPlan, check_stack_task, clearances, plan_stack
-from .stack_run import execute_stack
-from .tables import pattern_rows, table_iii_markdown
+from ...skill import Skill
+from ..settings import ExperimentSettings
+from ..shared.demonstrations import stacking_demonstration
+from ..shared.parameter_tables import pattern_rows, table_iii_markdown
+from ..shared.progress import ProgressCallback, Stages
+from ..shared.report_folder import Report, check_destination, staged_folder
+from ..shared.skill_figures import plot_convergence, plot_learning
+from .execution import execute_stack
+from .figure import plot_stack
+from .plan import Clearance, StackPlan, check_stack_task, clearances, plan_stack
+from .task import DEFAULT_ORDER, DEFAULT_POSITIONS, TOLERANCE_XY, TOLERANCE_Z
 
-__all__ = [
-    "DEFAULT_ORDER",
-    "DEFAULT_POSITIONS",
-    "StackingResult",
-    "run_stacking",
-]
-
-#: the four boxes' new positions on the table (x, y of their centres, table frame) [m]
-DEFAULT_POSITIONS: dict[str, tuple[float, float]] = {
-    "box_0": (-0.15, -0.12),
-    "box_1": (0.16, -0.14),
-    "box_2": (0.05, 0.02),
-    "box_3": (-0.12, 0.16),
-}
-#: the stack from the bottom up
-DEFAULT_ORDER = ("box_2", "box_0", "box_3", "box_1")
-#: a box is in place if its centre is this close to its target, horizontally / vertically [m]
-TOLERANCE_XY, TOLERANCE_Z = 0.01, 0.005
+__all__ = ["StackingResult", "run_stacking"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -71,7 +58,7 @@ class StackingResult:
         failure: why the plan was not simulated, else ``""``.
         errors: box -> distance of its final centre from its target, (horizontal, vertical) [m].
         clearances: box -> how close its planned carry comes to the other boxes
-            (:func:`toolbox.experiments.stack_plan.clearances`).
+            (:func:`toolbox.experiments.stacking.plan.clearances`).
     """
 
     out_dir: Path
@@ -114,10 +101,8 @@ class StackingResult:
 
 def run_stacking(
     out_dir: str | os.PathLike[str],
+    settings: ExperimentSettings | None = None,
     *,
-    budget: int = 40,
-    seed: int = 0,
-    smoke: bool = False,
     demonstrations: Mapping[int, Demonstration] | None = None,
     positions: Mapping[str, Sequence[float]] | None = None,
     order: Sequence[str] = DEFAULT_ORDER,
@@ -127,11 +112,11 @@ def run_stacking(
 
     Args:
         out_dir: the report folder (replaced if it exists; written only if the run succeeds).
-        budget: evaluations of the Bayesian search per dimension.
-        seed: the seed of every search.
-        smoke: a quick setting for tests: four demonstrations, at most 8 evaluations, no frames.
+        settings: budget, seed, how many demonstrations, rendering; default
+            :class:`ExperimentSettings` () (the full run: eight demonstrations).
         demonstrations: number (from 1) -> demonstration (``x, y, z`` of the box centre, table
-            frame); default the project's synthetic set of eight.
+            frame); default the first ``settings.demonstrations`` of the project's synthetic set
+            of eight.
         positions: box -> (x, y) of its new position; default :data:`DEFAULT_POSITIONS`.
         order: the stack from the bottom up; default :data:`DEFAULT_ORDER`.
         progress: ``progress(message, fraction)``.
@@ -139,9 +124,11 @@ def run_stacking(
     Returns:
         The :class:`StackingResult`; the report is ``out_dir/report.md``.
     """
+    settings = ExperimentSettings() if settings is None else settings
+    budget, seed = settings.budget, settings.seed
     check_destination(out_dir)
     if demonstrations is None:
-        count = 4 if smoke else 8
+        count = settings.first(8)
         demos = {i + 1: stacking_demonstration(i) for i in range(count)}
     else:
         demos = dict(demonstrations)
@@ -154,7 +141,6 @@ def run_stacking(
         raise InvalidParameterError(
             f"unknown boxes {unknown}; the table scene has {sorted(DEFAULT_POSITIONS)}"
         )
-    budget = min(budget, 8) if smoke else budget
     stages = Stages([("learn", 10.0 * len(demos)), ("ik", 3.0), ("mujoco", 6.0)], progress)
     skills: dict[int, Skill] = {}
     for i, key in enumerate(sorted(demos)):
@@ -163,13 +149,13 @@ def run_stacking(
     rows = tuple(pattern_rows({(0, k): s for k, s in skills.items()}, {0: _all_discrete()}))
     plan = plan_stack(skills, where, order)
     stages.update("ik", 0, 1)
-    run = execute_stack(plan, where, n_frames=0 if smoke else 5, stages=stages)
+    run = execute_stack(plan, where, n_frames=settings.frames(5), stages=stages)
     gaps = clearances(plan, where)
     result = StackingResult(
         Path(out_dir), rows, skills, plan, run.report, run.failure, run.errors, gaps
     )
     with staged_folder(out_dir) as folder:
-        _write(folder, result, demos, run.scene, run.ik, budget, seed, smoke)
+        _write(folder, result, demos, run.scene, run.ik, settings)
     stages.done()
     return result
 
@@ -184,10 +170,9 @@ def _write(
     demos: Mapping[int, Demonstration],
     scene: Scene,
     ik: Any,
-    budget: int,
-    seed: int,
-    smoke: bool,
+    settings: ExperimentSettings,
 ) -> None:
+    budget, seed = settings.budget, settings.seed
     report = Report(folder, "Experiment 2: stack boxes (paper Sec. III-B)")
     rows = result.rows
     report.text(
@@ -197,7 +182,7 @@ def _write(
     report.heading("Table III: pattern and optimal parameters")
     report.text(table_iii_markdown(rows))
     report.table("table_iii", list(rows), show=False)
-    from .._files import atomic_write
+    from ..._files import atomic_write
 
     with atomic_write(folder / "table_iii.md") as fh:
         fh.write(table_iii_markdown(rows) + "\n")
@@ -300,7 +285,7 @@ def _write(
             "experiment": "stacking",
             "budget": budget,
             "seed": seed,
-            "smoke": smoke,
+            "settings": dataclasses.asdict(settings),
             "discrete": result.discrete,
             "dimensions": len(rows),
             "table_iii": list(rows),

@@ -21,8 +21,8 @@ from typing import Any
 
 import numpy as np
 
-from .._files import atomic_write
-from ..exceptions import FileFormatError
+from ..._files import atomic_write
+from ...exceptions import FileFormatError
 
 __all__ = ["Report", "check_destination", "staged_folder", "to_json_value"]
 
@@ -172,7 +172,7 @@ class Report:
 
     def figure(self, name: str, fig: Any, caption: str) -> Path:
         """Write a matplotlib figure to ``<name>.png`` and show it on the page."""
-        from ..plotting import save_figure
+        from ...plotting import save_figure
 
         path = self.folder / f"{name}.png"
         save_figure(fig, path)

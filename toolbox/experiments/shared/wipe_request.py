@@ -1,16 +1,11 @@
-"""The wiping task on the board: the area of words, and the request that generalises a skill to it.
+"""The request that sends a wiping skill to a new area of words on the board.
 
-The paper's two demonstration modes (its Table I), in the whiteboard task frame (x right, y up):
-
-- mode 1: x moves across the board (discrete) while y wipes up and down (rhythmic);
-- mode 2: x wipes left and right (rhythmic) while y moves down the board (discrete).
-
-A new area of words is a rectangle on the board. The request that sends a skill there is stated in
-the skill's own terms, as :meth:`toolbox.skill.Skill.generalize` takes them: the dimension that
-moves gets a new start and goal (the two edges of the area, in the demonstrated direction); the
-dimension that wipes gets a new anchor (the area's centre line) and an amplitude factor that makes
-its widest demonstrated stroke reach the area's edges. The request depends on the task only, never
-on the learned model, so the same request is given to a skill learned with the wrong patterns
+The request is stated in the skill's own terms, as :meth:`toolbox.skill.Skill.generalize` takes
+them: the dimension that moves gets a new start and goal (the two edges of the area, in the
+demonstrated direction); the dimension that wipes gets a new anchor (the area's centre line) and an
+amplitude factor that makes its widest demonstrated stroke reach the area's edges. The request
+depends on the task only (the mode and the area, :mod:`.board_geometry`), never on the learned
+model, so the same request is given to a skill learned with the wrong patterns
 (:mod:`toolbox.experiments.wrong_patterns`), which reads it with its own patterns.
 """
 
@@ -21,56 +16,12 @@ from typing import Any
 
 import numpy as np
 
-from ..demonstration import Demonstration
-from ..exceptions import InvalidParameterError
-from ..skill import Skill
+from ...demonstration import Demonstration
+from ...exceptions import InvalidParameterError
+from ...skill import Skill
+from .board_geometry import WordsArea, check_mode
 
-__all__ = [
-    "MODES",
-    "WipeRequest",
-    "WordsArea",
-    "generalize_request",
-    "wipe_request",
-]
-
-#: pattern of each dimension in each demonstration mode (the paper's Table I)
-MODES: dict[int, dict[str, str]] = {
-    1: {"x": "discrete", "y": "rhythmic"},
-    2: {"x": "rhythmic", "y": "discrete"},
-}
-
-
-@dataclass(frozen=True)
-class WordsArea:
-    """A rectangle of words on the board, in the whiteboard task frame [m].
-
-    Attributes:
-        x_min, y_min, x_max, y_max: the rectangle's edges [m].
-    """
-
-    x_min: float
-    y_min: float
-    x_max: float
-    y_max: float
-
-    def __post_init__(self) -> None:
-        values = (self.x_min, self.y_min, self.x_max, self.y_max)
-        if not all(np.isfinite(v) for v in values) or not (
-            self.x_max > self.x_min and self.y_max > self.y_min
-        ):
-            raise InvalidParameterError(
-                "a words area is (x_min, y_min, x_max, y_max) in metres with max > min, "
-                f"got {values}"
-            )
-
-    @property
-    def rectangle(self) -> tuple[float, float, float, float]:
-        """``(x_min, y_min, x_max, y_max)`` [m]."""
-        return (self.x_min, self.y_min, self.x_max, self.y_max)
-
-    def span(self, name: str) -> tuple[float, float]:
-        """``(min, max)`` of the area along ``"x"`` or ``"y"`` [m]."""
-        return (self.x_min, self.x_max) if name == "x" else (self.y_min, self.y_max)
+__all__ = ["WipeRequest", "generalize_request", "wipe_request"]
 
 
 @dataclass(frozen=True)
@@ -104,12 +55,6 @@ class WipeRequest:
         return {**self.kwargs(), "dropped": list(self.dropped)}
 
 
-def _check_mode(mode: int) -> dict[str, str]:
-    if mode not in MODES:
-        raise InvalidParameterError(f"mode must be 1 or 2 (the paper's Table I), got {mode!r}")
-    return MODES[mode]
-
-
 def wipe_request(
     mode: int, area: WordsArea, demo: Demonstration, *, duration: float | None = None
 ) -> WipeRequest:
@@ -128,7 +73,7 @@ def wipe_request(
     Raises:
         InvalidParameterError: a mode other than 1 or 2, or a demonstration without ``x``/``y``.
     """
-    patterns = _check_mode(mode)
+    patterns = check_mode(mode)
     if not {"x", "y"} <= set(demo.names):
         raise InvalidParameterError(
             f"a wiping demonstration needs dimensions 'x' and 'y', got {list(demo.names)}"

@@ -9,21 +9,18 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
+from ...demonstration import Demonstration
+from ...exceptions import ToolboxError
+from ...robot import Robot, Scene, render_frames, write_joint_csv, write_joint_json
+from ...skill import Skill
+from .board_figure import plot_board
+from .board_geometry import MODE_YAW, WordsArea
+from .board_run import BoardRun, run_on_board
+from .report_folder import Report
+from .skill_figures import plot_learning
+from .wipe_request import WipeRequest, generalize_request, wipe_request
 
-from ..demonstration import Demonstration
-from ..exceptions import ToolboxError
-from ..robot import Robot, Scene, render_frames, write_joint_csv, write_joint_json
-from ..skill import Skill
-from .board import BoardRun, run_on_board
-from .plots import plot_board, plot_learning
-from .report import Report
-from .wiping import WipeRequest, WordsArea, generalize_request, wipe_request
-
-__all__ = ["MODE_YAW", "WipeOutcome", "wipe_new_area"]
-
-#: the eraser's long side along the dimension that moves: x in mode 1, y in mode 2 [rad]
-MODE_YAW = {1: 0.0, 2: float(np.pi / 2)}
+__all__ = ["WipeOutcome", "wipe_new_area"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -100,7 +97,7 @@ def wipe_new_area(
     Args:
         skill: the wiping skill (dimensions ``x``, ``y``).
         demo: the demonstration it was learned from (read for the request, drawn in the plots).
-        mode: 1 or 2 (see :mod:`toolbox.experiments.wiping`).
+        mode: 1 or 2 (see :mod:`.board_geometry`).
         area: the new words area.
         robot: the UR5 with its eraser.
         scene: the whiteboard scene of ``robot``.

@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-from ..skill import Skill
+from ...skill import Skill
 
 __all__ = ["cell", "pattern_rows", "table_ii_markdown", "table_iii_markdown"]
 

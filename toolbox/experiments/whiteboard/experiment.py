@@ -9,37 +9,31 @@ words area the eraser wiped, with MuJoCo's verdict.
 
 from __future__ import annotations
 
+import dataclasses
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from ..demonstration import Demonstration
-from ..exceptions import InvalidParameterError
-from ..learning import learn
-from ..robot import Robot, Scene
-from ..skill import Skill
-from .board import run_on_board
-from .data import whiteboard_demonstration
-from .plots import plot_convergence
-from .progress import ProgressCallback, Stages
-from .report import Report, check_destination, staged_folder
-from .tables import pattern_rows, table_ii_markdown
-from .wipe import MODE_YAW, WipeOutcome, wipe_new_area
-from .wiping import MODES, WordsArea, generalize_request, wipe_request
+from ...demonstration import Demonstration
+from ...exceptions import InvalidParameterError
+from ...learning import learn
+from ...robot import Robot, Scene
+from ...skill import Skill
+from ..settings import ExperimentSettings
+from ..shared.board_geometry import MODE_YAW, MODES, WordsArea
+from ..shared.board_run import run_on_board
+from ..shared.demonstrations import whiteboard_demonstration
+from ..shared.parameter_tables import pattern_rows, table_ii_markdown
+from ..shared.progress import ProgressCallback, Stages
+from ..shared.report_folder import Report, check_destination, staged_folder
+from ..shared.skill_figures import plot_convergence
+from ..shared.wipe_new_area import WipeOutcome, wipe_new_area
+from ..shared.wipe_request import generalize_request, wipe_request
+from .task import DEFAULT_AREAS, MIN_COVERAGE
 
-__all__ = ["COVERAGE_BAR", "DEFAULT_AREAS", "WhiteboardResult", "run_whiteboard"]
-
-#: the new areas of words, one per mode, in the whiteboard frame [m]: elsewhere on the board and of
-#: another size than the first demonstrations' (mode 1: x 0.10-0.45, y 0.13-0.31; mode 2: x
-#: 0.18-0.42, y 0.35-0.12)
-DEFAULT_AREAS: dict[int, WordsArea] = {
-    1: WordsArea(0.22, 0.24, 0.52, 0.40),
-    2: WordsArea(0.08, 0.08, 0.36, 0.30),
-}
-#: the bar of issue 6: the eraser must wipe at least this fraction of the words area in MuJoCo
-COVERAGE_BAR = 0.95
+__all__ = ["WhiteboardResult", "run_whiteboard"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -81,16 +75,14 @@ class WhiteboardResult:
     def passed(self) -> bool:
         """The bar: every pattern right, MuJoCo passes and wipes >= 95 % of each words area."""
         return self.patterns_right == self.n_dimensions and all(
-            o.run.passed and o.coverage >= COVERAGE_BAR for o in self.outcomes.values()
+            o.run.passed and o.coverage >= MIN_COVERAGE for o in self.outcomes.values()
         )
 
 
 def run_whiteboard(
     out_dir: str | os.PathLike[str],
+    settings: ExperimentSettings | None = None,
     *,
-    budget: int = 40,
-    seed: int = 0,
-    smoke: bool = False,
     demonstrations: Mapping[tuple[int, int], Demonstration] | None = None,
     areas: Mapping[int, WordsArea] | None = None,
     progress: ProgressCallback | None = None,
@@ -99,26 +91,25 @@ def run_whiteboard(
 
     Args:
         out_dir: the report folder (replaced if it exists; written only if the run succeeds).
-        budget: evaluations of the Bayesian search per dimension.
-        seed: the seed of every search.
-        smoke: a quick setting for tests: one demonstration per mode, at most 8 evaluations,
-            no rendered frames.
+        settings: budget, seed, how many demonstrations per mode, rendering; default
+            :class:`ExperimentSettings` () (the full run: five demonstrations per mode).
         demonstrations: ``(mode, number)`` -> demonstration (``x``, ``y``), number from 1; default
-            the project's synthetic set (five per mode).
+            the project's synthetic set (the first ``settings.demonstrations`` of each mode).
         areas: mode -> new words area; default :data:`DEFAULT_AREAS`.
         progress: ``progress(message, fraction)``.
 
     Returns:
         The :class:`WhiteboardResult`; the report is ``out_dir/report.md``.
     """
+    settings = ExperimentSettings() if settings is None else settings
+    budget, seed = settings.budget, settings.seed
     check_destination(out_dir)
-    demos = _demonstrations(demonstrations, smoke)
+    demos = _demonstrations(demonstrations, settings)
     areas = dict(DEFAULT_AREAS if areas is None else areas)
     modes = sorted({m for m, _ in demos})
     for m in modes:
         if m not in areas:
             raise InvalidParameterError(f"no words area for mode {m}; give areas={{{m}: ...}}")
-    budget = min(budget, 8) if smoke else budget
     stages = Stages(
         [("learn", 10.0 * len(demos)), *[(f"mode {m} on the robot", 8.0) for m in modes]], progress
     )
@@ -165,7 +156,7 @@ def run_whiteboard(
                 report=report,
                 label=f"mode{mode}",
                 title=f"Mode {mode}, demonstration {first}",
-                n_frames=0 if smoke else 4,
+                n_frames=settings.frames(4),
                 progress=stages.callback(f"mode {mode} on the robot"),
             )
             o = outcomes[mode]
@@ -193,8 +184,8 @@ def run_whiteboard(
                 {
                     "measure": f"mode {m} coverage",
                     "value": f"{100 * c:.1f}%",
-                    "bar": f">= {100 * COVERAGE_BAR:.0f}%",
-                    "met": c >= COVERAGE_BAR and outcomes[m].run.passed,
+                    "bar": f">= {100 * MIN_COVERAGE:.0f}%",
+                    "met": c >= MIN_COVERAGE and outcomes[m].run.passed,
                 }
                 for m, c in result.coverages.items()
             ],
@@ -206,7 +197,7 @@ def run_whiteboard(
                 "experiment": "whiteboard",
                 "budget": budget,
                 "seed": seed,
-                "smoke": smoke,
+                "settings": dataclasses.asdict(settings),
                 "patterns_right": result.patterns_right,
                 "dimensions": len(rows),
                 "table_ii": list(rows),
@@ -221,7 +212,7 @@ def run_whiteboard(
 
 
 def _demonstrations(
-    given: Mapping[tuple[int, int], Demonstration] | None, smoke: bool
+    given: Mapping[tuple[int, int], Demonstration] | None, settings: ExperimentSettings
 ) -> dict[tuple[int, int], Demonstration]:
     if given is not None:
         demos = dict(given)
@@ -233,7 +224,7 @@ def _demonstrations(
         if not demos:
             raise InvalidParameterError("demonstrations is empty")
         return demos
-    count = 1 if smoke else 5
+    count = settings.first(5)
     return {(m, i + 1): whiteboard_demonstration(m, i) for m in MODES for i in range(count)}
 
 
@@ -270,7 +261,7 @@ def _other_skills(
 
 
 def _write_table_files(report: Report, rows: tuple[dict[str, Any], ...]) -> None:
-    from .._files import atomic_write
+    from ..._files import atomic_write
 
     with atomic_write(report.folder / "table_ii.md") as fh:
         fh.write(table_ii_markdown(rows) + "\n")

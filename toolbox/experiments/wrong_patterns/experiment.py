@@ -3,8 +3,8 @@
 The first demonstration of each wiping mode is learned twice: with the patterns the analysis finds
 (the right ones) and with the opposite pattern forced on each dimension (mode 1: x rhythmic, y
 discrete; mode 2: x discrete, y rhythmic). Both skills get the same request to wipe the same new
-words area (:func:`toolbox.experiments.wiping.wipe_request`, read by each skill with its own
-patterns) and both run on the UR5 in MuJoCo. Measured, per mode:
+words area (:func:`toolbox.experiments.shared.wipe_request.wipe_request`, read by each skill with
+its own patterns) and both run on the UR5 in MuJoCo. Measured, per mode:
 
 - the reproduction error of each skill against the demonstration (RMS over the samples, per
   dimension, also without the first 1.5 s of rest and ramp-in, which a periodic model cannot
@@ -18,26 +18,28 @@ patterns) and both run on the UR5 in MuJoCo. Measured, per mode:
 
 from __future__ import annotations
 
+import dataclasses
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
-from ..demonstration import Demonstration
-from ..exceptions import InvalidParameterError
-from ..learning import learn
-from ..robot import Robot, Scene
-from ..skill import Skill
-from .data import whiteboard_demonstration
-from .plots import plot_board
-from .progress import ProgressCallback, Stages
-from .report import Report, check_destination, staged_folder
-from .whiteboard import DEFAULT_AREAS
-from .wipe import WipeOutcome, wipe_new_area
-from .wiping import MODES, WordsArea, wipe_request
+from ...demonstration import Demonstration
+from ...exceptions import InvalidParameterError
+from ...learning import learn
+from ...robot import Robot, Scene
+from ...skill import Skill
+from ..settings import ExperimentSettings
+from ..shared.board_figure import plot_board
+from ..shared.board_geometry import MODES, WordsArea
+from ..shared.demonstrations import whiteboard_demonstration
+from ..shared.progress import ProgressCallback, Stages
+from ..shared.report_folder import Report, check_destination, staged_folder
+from ..shared.wipe_new_area import WipeOutcome, wipe_new_area
+from ..shared.wipe_request import wipe_request
+from ..whiteboard.task import DEFAULT_AREAS
+from .path_errors import path_rms, reproduction_rmse
 
 __all__ = ["WrongPatternCase", "WrongPatternResult", "opposite_patterns", "run_wrong_patterns"]
 
@@ -53,32 +55,6 @@ def opposite_patterns(mode: int) -> dict[str, str]:
         raise InvalidParameterError(f"mode must be 1 or 2, got {mode!r}")
     flip = {"discrete": "rhythmic", "rhythmic": "discrete"}
     return {name: flip[p] for name, p in MODES[mode].items()}
-
-
-def reproduction_rmse(skill: Skill, demo: Demonstration, *, skip: float = 0.0) -> dict[str, float]:
-    """RMS difference [m] between the skill's reproduction and the demonstration, per dimension.
-
-    The reproduction (on the skill's time base) is interpolated at the demonstration's samples;
-    the first ``skip`` seconds are left out (e.g. the rest and ramp-in before the strokes).
-    """
-    rep = skill.reproduce()
-    keep = demo.t >= demo.t[0] + skip
-    return {
-        name: float(
-            np.sqrt(
-                np.mean((np.interp(demo.t, rep.t, rep.column(name)) - demo.column(name))[keep] ** 2)
-            )
-        )
-        for name in skill.names
-    }
-
-
-def path_rms(a: Demonstration, b: Demonstration) -> dict[str, float]:
-    """RMS difference [m] of two paths per dimension, ``b`` interpolated at ``a``'s samples."""
-    return {
-        name: float(np.sqrt(np.mean((a.column(name) - np.interp(a.t, b.t, b.column(name))) ** 2)))
-        for name in a.names
-    }
 
 
 @dataclass(frozen=True, eq=False)
@@ -149,10 +125,8 @@ class WrongPatternResult:
 
 def run_wrong_patterns(
     out_dir: str | os.PathLike[str],
+    settings: ExperimentSettings | None = None,
     *,
-    budget: int = 40,
-    seed: int = 0,
-    smoke: bool = False,
     demonstrations: Mapping[int, Demonstration] | None = None,
     areas: Mapping[int, WordsArea] | None = None,
     progress: ProgressCallback | None = None,
@@ -161,9 +135,7 @@ def run_wrong_patterns(
 
     Args:
         out_dir: the report folder (replaced if it exists; written only if the run succeeds).
-        budget: evaluations of the Bayesian search per dimension.
-        seed: the seed of every search.
-        smoke: a quick setting for tests: at most 8 evaluations, no rendered frames.
+        settings: budget, seed, rendering; default :class:`ExperimentSettings` () (the full run).
         demonstrations: mode -> demonstration (``x``, ``y``); default the first of each mode.
         areas: mode -> new words area; default the whiteboard experiment's.
         progress: ``progress(message, fraction)``.
@@ -171,6 +143,8 @@ def run_wrong_patterns(
     Returns:
         The :class:`WrongPatternResult`; the report is ``out_dir/report.md``.
     """
+    settings = ExperimentSettings() if settings is None else settings
+    budget, seed = settings.budget, settings.seed
     check_destination(out_dir)
     demos = (
         {m: whiteboard_demonstration(m, 0) for m in MODES}
@@ -180,7 +154,6 @@ def run_wrong_patterns(
     if not demos or any(m not in MODES for m in demos):
         raise InvalidParameterError(f"demonstrations are keyed by mode 1 or 2, got {list(demos)}")
     areas = dict(DEFAULT_AREAS if areas is None else areas)
-    budget = min(budget, 8) if smoke else budget
     modes = sorted(demos)
     stages = Stages(
         [(f"mode {m} {what}", w) for m in modes for what, w in (("learn", 20.0), ("robot", 8.0))],
@@ -211,7 +184,7 @@ def run_wrong_patterns(
                 "scene": scene,
                 "report": report,
                 "request": request,
-                "n_frames": 0 if smoke else 3,
+                "n_frames": settings.frames(3),
             }
             stages.update(f"mode {mode} robot", 0, 2)
             ok = wipe_new_area(
@@ -280,7 +253,7 @@ def run_wrong_patterns(
                 "experiment": "wrong_patterns",
                 "budget": budget,
                 "seed": seed,
-                "smoke": smoke,
+                "settings": dataclasses.asdict(settings),
                 "cases": {
                     str(m): {
                         **c.row(),

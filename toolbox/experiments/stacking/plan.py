@@ -21,13 +21,13 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from ..demonstration import Demonstration
-from ..exceptions import InvalidParameterError
-from ..robot import GraspEvent
-from ..skill import Skill
+from ...demonstration import Demonstration
+from ...exceptions import InvalidParameterError
+from ...robot import GraspEvent
+from ...skill import Skill
+from .task import BOX
 
 __all__ = [
-    "BOX",
     "Clearance",
     "Move",
     "StackPlan",
@@ -37,8 +37,6 @@ __all__ = [
     "plan_stack",
 ]
 
-#: edge of the cubic boxes [m] (robots/scenes/table.xml)
-BOX = 0.05
 HOVER = 0.10  # the gripper's height above a box before it goes down to it [m]
 DESCEND_S, ASCEND_S, TRANSIT_S = 1.0, 0.8, 1.5
 FLIP_PENALTY = 1.0  # distortion added per dimension whose direction is the demonstration's reverse

@@ -1,0 +1,23 @@
+"""The stacking task: the boxes, where they start, the order of the stack, the tolerances.
+
+The table scene (``robots/scenes/table.xml``) has four cubic boxes ``box_0`` .. ``box_3``.
+"""
+
+from __future__ import annotations
+
+__all__ = ["BOX", "DEFAULT_ORDER", "DEFAULT_POSITIONS", "TOLERANCE_XY", "TOLERANCE_Z"]
+
+#: edge of the cubic boxes [m] (robots/scenes/table.xml)
+BOX = 0.05
+#: the four boxes' new positions on the table (x, y of their centres, table frame) [m]
+DEFAULT_POSITIONS: dict[str, tuple[float, float]] = {
+    "box_0": (-0.15, -0.12),
+    "box_1": (0.16, -0.14),
+    "box_2": (0.05, 0.02),
+    "box_3": (-0.12, 0.16),
+}
+#: the stack from the bottom up
+DEFAULT_ORDER = ("box_2", "box_0", "box_3", "box_1")
+#: success criterion: a box is in place if its centre is this close to its target,
+#: horizontally / vertically [m]
+TOLERANCE_XY, TOLERANCE_Z = 0.01, 0.005
