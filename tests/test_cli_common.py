@@ -19,7 +19,7 @@ def test_check_output_accepts_a_file_in_an_existing_folder(tmp_path: Path) -> No
 def test_check_output_names_what_is_wrong(tmp_path: Path) -> None:
     with pytest.raises(FileFormatError, match=r"cannot write the skill .*: folder .* does not"):
         check_output(str(tmp_path / "nope" / "skill.json"), "the skill")
-    with pytest.raises(FileFormatError, match=r"^cannot write /.*: it is a folder$"):
+    with pytest.raises(FileFormatError, match=r"^cannot write /.*: it is a folder; "):
         check_output(str(tmp_path))
 
 

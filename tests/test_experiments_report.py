@@ -12,7 +12,7 @@ import pytest
 from toolbox.exceptions import FileFormatError
 from toolbox.experiments import Report, staged_folder
 from toolbox.experiments.progress import Stages
-from toolbox.experiments.report import to_json_value
+from toolbox.experiments.report import MARKER, to_json_value
 from toolbox.experiments.tables import cell, table_ii_markdown
 
 
@@ -27,12 +27,12 @@ def test_a_failed_block_leaves_no_folder(tmp_path: Path) -> None:
 
 def test_a_finished_block_replaces_an_old_report(tmp_path: Path) -> None:
     out = tmp_path / "report"
-    out.mkdir()
-    (out / "old.txt").write_text("old")
+    with staged_folder(out) as folder:  # an earlier report of the toolbox
+        (folder / "old.txt").write_text("old")
     with staged_folder(out) as folder:
         (folder / "new.txt").write_text("new")
         assert not (out / "new.txt").exists()  # nothing visible until the end
-    assert sorted(p.name for p in out.iterdir()) == ["new.txt"]
+    assert sorted(p.name for p in out.iterdir()) == [MARKER, "new.txt"]
     assert [p.name for p in tmp_path.iterdir()] == ["report"]
 
 
@@ -45,6 +45,35 @@ def test_staged_folder_refuses_bad_destinations(tmp_path: Path) -> None:
     (tmp_path / "file").write_text("x")
     with pytest.raises(FileFormatError, match="is a file"), staged_folder(tmp_path / "file"):
         pass
+
+
+def test_a_folder_of_the_users_files_is_never_replaced(tmp_path: Path) -> None:
+    out = tmp_path / "mydata"
+    out.mkdir()
+    (out / "notes.txt").write_text("mine")
+    with pytest.raises(FileFormatError, match="not a report of dmp-toolbox"), staged_folder(out):
+        pass
+    assert (out / "notes.txt").read_text() == "mine"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["mydata"]  # nothing staged left
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    with staged_folder(empty) as folder:  # an empty folder is fine
+        (folder / "a.txt").write_text("a")
+    assert (empty / "a.txt").is_file()
+
+
+def test_the_current_folder_and_links_are_refused(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    for name in (".", str(tmp_path), ".."):
+        with pytest.raises(FileFormatError, match="current folder"), staged_folder(name):
+            pass
+    (tmp_path / "real").mkdir()
+    (tmp_path / "link").symlink_to(tmp_path / "real")
+    with pytest.raises(FileFormatError, match="symbolic link"), staged_folder("link"):
+        pass
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["link", "real"]
 
 
 def test_report_files_and_page(tmp_path: Path) -> None:

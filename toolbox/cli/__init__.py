@@ -2,18 +2,22 @@
 
 Each sub-command lives in its own module of this package with two functions,
 ``add_parser(subparsers)`` and ``run(args) -> int``. Exit codes: 0 success, 1 a check that ran and
-failed (``check``), 2 bad input (one line on stderr saying why).
+failed (``check``), 2 bad input (one line on stderr saying why), 130 interrupted (Ctrl-C). No
+command prints a traceback: an error the toolbox did not foresee is reported on one line too (set
+``DMP_TOOLBOX_DEBUG=1`` to see its traceback).
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 from collections.abc import Sequence
 
 from .. import __version__
 from ..exceptions import ToolboxError
+from ._common import FOLLOW_SYMLINKS
 
 __all__ = ["main"]
 
@@ -28,6 +32,12 @@ def build_parser() -> argparse.ArgumentParser:
         description="Teach a robot a skill by showing it once: video or CSV -> skill -> joints.",
     )
     parser.add_argument("--version", action="version", version=f"dmp-toolbox {__version__}")
+    parser.add_argument(
+        "--follow-symlinks",
+        action="store_true",
+        help="an output that is a symbolic link is written through (its target replaced); "
+        "by default such an output is refused",
+    )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in COMMANDS:
         try:
@@ -47,15 +57,37 @@ def main(argv: Sequence[str] | None = None) -> int:
     if getattr(args, "run", None) is None:
         parser.print_help()
         return 0
+    token = FOLLOW_SYMLINKS.set(bool(args.follow_symlinks))
     try:
         return int(args.run(args))
     except ToolboxError as exc:
-        message = " ".join(str(exc).split())
-        print(f"dmp-toolbox {args.command}: error: {message}", file=sys.stderr)
+        _error(args.command, str(exc))
         return 2
     except KeyboardInterrupt:
         print("dmp-toolbox: interrupted", file=sys.stderr)
         return 130
+    except MemoryError:
+        _error(args.command, "out of memory; the input is too large for this machine")
+        return 2
+    except Exception as exc:  # one line, never a traceback (DMP_TOOLBOX_DEBUG=1 shows it)
+        if os.environ.get("DMP_TOOLBOX_DEBUG") == "1":
+            raise
+        _error(
+            args.command,
+            f"unexpected {type(exc).__name__}: {exc} (the input could not be used; "
+            "DMP_TOOLBOX_DEBUG=1 shows the details)",
+        )
+        return 2
+    finally:
+        FOLLOW_SYMLINKS.reset(token)
+
+
+def _error(command: str, text: str) -> None:
+    """Print ``dmp-toolbox COMMAND: error: TEXT`` on one line of stderr, in any locale."""
+    message = " ".join(text.split())[:2000]
+    line = f"dmp-toolbox {command}: error: {message}"
+    encoding = getattr(sys.stderr, "encoding", None) or "utf-8"
+    print(line.encode(encoding, "backslashreplace").decode(encoding), file=sys.stderr)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -1,38 +1,66 @@
-"""Helpers shared by the sub-commands: the output-path check and the progress bar."""
+"""Helpers shared by the sub-commands: the input and output checks and the progress bar.
+
+Every command checks its files with these before any work (the policy is
+:mod:`toolbox._files`): inputs must be regular files; an output must not be a folder, a device, a
+FIFO, a socket, one of the command's inputs, or a symbolic link unless the user gave
+``dmp-toolbox --follow-symlinks``.
+"""
 
 from __future__ import annotations
 
+import contextvars
+import os
 import sys
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
+from .._files import check_input_file, check_writable
 from ..exceptions import FileFormatError
 
-__all__ = ["check_output", "progress_bar"]
+__all__ = ["FOLLOW_SYMLINKS", "check_input", "check_output", "progress_bar"]
+
+#: set by ``dmp-toolbox --follow-symlinks``: outputs may be symbolic links (the target is replaced)
+FOLLOW_SYMLINKS: contextvars.ContextVar[bool] = contextvars.ContextVar(
+    "FOLLOW_SYMLINKS", default=False
+)
 
 
-def check_output(path: str, what: str = "") -> Path:
-    """The output file ``path`` if it can be written: its folder exists and it is not a folder.
+def check_output(
+    path: str | os.PathLike[str],
+    what: str = "",
+    *,
+    inputs: Iterable[str | os.PathLike[str] | None] = (),
+) -> Path:
+    """The output file ``path`` if it can be written (see the module docstring).
 
     Args:
         path: the output file.
         what: what is written (e.g. ``"the skill"``), for the message; may be empty.
+        inputs: the command's input files (``None`` entries are skipped).
 
     Returns:
-        ``path`` as a :class:`~pathlib.Path`.
+        The path to write (a link's target with ``--follow-symlinks``).
 
     Raises:
-        FileFormatError: the folder does not exist or ``path`` is a folder.
+        FileFormatError: the folder does not exist; ``path`` is a folder, a device, a FIFO, a
+            socket, a symbolic link (without ``--follow-symlinks``) or one of ``inputs``.
     """
-    out = Path(path)
-    name = f"{what} {out}" if what else str(out)
-    folder = out.parent if str(out.parent) else Path(".")
-    if not folder.is_dir():
-        raise FileFormatError(f"cannot write {name}: folder {folder} does not exist")
-    if out.is_dir():
-        raise FileFormatError(f"cannot write {name}: it is a folder")
-    return out
+    return check_writable(
+        path,
+        what,
+        inputs=[p for p in inputs if p is not None],
+        follow_symlinks=FOLLOW_SYMLINKS.get(),
+    )
+
+
+def check_input(path: str | os.PathLike[str], what: str = "input file") -> Path:
+    """``path`` if it is an existing regular file (a FIFO or device would block or never end).
+
+    Raises:
+        FileFormatError: no such file, or a folder, FIFO, device or socket.
+    """
+    return check_input_file(path, what, error=FileFormatError)
 
 
 @contextmanager

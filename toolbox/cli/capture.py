@@ -71,8 +71,8 @@ def add_parser(subparsers: Any) -> None:
     p.set_defaults(run=run)
 
 
-def _check_output(path: str) -> Path:
-    out = check_output(path)
+def _check_output(path: str, inputs: tuple[str, ...]) -> Path:
+    out = check_output(path, inputs=inputs)
     if out.suffix.lower() not in (".csv", ".npz"):
         raise FileFormatError(f"cannot write {out}: the output must end in .csv or .npz")
     return out
@@ -82,7 +82,7 @@ def run(args: argparse.Namespace) -> int:
     """Capture, then write the demonstration only if everything succeeded."""
     from ..capture import capture_video, load_camera
 
-    out = _check_output(args.output)
+    out = _check_output(args.output, (args.video, args.camera))
     if args.columns:
         valid = ("x", "y", "z", *(("qw", "qx", "qy", "qz") if args.orientation else ()))
         wrong = [c for c in args.columns if c not in valid]

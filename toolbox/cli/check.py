@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from ._common import progress_bar
+from ._common import check_input, progress_bar
 
 __all__ = ["add_parser", "run"]
 
@@ -58,6 +58,9 @@ def run(args: argparse.Namespace) -> int:
         raise InvalidParameterError(f"--frames {args.frames}: no such folder")
     if args.n_frames < 1:
         raise InvalidParameterError(f"--n-frames must be >= 1, got {args.n_frames}")
+    check_input(args.joints, "joint trajectory")
+    if args.target is not None:
+        check_input(args.target, "target trajectory")
     trajectory = read_joint_json(args.joints) if suffix == ".json" else read_joint_csv(args.joints)
     task_frame = None
     if args.scene is not None:

@@ -75,9 +75,10 @@ def parse_assignments(items: list[str], option: str) -> dict[str, float]:
 def run(args: argparse.Namespace) -> int:
     """Load, generalise, then write the CSV atomically."""
     from ..skill import load_skill
-    from ._common import check_output
+    from ._common import check_input, check_output
 
-    out = check_output(args.output, "the trajectory")
+    out = check_output(args.output, "the trajectory", inputs=(args.skill,))
+    check_input(args.skill, "skill file")
     goal = parse_assignments(args.goal, "--goal")
     start = parse_assignments(args.start, "--start")
     amplitude = parse_assignments(args.amplitude, "--amplitude")

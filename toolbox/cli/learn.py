@@ -52,10 +52,10 @@ def run(args: argparse.Namespace) -> int:
     from ..demonstration import Demonstration
     from ..learning import learn
 
-    out = check_output(args.output, "the skill")
+    out = check_output(args.output, "the skill", inputs=(args.demo,))
     plot = None
     if args.plot is not None:
-        plot = check_output(args.plot, "the figure")
+        plot = check_output(args.plot, "the figure", inputs=(args.demo, out))
         if plot.suffix.lower().lstrip(".") not in PLOT_FORMATS:
             accepted = ", ".join("." + f for f in PLOT_FORMATS)
             raise InvalidParameterError(f"--plot {plot}: the suffix must be one of {accepted}")

@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from ._common import progress_bar
+from ._common import check_output, progress_bar
 
 __all__ = ["add_parser", "cartesian_positions", "run"]
 
@@ -62,14 +62,15 @@ def run(args: argparse.Namespace) -> int:
     suffix = args.output.suffix.lower()
     if suffix not in (".csv", ".json"):
         raise TrajectoryFileError(f"output {args.output} must end in .csv or .json")
+    out = check_output(args.output, "the joint trajectory", inputs=(args.trajectory,))
     t, positions = cartesian_positions(args.trajectory, args.task_frame)
     robot = Robot.for_task(args.robot, args.task_frame)
     with progress_bar(args.quiet, desc="IK", unit="sample", total=t.size) as progress:
         result = solve_ik(robot, t, positions, task_frame=args.task_frame, progress=progress)
     if suffix == ".json":
-        write_joint_json(result.trajectory, args.output)
+        write_joint_json(result.trajectory, out)
     else:
-        write_joint_csv(result.trajectory, args.output)
+        write_joint_csv(result.trajectory, out)
     print(
         f"{args.output}: {t.size} samples, {robot.nq} joints "
         f"({robot.config.name}, TCP {robot.tcp_frame}); "

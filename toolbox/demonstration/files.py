@@ -12,24 +12,34 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from .._files import atomic_write
+from .._files import atomic_write, check_input_file, read_text
 from ..exceptions import FileFormatError
 
-__all__ = ["read_csv", "read_npz", "write_csv", "write_npz"]
+__all__ = ["MAX_FILE_BYTES", "MAX_FILE_SAMPLES", "read_csv", "read_npz", "write_csv", "write_npz"]
 
 #: Files larger than this are refused [bytes] (a demonstration is minutes at 1 kHz, not gigabytes).
-MAX_FILE_BYTES = 2 * 1024**3
+MAX_FILE_BYTES = 64 * 1024**2
+#: Most samples (rows) read from a demonstration file: 100 s at 1 kHz, or 55 min of a 30 Hz camera.
+MAX_FILE_SAMPLES = 100_000
+#: Most columns (dimensions) of a demonstration file.
+MAX_FILE_COLUMNS = 64
 
 
 def _existing(path: str | os.PathLike[str]) -> Path:
-    p = Path(path)
-    if not p.is_file():
-        raise FileFormatError(f"{p}: no such file")
+    p = check_input_file(path, "demonstration file", max_bytes=MAX_FILE_BYTES)
     if p.stat().st_size == 0:
         raise FileFormatError(f"{p}: the file is empty")
-    if p.stat().st_size > MAX_FILE_BYTES:
-        raise FileFormatError(f"{p}: larger than {MAX_FILE_BYTES} bytes")
     return p
+
+
+def _too_many(p: Path, rows: int, cols: int) -> None:
+    if rows > MAX_FILE_SAMPLES:
+        raise FileFormatError(
+            f"{p}: {rows} samples; at most {MAX_FILE_SAMPLES} are read (e.g. 100 s at 1 kHz): "
+            "resample or cut the recording first"
+        )
+    if cols > MAX_FILE_COLUMNS:
+        raise FileFormatError(f"{p}: {cols} columns; at most {MAX_FILE_COLUMNS} are read")
 
 
 def read_csv(
@@ -37,15 +47,15 @@ def read_csv(
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], list[str]]:
     """Read ``t,<name>...`` CSV; returns ``(t, Y, names)`` unvalidated beyond parsing."""
     p = _existing(path)
+    text = read_text(p, "demonstration file", max_bytes=MAX_FILE_BYTES, encoding="utf-8-sig")
     try:
-        text = p.read_text(encoding="utf-8-sig")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise FileFormatError(f"{p}: cannot read as UTF-8 text ({exc})") from exc
-    rows = [
-        row
-        for row in csv.reader(io.StringIO(text))
-        if row and any(c.strip() for c in row) and not row[0].lstrip().startswith("#")
-    ]
+        rows = []
+        for row in csv.reader(io.StringIO(text)):
+            if row and any(c.strip() for c in row) and not row[0].lstrip().startswith("#"):
+                rows.append(row)
+                _too_many(p, len(rows) - 1, len(row) - 1)
+    except csv.Error as exc:
+        raise FileFormatError(f"{p}: not a CSV file of numbers ({exc})") from None
     if not rows:
         raise FileFormatError(f"{p}: no header row; expected 't,<name>,<name>...'")
     header = [c.strip() for c in rows[0]]
@@ -90,6 +100,7 @@ def read_npz(
     """Read arrays ``t``, ``Y``, ``names`` from an NPZ file, refusing pickled objects."""
     p = _existing(path)
     try:
+        _check_npz_headers(p)
         with np.load(p, allow_pickle=False) as data:
             missing = {"t", "Y", "names"} - set(data.files)
             if missing:
@@ -100,6 +111,31 @@ def read_npz(
     if names.dtype.kind != "U":
         raise FileFormatError(f"{p}: 'names' must be an array of strings")
     return t, Y, [str(n) for n in names.reshape(-1)]
+
+
+def _check_npz_headers(p: Path) -> None:
+    """Refuse an NPZ whose arrays declare more than a demonstration file holds, before loading."""
+    with zipfile.ZipFile(p) as archive:
+        members = archive.infolist()
+        if len(members) > 16:
+            raise FileFormatError(f"{p}: {len(members)} arrays; a demonstration holds t, Y, names")
+        for info in members:
+            if info.file_size > 8 * MAX_FILE_BYTES:
+                raise FileFormatError(
+                    f"{p}: array {info.filename} unpacks to {info.file_size} bytes; too large"
+                )
+            with archive.open(info) as fh:
+                version = np.lib.format.read_magic(fh)
+                if version == (1, 0):
+                    shape, _, dtype = np.lib.format.read_array_header_1_0(fh)
+                else:
+                    shape, _, dtype = np.lib.format.read_array_header_2_0(fh)
+            count = int(np.prod(shape, dtype=object))
+            if count > MAX_FILE_SAMPLES * (MAX_FILE_COLUMNS + 1) or dtype.itemsize > 1024:
+                raise FileFormatError(
+                    f"{p}: array {info.filename} declares shape {shape} of {dtype}; at most "
+                    f"{MAX_FILE_SAMPLES} samples of {MAX_FILE_COLUMNS} columns are read"
+                )
 
 
 def write_npz(

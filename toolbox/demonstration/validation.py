@@ -86,6 +86,10 @@ def as_signal(y: ArrayLike, n_samples: int, *, what: str = "Y") -> NDArray[np.fl
     return arr
 
 
+#: Longest accepted dimension name [characters].
+MAX_NAME_LENGTH = 200
+
+
 def check_names(names: Sequence[str] | None, n_dims: int) -> tuple[str, ...]:
     """Validate dimension names, or make the defaults ``y0, y1, ...``.
 
@@ -104,6 +108,11 @@ def check_names(names: Sequence[str] | None, n_dims: int) -> tuple[str, ...]:
             raise NamesMismatchError(f"names must be non-empty strings, got {name!r}")
         if name == "t":
             raise NamesMismatchError("'t' is reserved for the time column")
+        if len(name) > MAX_NAME_LENGTH or not name.isprintable():
+            raise NamesMismatchError(
+                f"names must be printable text of at most {MAX_NAME_LENGTH} characters "
+                f"(no control characters or lone surrogates), got {name[:40]!r}"
+            )
     if len(set(out)) != len(out):
         raise NamesMismatchError(f"names must be unique, got {list(out)}")
     return out

@@ -24,7 +24,7 @@ import numpy as np
 from .._files import atomic_write
 from ..exceptions import FileFormatError
 
-__all__ = ["Report", "check_destination", "staged_folder", "to_json_value"]
+__all__ = ["MARKER", "Report", "check_destination", "staged_folder", "to_json_value"]
 
 
 def to_json_value(value: Any) -> Any:
@@ -58,49 +58,93 @@ def _cell(value: Any) -> str:
     return str(value)
 
 
+#: The file that marks a folder as a report this toolbox wrote (only such folders are replaced).
+MARKER = ".dmp-toolbox-report"
+
+
 def check_destination(out_dir: str | os.PathLike[str]) -> Path:
     """Check before any work that a report can be written to ``out_dir``; returns it as a path.
 
+    The report folder may be new, empty, or a report folder this toolbox wrote earlier (it holds
+    the marker file :data:`MARKER`): a folder holding anything else is never replaced.
+
     Raises:
-        FileFormatError: the parent folder does not exist, or ``out_dir`` is a file.
+        FileFormatError: the parent folder does not exist; ``out_dir`` is a file, a symbolic link,
+            the current folder (or holds it), or a non-empty folder this toolbox did not write.
     """
     dest = Path(out_dir)
-    parent = dest.parent if str(dest.parent) else Path(".")
+    if dest.is_symlink():
+        raise FileFormatError(
+            f"cannot write the report into {dest}: it is a symbolic link; give a folder name"
+        )
+    resolved = Path(os.path.abspath(dest))
+    cwd = Path.cwd()
+    if resolved == cwd or resolved in cwd.parents or resolved.parent == resolved:
+        raise FileFormatError(
+            f"cannot write the report into {dest}: it is the current folder (or holds it); "
+            "give a new folder name, e.g. -o report"
+        )
+    parent = resolved.parent
     if not parent.is_dir():
         raise FileFormatError(f"cannot write the report into {dest}: {parent} does not exist")
     if dest.exists() and not dest.is_dir():
         raise FileFormatError(f"cannot write the report into {dest}: it is a file")
-    return dest
+    if dest.is_dir() and not (dest / MARKER).is_file():
+        try:
+            empty = next(dest.iterdir(), None) is None
+        except OSError as exc:
+            raise FileFormatError(f"cannot write the report into {dest}: {exc.strerror}") from None
+        if not empty:
+            raise FileFormatError(
+                f"cannot write the report into {dest}: the folder holds files that are not a "
+                "report of dmp-toolbox (they would be replaced); give a new or empty folder"
+            )
+    return resolved
 
 
 @contextlib.contextmanager
 def staged_folder(out_dir: str | os.PathLike[str]) -> Iterator[Path]:
     """A fresh folder to write a report into; moved to ``out_dir`` only if the block succeeds.
 
+    The folder gets the marker file :data:`MARKER`. Whatever the block or the final move leaves
+    staged is removed if anything fails; an earlier report is put back if the move fails.
+
     Args:
-        out_dir: the report folder. Its parent must exist; an existing ``out_dir`` is replaced.
+        out_dir: the report folder (see :func:`check_destination`); an earlier report there is
+            replaced.
 
     Raises:
-        FileFormatError: the parent folder does not exist, or ``out_dir`` is a file.
+        FileFormatError: as :func:`check_destination`, or the folder cannot be written.
     """
     dest = check_destination(out_dir)
-    parent = dest.parent if str(dest.parent) else Path(".")
+    parent = dest.parent
     try:
         stage = Path(tempfile.mkdtemp(prefix=f".{dest.name}.", suffix=".tmp", dir=parent))
     except OSError as exc:
         raise FileFormatError(f"cannot write the report into {dest}: {exc.strerror}") from None
+    old: Path | None = None
     try:
+        (stage / MARKER).write_text("written by dmp-toolbox; this folder is replaced on re-runs\n")
         yield stage
-    except BaseException:
+        check_destination(dest)  # the folder may have changed during the run
+        try:
+            if dest.exists():
+                old = Path(tempfile.mkdtemp(prefix=f".{dest.name}.", suffix=".old", dir=parent))
+                os.replace(dest, old / dest.name)
+            try:
+                os.replace(stage, dest)
+            except OSError:
+                if old is not None:  # put the earlier report back
+                    os.replace(old / dest.name, dest)
+                raise
+        except OSError as exc:
+            raise FileFormatError(
+                f"cannot write the report into {dest}: {exc.strerror or exc}"
+            ) from None
+    finally:
         shutil.rmtree(stage, ignore_errors=True)
-        raise
-    old = None
-    if dest.exists():
-        old = Path(tempfile.mkdtemp(prefix=f".{dest.name}.", suffix=".old", dir=parent))
-        os.replace(dest, old / dest.name)
-    os.replace(stage, dest)
-    if old is not None:
-        shutil.rmtree(old, ignore_errors=True)
+        if old is not None:
+            shutil.rmtree(old, ignore_errors=True)
 
 
 class Report:

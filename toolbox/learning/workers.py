@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import multiprocessing
+import signal
 import warnings
 from collections.abc import Callable
 from queue import Empty
@@ -31,6 +32,7 @@ def _worker_init(queue: Any = None) -> None:
     from threadpoolctl import threadpool_limits  # a dependency of botorch
 
     global _QUEUE, _LIMITS
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's: it stops the workers
     _QUEUE = queue
     torch.set_num_threads(1)
     _LIMITS = threadpool_limits(limits=1)
@@ -76,9 +78,10 @@ def run_jobs(
     )
     queue = ctx.Queue() if progress is not None else None
     results: dict[int, DimensionSkill] = {}
-    with cf.ProcessPoolExecutor(
+    pool = cf.ProcessPoolExecutor(
         max_workers=workers, mp_context=ctx, initializer=_worker_init, initargs=(queue,)
-    ) as pool:
+    )
+    try:
         futures = {pool.submit(_worker_learn, job): i for i, job in enumerate(jobs)}
         pending = set(futures)
         while pending:
@@ -93,6 +96,13 @@ def run_jobs(
                 results[futures[fut]], caught = fut.result()
                 for message, category in caught:
                     warnings.warn(message, category, stacklevel=3)
+    except BaseException:  # Ctrl-C or a failed job: stop the workers now, not after their jobs
+        processes = list((getattr(pool, "_processes", None) or {}).values())  # no public handle
+        for process in processes:
+            process.terminate()
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown(wait=True)
     if progress is not None:
         progress(total, total)
     return [results[i] for i in range(len(jobs))]
