@@ -37,7 +37,7 @@ def test_unknown_names_list_valid_ones():
 def test_malformed_config(tmp_path):
     bad = tmp_path / "config.json"
     bad.write_text("{not json")
-    with pytest.raises(RobotConfigError, match="cannot read"):
+    with pytest.raises(RobotConfigError, match="not valid JSON"):
         load_config(bad)
     raw = json.loads(
         load_config.__globals__["ROBOTS_DIR"].joinpath("ur5", "config.json").read_text()

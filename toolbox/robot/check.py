@@ -30,6 +30,42 @@ def _interp(
     return np.stack([np.interp(t_new, t, y[:, j]) for j in range(y.shape[1])], axis=1)
 
 
+#: MuJoCo's warnings that mean the simulation broke down (it then resets the state silently).
+_BROKEN = ("mjWARN_BADQACC", "mjWARN_BADQVEL", "mjWARN_BADQPOS", "mjWARN_BADCTRL")
+
+
+def _divergence(
+    m: mujoco.MjModel,
+    d: mujoco.MjData,
+    t: NDArray[np.float64],
+    QP: NDArray[np.float64],
+    QV: NDArray[np.float64],
+    SP: NDArray[np.float64],
+) -> str | None:
+    """Why the simulated state cannot be trusted (NaN, inf, MuJoCo's instability warnings), or None.
+
+    A diverged simulation never passes: every check after it would compare NaN, which is false.
+    """
+    bad = ~(
+        np.isfinite(QP).all(axis=1) & np.isfinite(QV).all(axis=1) & np.isfinite(SP).all(axis=(1, 2))
+    )
+    if bad.any():
+        k = int(np.argmax(bad))
+        return (
+            f"the simulation diverged: the state is not finite from t = {t[k]:.3f} s "
+            "(check the robot configuration's physical parameters)"
+        )
+    for name in _BROKEN:
+        warning = d.warning[int(getattr(mujoco.mjtWarning, name))]
+        if warning.number > 0:
+            return (
+                f"the simulation became unstable ({warning.number} MuJoCo warning(s) "
+                f"{name[7:]}, at step {warning.lastinfo}); check the robot configuration's "
+                "physical parameters"
+            )
+    return None
+
+
 def check_trajectory(
     scene: Scene,
     trajectory: JointTrajectory,
@@ -134,6 +170,7 @@ def check_trajectory(
             if progress is not None:
                 progress(k + 1, n)
     wall = time.perf_counter() - wall
+    diverged = _divergence(m, d, t, QP, QV, SP)
     Q, QD = QP[:, qi], QV[:, di]
     site, face = scene.tcp_site, scene.tool_face_site
     P, R = SP[:, site], SM[:, site].reshape(n, 3, 3)
@@ -176,8 +213,8 @@ def check_trajectory(
                 f"target_positions must have shape ({traj.t.size}, 3), got {target.shape}"
             )
         path_error = float(np.linalg.norm(P - _interp(t, traj.t, target), axis=1).max())
-    reasons = []
-    if tracking > tracking_tolerance:
+    reasons = [] if diverged is None else [diverged]
+    if not tracking <= tracking_tolerance:  # NaN fails too
         reasons.append(f"tracking error {tracking:.3g} rad > {tracking_tolerance:g} rad")
     if pos_viol:
         reasons.append(f"joint position limits violated in {pos_viol} steps")
@@ -188,11 +225,11 @@ def check_trajectory(
             f"collision {c.geom1} <-> {c.geom2} at t = {c.first_time:.3f} s "
             f"({c.depth * 1e3:.1f} mm deep)"
         )
-    if press > max_press_depth:
+    if not press <= max_press_depth:
         reasons.append(
             f"the tool pressed {press * 1e3:.1f} mm into the scene > {max_press_depth * 1e3:g} mm"
         )
-    if path_error > path_tolerance:
+    if target_positions is not None and not path_error <= path_tolerance:
         reasons.append(
             f"tool path {path_error * 1e3:.2f} mm from the target > {path_tolerance * 1e3:g} mm"
         )

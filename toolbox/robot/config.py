@@ -9,13 +9,14 @@ frame. See
 
 from __future__ import annotations
 
-import json
 import math
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from .._files import loads_json, read_text
+from .config_checks import check_physical, check_robot_name, check_scene_file
 from .exceptions import RobotConfigError, UnknownNameError
 
 __all__ = [
@@ -34,6 +35,8 @@ ROBOTS_DIR = Path(
 )
 
 SCHEMA_VERSION = 1
+#: Largest configuration file read [bytes].
+MAX_CONFIG_BYTES = 1024**2
 
 
 @dataclass(frozen=True)
@@ -203,7 +206,8 @@ def _parse(raw: dict[str, Any], folder: Path, where: str) -> RobotConfig:
                 f"{where}: scene {k!r} names unknown task frame {v.get('task_frame')!r}"
             )
         pairs = tuple((str(a), str(b)) for a, b in v.get("allowed_contacts", []))
-        scenes[k] = SceneConfig(k, (folder / str(v["file"])).resolve(), v["task_frame"], pairs)
+        file = check_scene_file(folder / str(v["file"]), folder, where).resolve()
+        scenes[k] = SceneConfig(k, file, v["task_frame"], pairs)
     vlim = raw.get("velocity_limits")
     return RobotConfig(
         name=name,
@@ -230,19 +234,22 @@ def load_config(robot: str | os.PathLike[str]) -> RobotConfig:
     """
     path = Path(robot)
     if path.suffix != ".json":
+        check_robot_name(str(robot), available_robots())
         path = ROBOTS_DIR / str(robot) / "config.json"
         if not path.is_file():
             valid = ", ".join(available_robots()) or "none found"
             raise UnknownNameError(f"unknown robot {str(robot)!r}; available: {valid}")
-    try:
-        raw = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise RobotConfigError(f"{path}: cannot read the robot configuration ({exc})") from None
+    text = read_text(
+        path, "robot configuration", max_bytes=MAX_CONFIG_BYTES, error=RobotConfigError
+    )
+    raw = loads_json(text, str(path), error=RobotConfigError)
     if not isinstance(raw, dict):
         raise RobotConfigError(f"{path}: the configuration must be a JSON object")
     try:
-        return _parse(raw, path.parent, str(path))
-    except (AttributeError, TypeError, ValueError) as exc:
+        config = _parse(raw, path.parent, str(path))
+    except (AttributeError, TypeError, ValueError, OverflowError, KeyError) as exc:
         if isinstance(exc, RobotConfigError):
             raise
-        raise RobotConfigError(f"{path}: malformed configuration ({exc})") from None
+        raise RobotConfigError(f"{path}: malformed configuration ({exc!r:.200})") from None
+    check_physical(config, str(path))
+    return config
