@@ -1,4 +1,7 @@
-"""Render simulated states to PNG files (headless: set ``MUJOCO_GL=egl``)."""
+"""Render simulated states to PNG files.
+
+On a headless machine the back-end is EGL, then OSMesa (see :mod:`toolbox.robot.gl_backend`).
+"""
 
 from __future__ import annotations
 
@@ -13,6 +16,7 @@ from numpy.typing import NDArray
 from .._files import atomic_write
 from ..exceptions import InvalidParameterError
 from .exceptions import SceneError
+from .gl_backend import open_renderer
 from .scene import Scene
 
 __all__ = ["render_frames"]
@@ -46,10 +50,12 @@ def render_frames(
         distance: camera distance from the look-at point [m].
 
     Returns:
-        The written paths.
+        The written paths; empty, after one
+        :class:`~toolbox.robot.gl_backend.RenderingUnavailableWarning`, when no OpenGL back-end
+        opens (a headless machine without EGL or OSMesa).
 
     Raises:
-        SceneError: no OpenGL context (set ``MUJOCO_GL=egl`` or ``osmesa`` on a headless machine).
+        SceneError: OpenCV cannot encode a frame.
     """
     import cv2
 
@@ -57,12 +63,9 @@ def render_frames(
     if not out.is_dir():
         raise InvalidParameterError(f"cannot render into {out}: no such folder")
     m = scene.model
-    try:
-        renderer = mujoco.Renderer(m, height=height, width=width)
-    except Exception as exc:  # GL back-ends raise assorted errors
-        raise SceneError(
-            f"cannot open an OpenGL context for rendering (try MUJOCO_GL=egl): {exc}"
-        ) from None
+    renderer, _ = open_renderer(m, height, width)
+    if renderer is None:
+        return []
     cam = mujoco.MjvCamera()
     cam.type = mujoco.mjtCamera.mjCAMERA_FREE
     target = np.zeros(3)
