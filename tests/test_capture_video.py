@@ -240,14 +240,14 @@ def test_unreadable_files(tmp_path, path_video):
     for bad, match in [(junk, "not a video"), (empty, "empty"), (tmp_path / "none.avi", "no such")]:
         with pytest.raises(VideoReadError, match=match):
             capture_video(bad, CAM, tag_size=SIZE)
-    # a truncated recording keeps the frames before the cut
+    # a truncated recording (its container still announces every frame) is refused, not
+    # silently cut short
     data = path_video.read_bytes()
-    cut = tmp_path / "cut.avi"
-    cut.write_bytes(data[: len(data) // 2])
-    res = capture_video(cut, CAM, tag_size=SIZE)
-    n = res.n_frames - 2  # the frame at the cut may decode as a repeat of the one before
-    assert 10 < n < N
-    assert rms(res.demonstration.Y[:n] - tool_path()[:n]) < 3e-3
+    for share in (0.4, 0.5):
+        cut = tmp_path / f"cut{share}.avi"
+        cut.write_bytes(data[: int(len(data) * share)])
+        with pytest.raises(VideoReadError, match=r"only \d+ of the \d+ frames .* truncated"):
+            capture_video(cut, CAM, tag_size=SIZE)
 
 
 def test_bad_parameters(path_video):

@@ -126,3 +126,35 @@ def test_recognize_skips_skills_with_missing_dimensions(library: tb.SkillLibrary
     assert library.recognize(one) == []
     with pytest.raises(InvalidParameterError, match="Demonstration"):
         library.recognize("demo.csv")  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize(
+    "settings",
+    [
+        {"rate_hz": 1e7},  # 10^8 samples to resample: refused, not minutes of work
+        {"rate_hz": 1e300},
+        {"cutoff_hz": 1e-300, "rate_hz": None},  # a singular filter
+        {"order": 10**6},
+    ],
+)
+def test_recognize_survives_one_extreme_stored_skill(
+    library: tb.SkillLibrary, settings: dict[str, object]
+) -> None:
+    import json
+    import time
+
+    path = library.folder / "lift.json"
+    raw = json.loads(path.read_text())
+    raw["preprocessing"].update(settings)
+    path.write_text(json.dumps(raw))
+    start = time.perf_counter()
+    with pytest.warns(tb.exceptions.ToolboxWarning, match="'lift' left out of the ranking"):
+        ranking = library.recognize(whiteboard_demo(1, 1))
+    assert time.perf_counter() - start < 30.0
+    assert ranking[0].name == "wipe-mode1"
+    assert "lift" not in [r.name for r in ranking]
+    library.folder.joinpath("broken.json").write_text("[" * 10_000)  # a damaged file too
+    with pytest.warns(tb.exceptions.ToolboxWarning) as caught:
+        assert library.recognize(whiteboard_demo(1, 1))[0].name == "wipe-mode1"
+    left_out = sorted(str(w.message).split("'")[1] for w in caught)
+    assert left_out == ["broken", "lift"]

@@ -26,13 +26,14 @@ from __future__ import annotations
 import builtins
 import os
 import re
+import warnings
 from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
 
 from .demonstration import Demonstration
-from .exceptions import InvalidParameterError, SkillFileError, ToolboxError
+from .exceptions import InvalidParameterError, SkillFileError, ToolboxError, ToolboxWarning
 from .skill import Skill, load_skill
 
 __all__ = ["Recognition", "SkillLibrary"]
@@ -147,7 +148,10 @@ class SkillLibrary:
 
         Raises:
             InvalidParameterError: ``demo`` is not a Demonstration.
-            SkillFileError: a stored file is damaged.
+
+        Warns:
+            ToolboxWarning: a stored skill that cannot be compared (a damaged file, preprocessing
+                settings the demonstration cannot take) is left out, with the reason.
         """
         if not isinstance(demo, Demonstration):
             raise InvalidParameterError(
@@ -155,10 +159,16 @@ class SkillLibrary:
             )
         out = []
         for name in self.list():
-            skill = self.get(name)
-            if not set(skill.names) <= set(demo.names):
+            try:  # one damaged or extreme stored skill does not stop the ranking
+                skill = self.get(name)
+                if not set(skill.names) <= set(demo.names):
+                    continue
+                sims = _similarities(skill, demo)
+            except ToolboxError as exc:
+                warnings.warn(
+                    f"skill {name!r} left out of the ranking: {exc}", ToolboxWarning, stacklevel=2
+                )
                 continue
-            sims = _similarities(skill, demo)
             out.append(Recognition(name, float(np.mean(list(sims.values()))), sims))
         return sorted(out, key=lambda m: (-m.similarity, m.name))
 

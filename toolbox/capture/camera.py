@@ -19,7 +19,7 @@ import cv2
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._files import atomic_write
+from .._files import atomic_write, check_input_file, loads_json, read_text
 from .exceptions import CameraFileError
 
 __all__ = ["CameraModel", "load_camera"]
@@ -134,11 +134,9 @@ def load_camera(path: str | os.PathLike[str]) -> CameraModel:
     Raises:
         CameraFileError: missing or unreadable file, unknown suffix, missing keys, bad values.
     """
-    p = Path(path)
-    if not p.is_file():
-        raise CameraFileError(f"camera file {p}: no such file")
-    if p.stat().st_size > MAX_CAMERA_FILE_BYTES:
-        raise CameraFileError(f"camera file {p}: larger than {MAX_CAMERA_FILE_BYTES} bytes")
+    p = check_input_file(
+        path, "camera file", max_bytes=MAX_CAMERA_FILE_BYTES, error=CameraFileError
+    )
     suffix = p.suffix.lower()
     if suffix == ".json":
         return _load_json(p)
@@ -150,10 +148,8 @@ def load_camera(path: str | os.PathLike[str]) -> CameraModel:
 
 
 def _load_json(p: Path) -> CameraModel:
-    try:
-        data = json.loads(p.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise CameraFileError(f"camera file {p}: not valid JSON ({exc})") from exc
+    text = read_text(p, "camera file", max_bytes=MAX_CAMERA_FILE_BYTES, error=CameraFileError)
+    data = loads_json(text, f"camera file {p}", error=CameraFileError)
     if not isinstance(data, dict):
         raise CameraFileError(f"camera file {p}: expected a JSON object with fx, fy, cx, cy, dist")
     missing = [k for k in ("fx", "fy", "cx", "cy") if k not in data]
@@ -176,24 +172,60 @@ def _load_json(p: Path) -> CameraModel:
         raise CameraFileError(f"camera file {p}: {exc}") from None
 
 
+def _matrix(node: Any, p: Path, key: str, max_entries: int) -> NDArray[np.float64] | None:
+    """The matrix of an OpenCV node, its declared size checked before OpenCV allocates it."""
+    if node.isNone():
+        return None
+    if not node.isMap():
+        raise CameraFileError(
+            f"camera file {p}: {key!r} must be an OpenCV matrix (rows, cols, data)"
+        )
+    rows, cols, data = node.getNode("rows"), node.getNode("cols"), node.getNode("data")
+    if not (rows.isInt() and cols.isInt() and data.isSeq()):
+        raise CameraFileError(f"camera file {p}: {key!r} needs integer rows, cols and a data list")
+    n_rows, n_cols = int(rows.real()), int(cols.real())
+    if not (0 < n_rows and 0 < n_cols and n_rows * n_cols <= max_entries):
+        raise CameraFileError(
+            f"camera file {p}: {key!r} declares {n_rows} x {n_cols}; at most {max_entries} "
+            "entries are accepted"
+        )
+    if data.size() != n_rows * n_cols:
+        raise CameraFileError(
+            f"camera file {p}: {key!r} declares {n_rows} x {n_cols} but holds {data.size()} values"
+        )
+    mat = node.mat()
+    return None if mat is None else np.asarray(mat, dtype=float)
+
+
+def _integer(node: Any, p: Path, key: str) -> int | None:
+    if node.isNone():
+        return None
+    value = node.real() if (node.isInt() or node.isReal()) else math.nan
+    if not math.isfinite(value) or value != int(value) or not 0 < value <= 10**6:
+        raise CameraFileError(f"camera file {p}: {key} must be a positive integer of pixels")
+    return int(value)
+
+
 def _load_opencv(p: Path) -> CameraModel:
+    text = read_text(p, "camera file", max_bytes=MAX_CAMERA_FILE_BYTES, error=CameraFileError)
     try:
-        fs = cv2.FileStorage(str(p), cv2.FILE_STORAGE_READ)
+        fs = cv2.FileStorage(text, cv2.FILE_STORAGE_READ | cv2.FILE_STORAGE_MEMORY)
     except Exception as exc:  # cv2.error or SystemError from the parser
         raise CameraFileError(f"camera file {p}: not a readable OpenCV YAML/XML file") from exc
     try:
         if not fs.isOpened():
             raise CameraFileError(f"camera file {p}: not a readable OpenCV YAML/XML file")
-        node = fs.getNode("camera_matrix")
-        K = None if node.isNone() else node.mat()
+        K = _matrix(fs.getNode("camera_matrix"), p, "camera_matrix", 9)
         if K is None or np.shape(K) != (3, 3):
             raise CameraFileError(f"camera file {p}: needs a 3x3 'camera_matrix'")
-        dnode = fs.getNode("distortion_coefficients")
-        dist = (
-            () if dnode.isNone() or dnode.mat() is None else tuple(map(float, dnode.mat().ravel()))
-        )
-        size = [fs.getNode(k) for k in ("image_width", "image_height")]
-        width, height = (None if n.isNone() else int(n.real()) for n in size)
+        D = _matrix(fs.getNode("distortion_coefficients"), p, "distortion_coefficients", 14)
+        dist = () if D is None else tuple(map(float, D.ravel()))
+        width = _integer(fs.getNode("image_width"), p, "image_width")
+        height = _integer(fs.getNode("image_height"), p, "image_height")
+    except cv2.error as exc:
+        raise CameraFileError(
+            f"camera file {p}: not a readable OpenCV YAML/XML file ({str(exc).strip()[:200]})"
+        ) from None
     finally:
         fs.release()
     K = np.asarray(K, dtype=float)

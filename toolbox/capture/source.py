@@ -18,12 +18,19 @@ import cv2
 import numpy as np
 from numpy.typing import NDArray
 
+from .._files import check_input_file
 from .exceptions import CaptureParameterError, VideoReadError
 
 __all__ = ["IMAGE_SUFFIXES", "Frame", "FrameSource", "open_frames"]
 
 #: Image files taken from a folder, in natural name order.
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".pgm", ".ppm")
+#: Most frames read from one recording (55 min at 30 Hz).
+MAX_FRAMES = 100_000
+#: Largest frame read [pixels] (8K UHD, 7680 x 4320).
+MAX_FRAME_PIXELS = 7680 * 4320
+#: A video that decodes fewer than this share of the frames its container announces is truncated.
+MIN_DECODED_SHARE = 0.9
 
 
 class Frame(NamedTuple):
@@ -81,6 +88,10 @@ class FrameSource:
                 ok, image = capture.read()
                 if not ok or image is None:
                     break
+                if k >= MAX_FRAMES:
+                    raise VideoReadError(
+                        f"{self.path}: more than {MAX_FRAMES} frames; cut the recording first"
+                    )
                 stamp = capture.get(cv2.CAP_PROP_POS_MSEC) / 1000.0
                 if self._use_fps:
                     stamp = k / self.fps
@@ -97,6 +108,11 @@ class FrameSource:
         if k == 0:
             raise VideoReadError(
                 f"{self.path}: no frame could be decoded (a truncated or corrupt video?)"
+            )
+        if self.n_frames > 2 and k < MIN_DECODED_SHARE * self.n_frames:
+            raise VideoReadError(
+                f"{self.path}: only {k} of the {self.n_frames} frames the video announces could "
+                "be decoded (a truncated or damaged file?)"
             )
 
 
@@ -132,9 +148,12 @@ def open_frames(path: str | os.PathLike[str], *, fps: float | None = None) -> Fr
             )
         if fps is None:
             raise CaptureParameterError(f"{p} is a folder of images: give its frame rate (fps)")
+        if len(images) > MAX_FRAMES:
+            raise VideoReadError(f"{p}: {len(images)} images; at most {MAX_FRAMES} are read")
         return FrameSource(p, float(fps), len(images), images)
-    if not p.is_file():
+    if not p.exists():
         raise VideoReadError(f"{p}: no such video file or image folder")
+    check_input_file(p, "video", error=VideoReadError)
     if p.stat().st_size == 0:
         raise VideoReadError(f"{p}: the file is empty")
     capture = cv2.VideoCapture(str(p))
@@ -145,9 +164,22 @@ def open_frames(path: str | os.PathLike[str], *, fps: float | None = None) -> Fr
                 "containers FFmpeg reads, or a folder of images)"
             )
         rate = float(capture.get(cv2.CAP_PROP_FPS))
-        count = int(max(capture.get(cv2.CAP_PROP_FRAME_COUNT), 0))
+        announced = float(capture.get(cv2.CAP_PROP_FRAME_COUNT))
+        width = float(capture.get(cv2.CAP_PROP_FRAME_WIDTH))
+        height = float(capture.get(cv2.CAP_PROP_FRAME_HEIGHT))
     finally:
         capture.release()
+    count = int(announced) if math.isfinite(announced) and 0 < announced < 2**62 else 0
+    if count > MAX_FRAMES:
+        raise VideoReadError(
+            f"{p}: the video announces {count} frames; at most {MAX_FRAMES} are read "
+            "(cut the recording first)"
+        )
+    if math.isfinite(width * height) and width * height > MAX_FRAME_PIXELS:
+        raise VideoReadError(
+            f"{p}: frames of {width:.0f} x {height:.0f} pixels; at most {MAX_FRAME_PIXELS} "
+            "pixels (7680 x 4320) are read"
+        )
     source = FrameSource(p, float(fps) if fps is not None else rate, count, None)
     if fps is not None:
         source._use_fps = True

@@ -25,6 +25,14 @@ __all__ = ["Demonstration"]
 UNIFORM_TOLERANCE = 1e-3
 
 
+#: Most samples :meth:`Demonstration.resample` makes (33 min at 1 kHz; 16 MB per column).
+MAX_RESAMPLED = 2_000_000
+#: Highest Butterworth order of :meth:`Demonstration.smooth` (higher ones are ill-conditioned).
+MAX_FILTER_ORDER = 10
+#: Lowest cutoff of :meth:`Demonstration.smooth` relative to the sampling rate.
+MIN_CUTOFF_RATIO = 1e-5
+
+
 class Demonstration:
     r"""A demonstrated (or generated) movement: time stamps, values and dimension names.
 
@@ -200,12 +208,14 @@ class Demonstration:
             TooFewSamplesError: too short for the filter's edge padding.
         """
         rate = self.rate_hz
-        if not isinstance(order, int | np.integer) or order < 1:
-            raise InvalidParameterError(f"order must be a positive integer, got {order!r}")
-        if not np.isfinite(cutoff_hz) or not 0 < cutoff_hz < rate / 2:
+        if not isinstance(order, int | np.integer) or not 1 <= order <= MAX_FILTER_ORDER:
             raise InvalidParameterError(
-                f"cutoff_hz must lie in (0, {rate / 2:g}) Hz (the Nyquist frequency of "
-                f"{rate:g} Hz sampling), got {cutoff_hz!r}"
+                f"order must be an integer in [1, {MAX_FILTER_ORDER}], got {order!r}"
+            )
+        if not np.isfinite(cutoff_hz) or not MIN_CUTOFF_RATIO * rate <= cutoff_hz < rate / 2:
+            raise InvalidParameterError(
+                f"cutoff_hz must lie in [{MIN_CUTOFF_RATIO * rate:g}, {rate / 2:g}) Hz (up to the "
+                f"Nyquist frequency of {rate:g} Hz sampling), got {cutoff_hz!r}"
             )
         if not self.is_uniform:
             raise InvalidParameterError(
@@ -235,16 +245,20 @@ class Demonstration:
             A new demonstration on the uniform grid.
 
         Raises:
-            InvalidParameterError: non-positive or non-finite rate, or a grid over 10^8 samples.
+            InvalidParameterError: non-positive or non-finite rate, or a grid over
+                :data:`MAX_RESAMPLED` samples.
             TooFewSamplesError: fewer than 4 samples (a cubic spline needs 4).
         """
         if not np.isfinite(rate_hz) or rate_hz <= 0:
             raise InvalidParameterError(f"rate_hz must be positive, got {rate_hz!r}")
         if self.n_samples < 4:
             raise TooFewSamplesError(f"resample() needs at least 4 samples, got {self.n_samples}")
-        n = int(np.floor(self.duration * rate_hz + 1e-9)) + 1
-        if n > 10**8:
-            raise InvalidParameterError(f"resampling to {rate_hz:g} Hz makes {n} samples; too many")
+        n = int(np.floor(min(self.duration * rate_hz, 1e18) + 1e-9)) + 1
+        if n > MAX_RESAMPLED:
+            raise InvalidParameterError(
+                f"resampling {self.duration:g} s to {rate_hz:g} Hz makes {n} samples; at most "
+                f"{MAX_RESAMPLED} are made"
+            )
         t_new = self._t[0] + np.arange(n) / rate_hz
         if self._t[-1] - t_new[-1] > 1e-9 / rate_hz:
             t_new = np.append(t_new, self._t[-1])

@@ -21,6 +21,7 @@ __all__ = [
     "check_alpha_z",
     "check_factor",
     "check_fit_data",
+    "check_grid_size",
     "check_nfs",
     "check_positive",
     "check_substeps",
@@ -82,6 +83,39 @@ def check_substeps(substeps: Any) -> int | None:
     if isinstance(substeps, bool) or not isinstance(substeps, int | np.integer) or substeps < 1:
         raise InvalidParameterError(f"substeps must be None or an integer >= 1, got {substeps!r}")
     return int(substeps)
+
+
+#: Most points of an integration grid (samples times substeps): 8 MB per array, 33 min at 2 ms.
+MAX_GRID_POINTS = 1_000_000
+
+
+def check_grid_size(t: NDArray[np.float64], substeps: int) -> int:
+    """The number of integration points ``(T - 1) * substeps + 1``, if at most the bound.
+
+    Args:
+        t: the sample times, shape (T,) [s].
+        substeps: integration steps per sample interval.
+
+    Raises:
+        InvalidParameterError: more than :data:`MAX_GRID_POINTS` points; the message says when
+            the time stamps look like milliseconds (steps of a second or more over many minutes).
+    """
+    n = (t.size - 1) * substeps + 1
+    if n <= MAX_GRID_POINTS:
+        return n
+    steps = np.diff(t)
+    median = float(np.median(steps)) if steps.size else 0.0
+    duration = float(t[-1] - t[0]) if t.size else 0.0
+    hint = ""
+    if median >= 0.5 and duration >= 600.0:
+        hint = (
+            f" The time stamps look like milliseconds (median step {median:g}, duration "
+            f"{duration:g}): give t in seconds (divide by 1000)."
+        )
+    raise InvalidParameterError(
+        f"the rollout needs {n} integration points ({t.size} samples over {duration:g} s, "
+        f"{substeps} substeps each); at most {MAX_GRID_POINTS} are computed.{hint}"
+    )
 
 
 def check_fit_data(t: ArrayLike, y: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:

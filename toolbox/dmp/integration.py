@@ -66,12 +66,29 @@ class States(NamedTuple):
 
 
 def default_substeps(t: NDArray[np.float64]) -> int:
-    """Substeps per sample interval so that the integration step is at most :data:`MAX_STEP`."""
-    return max(1, math.ceil(float(np.max(np.diff(t))) / MAX_STEP - 1e-9))
+    """Substeps per sample interval so that the integration step is at most :data:`MAX_STEP`.
+
+    Raises:
+        InvalidParameterError: the grid would exceed the bound of :func:`fine_grid`.
+    """
+    from ._checks import check_grid_size
+
+    step = float(np.max(np.diff(t)))
+    substeps = max(1, math.ceil(min(step / MAX_STEP, 1e12) - 1e-9))
+    check_grid_size(t, substeps)
+    return substeps
 
 
 def fine_grid(t: NDArray[np.float64], substeps: int) -> NDArray[np.float64]:
-    """The integration grid: every interval of ``t`` split into ``substeps``; shape ((T-1)m+1,)."""
+    """The integration grid: every interval of ``t`` split into ``substeps``; shape ((T-1)m+1,).
+
+    Raises:
+        InvalidParameterError: the grid would exceed
+            :data:`toolbox.dmp._checks.MAX_GRID_POINTS` points (checked before allocating).
+    """
+    from ._checks import check_grid_size
+
+    check_grid_size(t, substeps)
     if substeps == 1:
         return t
     frac = np.arange(substeps) / substeps

@@ -1,0 +1,89 @@
+"""Bounds checked before work: small inputs never ask for huge work or memory."""
+
+from __future__ import annotations
+
+import io
+import time
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import toolbox as tb
+from toolbox.capture import load_camera
+from toolbox.capture.exceptions import CameraFileError
+from toolbox.exceptions import FileFormatError, InvalidParameterError, NamesMismatchError
+
+
+def test_millisecond_time_stamps_get_a_message_that_says_so() -> None:
+    t = np.arange(0.0, 10_000.0, 1000 / 30)  # 10 s at 30 Hz, in milliseconds
+    y = np.sin(t / 1000.0) + t / 1000.0
+    for model in (tb.DiscreteDMP(alpha_z=25.0, nfs=20), tb.RhythmicDMP(alpha_z=25.0, nfs=20)):
+        start = time.perf_counter()
+        with pytest.raises(InvalidParameterError, match="look like milliseconds"):
+            model.fit(t, y)
+        assert time.perf_counter() - start < 2.0
+    dmp = tb.DiscreteDMP(alpha_z=25.0, nfs=20).fit(t / 1000.0, y)  # in seconds: fine
+    start = time.perf_counter()
+    out = dmp.rollout(duration=1e5)  # stretched: the fitted grid and substeps, bounded work
+    assert out.n_samples == t.size and np.isfinite(out.Y).all()
+    assert time.perf_counter() - start < 2.0
+    with pytest.raises(InvalidParameterError, match="integration points"):
+        tb.DiscreteDMP(alpha_z=25.0, nfs=20).fit(np.linspace(0.0, 1e5, 50), np.linspace(0, 1, 50))
+
+
+def test_a_huge_declared_camera_matrix_is_refused_before_allocation(tmp_path: Path) -> None:
+    path = tmp_path / "cam.yml"
+    path.write_text(
+        "%YAML:1.0\ncamera_matrix: !!opencv-matrix\n   rows: 100000\n   cols: 100000\n"
+        "   dt: d\n   data: [ 600., 0., 320., 0., 600., 240., 0., 0., 1. ]\n"
+    )
+    with pytest.raises(CameraFileError, match="declares 100000 x 100000"):
+        load_camera(path)
+    for text in ("%YAML:1.0\ncamera_matrix: [1, 2\n", "%YAML:1.0\ncamera_matrix: 3\n", "<a>"):
+        path.write_text(text)
+        with pytest.raises(CameraFileError):
+            load_camera(path)
+    json_path = tmp_path / "cam.json"
+    json_path.write_text('{"fx":' * 10_000)
+    with pytest.raises(CameraFileError, match="nested"):
+        load_camera(json_path)
+
+
+def _npz_declaring(path: Path, shape: tuple[int, ...]) -> None:
+    header = io.BytesIO()
+    np.lib.format.write_array_header_1_0(
+        header, {"descr": "<f8", "fortran_order": False, "shape": shape}
+    )
+    with zipfile.ZipFile(path, "w") as archive:
+        archive.writestr("t.npy", header.getvalue() + b"\0" * 64)
+        archive.writestr("Y.npy", header.getvalue() + b"\0" * 64)
+        archive.writestr("names.npy", header.getvalue())
+
+
+def test_an_npz_header_declaring_1e12_samples_is_refused(tmp_path: Path) -> None:
+    path = tmp_path / "demo.npz"
+    _npz_declaring(path, (10**12,))
+    with pytest.raises(FileFormatError, match="declares shape"):
+        tb.Demonstration.from_npz(path)
+
+
+def test_csv_size_and_field_bounds(tmp_path: Path) -> None:
+    big = tmp_path / "big.csv"
+    rows = "\n".join(f"{k / 1000},{k}" for k in range(100_002))
+    big.write_text("t,x\n" + rows + "\n")
+    start = time.perf_counter()
+    with pytest.raises(FileFormatError, match="at most 100000 are read"):
+        tb.Demonstration.from_csv(big)
+    assert time.perf_counter() - start < 5.0
+    field = tmp_path / "field.csv"
+    field.write_text('t,x\n0,"' + "1" * 200_000 + '"\n')
+    with pytest.raises(FileFormatError, match="not a CSV file"):
+        tb.Demonstration.from_csv(field)
+
+
+@pytest.mark.parametrize("name", ["\udc80", "x\ny", "a\x00b", "n" * 201])
+def test_unprintable_names_are_refused(name: str) -> None:
+    with pytest.raises(NamesMismatchError, match="printable"):
+        tb.Demonstration(np.arange(5.0), np.arange(5.0), names=(name,))
