@@ -65,7 +65,7 @@ def fft_period(t: np.ndarray, y: np.ndarray) -> float:
 
 def autocorrelation_period(t: np.ndarray, y: np.ndarray) -> float:
     dt = float(t[1] - t[0])
-    x = period_module._detrend(t, y)
+    x = period_module.detrend(t, y)
     rho = period_module._normalized_autocorrelation(x, int(2 * (x.size - 1) / 3))
     lag, _ = period_module._coarse_lag(rho, min_lag=2)
     return lag * dt

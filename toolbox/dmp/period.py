@@ -178,7 +178,8 @@ def block_mean(
     return t[:n].reshape(-1, q).mean(axis=1), y[:n].reshape(-1, q).mean(axis=1)
 
 
-def _detrend(t: NDArray[np.float64], y: NDArray[np.float64]) -> NDArray[np.float64]:
+def detrend(t: NDArray[np.float64], y: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``y`` minus its least-squares quadratic trend over ``t``, shape (T,)."""
     s = (t - t.mean()) / max(float(np.ptp(t)), 1e-12)
     coeffs = np.polynomial.polynomial.polyfit(s, y, 2)
     return y - np.polynomial.polynomial.polyval(s, coeffs)
@@ -221,7 +222,23 @@ def _coarse_lag(rho: NDArray[np.float64], min_lag: int) -> tuple[float, float]:
     return lag, float(rho[k])
 
 
-def _active_span(x: NDArray[np.float64], window: int) -> tuple[int, int]:
+def coarse_period_lag(x: NDArray[np.float64]) -> tuple[float, float]:
+    """Step 1 on a detrended uniform signal: the period as a (fractional) lag and its correlation.
+
+    Args:
+        x: detrended values on a uniform grid, shape (T,).
+
+    Returns:
+        ``(lag, correlation)``: the lag in samples and the normalised autocorrelation there.
+
+    Raises:
+        NoPeriodError: the autocorrelation has no positive peak within 2/3 of the duration.
+    """
+    max_lag = int(np.floor(MAX_LAG_FRACTION * (x.size - 1)))
+    return _coarse_lag(_normalized_autocorrelation(x, max_lag), min_lag=2)
+
+
+def active_span(x: NDArray[np.float64], window: int) -> tuple[int, int]:
     """First and last index (inclusive) where the moving RMS shows real oscillation."""
     rms = np.sqrt(ndimage.uniform_filter1d(x * x, size=max(window, 1), mode="nearest"))
     ref = float(np.percentile(rms, 90))
@@ -281,10 +298,8 @@ def estimate_period(
     n = tu.size
 
     # 1. coarse estimate from the normalised autocorrelation of the detrended signal
-    x = _detrend(tu, yu)
-    max_lag = int(np.floor(MAX_LAG_FRACTION * (n - 1)))
-    rho = _normalized_autocorrelation(x, max_lag)
-    lag, corr = _coarse_lag(rho, min_lag=2)
+    x = detrend(tu, yu)
+    lag, corr = coarse_period_lag(x)
     coarse = lag * dt
     if corr < min_correlation:
         raise NoPeriodError(
@@ -293,7 +308,7 @@ def estimate_period(
         )
 
     # 2. active span: leave out rest before the ramp-in and after the ramp-out
-    i0, i1 = _active_span(x, round(lag))
+    i0, i1 = active_span(x, round(lag))
     if (i1 - i0) * dt < min_periods * coarse:
         i0, i1 = 0, n - 1
 

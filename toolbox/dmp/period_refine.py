@@ -22,6 +22,10 @@ __all__ = ["FourierFit", "fit_fourier", "mean_period"]
 AGREE = 0.1
 #: A crossing counts only after the stroke reached this fraction of the fitted extreme.
 ARM = 0.5
+#: Grid points per main lobe of the residual over the frequency (its width is ~1 / cycles).
+GRID_PER_LOBE = 6.0
+#: Samples per period and harmonic kept for the frequency search (the final fit uses all).
+SEARCH_PER_HARMONIC = 8
 
 
 class FourierFit(NamedTuple):
@@ -48,11 +52,26 @@ def _design(s: NDArray[np.float64], omega: float, harmonics: int) -> NDArray[np.
     """Columns: linear trend, then per harmonic cos and sin.
 
     ``s`` is the time on the active span scaled to [-0.5, 0.5]; ``omega`` is in rad per unit of s.
+    The harmonics are powers of one complex exponential (one ``exp`` call for all of them).
     """
-    cols = [np.ones_like(s), s]
-    for k in range(1, harmonics + 1):
-        cols += [np.cos(k * omega * s), np.sin(k * omega * s)]
-    return np.column_stack(cols)
+    out = np.empty((s.size, 2 + 2 * harmonics))
+    out[:, 0] = 1.0
+    out[:, 1] = s
+    powers = np.cumprod(
+        np.broadcast_to(np.exp(1j * omega * s)[:, None], (s.size, harmonics)), axis=1
+    )
+    out[:, 2::2] = powers.real
+    out[:, 3::2] = powers.imag
+    return out
+
+
+def _solve(design: NDArray[np.float64], ys: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Least-squares coefficients from the normal equations (lstsq if they are singular)."""
+    try:
+        return np.asarray(np.linalg.solve(design.T @ design, design.T @ ys), dtype=float)
+    except np.linalg.LinAlgError:
+        coef, *_ = np.linalg.lstsq(design, ys, rcond=None)
+        return np.asarray(coef, dtype=float)
 
 
 def fit_fourier(
@@ -60,8 +79,11 @@ def fit_fourier(
 ) -> FourierFit:
     """Fit a linear trend plus ``harmonics`` Fourier terms with the frequency free.
 
-    For each frequency the coefficients are linear least squares; the frequency minimises the
-    residual over a grid of +-10 % of ``2 pi / coarse`` and then by a bounded scalar search.
+    For each frequency the coefficients are linear least squares (normal equations); the
+    frequency minimises the residual over a grid of +-10 % of ``2 pi / coarse`` and then by a
+    bounded scalar search. The search runs on the signal decimated (every q-th sample) to about
+    :data:`SEARCH_PER_HARMONIC` samples per period and harmonic, which locates the minimum as well
+    as all samples do at a fraction of the cost; the final fit uses every sample.
 
     Args:
         ts: time stamps of the active span, shape (N,), uniform [s].
@@ -78,16 +100,24 @@ def fit_fourier(
 
     def fit(omega: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         design = _design(centred, omega * span, harmonics)
-        coef, *_ = np.linalg.lstsq(design, ys, rcond=None)
-        return np.asarray(coef, dtype=float), ys - design @ coef
+        coef = _solve(design, ys)
+        return coef, ys - design @ coef
+
+    # the search runs on every q-th sample: SEARCH_PER_HARMONIC samples per period and harmonic
+    q = max(
+        int(np.floor((coarse / (span / max(ts.size - 1, 1))) / (SEARCH_PER_HARMONIC * harmonics))),
+        1,
+    )
+    c_q, y_q = centred[::q], ys[::q]
 
     def cost(omega: float) -> float:
-        r = fit(omega)[1]
+        design = _design(c_q, omega * span, harmonics)
+        r = y_q - design @ _solve(design, y_q)
         return float(r @ r)
 
     w0 = 2.0 * np.pi / coarse
     cycles = max(span / coarse, 1.0)
-    grid = w0 * (1.0 + np.arange(-0.1, 0.1 + 1e-12, 1.0 / (16.0 * cycles)))
+    grid = w0 * (1.0 + np.arange(-0.1, 0.1 + 1e-12, 1.0 / (GRID_PER_LOBE * cycles)))
     costs = np.array([cost(float(w)) for w in grid])
     j = int(np.argmin(costs))
     lo, hi = float(grid[max(j - 1, 0)]), float(grid[min(j + 1, grid.size - 1)])
@@ -124,15 +154,16 @@ def _midline(
 
 def _crossings(x: NDArray[np.float64], t: NDArray[np.float64], level: float) -> NDArray[np.float64]:
     """Times of the upward zero crossings of ``x``, with hysteresis: re-armed below ``-level``."""
+    idx = np.arange(x.size)
+    last_low = np.maximum.accumulate(np.where(x < -level, idx, -1))  # latest sample below -level
+    ups = np.flatnonzero((x[:-1] < 0.0) & (x[1:] >= 0.0)) + 1  # x[i-1] < 0 <= x[i]
     times: list[float] = []
-    armed = False
-    for i in range(1, x.size):
-        if x[i - 1] < -level:
-            armed = True
-        if armed and x[i - 1] < 0.0 <= x[i]:
+    done = -1  # index of the last counted crossing
+    for i in ups:
+        if last_low[i - 1] >= max(done, 0):  # armed since the last counted crossing
             frac = -x[i - 1] / (x[i] - x[i - 1])
             times.append(float(t[i - 1] + frac * (t[i] - t[i - 1])))
-            armed = False
+            done = int(i)
     return np.asarray(times)
 
 
