@@ -80,7 +80,15 @@ def test_clean_sine_evidence() -> None:
     assert pa.repeat_ratio >= 0.99
     assert pa.repeat_test and pa.extremum_test and pa.above_noise_floor
     assert pa.max_spread < 0.01 and pa.min_spread < 0.01
-    assert len(pa.maxima) in (6, 7) and len(pa.minima) in (6, 7)
+    # 6.4 periods: 6 whole cycles, the first and last left out of the comparison
+    assert pa.method == "cycles" and pa.n_cycles == 6
+    assert pa.cycle_period == pytest.approx(1.25, rel=0.01)
+    assert len(pa.maxima) == 4 and len(pa.minima) == 4
+    assert all(v == pytest.approx(0.25, abs=1e-3) for v in pa.maxima)
+    assert all(v == pytest.approx(0.15, abs=1e-3) for v in pa.minima)
+    paper = analyze_pattern(t, y, method="paper")
+    assert paper.pattern == "rhythmic" and paper.n_cycles == 0 and paper.cycle_period is None
+    assert len(paper.maxima) in (6, 7) and len(paper.minima) in (6, 7)
     assert pa.period == pytest.approx(1.25, rel=1e-3)
     assert pa.value_range == pytest.approx(0.1, rel=0.01)
     assert not pa.ambiguous

@@ -9,6 +9,17 @@ The paper's two requirements for a periodic movement are the core of :func:`anal
    :math:`\max(MA) - \min(MA) < threshold_2`, and so must the minima,
    :math:`\max(MI) - \min(MI) < threshold_3`.
 
+The extremum analysis is read **per cycle** by default (``method="cycles"``,
+:mod:`toolbox.analysis.cycles`): the period evidence (the autocorrelation peak) cuts the signal
+into whole cycles, one maximum and one minimum per cycle are compared, the ramp-in and ramp-out
+cycles are left out and the spread is the inter-quartile range (max - min with fewer than three
+cycles), as a fraction of the typical cycle's peak-to-peak, after the moving mean over one
+period (the drift) is removed. An amplitude drift of 20-30 %, a pause or a multi-peaked cycle
+then no longer flips the call. A signal that shows fewer than two whole cycles is compared by its
+prominent extrema as below, and needs two maxima and two minima. ``method="paper"`` keeps the
+paper's literal test: the max - min of *all* prominent maxima (minima), as a fraction of the
+range :math:`R`, for the ablation.
+
 Thresholds are fractions of the signal's range :math:`R` (peak-to-peak of the smoothed signal).
 Raw recordings (30 Hz camera samples with millimetre noise, period jitter, a drifting anchor, a
 ramp-in from rest, near-still dimensions) need the following, documented robustness; each step's
@@ -19,7 +30,11 @@ outcome is part of the returned evidence:
   at most 120 Hz.
 - **Noise floor.** The noise :math:`\sigma` is estimated from the raw samples (median absolute
   residual from a local quartic fit over 0.3 s). A dimension whose range is below ``noise_floor``
-  :math:`\cdot\,\sigma` moves mostly by noise: discrete, whatever the two tests say.
+  :math:`\cdot\,\sigma` moves mostly by noise: discrete, whatever the two tests say. Sensor
+  signals (accelerometers, gyroscopes) carry high-frequency content that this estimate counts as
+  noise; a signal with at least 5 whole cycles, an autocorrelation of at least 0.5 at its period
+  and a typical cycle peak-to-peak of at least 5 sigma repeats, so it is no noise: the floor is
+  waived for it (the smoothing treats the high-frequency content as the paper's filter does).
 - **"Reached again, away from its neighbourhood."** The value :math:`y_i` is reached at :math:`j`
   when the signal comes within ``tolerance`` :math:`\cdot R` of it (or crosses it between two
   samples); :math:`j` is away from :math:`i`'s neighbourhood when the signal has moved at least
@@ -36,7 +51,9 @@ outcome is part of the returned evidence:
 A call is *doubtful* when a deciding quantity lies within 20 % of its threshold (relative to the
 threshold; for the repeat ratio within 0.1); a doubtful call warns with
 :class:`~toolbox.exceptions.PatternAmbiguityWarning` and sets ``ambiguous``. For a rhythmic call
-the period comes from :func:`toolbox.dmp.period.estimate_period`.
+the period comes from :func:`toolbox.dmp.period.estimate_period`. A rhythmic call on fewer
+than three whole cycles is doubtful too: a single stroke whose path wiggles (sine-, snake- or
+W-shaped) looks like two cycles.
 """
 
 from __future__ import annotations
@@ -50,6 +67,7 @@ from numpy.typing import ArrayLike
 from ..dmp.period import NoPeriodError, as_series, block_mean, estimate_period, uniform_grid
 from ..exceptions import InvalidParameterError, PatternAmbiguityWarning
 from .criteria import compared, extrema, repeat_ratio
+from .cycles import cycles
 from .noise import noise_sigma, smooth
 
 __all__ = ["PatternAnalysis", "analyze_pattern"]
@@ -60,6 +78,15 @@ MAX_RATE_HZ = 120.0
 DOUBT = 0.2
 #: Margin of the repeat ratio to ``threshold_1`` below which a call is doubtful.
 DOUBT_RATIO = 0.1
+#: The extremum analyses: per cycle (default) or the paper's literal max - min of all extrema.
+METHODS = ("cycles", "paper")
+#: A signal with at least this many whole cycles ...
+WAIVE_FLOOR_CYCLES = 5
+#: ... this autocorrelation at its period ...
+WAIVE_FLOOR_RHO = 0.5
+#: ... and a typical cycle's peak-to-peak of at least this many noise sigmas is periodic, not
+#: noise, whatever its high-frequency content: the noise floor on the range is waived.
+WAIVE_FLOOR_SNR = 5.0
 
 
 @dataclass(frozen=True)
@@ -85,6 +112,11 @@ class PatternAnalysis:
         ambiguous: the call was close to a threshold (a PatternAmbiguityWarning was issued).
         reason: one line saying why the call was made.
         thresholds: (threshold_1, threshold_2, threshold_3) used.
+        method: the extremum analysis used, ``"cycles"`` (per cycle, robust spread) or
+            ``"paper"`` (all prominent extrema, max - min).
+        n_cycles: whole cycles the signal was cut into (``"cycles"``; 0 when it shows fewer than
+            two, or with ``"paper"``).
+        cycle_period: the period the cycles were cut at [s] (None without cycles).
     """
 
     pattern: str
@@ -104,6 +136,9 @@ class PatternAnalysis:
     ambiguous: bool
     reason: str
     thresholds: tuple[float, float, float]
+    method: str = "cycles"
+    n_cycles: int = 0
+    cycle_period: float | None = None
 
 
 def _check_fraction(value: float, name: str, *, low: float = 0.0, high: float = 1.0) -> float:
@@ -129,6 +164,7 @@ def analyze_pattern(
     smooth_hz: float = 4.0,
     noise: float | None = None,
     seed: int = 0,
+    method: str = "cycles",
 ) -> PatternAnalysis:
     """Decide whether one dimension of a demonstration is discrete or rhythmic.
 
@@ -151,6 +187,9 @@ def analyze_pattern(
         noise: the noise standard deviation of the recording [units of y], if known (>= 0);
             by default it is estimated from ``y``, which needs ``y`` unsmoothed.
         seed: seed of the random choice of the m points.
+        method: the extremum analysis: ``"cycles"`` (default) compares one maximum and one
+            minimum per cycle with a robust spread; ``"paper"`` is the paper's literal test, the
+            max - min of all prominent maxima (minima), for the ablation.
 
     Returns:
         A :class:`PatternAnalysis` with the call and its evidence.
@@ -164,6 +203,10 @@ def analyze_pattern(
         PatternAmbiguityWarning: the call was close to a threshold, or a rhythmic call found no
             period.
     """
+    if method not in METHODS:
+        raise InvalidParameterError(
+            f"method must be one of {', '.join(repr(k) for k in METHODS)}, got {method!r}"
+        )
     if not isinstance(m, int | np.integer) or m < 1:
         raise InvalidParameterError(f"m must be a positive integer, got {m!r}")
     th1 = _check_fraction(threshold_1, "threshold_1")
@@ -184,7 +227,6 @@ def analyze_pattern(
     dt = float(tu[1] - tu[0])
     ys = smooth(yu, dt, cutoff)
     value_range = float(np.ptp(ys))
-    above = value_range > 0.0 and value_range >= floor * sigma
 
     # 1. repeat test (Alg. 1 lines 1-7)
     rng = np.random.default_rng(seed)
@@ -193,26 +235,41 @@ def analyze_pattern(
     ratio = repeat_ratio(ys, picks, tol, exc_f * value_range) if value_range > 0 else 0.0
     repeat_ok = ratio > th1
 
-    # 2. extremum analysis (lines 29-37)
+    # 2. extremum analysis (lines 29-37): per cycle, or over all prominent extrema (the paper)
     idx, is_max = (
         extrema(ys, prom_f * value_range)
         if value_range > 0
-        else (
-            np.zeros(0, np.intp),
-            np.zeros(0, bool),
-        )
+        else (np.zeros(0, np.intp), np.zeros(0, bool))
     )
+    cyc = cycles(tu, ys) if method == "cycles" and value_range > 0 else None
     max_spread = min_spread = float("inf")
     extremum_ok = False
-    if idx.size >= 3:
-        keep, values = compared(tu, ys, idx)
-        ma, mi = values[keep & is_max], values[keep & ~is_max]
-        if ma.size >= 1 and mi.size >= 1:
-            max_spread = float(np.ptp(ma)) / value_range
-            min_spread = float(np.ptp(mi)) / value_range
-            extremum_ok = max_spread < th2 and min_spread < th3
+    if cyc is not None:
+        max_spread, min_spread = cyc.max_spread, cyc.min_spread
+        extremum_ok = max_spread < th2 and min_spread < th3
+        ev_max, ev_min = cyc.maxima, cyc.minima
+    else:
+        if idx.size >= 3:
+            keep, values = compared(tu, ys, idx)
+            ma, mi = values[keep & is_max], values[keep & ~is_max]
+            # per cycle, a signal that shows no two whole cycles needs two of each to compare
+            least = 2 if method == "cycles" else 1
+            if ma.size >= least and mi.size >= least:
+                max_spread = float(np.ptp(ma)) / value_range
+                min_spread = float(np.ptp(mi)) / value_range
+                extremum_ok = max_spread < th2 and min_spread < th3
+        ev_max, ev_min = idx[is_max], idx[~is_max]
+    # a periodic signal over many whole cycles is no noise, whatever its high-frequency content
+    many_cycles = (
+        cyc is not None
+        and cyc.n_cycles >= WAIVE_FLOOR_CYCLES
+        and cyc.correlation >= WAIVE_FLOOR_RHO
+        and cyc.amplitude >= WAIVE_FLOOR_SNR * sigma
+    )
+    above = value_range > 0.0 and (value_range >= floor * sigma or many_cycles)
 
     rhythmic = above and repeat_ok and extremum_ok
+    per = "per cycle " if cyc is not None else ""
     if not above:
         reason = (
             f"range {value_range:.3g} is below the noise floor {floor:g} x sigma "
@@ -220,18 +277,26 @@ def analyze_pattern(
         )
     elif not repeat_ok:
         reason = f"repeat ratio {ratio:.2f} <= threshold_1 {th1:g}: values are not revisited"
-    elif idx.size < 3:
+    elif cyc is None and idx.size < 3:
         reason = f"{idx.size} prominent extrema: fewer than the 3 of more than one period"
-    elif not extremum_ok:
+    elif not extremum_ok and not np.isfinite(max_spread):
         reason = (
-            f"extrema not alike: maxima spread {max_spread:.2f}, minima spread {min_spread:.2f} "
-            f"(thresholds {th2:g}, {th3:g} of the range)"
+            f"fewer than two whole cycles, and {int(is_max.sum())} prominent maxima and "
+            f"{int((~is_max).sum())} minima: too few alike extrema for more than one period"
         )
+    elif not extremum_ok:
+        of = "the typical cycle's peak-to-peak" if cyc is not None else "the range"
+        reason = (
+            f"extrema not alike {per}: maxima spread {max_spread:.2f}, minima spread "
+            f"{min_spread:.2f} (thresholds {th2:g}, {th3:g} of {of})"
+        ).replace(" :", ":")
     else:
         reason = (
-            f"repeat ratio {ratio:.2f} > {th1:g}; maxima spread {max_spread:.2f} < {th2:g}, "
+            f"repeat ratio {ratio:.2f} > {th1:g}; {per}maxima spread {max_spread:.2f} < {th2:g}, "
             f"minima spread {min_spread:.2f} < {th3:g}"
         )
+    if cyc is not None:
+        reason += f" ({cyc.n_cycles} whole cycles of {cyc.period:.3g} s)"
 
     # doubtful calls: a deciding quantity close to its threshold
     # (only where flipping that one test would flip the call)
@@ -246,8 +311,10 @@ def analyze_pattern(
         for name, spread, th, other_ok in spreads:
             if other_ok and np.isfinite(spread) and abs(spread - th) < DOUBT * th:
                 doubts.append(f"{name} spread {spread:.2f} is close to its threshold {th:g}")
+    if cyc is not None and rhythmic and cyc.n_cycles < 3:
+        doubts.append(f"only {cyc.n_cycles} whole cycles: a wiggling stroke looks alike")
     near_floor = abs(value_range - floor * sigma) < DOUBT * floor * sigma
-    if repeat_ok and extremum_ok and sigma > 0 and near_floor:
+    if repeat_ok and extremum_ok and sigma > 0 and near_floor and not many_cycles:
         doubts.append(f"range {value_range:.3g} is close to the noise floor {floor * sigma:.3g}")
 
     period: float | None = None
@@ -261,8 +328,7 @@ def analyze_pattern(
         warnings.warn(
             f"doubtful {pattern} call: " + "; ".join(doubts), PatternAmbiguityWarning, stacklevel=2
         )
-    maxima = idx[is_max]
-    minima = idx[~is_max]
+    maxima, minima = ev_max, ev_min
     return PatternAnalysis(
         pattern=pattern,
         repeat_ratio=float(ratio),
@@ -281,4 +347,7 @@ def analyze_pattern(
         ambiguous=bool(doubts),
         reason=reason,
         thresholds=(th1, th2, th3),
+        method=method,
+        n_cycles=0 if cyc is None else cyc.n_cycles,
+        cycle_period=None if cyc is None else cyc.period,
     )
