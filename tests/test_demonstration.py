@@ -115,7 +115,8 @@ def test_smooth_and_resample():
     smooth = noisy.smooth(3.0)
     assert np.sqrt(np.mean((smooth.Y[:, 0] - clean) ** 2)) < 0.01
     fine = smooth.resample(1000.0)
-    assert fine.rate_hz == pytest.approx(1000.0, rel=1e-3) and fine.t[-1] == pytest.approx(t[-1])
+    assert fine.rate_hz == pytest.approx(1000.0, rel=1e-9)
+    assert t[-1] - 1e-3 < fine.t[-1] <= t[-1]  # the last whole step of the uniform grid
     with pytest.raises(InvalidParameterError, match="cutoff"):
         noisy.smooth(20.0)
     with pytest.raises(InvalidParameterError, match="rate"):

@@ -10,7 +10,8 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
-from collections.abc import Sequence
+import warnings
+from collections.abc import Callable, Sequence
 
 from .. import __version__
 from ..exceptions import ToolboxError
@@ -40,6 +41,16 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _warning_printer(command: str) -> Callable[..., None]:
+    """A ``warnings.showwarning`` that prints one line, ``dmp-toolbox CMD: warning: ...``."""
+
+    def show(message: Warning | str, *_: object, **__: object) -> None:
+        text = " ".join(str(message).split())
+        print(f"dmp-toolbox {command}: warning: {text}", file=sys.stderr)
+
+    return show
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the console script; returns the exit code."""
     parser = build_parser()
@@ -48,9 +59,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.print_help()
         return 0
     try:
-        return int(args.run(args))
+        with warnings.catch_warnings():
+            warnings.showwarning = _warning_printer(args.command)
+            return int(args.run(args))
     except ToolboxError as exc:
-        message = " ".join(str(exc).split())
+        # an error that says it in the command's own flags (cli_message) prints that
+        message = " ".join(str(getattr(exc, "cli_message", None) or exc).split())
         print(f"dmp-toolbox {args.command}: error: {message}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

@@ -5,5 +5,6 @@ The first stage of the data flow: a recording (video capture or a CSV file) beco
 """
 
 from .demonstration import Demonstration
+from .timestamps import NonUniformSamplingError, TimeStampWarning, merge_repeated_stamps
 
-__all__ = ["Demonstration"]
+__all__ = ["Demonstration", "NonUniformSamplingError", "TimeStampWarning", "merge_repeated_stamps"]

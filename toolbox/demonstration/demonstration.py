@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import warnings
 from collections.abc import Iterable, Sequence
 from typing import Any
 
@@ -17,6 +18,7 @@ from ..exceptions import (
     TooFewSamplesError,
 )
 from . import files
+from .timestamps import NonUniformSamplingError, TimeStampWarning, merge_repeated_stamps
 from .validation import as_signal, as_time, check_names
 
 __all__ = ["Demonstration"]
@@ -208,8 +210,10 @@ class Demonstration:
                 f"{rate:g} Hz sampling), got {cutoff_hz!r}"
             )
         if not self.is_uniform:
-            raise InvalidParameterError(
-                "smooth() needs uniformly sampled data; call resample(rate_hz) first"
+            raise NonUniformSamplingError(
+                "smooth() needs uniformly sampled data; call resample(rate_hz) first",
+                "the filter needs uniformly sampled data; learn with the default preprocessing "
+                "(which resamples) or with --no-preprocess",
             )
         sos = signal.butter(int(order), cutoff_hz, btype="low", fs=rate, output="sos")
         padlen = 3 * (2 * len(sos) + 1)
@@ -224,9 +228,11 @@ class Demonstration:
     def resample(self, rate_hz: float) -> Demonstration:
         """Interpolate onto a uniform grid with a cubic spline (the paper: 30 Hz -> 1 kHz).
 
-        The grid starts at ``t[0]`` and steps by ``1 / rate_hz`` up to ``t[-1]`` (the last sample
-        is kept when the duration is not a whole number of steps). Uses
-        :func:`scipy.interpolate.make_interp_spline` (not-a-knot cubic).
+        The grid is uniform by construction: it starts at ``t[0]`` and steps by exactly
+        ``1 / rate_hz`` to the last step at or before ``t[-1]`` (a last partial step, less than
+        ``1 / rate_hz``, is left out). Jittered, dropped-frame and millisecond-rounded stamps all
+        resample onto such a grid. Uses :func:`scipy.interpolate.make_interp_spline`
+        (not-a-knot cubic).
 
         Args:
             rate_hz: new sampling rate [Hz], positive.
@@ -246,8 +252,6 @@ class Demonstration:
         if n > 10**8:
             raise InvalidParameterError(f"resampling to {rate_hz:g} Hz makes {n} samples; too many")
         t_new = self._t[0] + np.arange(n) / rate_hz
-        if self._t[-1] - t_new[-1] > 1e-9 / rate_hz:
-            t_new = np.append(t_new, self._t[-1])
         spline = interpolate.make_interp_spline(self._t, self._Y, k=3, axis=0)
         return Demonstration(t_new, spline(t_new), self._names)
 
@@ -256,11 +260,26 @@ class Demonstration:
     def from_csv(cls, path: str | os.PathLike[str]) -> Demonstration:
         """Read a CSV file whose header row is ``t,<name>,<name>...`` (``#`` starts a comment).
 
+        Rows that repeat a time stamp (a logger that wrote two samples with one stamp) are
+        merged into their mean, with a :class:`~toolbox.demonstration.timestamps.TimeStampWarning`
+        that lists them. Jittered, rounded or dropped-frame stamps are read as they are.
+
         Raises:
             FileFormatError: missing, empty or malformed file.
-            DemonstrationError: the values fail validation (NaN, time not increasing...).
+            DemonstrationError: the values fail validation (NaN, time going back...).
         """
         t, Y, names = files.read_csv(path)
+        if t.size >= 2 and np.all(np.isfinite(t)):
+            t, Y, repeated = merge_repeated_stamps(t, Y)
+            if repeated.size:
+                rows = ", ".join(str(int(k) + 2) for k in repeated[:5])  # +2: header, 1-based
+                more = f" and {repeated.size - 5} more" if repeated.size > 5 else ""
+                warnings.warn(
+                    f"{path}: {repeated.size} row(s) repeat the time stamp of the row before "
+                    f"(line(s) {rows}{more}); each group was merged into its mean",
+                    TimeStampWarning,
+                    stacklevel=2,
+                )
         return cls(t, Y, names)
 
     def to_csv(self, path: str | os.PathLike[str]) -> None:

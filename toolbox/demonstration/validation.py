@@ -53,6 +53,12 @@ def as_time(t: ArrayLike, *, min_samples: int = 2) -> NDArray[np.float64]:
     steps = np.diff(arr)
     if np.any(steps <= 0):
         k = int(np.argmax(steps <= 0))
+        if steps[k] == 0:
+            raise TimeNotIncreasingError(
+                f"time stamps repeat: t[{k}] = t[{k + 1}] = {arr[k]:g} s; each stamp must be "
+                "given once: merge such samples (toolbox.demonstration.merge_repeated_stamps "
+                "averages them; Demonstration.from_csv does it when reading a file)"
+            )
         raise TimeNotIncreasingError(
             f"time must increase strictly; t[{k + 1}] = {arr[k + 1]:g} s follows "
             f"t[{k}] = {arr[k]:g} s"

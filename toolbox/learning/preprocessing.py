@@ -8,8 +8,10 @@ slow recordings the cutoff is capped at a quarter of the sampling rate (half the
 frequency), so the filter stays well conditioned.
 
 Order of the two steps: a uniformly sampled recording is filtered at its own rate and then resampled
-(the paper's order); a non-uniformly sampled one (dropped camera frames) is first resampled onto the
-uniform grid, because a digital filter needs uniform steps.
+(the paper's order); a non-uniformly sampled one (dropped camera frames, stamps that jitter by a few
+milliseconds or are rounded to milliseconds) is first resampled onto the uniform grid, because a
+digital filter needs uniform steps. The grid of :meth:`Demonstration.resample` is uniform by
+construction, so the filter always runs on it.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ import math
 from dataclasses import asdict, dataclass
 from typing import Any
 
-from ..demonstration import Demonstration
+from ..demonstration import Demonstration, NonUniformSamplingError
 from ..exceptions import InvalidParameterError
 
 __all__ = [
@@ -119,9 +121,11 @@ def preprocess(demo: Demonstration, settings: Preprocessing) -> tuple[Demonstrat
             out = out.resample(settings.rate_hz)
         if settings.cutoff_hz is not None:
             if not out.is_uniform:
-                raise InvalidParameterError(
+                raise NonUniformSamplingError(
                     "the filter needs uniformly sampled data: give a rate_hz to resample to, or "
-                    "learn with preprocess=False"
+                    "learn with preprocess=False",
+                    "the filter needs uniformly sampled data: learn with the default "
+                    "preprocessing (which resamples to 1 kHz) or with --no-preprocess",
                 )
             applied = _cutoff_for(settings, out.rate_hz)
             if applied is not None:
