@@ -78,3 +78,30 @@ def test_summary_is_printed(files, capsys):
     args = ["capture", str(folder / "clip.avi"), "--camera", str(folder / "cam.json")]
     assert main([*args, "--tag-size", "0.08", "-o", str(folder / "s.csv")]) == 0
     assert f"{N} frames, tag seen in {N}" in capsys.readouterr().out
+
+
+def test_a_quarter_second_occlusion_captures_by_default(tmp_path, capsys):
+    from toolbox.capture.synthetic import Texture
+
+    n, hidden = 40, range(15, 23)  # 8 frames (0.27 s) hidden by a card in front of the tag
+    tag = tag_texture(0, 0.08)
+    card = Texture(np.full((8, 8), 90, np.uint8), 0.2, 0.2)
+    path = np.stack([np.linspace(-0.1, 0.1, n), np.zeros(n), np.full(n, 1.0)], 1)
+    scenes = []
+    for k, p in enumerate(path):
+        scene = [(tag, facing_camera(0.0, 0.3, 0.1), p)]
+        if k in hidden:
+            scene.append((card, facing_camera(), p - [0, 0, 0.1]))
+        scenes.append(scene)
+    write_video(tmp_path / "occ.avi", render_frames(CAM, scenes, noise_sigma=2.0), 30.0)
+    CAM.save(tmp_path / "cam.json")
+    assert capture(tmp_path, video="occ.avi") == 0
+    err = capsys.readouterr().err
+    assert "warning:" in err and "frames 15-22 (0.3 s)" in err
+    demo = Demonstration.from_csv(tmp_path / "demo.csv")
+    assert demo.n_samples == n
+    err = np.abs(demo.Y[15:23] - path[15:23])  # the spline through the gap
+    assert np.max(err[:, :2]) < 2e-3 and np.max(err[:, 2]) < 1e-2  # depth is the noisier one
+    marks = np.loadtxt(tmp_path / "demo.filled.csv", delimiter=",", skiprows=2)
+    np.testing.assert_allclose(marks[:, 0], demo.t)
+    assert np.flatnonzero(marks[:, 1]).tolist() == list(hidden)

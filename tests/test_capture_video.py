@@ -11,6 +11,7 @@ from toolbox.capture import (
     CameraFileError,
     CameraModel,
     CaptureParameterError,
+    GapFilledWarning,
     GapTooLongError,
     TagDetector,
     TagNotFoundError,
@@ -135,7 +136,9 @@ def occluded_video(tmp_path_factory, tag0):
 
 
 def test_occluded_frames_are_reported_and_filled(occluded_video):
-    res = capture_video(occluded_video, CAM, tag_size=SIZE)
+    with pytest.warns(GapFilledWarning, match=r"frames 20-23 \(0\.167 s\)"):
+        res = capture_video(occluded_video, CAM, tag_size=SIZE)
+    assert np.flatnonzero(res.filled_samples).tolist() == [18, 19, 20, 21]  # frames 20-23
     assert res.missing_frames == (0, 1, 20, 21, 22, 23, 58, 59)
     assert [(g.start, g.stop) for g in res.filled_gaps] == [(20, 24)]
     assert res.filled_gaps[0].duration == pytest.approx(5 / FPS)

@@ -26,7 +26,7 @@ from .exceptions import (
     TagNotFoundError,
     VideoReadError,
 )
-from .gaps import Gap
+from .gaps import Gap, GapFilledWarning
 from .pose import PoseCandidates, resolve_flips, tag_pose_candidates
 from .reference import ReferencePose
 from .source import Frame, FrameSource, open_frames
@@ -40,6 +40,7 @@ __all__ = [
     "Frame",
     "FrameSource",
     "Gap",
+    "GapFilledWarning",
     "GapTooLongError",
     "PoseCandidates",
     "ReferencePose",

@@ -13,8 +13,8 @@ from numpy.typing import ArrayLike, NDArray
 from ..demonstration import Demonstration
 from .camera import CameraModel, load_camera
 from .detection import Refinement, TagDetector
-from .exceptions import CameraFileError, GapTooLongError, TagNotFoundError
-from .gaps import Gap, fill_gaps, find_gaps, segments
+from .exceptions import CameraFileError, TagNotFoundError
+from .gaps import Gap, bridge_gaps
 from .options import DEFAULT_MAX_GAP_S, CaptureOptions
 from .pose import PoseCandidates, quaternions_wxyz, resolve_flips, tag_pose_candidates
 from .reference import ReferencePose, average_pose, to_task_frame
@@ -57,6 +57,8 @@ class CaptureResult:
             NaN where the tag was not seen, shape (n_frames,).
         reference: the averaged reference tag pose, or ``None`` in the camera frame.
         start_time: video time of the demonstration's t = 0 [s].
+        filled_samples: which samples of :attr:`demonstration` the spline filled (the tag was
+            not seen there), shape (demonstration.n_samples,).
     """
 
     demonstration: Demonstration
@@ -72,6 +74,7 @@ class CaptureResult:
     reprojection_error: NDArray[np.float64]
     reference: ReferencePose | None
     start_time: float
+    filled_samples: NDArray[np.bool_]
 
     def __post_init__(self) -> None:
         for arr in (self.times, self.detected, self.reprojection_error):
@@ -117,7 +120,9 @@ def capture_video(
         reference_tag_size: its black square edge [m]; defaults to ``tag_size``.
         reference_origin: the task frame's origin in the reference tag's frame, shape (3,) [m].
         fps: frame rate [Hz]; needed for an image folder, overrides a video's time stamps.
-        max_gap_s: longest gap (time between detections around it) filled by the spline [s].
+        max_gap_s: longest gap (time between detections around it) filled by the spline [s];
+            each filled gap is listed in a :class:`~toolbox.capture.gaps.GapFilledWarning` and
+            its samples marked in :attr:`CaptureResult.filled_samples`.
         long_gaps: ``"fail"`` raises :class:`GapTooLongError` on a longer gap, ``"split"`` cuts the
             path into :attr:`CaptureResult.segments` there.
         orientation: add the tag's orientation as quaternion columns qw, qx, qy, qz.
@@ -134,6 +139,9 @@ def capture_video(
         CaptureParameterError: a parameter out of range.
         TagNotFoundError: the tool (or reference) tag is in no frame, or in fewer than 2.
         GapTooLongError: a gap longer than ``max_gap_s`` with ``long_gaps="fail"``.
+
+    Warns:
+        GapFilledWarning: gaps up to ``max_gap_s`` were filled by the spline (listed).
     """
     opts = CaptureOptions(
         tag_size=tag_size,
@@ -244,27 +252,15 @@ def _assemble(
         q[detected] = quaternions_wxyz(R[detected])
         values = np.hstack([p, q])
         names = POSITION_NAMES + QUATERNION_NAMES
-    gaps = find_gaps(t_all, detected)
-    too_long = [g for g in gaps if g.duration > max_gap_s + 1e-9]
-    if too_long and opts.long_gaps == "fail":
-        listed = ", ".join(
-            f"frames {g.start}-{g.stop - 1} ({g.duration:.3g} s)" for g in too_long[:5]
-        )
-        raise GapTooLongError(
-            f"the tag was lost for longer than max_gap_s = {max_gap_s:g} s: {listed}"
-            f"{' ...' if len(too_long) > 5 else ''}; raise the limit or split the path there",
-            [(g.start, g.stop, g.duration) for g in too_long],
-            max_gap_s,
-        )
+    bridged = bridge_gaps(t_all, values, detected, max_gap_s, split=opts.long_gaps == "split")
     t0 = float(t_all[detected][0])
     parts: list[Demonstration] = []
-    for a, b in segments(detected, too_long):
-        if detected[a:b].sum() < 2:
-            continue
-        seg = fill_gaps(t_all[a:b], values[a:b], detected[a:b])
+    masks: list[NDArray[np.bool_]] = []
+    for a, b, seg, filled in bridged.parts:
         if opts.orientation:
             seg[:, 3:] /= np.linalg.norm(seg[:, 3:], axis=1, keepdims=True)
         parts.append(Demonstration(t_all[a:b] - t0, seg, names))
+        masks.append(filled)
     if not parts:
         raise TagNotFoundError(
             f"tag id {tool_id}: no stretch of 2 or more detections between gaps longer than "
@@ -272,19 +268,22 @@ def _assemble(
             tool_id,
             seen_ids,
         )
-    longest = max(parts, key=lambda d: d.n_samples)
+    k_longest = max(range(len(parts)), key=lambda k: parts[k].n_samples)
+    filled_samples = masks[k_longest]
+    filled_samples.flags.writeable = False
     return CaptureResult(
-        demonstration=longest,
+        demonstration=parts[k_longest],
         segments=tuple(parts),
         frame="camera" if reference is None else "reference",
         n_frames=n,
         times=t_all,
         detected=detected,
         missing_frames=tuple(int(k) for k in np.flatnonzero(~detected)),
-        filled_gaps=tuple(g for g in gaps if g not in too_long),
-        long_gaps=tuple(too_long),
+        filled_gaps=tuple(bridged.filled_gaps),
+        long_gaps=tuple(bridged.long_gaps),
         flips_resolved=tuple(int(k) for k in np.flatnonzero(choice == 1)),
         reprojection_error=err,
         reference=reference,
         start_time=t0,
+        filled_samples=filled_samples,
     )

@@ -2,18 +2,38 @@
 
 Short gaps are filled by the same not-a-knot cubic spline :meth:`Demonstration.resample` uses
 (:func:`scipy.interpolate.make_interp_spline`), fitted to the detected samples of the segment.
+A hand passing in front of the tag hides it for a few hundred milliseconds: gaps up to
+:data:`~toolbox.capture.options.DEFAULT_MAX_GAP_S` are bridged by default, each bridged gap is
+listed in a :class:`GapFilledWarning`, and :func:`bridge_gaps` marks the filled samples (the
+``dmp-toolbox capture`` command writes them to a side file). Longer gaps fail, or split the path.
 """
 
 from __future__ import annotations
 
 import itertools
+import warnings
 from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
 from scipy import interpolate
 
-__all__ = ["Gap", "fill_gaps", "find_gaps", "segments"]
+from ..exceptions import ToolboxWarning
+from .exceptions import GapTooLongError
+
+__all__ = [
+    "Bridged",
+    "Gap",
+    "GapFilledWarning",
+    "bridge_gaps",
+    "fill_gaps",
+    "find_gaps",
+    "segments",
+]
+
+
+class GapFilledWarning(ToolboxWarning):
+    """Frames without the tag were filled by the spline (the message lists the gaps)."""
 
 
 class Gap(NamedTuple):
@@ -87,3 +107,74 @@ def fill_gaps(
     spline = interpolate.make_interp_spline(ts, vs, k=k, axis=0)
     out[~seen] = spline(t[~seen])
     return out
+
+
+class Bridged(NamedTuple):
+    """The segments of a path after :func:`bridge_gaps`.
+
+    Attributes:
+        parts: per segment, ``(first, stop)`` frame range, its values (gaps filled), shape
+            (stop - first, D), and which of its samples were filled, shape (stop - first,).
+        filled_gaps: the gaps bridged by the spline.
+        long_gaps: the gaps longer than the limit the path was split at.
+    """
+
+    parts: list[tuple[int, int, NDArray[np.float64], NDArray[np.bool_]]]
+    filled_gaps: list[Gap]
+    long_gaps: list[Gap]
+
+
+def _listed(gaps: list[Gap]) -> str:
+    text = ", ".join(f"frames {g.start}-{g.stop - 1} ({g.duration:.3g} s)" for g in gaps[:5])
+    return text + (" ..." if len(gaps) > 5 else "")
+
+
+def bridge_gaps(
+    t: NDArray[np.float64],
+    values: NDArray[np.float64],
+    seen: NDArray[np.bool_],
+    max_gap_s: float,
+    *,
+    split: bool = False,
+) -> Bridged:
+    """Fill the gaps up to ``max_gap_s`` and fail (or split) at longer ones.
+
+    Args:
+        t: frame times, shape (T,) [s].
+        values: per frame, shape (T, D); rows where ``seen`` is false are ignored.
+        seen: whether the tag was detected, shape (T,), at least one detection.
+        max_gap_s: longest gap bridged, time between the detections around it [s].
+        split: cut the path at longer gaps instead of failing.
+
+    Returns:
+        The :class:`Bridged` segments.
+
+    Raises:
+        GapTooLongError: a gap longer than ``max_gap_s`` and ``split`` false.
+
+    Warns:
+        GapFilledWarning: gaps were bridged; the message lists them (frames and duration).
+    """
+    gaps = find_gaps(t, seen)
+    too_long = [g for g in gaps if g.duration > max_gap_s + 1e-9]
+    if too_long and not split:
+        raise GapTooLongError(
+            f"the tag was lost for longer than max_gap_s = {max_gap_s:g} s: {_listed(too_long)}; "
+            "raise the limit or split the path there",
+            [(g.start, g.stop, g.duration) for g in too_long],
+            max_gap_s,
+        )
+    filled = [g for g in gaps if g not in too_long]
+    if filled:
+        warnings.warn(
+            f"the tag was not seen in {len(filled)} gap(s) of at most {max_gap_s:g} s, filled by "
+            f"a cubic spline: {_listed(filled)}",
+            GapFilledWarning,
+            stacklevel=4,  # the caller of capture_video
+        )
+    parts = []
+    for a, b in segments(seen, too_long):
+        if seen[a:b].sum() < 2:
+            continue
+        parts.append((a, b, fill_gaps(t[a:b], values[a:b], seen[a:b]), ~seen[a:b]))
+    return Bridged(parts, filled, too_long)

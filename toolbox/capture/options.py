@@ -13,8 +13,10 @@ from .exceptions import CaptureParameterError
 
 __all__ = ["DEFAULT_MAX_GAP_S", "CaptureOptions"]
 
-#: Longest gap filled by default [s] (6 frames at 30 Hz).
-DEFAULT_MAX_GAP_S = 0.2
+#: Longest gap filled by default [s]: the time between the detections around it. A hand passing
+#: in front of the tag for a few hundred milliseconds (up to 11 missing frames at 30 Hz) is
+#: bridged, with a warning that lists the gap; the spline is within millimetres there.
+DEFAULT_MAX_GAP_S = 0.4
 
 
 def _number(value: object, what: str, unit: str) -> float:

@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from ..capture.options import DEFAULT_MAX_GAP_S
 from ..exceptions import FileFormatError, InvalidParameterError
 from ._common import check_output, progress_bar
 
@@ -48,7 +49,13 @@ def add_parser(subparsers: Any) -> None:
     )
     p.add_argument("--fps", type=float, default=None, help="frame rate [Hz] (needed for a folder)")
     p.add_argument(
-        "--max-gap", type=float, default=0.2, help="longest gap filled by the spline [s] (0.2)"
+        "--max-gap",
+        type=float,
+        default=DEFAULT_MAX_GAP_S,
+        help=(
+            f"longest gap filled by the spline [s] (default {DEFAULT_MAX_GAP_S:g}); the filled "
+            "samples are listed in OUT.filled.csv (columns t, filled: 1 where filled)"
+        ),
     )
     p.add_argument(
         "--split",
@@ -76,6 +83,22 @@ def _check_output(path: str) -> Path:
     if out.suffix.lower() not in (".csv", ".npz"):
         raise FileFormatError(f"cannot write {out}: the output must end in .csv or .npz")
     return out
+
+
+def filled_path(out: Path) -> Path:
+    """The side file that marks the filled samples of the capture written to ``out``."""
+    return out.with_name(out.stem + ".filled.csv")
+
+
+def write_filled(path: Path, t: Any, filled: Any) -> None:
+    """Write ``t,filled`` rows (1 where the spline filled the sample, 0 where the tag was seen)."""
+    from .._files import atomic_write
+
+    with atomic_write(path) as fh:
+        fh.write("# samples filled by the spline where the tag was not seen (1) or seen (0)\n")
+        fh.write("t,filled\n")
+        for tk, fk in zip(t, filled, strict=True):
+            fh.write(f"{float(tk)!r},{int(fk)}\n")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -109,10 +132,15 @@ def run(args: argparse.Namespace) -> int:
     demo = result.demonstration
     if args.columns:
         demo = demo.select(args.columns)
+    side = filled_path(out)
     if out.suffix.lower() == ".npz":
         demo.to_npz(out)
     else:
         demo.to_csv(out)
+    if result.filled_samples.any():
+        write_filled(side, demo.t, result.filled_samples)
+    elif side.exists():
+        side.unlink()  # a stale list from an earlier capture to the same file
     if not args.quiet:
         print(f"{out}: {demo.n_samples} samples, {demo.duration:.3g} s; {result.summary()}")
         if result.filled_gaps:
