@@ -13,7 +13,8 @@ import argparse
 import importlib
 import os
 import sys
-from collections.abc import Sequence
+import warnings
+from collections.abc import Callable, Sequence
 
 from .. import __version__
 from ..exceptions import ToolboxError
@@ -50,6 +51,16 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _warning_printer(command: str) -> Callable[..., None]:
+    """A ``warnings.showwarning`` that prints one line, ``dmp-toolbox CMD: warning: ...``."""
+
+    def show(message: Warning | str, *_: object, **__: object) -> None:
+        text = " ".join(str(message).split())
+        print(f"dmp-toolbox {command}: warning: {text}", file=sys.stderr)
+
+    return show
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the console script; returns the exit code."""
     parser = build_parser()
@@ -59,9 +70,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0
     token = FOLLOW_SYMLINKS.set(bool(args.follow_symlinks))
     try:
-        return int(args.run(args))
+        with warnings.catch_warnings():
+            warnings.showwarning = _warning_printer(args.command)
+            return int(args.run(args))
     except ToolboxError as exc:
-        _error(args.command, str(exc))
+        # an error that says it in the command's own flags (cli_message) prints that
+        _error(args.command, str(getattr(exc, "cli_message", None) or exc))
         return 2
     except KeyboardInterrupt:
         print("dmp-toolbox: interrupted", file=sys.stderr)
