@@ -37,3 +37,12 @@ def test_quiet_progress_bar_prints_nothing(capsys: pytest.CaptureFixture[str]) -
     with progress_bar(True, desc="IK", unit="sample") as progress:
         progress(5, 10)
     assert capsys.readouterr().err == ""
+
+
+def test_a_sub_command_that_fails_to_import_fails_loudly(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A listed sub-command whose module is missing or broken is an error, never skipped."""
+    import toolbox.cli as cli
+
+    monkeypatch.setattr(cli, "COMMANDS", (*cli.COMMANDS, "no_such_command"))
+    with pytest.raises(ModuleNotFoundError, match="no_such_command"):
+        cli.build_parser()

@@ -14,7 +14,7 @@ from toolbox.exceptions import InvalidParameterError, SkillFileError
 from toolbox.learning import Preprocessing, preprocess
 from toolbox.skill import DimensionSkill, Verification
 
-#: Recognition compares weights, and the forcing target of a slow discrete motion is tau^2 times the
+#: SkillMatch compares weights, and the forcing target of a slow discrete motion is tau^2 times the
 #: acceleration: camera noise dominates it unless the cutoff is low. 1 Hz, spline to 100 Hz (speed).
 FAST = Preprocessing(cutoff_hz=1.0, rate_hz=100.0)
 

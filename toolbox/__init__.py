@@ -28,7 +28,7 @@ _EXPORTS: dict[str, str] = {
     "epsilon": "toolbox.dmp",
     "analyze_pattern": "toolbox.analysis",
     "PatternAnalysis": "toolbox.analysis",
-    "recognition": "toolbox.analysis",
+    "weight_similarity": "toolbox.analysis",
     "optimize": "toolbox.tuning",
     "OptimizationResult": "toolbox.tuning",
     "learn": "toolbox.learning",
@@ -71,13 +71,13 @@ __all__ = [
     "load_camera",
     "load_skill",
     "optimize",
-    "recognition",
     "skill_from_dmps",
     "solve_ik",
+    "weight_similarity",
 ]
 
 if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
-    from .analysis import PatternAnalysis, analyze_pattern, recognition
+    from .analysis import PatternAnalysis, analyze_pattern, weight_similarity
     from .capture import CameraModel, capture_video, load_camera
     from .demonstration import Demonstration
     from .dmp import DiscreteDMP, RhythmicDMP, epsilon

@@ -36,14 +36,14 @@ from .demonstration import Demonstration
 from .exceptions import InvalidParameterError, SkillFileError, ToolboxError, ToolboxWarning
 from .skill import Skill, load_skill
 
-__all__ = ["Recognition", "SkillLibrary"]
+__all__ = ["SkillLibrary", "SkillMatch"]
 
 #: Accepted skill names: letters, digits, ``_``, ``-`` and ``.``, not starting with ``.``.
 NAME_PATTERN = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.-]{0,99}$")
 SUFFIX = ".json"
 
 
-class Recognition(NamedTuple):
+class SkillMatch(NamedTuple):
     """One stored skill's match with a demonstration.
 
     Attributes:
@@ -134,7 +134,7 @@ class SkillLibrary:
     def __len__(self) -> int:
         return len(self.list())
 
-    def recognize(self, demo: Demonstration) -> builtins.list[Recognition]:
+    def recognize(self, demo: Demonstration) -> builtins.list[SkillMatch]:
         """Rank the stored skills by their Eq. 13 similarity to ``demo``, best first.
 
         Each stored skill's own preprocessing is applied to ``demo`` first, so weights are compared
@@ -144,7 +144,7 @@ class SkillLibrary:
             demo: the new demonstration; dimensions matched to the skills' by name.
 
         Returns:
-            One :class:`Recognition` per comparable skill, highest similarity first (ties by name).
+            One :class:`SkillMatch` per comparable skill, highest similarity first (ties by name).
 
         Raises:
             InvalidParameterError: ``demo`` is not a Demonstration.
@@ -169,12 +169,12 @@ class SkillLibrary:
                     f"skill {name!r} left out of the ranking: {exc}", ToolboxWarning, stacklevel=2
                 )
                 continue
-            out.append(Recognition(name, float(np.mean(list(sims.values()))), sims))
+            out.append(SkillMatch(name, float(np.mean(list(sims.values()))), sims))
         return sorted(out, key=lambda m: (-m.similarity, m.name))
 
 
 def _similarities(skill: Skill, demo: Demonstration) -> dict[str, float]:
-    from .analysis import analyze_pattern, recognition
+    from .analysis import analyze_pattern, weight_similarity
     from .dmp import DiscreteDMP, RhythmicDMP
     from .learning.preprocessing import Preprocessing, preprocess
 
@@ -193,9 +193,9 @@ def _similarities(skill: Skill, demo: Demonstration) -> dict[str, float]:
             model = DiscreteDMP if d.pattern == "discrete" else RhythmicDMP
             w_b = np.asarray(model(alpha_z=d.alpha_z, nfs=d.nfs).fit(data.t, y).weights_)
             if d.pattern == "rhythmic":  # the phase origin is arbitrary: best cyclic shift
-                r = max(float(recognition(d.weights, np.roll(w_b, k))) for k in range(d.nfs))
+                r = max(float(weight_similarity(d.weights, np.roll(w_b, k))) for k in range(d.nfs))
             else:
-                r = float(recognition(d.weights, w_b))
+                r = float(weight_similarity(d.weights, w_b))
         except ToolboxError:  # e.g. no period in the demonstration for a rhythmic skill
             r = 0.0
         sims[d.name] = r if np.isfinite(r) else 0.0

@@ -5,18 +5,19 @@
   analysis (Algorithm 1, lines 1-12 and 29-37), made robust to raw recordings.
 - :func:`estimate_noise` measures the noise of a raw recording, for :func:`analyze_pattern` on a
   smoothed copy (``noise=``).
-- :func:`recognition` is the cosine similarity of two DMP weight vectors (Eq. 13), used to verify
-  a model by virtual generalisation (lines 15-28) and to recognise movements in a library.
+- :func:`weight_similarity` is the cosine similarity of two DMP weight vectors (Eq. 13), used to
+  verify a model by virtual generalisation (lines 15-28) and to recognise movements in a library
+  (:meth:`toolbox.SkillLibrary.recognize`, which returns :class:`toolbox.library.SkillMatch`).
 """
 
 from .noise import estimate_noise
 from .pattern import PatternAnalysis, analyze_pattern
-from .recognition import ZeroWeightsError, recognition
+from .similarity import ZeroWeightsError, weight_similarity
 
 __all__ = [
     "PatternAnalysis",
     "ZeroWeightsError",
     "analyze_pattern",
     "estimate_noise",
-    "recognition",
+    "weight_similarity",
 ]

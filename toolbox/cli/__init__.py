@@ -41,12 +41,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in COMMANDS:
-        try:
-            module = importlib.import_module(f"{__name__}.{name}")
-        except ModuleNotFoundError as exc:
-            if exc.name == f"{__name__}.{name}":
-                continue
-            raise
+        # every listed sub-command must import: a broken one fails here, loudly, instead of
+        # disappearing from the help
+        module = importlib.import_module(f"{__name__}.{name}")
         module.add_parser(sub)
     return parser
 

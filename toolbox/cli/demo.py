@@ -68,16 +68,10 @@ def add_parser(subparsers: Any) -> None:
 def run(args: argparse.Namespace) -> int:
     """Run the experiment; exit 0 if it met its bar, 1 if it ran but fell short."""
     from .. import experiments
-    from ..exceptions import InvalidParameterError
-    from ..learning.learn import MIN_BUDGET
+    from ..validation import check_budget, check_seed
 
-    if args.budget < MIN_BUDGET:
-        raise InvalidParameterError(
-            f"--budget must be an integer >= {MIN_BUDGET} (the search's initial design alone "
-            f"takes {MIN_BUDGET} evaluations), got {args.budget}"
-        )
-    if args.seed < 0:
-        raise InvalidParameterError(f"--seed must be a non-negative integer, got {args.seed}")
+    check_budget(args.budget, "--budget")  # the same bounds as learn(budget=, seed=)
+    check_seed(args.seed, "--seed")
     quick = bool(args.quick) or os.environ.get("DMP_TOOLBOX_SMOKE") == "1"
     settings = (
         quick_settings(args.experiment, args.budget, args.seed)

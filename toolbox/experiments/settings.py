@@ -12,8 +12,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..exceptions import InvalidParameterError
-from ..learning.learn import MIN_BUDGET
 from ..tuning.exceptions import InvalidBudgetError
+from ..validation import MIN_BUDGET
 
 __all__ = ["ExperimentSettings"]
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -13,6 +13,9 @@ from numpy.typing import NDArray
 from ..exceptions import PatternAmbiguityWarning
 from ..skill import DimensionSkill
 from .verification import virtual_generalization
+
+if TYPE_CHECKING:
+    from ..dmp import FitObjective
 
 __all__ = ["Job", "learn_dimension"]
 
@@ -35,8 +38,13 @@ class Job:
 
 
 def _objective(
-    pattern: str, t: NDArray[np.float64], y: NDArray[np.float64], k: Any, *, forced: bool
-) -> tuple[str, Any]:
+    pattern: str,
+    t: NDArray[np.float64],
+    y: NDArray[np.float64],
+    k: tuple[float, float, float],
+    *,
+    forced: bool,
+) -> tuple[str, FitObjective]:
     """The pattern to fit and its DMP fit objective.
 
     A rhythmic model needs a period. When none can be estimated: if the pattern was forced (the

@@ -42,13 +42,16 @@ for a model that generalises correctly).
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..exceptions import InvalidParameterError, ToolboxError
-from ..skill.dimension_skill import Verification
+from ..skill.dimension_skill import DMP, Verification
+
+if TYPE_CHECKING:
+    from ..dmp import RhythmicDMP  # noqa: F401  (the DMP alias names it)
 
 __all__ = [
     "DEFAULT_AMPLITUDE_FACTORS",
@@ -65,7 +68,7 @@ DEFAULT_GOAL_OFFSETS = (-0.5, 0.5)
 DEFAULT_AMPLITUDE_FACTORS = (0.5, 1.5)
 
 
-def _refit(pattern: str, dmp: Any, t: NDArray[np.float64], y: NDArray[np.float64]) -> Any:
+def _refit(pattern: str, dmp: DMP, t: NDArray[np.float64], y: NDArray[np.float64]) -> DMP:
     """Fit a new model with the same (alpha_z, nfs) to a generalised trajectory."""
     from ..dmp import DiscreteDMP, RhythmicDMP
 
@@ -81,10 +84,13 @@ def _refit(pattern: str, dmp: Any, t: NDArray[np.float64], y: NDArray[np.float64
         # only the period: anchor and amplitude are estimated from the trajectory, as above. The
         # model's amplitude r would misdescribe a trajectory of amplitude a r (and cannot change
         # a cosine); its anchor moves learned_similarities by ~1e-4, not the verdict.
-        return RhythmicDMP(alpha_z=alpha_z, nfs=nfs, period=float(dmp.period_)).fit(t, y)
+        own = dmp.period_ if isinstance(dmp, RhythmicDMP) else float(t[-1] - t[0])
+        return RhythmicDMP(alpha_z=alpha_z, nfs=nfs, period=float(own)).fit(t, y)
 
 
-def _weights(pattern: str, dmp: Any, t: NDArray[np.float64], y: NDArray[np.float64]) -> Any:
+def _weights(
+    pattern: str, dmp: DMP, t: NDArray[np.float64], y: NDArray[np.float64]
+) -> NDArray[np.float64] | None:
     try:
         return np.asarray(_refit(pattern, dmp, t, y).weights_, dtype=np.float64)
     except ToolboxError:  # the trajectory cannot even be refit
@@ -93,12 +99,12 @@ def _weights(pattern: str, dmp: Any, t: NDArray[np.float64], y: NDArray[np.float
 
 def _cosine(a: NDArray[np.float64] | None, b: NDArray[np.float64] | None) -> float:
     """Eq. 13; 0 when either side could not be fit or is zero."""
-    from ..analysis import recognition
+    from ..analysis import weight_similarity
 
     if a is None or b is None:
         return 0.0
     try:
-        r = float(recognition(a, b))
+        r = float(weight_similarity(a, b))
     except ToolboxError:
         return 0.0
     return r if np.isfinite(r) else 0.0
@@ -115,7 +121,7 @@ def _analysed(t: NDArray[np.float64], y: NDArray[np.float64]) -> str:
 
 def virtual_generalization(
     pattern: str,
-    dmp: Any,
+    dmp: DMP,
     t: NDArray[np.float64],
     y: NDArray[np.float64],
     *,
@@ -155,11 +161,14 @@ def virtual_generalization(
         raise InvalidParameterError(f"threshold must lie in (0, 1), got {threshold!r}")
     if pattern not in ("discrete", "rhythmic"):
         raise InvalidParameterError(f"pattern must be 'discrete' or 'rhythmic', got {pattern!r}")
+    from ..dmp import DiscreteDMP
+
     y = np.asarray(y, dtype=np.float64).reshape(-1)
     t = np.asarray(t, dtype=np.float64).reshape(-1)
     if pattern == "discrete":
         span = float(np.ptp(y))
-        settings = tuple(float(dmp.goal_) + off * span for off in goal_offsets)
+        goal = dmp.goal_ if isinstance(dmp, DiscreteDMP) else dmp.anchor_
+        settings = tuple(float(goal) + off * span for off in goal_offsets)
         runs = [dmp.rollout(goal=g) for g in settings]
     else:
         settings = tuple(float(a) for a in amplitude_factors)

@@ -13,7 +13,7 @@ from numpy.typing import ArrayLike
 
 from ..exceptions import InvalidParameterError, NonFiniteError, ShapeMismatchError
 
-__all__ = ["ZeroWeightsError", "recognition"]
+__all__ = ["ZeroWeightsError", "weight_similarity"]
 
 
 class ZeroWeightsError(InvalidParameterError):
@@ -34,7 +34,7 @@ def _as_vector(w: ArrayLike, name: str) -> np.ndarray:
     return arr
 
 
-def recognition(w_a: ArrayLike, w_b: ArrayLike) -> float:
+def weight_similarity(w_a: ArrayLike, w_b: ArrayLike) -> float:
     """Cosine similarity of two DMP weight vectors (Eq. 13).
 
     Args:
