@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from .exceptions import InvalidParameterError
+from .exceptions import InvalidParameterError, ToolboxError
 
 __all__ = [
     "MIN_BUDGET",
@@ -69,7 +69,7 @@ def check_count(
     *,
     minimum: int = 0,
     maximum: int | None = None,
-    error: type[InvalidParameterError] = InvalidParameterError,
+    error: type[ToolboxError] = InvalidParameterError,
     why: str = "",
 ) -> int:
     """An integer in ``[minimum, maximum]`` (bools refused).
@@ -103,7 +103,7 @@ def check_seed(value: Any, what: str = "seed") -> int:
 
 
 def check_budget(
-    value: Any, what: str = "budget", *, error: type[InvalidParameterError] = InvalidParameterError
+    value: Any, what: str = "budget", *, error: type[ToolboxError] = InvalidParameterError
 ) -> int:
     """A search budget: an integer >= :data:`MIN_BUDGET` (the initial design alone takes that many).
 
@@ -122,17 +122,22 @@ def check_number(
     hi: float = math.inf,
     open_lo: bool = False,
     open_hi: bool = False,
-    error: type[InvalidParameterError] = InvalidParameterError,
+    error: type[ToolboxError] = InvalidParameterError,
 ) -> float:
     """A finite real number within ``lo .. hi`` (each end open or closed; bools refused).
 
     Raises:
         InvalidParameterError: (or ``error``) not a number, not finite, or out of range.
     """
+    if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf":
+        value = value.item()  # a 0-d array, as indexing or reductions give
     number = not isinstance(value, bool) and isinstance(
         value, int | float | np.integer | np.floating
     )
-    v = float(value) if number else math.nan
+    try:
+        v = float(value) if number else math.nan
+    except OverflowError:  # an int of hundreds of digits
+        v = math.inf
     inside = (v > lo if open_lo else v >= lo) and (v < hi if open_hi else v <= hi)
     if not (number and math.isfinite(v) and inside):
         left = "(" if open_lo else "["

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
@@ -15,6 +14,7 @@ from ..exceptions import (
     NotFittedError,
     ShapeMismatchError,
 )
+from ..validation import check_count, check_number
 
 __all__ = [
     "MIN_SAMPLES",
@@ -37,52 +37,27 @@ CONSTANT_RTOL = 1e-12
 
 def check_alpha_z(alpha_z: Any) -> float:
     """alpha_z as a float; raises InvalidParameterError unless finite and > 0."""
-    if isinstance(alpha_z, bool) or not isinstance(alpha_z, int | float | np.number):
-        raise InvalidParameterError(f"alpha_z must be a positive number, got {alpha_z!r}")
-    value = float(alpha_z)
-    if not math.isfinite(value) or value <= 0:
-        raise InvalidParameterError(f"alpha_z must be finite and > 0, got {alpha_z!r}")
-    return value
+    return check_number(alpha_z, "alpha_z", lo=0.0, open_lo=True)
 
 
 def check_nfs(nfs: Any) -> int:
     """Nfs as an int; raises InvalidParameterError unless an integer >= 2."""
-    if isinstance(nfs, bool) or not isinstance(nfs, int | np.integer):
-        raise InvalidParameterError(f"nfs must be an integer >= 2, got {nfs!r}")
-    if nfs < 2:
-        raise InvalidParameterError(f"nfs must be an integer >= 2, got {nfs}")
-    return int(nfs)
+    return check_count(nfs, "nfs", minimum=2)
 
 
 def check_positive(value: Any, what: str) -> float:
     """A finite, strictly positive float (a duration, a period...)."""
-    try:
-        out = float(value)
-    except (TypeError, ValueError):
-        raise InvalidParameterError(f"{what} must be a positive number, got {value!r}") from None
-    if not math.isfinite(out) or out <= 0:
-        raise InvalidParameterError(f"{what} must be finite and > 0, got {value!r}")
-    return out
+    return check_number(value, what, lo=0.0, open_lo=True)
 
 
 def check_factor(value: Any, what: str) -> float:
     """A finite float (a goal, a start, an amplitude factor)."""
-    try:
-        out = float(value)
-    except (TypeError, ValueError):
-        raise InvalidParameterError(f"{what} must be a finite number, got {value!r}") from None
-    if not math.isfinite(out):
-        raise InvalidParameterError(f"{what} must be finite, got {value!r}")
-    return out
+    return check_number(value, what)
 
 
 def check_substeps(substeps: Any) -> int | None:
     """None (automatic) or an integer >= 1."""
-    if substeps is None:
-        return None
-    if isinstance(substeps, bool) or not isinstance(substeps, int | np.integer) or substeps < 1:
-        raise InvalidParameterError(f"substeps must be None or an integer >= 1, got {substeps!r}")
-    return int(substeps)
+    return None if substeps is None else check_count(substeps, "substeps (None or)", minimum=1)
 
 
 #: Most points of an integration grid (samples times substeps): 8 MB per array, 33 min at 2 ms.

@@ -12,7 +12,6 @@ allocate without bound (a time base of 1e5 s, say) or overflow (weights of 1e299
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -20,6 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..exceptions import InvalidParameterError
+from ..validation import check_count, check_number
 
 __all__ = [
     "FIELDS",
@@ -78,19 +78,8 @@ class Field:
                     f"got {value!r:.60}"
                 )
             return str(value)
-        if isinstance(value, bool) or not isinstance(value, int | float | np.floating):
-            raise InvalidParameterError(
-                f"DMP state: {self.name!r} must be a finite number, got {value!r:.60}"
-            )
-        v = float(value)
-        low_ok = v > self.lo if self.open_lo else v >= self.lo
-        if not (math.isfinite(v) and low_ok and v <= self.hi):
-            bracket = "(" if self.open_lo else "["
-            raise InvalidParameterError(
-                f"DMP state: {self.name!r} must be a finite number in "
-                f"{bracket}{self.lo:g}, {self.hi:g}], got {value!r:.60}"
-            )
-        return v
+        what = f"DMP state: {self.name!r}"
+        return check_number(value, what, lo=self.lo, hi=self.hi, open_lo=self.open_lo)
 
 
 #: The fitted attributes of each pattern (besides ``weights``, ``t`` and ``name``). Derived ones
@@ -257,21 +246,10 @@ def dmp_from_state(state: Any, t: Any = None) -> Any:
             f"DMP state: 'pattern' must be one of {sorted(classes)}, "
             f"got {state.get('pattern')!r:.30}"
         )
-    for key, lo, hi in (("alpha_z", 0.0, MAX_ALPHA_Z), ("nfs", 1, MAX_NFS)):
-        v = state.get(key)
-        bad = isinstance(v, bool) or not isinstance(v, int | float) or not lo < v <= hi
-        if bad or (key == "nfs" and not isinstance(v, int)):
-            kind = "an integer" if key == "nfs" else "a number"
-            raise InvalidParameterError(
-                f"DMP state: {key!r} must be {kind} in ({lo:g}, {hi:g}], got {v!r:.30}"
-            )
-    sub = state.get("substeps")
-    if sub is not None and (
-        isinstance(sub, bool) or not isinstance(sub, int) or not 1 <= sub <= 1000
-    ):
-        raise InvalidParameterError(
-            f"DMP state: 'substeps' must be null or an integer in [1, 1000], got {sub!r:.30}"
-        )
+    check_number(state.get("alpha_z"), "DMP state: 'alpha_z'", lo=0.0, hi=MAX_ALPHA_Z, open_lo=True)
+    check_count(state.get("nfs"), "DMP state: 'nfs'", minimum=2, maximum=MAX_NFS)
+    if state.get("substeps") is not None:
+        check_count(state["substeps"], "DMP state: 'substeps' (null or)", minimum=1, maximum=1000)
     if t is not None:
         state = {**state, "t": t}
     return cls.from_state(state)  # type: ignore[attr-defined]

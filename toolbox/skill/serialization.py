@@ -35,6 +35,7 @@ import numpy as np
 from .._files import atomic_write
 from ..dmp.state import FIELDS, MAX_DURATION, MAX_NFS, MAX_SAMPLES, check_time, dmp_from_state
 from ..exceptions import SkillFileError, ToolboxError
+from ..validation import check_count, check_number
 from ._validation import MAX_NAME, Checker
 from .dimension_skill import DimensionSkill, Verification
 from .skill import Skill
@@ -157,20 +158,12 @@ def _preprocessing_from(obj: Any) -> dict[str, Any]:
     """The stored preprocessing settings, their rates and order bounded."""
     out = _plain_mapping(obj, "skill.preprocessing")
     for key in ("cutoff_hz", "rate_hz", "applied_cutoff_hz"):
-        v = out.get(key)
-        if v is not None and (
-            isinstance(v, bool) or not isinstance(v, int | float) or not 0 < v <= MAX_RATE_HZ
-        ):
-            raise SkillFileError(
-                f"skill.preprocessing.{key} must be null or in (0, {MAX_RATE_HZ:g}] Hz, "
-                f"got {v!r:.30}"
-            )
+        if out.get(key) is not None:
+            what = f"skill.preprocessing.{key} [Hz] (null or)"
+            check_number(out[key], what, lo=0.0, hi=MAX_RATE_HZ, open_lo=True, error=SkillFileError)
     order = out.get("order", 2)
-    if isinstance(order, bool) or not isinstance(order, int) or not 1 <= order <= MAX_FILTER_ORDER:
-        raise SkillFileError(
-            f"skill.preprocessing.order must be an integer in [1, {MAX_FILTER_ORDER}], "
-            f"got {order!r:.30}"
-        )
+    what = "skill.preprocessing.order"
+    check_count(order, what, minimum=1, maximum=MAX_FILTER_ORDER, error=SkillFileError)
     if not isinstance(out.get("enabled", True), bool):
         raise SkillFileError("skill.preprocessing.enabled must be true or false")
     return out

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 import os
 import sys
 from collections.abc import Callable, Mapping
@@ -13,7 +12,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..demonstration import Demonstration
+from ..dmp.state import MAX_DURATION
 from ..exceptions import InvalidParameterError, NamesMismatchError, ToolboxError
+from ..validation import check_number
 from .dimension_skill import DimensionSkill
 
 __all__ = ["Skill"]
@@ -157,15 +158,8 @@ class Skill:
                     f"amplitude applies to rhythmic dimensions only; {name!r} is discrete "
                     f"(rhythmic dimensions: {rhythmic}); give it a new goal instead"
                 )
-        if duration is not None and (
-            isinstance(duration, bool)
-            or not isinstance(duration, int | float)
-            or not math.isfinite(duration)
-            or duration <= 0
-        ):
-            raise InvalidParameterError(
-                f"duration must be a positive number of seconds, got {duration!r}"
-            )
+        if duration is not None:
+            check_number(duration, "duration [s] (positive)", lo=0.0, hi=MAX_DURATION, open_lo=True)
         outs = [
             _guarded(
                 d.name,
@@ -197,13 +191,7 @@ class Skill:
                 raise NamesMismatchError(
                     f"{what} names unknown dimension {name!r}; valid names: {list(self.names)}"
                 )
-            if isinstance(value, bool) or not isinstance(
-                value, int | float | np.floating | np.integer
-            ):
-                raise InvalidParameterError(f"{what} of {name!r} must be a number, got {value!r}")
-            if not math.isfinite(float(value)):
-                raise InvalidParameterError(f"{what} of {name!r} must be finite, got {value!r}")
-            out[name] = float(value)
+            out[name] = check_number(value, f"{what} of {name!r}")
         return out
 
     # --- files ------------------------------------------------------------------------------------
