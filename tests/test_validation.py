@@ -58,7 +58,7 @@ def test_numbers_counts_flags_and_k() -> None:
             check_number(bad, "x")
     with pytest.raises(InvalidParameterError, match=r"in \(0, 1\)"):
         check_number(1.0, "threshold", lo=0.0, hi=1.0, open_lo=True, open_hi=True)
-    with pytest.raises(SkillFileError, match="at most|<= 10"):
+    with pytest.raises(SkillFileError, match=r"<= 10"):
         check_count(11, "order", minimum=1, maximum=10, error=SkillFileError)
     assert check_flag(np.bool_(True), "verbose") is True
     with pytest.raises(InvalidParameterError, match="True or False"):
