@@ -4,7 +4,12 @@ movement_primitives 0.9.1, discrete and rhythmic, interleaved in one run; median
     .venv/bin/python bench/bench_dmp.py [--repeats 9]
 
 The peers come with the ``bench`` extra (``bash scripts/setup.sh dev``). movement_primitives has no
-rhythmic DMP; the rhythmic comparison is with pydmps only.
+rhythmic DMP: on the rhythmic demonstration it runs its discrete DMP (the only one it has).
+
+The rhythmic fit is timed twice: with the period given, and with the period estimated from the
+demonstration by :func:`toolbox.dmp.period.estimate_period` (what :class:`RhythmicDMP` does by
+default, and what a user gets); neither peer estimates a period (pydmps takes the whole
+demonstration as one period). ``estimate_period`` is also timed alone.
 """
 
 from __future__ import annotations
@@ -21,6 +26,7 @@ from movement_primitives.dmp import DMP
 
 import toolbox as tb
 from toolbox.dmp import FitObjective, RhythmicDMP
+from toolbox.dmp.period import estimate_period
 
 T, NFS, ALPHA = 10_000, 200, 25.0
 PERIOD = 1.25
@@ -45,6 +51,10 @@ def ours_discrete(t: np.ndarray, y: np.ndarray) -> float:
 
 def ours_rhythmic(t: np.ndarray, y: np.ndarray) -> float:
     return tb.epsilon(RhythmicDMP(ALPHA, NFS, period=PERIOD).fit(t, y), t, y)
+
+
+def ours_rhythmic_estimated(t: np.ndarray, y: np.ndarray) -> float:
+    return tb.epsilon(RhythmicDMP(ALPHA, NFS).fit(t, y), t, y)
 
 
 def pydmps_discrete(t: np.ndarray, y: np.ndarray) -> np.ndarray:
@@ -99,6 +109,11 @@ def main() -> None:
         "movement_primitives discrete (imitate+open_loop)": lambda: mp_discrete(t, yd),
         "toolbox rhythmic (fit+rollout+epsilon)": lambda: ours_rhythmic(t, yr),
         "pydmps rhythmic (imitate+rollout)": lambda: pydmps_rhythmic(t, yr),
+        "movement_primitives on the rhythmic demo (imitate+open_loop)": lambda: mp_discrete(t, yr),
+        "toolbox rhythmic, period estimated (fit+rollout+epsilon)": lambda: ours_rhythmic_estimated(
+            t, yr
+        ),
+        "toolbox estimate_period alone": lambda: estimate_period(t, yr),
         "toolbox FitObjective discrete, one call": lambda: obj_d(float(rng.choice(grid)), NFS),
         "toolbox FitObjective rhythmic, one call": lambda: obj_r(float(rng.choice(grid)), NFS),
     }
@@ -117,10 +132,22 @@ def main() -> None:
     ours_r = ms["toolbox rhythmic (fit+rollout+epsilon)"]
     print(f"discrete: faster of the other two / toolbox = {best_d / ours_d:.1f}x")
     print(f"rhythmic: pydmps / toolbox = {ms['pydmps rhythmic (imitate+rollout)'] / ours_r:.1f}x")
-    start = time.perf_counter()
-    RhythmicDMP(ALPHA, NFS).fit(t, yr)
-    elapsed = 1e3 * (time.perf_counter() - start)
-    print(f"(rhythmic fit with the period estimated, once: {elapsed:.1f} ms)")
+    best_r = min(
+        ms["pydmps rhythmic (imitate+rollout)"],
+        ms["movement_primitives on the rhythmic demo (imitate+open_loop)"],
+    )
+    ours_e = ms["toolbox rhythmic, period estimated (fit+rollout+epsilon)"]
+    print(f"rhythmic, period estimated: faster of the other two / toolbox = {best_r / ours_e:.1f}x")
+    period = estimate_period(t, yr).period
+    cpu = time.process_time()
+    for _ in range(20):
+        estimate_period(t, yr)
+    cpu_ms = (time.process_time() - cpu) / 20 * 1e3
+    print(
+        f"estimate_period: {period:.6f} s (true {PERIOD} s), "
+        f"{ms['toolbox estimate_period alone']:.2f} ms wall (median), "
+        f"{cpu_ms:.2f} ms CPU (mean of 20)"
+    )
 
 
 if __name__ == "__main__":

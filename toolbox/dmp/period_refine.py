@@ -52,17 +52,36 @@ def _design(s: NDArray[np.float64], omega: float, harmonics: int) -> NDArray[np.
     """Columns: linear trend, then per harmonic cos and sin.
 
     ``s`` is the time on the active span scaled to [-0.5, 0.5]; ``omega`` is in rad per unit of s.
-    The harmonics are powers of one complex exponential (one ``exp`` call for all of them).
     """
-    out = np.empty((s.size, 2 + 2 * harmonics))
-    out[:, 0] = 1.0
-    out[:, 1] = s
-    powers = np.cumprod(
-        np.broadcast_to(np.exp(1j * omega * s)[:, None], (s.size, harmonics)), axis=1
-    )
-    out[:, 2::2] = powers.real
-    out[:, 3::2] = powers.imag
+    return _designs(s, np.array([omega]), harmonics)[0]
+
+
+def _designs(
+    s: NDArray[np.float64], omegas: NDArray[np.float64], harmonics: int
+) -> NDArray[np.float64]:
+    """The design matrices of several frequencies at once, shape (G, N, 2 + 2K)."""
+    phase = omegas[:, None, None] * s[None, :, None] * np.arange(1, harmonics + 1)[None, None, :]
+    out = np.empty((omegas.size, s.size, 2 + 2 * harmonics))
+    out[:, :, 0] = 1.0
+    out[:, :, 1] = s
+    out[:, :, 2::2] = np.cos(phase)
+    out[:, :, 3::2] = np.sin(phase)
     return out
+
+
+def _residuals(designs: NDArray[np.float64], ys: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Residual sums of squares of the least-squares fits of ``ys`` by each design, shape (G,).
+
+    From the normal equations, batched: ``||y||^2 - b^T c`` with ``A^T A c = b = A^T y``; the
+    columns are O(1) on [-0.5, 0.5], so the systems are well conditioned.
+    """
+    gram = np.einsum("gni,gnj->gij", designs, designs)
+    rhs = np.einsum("gni,n->gi", designs, ys)
+    try:
+        coef = np.linalg.solve(gram, rhs[..., None])[..., 0]
+    except np.linalg.LinAlgError:
+        return np.array([float(np.sum((ys - d @ _solve(d, ys)) ** 2)) for d in designs])
+    return np.maximum(float(ys @ ys) - np.einsum("gi,gi->g", rhs, coef), 0.0)
 
 
 def _solve(design: NDArray[np.float64], ys: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -111,14 +130,12 @@ def fit_fourier(
     c_q, y_q = centred[::q], ys[::q]
 
     def cost(omega: float) -> float:
-        design = _design(c_q, omega * span, harmonics)
-        r = y_q - design @ _solve(design, y_q)
-        return float(r @ r)
+        return float(_residuals(_designs(c_q, np.array([omega * span]), harmonics), y_q)[0])
 
     w0 = 2.0 * np.pi / coarse
     cycles = max(span / coarse, 1.0)
     grid = w0 * (1.0 + np.arange(-0.1, 0.1 + 1e-12, 1.0 / (GRID_PER_LOBE * cycles)))
-    costs = np.array([cost(float(w)) for w in grid])
+    costs = _residuals(_designs(c_q, grid * span, harmonics), y_q)  # the grid in one batch
     j = int(np.argmin(costs))
     lo, hi = float(grid[max(j - 1, 0)]), float(grid[min(j + 1, grid.size - 1)])
     res = optimize.minimize_scalar(cost, bounds=(lo, hi), method="bounded")
