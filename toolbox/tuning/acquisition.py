@@ -1,9 +1,10 @@
 """Maximising the acquisition over the mixed space: every nfs, and alpha_z continuously.
 
 nfs has at most a few hundred admissible values, so the integer dimension is searched exhaustively:
-the analytic log expected improvement (BoTorch ``LogExpectedImprovement``; with one candidate per
-step and a noise-free objective it is qLogEI without Monte-Carlo error) is evaluated on every nfs
-times a grid of alpha_z, the best few nfs are kept, and at each of them alpha_z is refined
+the analytic log expected improvement (BoTorch's ``LogExpectedImprovement`` formula; with one
+candidate per step and a noise-free objective it is qLogEI without Monte-Carlo error) is evaluated
+on every nfs times a grid of alpha_z in one batched posterior call (:mod:`.posterior`: the GP
+factored once per step, 5x cheaper than BoTorch's per-point batch), the best few nfs are kept, and at each of them alpha_z is refined
 continuously by a batched zoom (successively finer 1-D grids around the best point, to about
 1e-4 of the log range; L-BFGS-B through the GP with autograd cost three times as much here).
 No rounding of a relaxed integer ever happens: each candidate is an admissible nfs by
@@ -12,14 +13,15 @@ construction.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import NamedTuple
 
 import numpy as np
 import torch
-from botorch.acquisition import LogExpectedImprovement
 from botorch.models import SingleTaskGP
 from numpy.typing import NDArray
 
+from .posterior import BatchedPosterior
 from .space import SearchSpace
 
 __all__ = ["Candidate", "maximize_acquisition"]
@@ -67,13 +69,16 @@ def maximize_acquisition(
     Returns:
         The candidate (never a point of ``evaluated``).
     """
-    acq = LogExpectedImprovement(model, best_f=best_f)
+    posterior = BatchedPosterior(model)
+
+    def acq(x: torch.Tensor) -> torch.Tensor:
+        return posterior.log_expected_improvement(x, best_f)
+
     nfs_values = space.nfs_values
     x_nfs = torch.as_tensor(space.nfs_to_unit(nfs_values), dtype=DTYPE)
     x_alpha = torch.linspace(0.0, 1.0, n_alpha_grid, dtype=DTYPE)
     grid = torch.stack(torch.meshgrid(x_alpha, x_nfs, indexing="xy"), dim=-1)  # (N, M, 2)
-    with torch.no_grad():
-        values = acq(grid.reshape(-1, 1, 2)).reshape(len(nfs_values), n_alpha_grid)
+    values = acq(grid)  # (N, M)
     values = _mask_evaluated(values, grid, evaluated)
     per_nfs, arg_alpha = values.max(dim=1)
     order = torch.argsort(per_nfs, descending=True)[: max(1, n_refine)]
@@ -111,7 +116,7 @@ def _is_evaluated(x: NDArray[np.float64], evaluated: NDArray[np.float64]) -> boo
 
 
 def _refine_alpha(
-    acq: LogExpectedImprovement, starts: torch.Tensor, spacing: float
+    acq: Callable[[torch.Tensor], torch.Tensor], starts: torch.Tensor, spacing: float
 ) -> tuple[torch.Tensor, torch.Tensor]:
     """Zoom in on x_alpha around each start, x_nfs fixed; returns points (K, 2), values (K,).
 
@@ -121,18 +126,17 @@ def _refine_alpha(
     posterior calls in all (L-BFGS-B through the GP made 7 to 9 forward-backward passes).
     """
     best = starts.clone()
-    with torch.no_grad():
-        best_values = acq(best.unsqueeze(1))
-        half = float(spacing)
-        offsets = torch.linspace(-1.0, 1.0, _ZOOM_POINTS, dtype=DTYPE)
-        for _ in range(_ZOOM_LEVELS):
-            x_alpha = (best[:, :1] + half * offsets).clamp(0.0, 1.0)  # (K, P)
-            trial = torch.stack([x_alpha, best[:, 1:2].expand_as(x_alpha)], dim=-1)  # (K, P, 2)
-            values = acq(trial.reshape(-1, 1, 2)).reshape(x_alpha.shape)
-            top, arg = values.max(dim=1)
-            better = top > best_values
-            rows = torch.arange(len(best))
-            best[better] = trial[rows, arg][better]
-            best_values = torch.where(better, top, best_values)
-            half /= _ZOOM_POINTS // 2
+    best_values = acq(best)
+    half = float(spacing)
+    offsets = torch.linspace(-1.0, 1.0, _ZOOM_POINTS, dtype=DTYPE)
+    for _ in range(_ZOOM_LEVELS):
+        x_alpha = (best[:, :1] + half * offsets).clamp(0.0, 1.0)  # (K, P)
+        trial = torch.stack([x_alpha, best[:, 1:2].expand_as(x_alpha)], dim=-1)  # (K, P, 2)
+        values = acq(trial)  # (K, P)
+        top, arg = values.max(dim=1)
+        better = top > best_values
+        rows = torch.arange(len(best))
+        best[better] = trial[rows, arg][better]
+        best_values = torch.where(better, top, best_values)
+        half /= _ZOOM_POINTS // 2
     return best, best_values

@@ -1,0 +1,58 @@
+"""The batched GP posterior and log EI agree with BoTorch's own (toolbox.tuning.posterior)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+from botorch.acquisition import LogExpectedImprovement
+
+from toolbox.tuning.exceptions import TuningError
+from toolbox.tuning.gp import Surrogate, gp_target
+from toolbox.tuning.posterior import BatchedPosterior
+from toolbox.tuning.space import SearchSpace
+
+
+@pytest.fixture(scope="module")
+def model_and_best() -> tuple[object, float]:
+    space = SearchSpace()
+    rng = np.random.default_rng(3)
+    alpha = np.exp(rng.uniform(np.log(0.01), np.log(50.0), 20))
+    nfs = rng.integers(2, 201, 20)
+    eps = (np.log(alpha) - 1.0) ** 2 + 50.0 / nfs + 1.0
+    y, best = gp_target(eps)
+    return Surrogate(refit_every=1, seed=0).model(space.to_unit(alpha, nfs), y), best
+
+
+def test_mean_and_sigma_match_the_botorch_posterior(model_and_best) -> None:
+    model, _ = model_and_best
+    x = torch.rand(300, 2, dtype=torch.float64, generator=torch.Generator().manual_seed(0))
+    mean, sigma = BatchedPosterior(model).mean_and_sigma(x)
+    post = model.posterior(x.unsqueeze(-2))  # one-point posteriors, as LogEI asks
+    torch.testing.assert_close(mean, post.mean.reshape(-1), rtol=0, atol=1e-9)
+    torch.testing.assert_close(sigma, post.variance.reshape(-1).sqrt(), rtol=1e-7, atol=1e-10)
+
+
+def test_log_ei_matches_botorch_on_a_grid(model_and_best) -> None:
+    model, best = model_and_best
+    grid = torch.stack(
+        torch.meshgrid(*(torch.linspace(0, 1, 25, dtype=torch.float64),) * 2, indexing="xy"), -1
+    )  # (25, 25, 2): the shape maximize_acquisition gives
+    ours = BatchedPosterior(model).log_expected_improvement(grid, best)
+    # best_f as a float64 tensor: LogExpectedImprovement(best_f=<float>) rounds it to float32
+    acq = LogExpectedImprovement(model, best_f=torch.tensor(best, dtype=torch.float64))
+    with torch.no_grad():
+        theirs = acq(grid.reshape(-1, 1, 2)).reshape(25, 25)
+    assert ours.shape == (25, 25)
+    # relative: log EI reaches -1e6 far from the data, where 1e-9 relative is the float64 limit
+    torch.testing.assert_close(ours, theirs, rtol=1e-8, atol=1e-9)
+
+
+def test_a_model_with_a_transform_is_refused() -> None:
+    from botorch.models import SingleTaskGP
+    from botorch.models.transforms import Standardize
+
+    x = torch.rand(5, 2, dtype=torch.float64)
+    gp = SingleTaskGP(x, x.sum(-1, keepdim=True), outcome_transform=Standardize(1))
+    with pytest.raises(TuningError, match="transforms"):
+        BatchedPosterior(gp)
