@@ -4,11 +4,11 @@ nfs has at most a few hundred admissible values, so the integer dimension is sea
 the analytic log expected improvement (BoTorch's ``LogExpectedImprovement`` formula; with one
 candidate per step and a noise-free objective it is qLogEI without Monte-Carlo error) is evaluated
 on every nfs times a grid of alpha_z in one batched posterior call (:mod:`.posterior`: the GP
-factored once per step, 5x cheaper than BoTorch's per-point batch), the best few nfs are kept, and at each of them alpha_z is refined
-continuously by a batched zoom (successively finer 1-D grids around the best point, to about
-1e-4 of the log range; L-BFGS-B through the GP with autograd cost three times as much here).
-No rounding of a relaxed integer ever happens: each candidate is an admissible nfs by
-construction.
+factored once per step, 5x cheaper than BoTorch's per-point batch), the best few nfs are kept,
+and at each of them alpha_z is refined continuously by a batched zoom (successively finer 1-D
+grids around the best point, to about 1e-4 of the log range; L-BFGS-B through the GP with
+autograd cost three times as much here). No rounding of a relaxed integer ever happens: each
+candidate is an admissible nfs by construction.
 """
 
 from __future__ import annotations
