@@ -75,13 +75,12 @@ def _refit(pattern: str, dmp: Any, t: NDArray[np.float64], y: NDArray[np.float64
         # (almost) coincide; else a new goal below the start flips the sign of the weights
         same_rule = 0.0 if getattr(dmp, "scaling_", "goal") == "goal" else 1.0 - 1e-12
         return DiscreteDMP(alpha_z=alpha_z, nfs=nfs, goal_tolerance=same_rule).fit(t, y)
-    try:  # a new trajectory: its period is estimated from it, as for a demonstration
-        return RhythmicDMP(alpha_z=alpha_z, nfs=nfs).fit(t, y)
-    except ToolboxError:  # no period to be found: fall back on the model's own
-        # only the period: anchor and amplitude are estimated from the trajectory, as above. The
-        # model's amplitude r would misdescribe a trajectory of amplitude a r (and cannot change
-        # a cosine); its anchor moves learned_similarities by ~1e-4, not the verdict.
-        return RhythmicDMP(alpha_z=alpha_z, nfs=nfs, period=float(dmp.period_)).fit(t, y)
+    # the trajectory is the model's own rollout, so its period is the model's: estimating it again
+    # would only add the estimator's error, at 0.2 to 0.4 s a refit on 10,000 samples. Only the
+    # period: anchor and amplitude are estimated from the trajectory. The model's amplitude r
+    # would misdescribe a trajectory of amplitude a r (and cannot change a cosine); its anchor
+    # moves learned_similarities by ~1e-4, not the verdict.
+    return RhythmicDMP(alpha_z=alpha_z, nfs=nfs, period=float(dmp.period_)).fit(t, y)
 
 
 def _weights(pattern: str, dmp: Any, t: NDArray[np.float64], y: NDArray[np.float64]) -> Any:

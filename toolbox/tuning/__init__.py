@@ -22,7 +22,7 @@ scale) and ``nfs`` in [2, 200] (integer), the paper's bounds. Modules, one conce
 from .exceptions import InvalidBoundsError, InvalidBudgetError, ObjectiveError, TuningError
 from .objective import TuningObjective
 from .optimize import OBJECTIVES, optimize
-from .result import History, OptimizationResult, PolishReport
+from .result import History, OptimizationResult, PolishReport, StageCost, Timings
 from .space import SearchSpace
 
 __all__ = [
@@ -34,6 +34,8 @@ __all__ = [
     "OptimizationResult",
     "PolishReport",
     "SearchSpace",
+    "StageCost",
+    "Timings",
     "TuningError",
     "TuningObjective",
     "optimize",

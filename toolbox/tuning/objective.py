@@ -11,6 +11,7 @@ An objective is anything with the call shape of :class:`toolbox.dmp.FitObjective
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Callable
 from typing import Any, Protocol, runtime_checkable
 
@@ -105,7 +106,9 @@ class Recorder:
         self._nfs: list[int] = []
         self._eps: list[float] = []
         self._stage: list[str] = []
+        self._seconds: list[float] = []
         self._cache: dict[tuple[float, int], float] = {}
+        self._index: dict[tuple[float, int], int] = {}
 
     def __len__(self) -> int:
         return len(self._eps)
@@ -118,13 +121,14 @@ class Recorder:
         key = (float(alpha_z), int(nfs))
         if key in self._cache:
             return self._cache[key]
+        start = time.perf_counter()
         try:
             raw = self.objective(key[0], key[1])
         except _EVALUATION_FAILURES:
             value = math.inf
         else:
             value = _as_epsilon(raw)
-        self._record(key, value, stage)
+        self._record(key, value, stage, time.perf_counter() - start)
         return value
 
     def value_and_grad(self, alpha_z: float, nfs: int, stage: str) -> tuple[float, float]:
@@ -137,6 +141,7 @@ class Recorder:
         if method is None:
             raise ObjectiveError("the objective has no value_and_grad(alpha_z, nfs)")
         key = (float(alpha_z), int(nfs))
+        start = time.perf_counter()
         try:
             raw_value, raw_grad = method(key[0], key[1])
         except _EVALUATION_FAILURES:
@@ -144,7 +149,9 @@ class Recorder:
         else:
             value, grad = _as_epsilon(raw_value), _as_number(raw_grad, "d epsilon / d alpha_z")
         if key not in self._cache:
-            self._record(key, value, stage)
+            self._record(key, value, stage, time.perf_counter() - start)
+        else:  # the value was known, the gradient was not: charge its time to the first record
+            self._seconds[self._index[key]] += time.perf_counter() - start
         return value, grad
 
     @property
@@ -174,9 +181,12 @@ class Recorder:
             nfs=np.asarray(self._nfs, dtype=np.int64),
             epsilon=np.asarray(self._eps, dtype=np.float64),
             stage=np.asarray(self._stage, dtype=np.str_),
+            seconds=np.asarray(self._seconds, dtype=np.float64),
         )
 
-    def _record(self, key: tuple[float, int], value: float, stage: str) -> None:
+    def _record(self, key: tuple[float, int], value: float, stage: str, seconds: float) -> None:
+        self._index[key] = len(self._eps)
+        self._seconds.append(float(seconds))
         self._cache[key] = value
         self._alpha.append(key[0])
         self._nfs.append(key[1])

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import numbers
+import time
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -14,7 +15,7 @@ from .exceptions import InvalidBudgetError, ObjectiveError
 from .objective import Recorder, TuningObjective, make_objective
 from .parsimony import smallest_within_tolerance
 from .polish import polish_alpha, scan_and_polish
-from .result import OptimizationResult, PolishReport
+from .result import OptimizationResult, PolishReport, Timings
 from .space import SearchSpace
 
 __all__ = ["OBJECTIVES", "optimize"]
@@ -111,7 +112,11 @@ def optimize(
     target = make_objective(problem, t, y, k=k, period=period, regression=regression)
 
     recorder = Recorder(target)
-    bayes_search(recorder, space, budget=budget, n_initial=n_initial, seed=seed, progress=progress)
+    start = time.perf_counter()
+    fits = bayes_search(
+        recorder, space, budget=budget, n_initial=n_initial, seed=seed, progress=progress
+    )
+    searched = time.perf_counter()
     alpha, nfs, eps = recorder.best()
     if polish:
         report = scan_and_polish(recorder, space, alpha_z=alpha, nfs=nfs, epsilon=eps)
@@ -135,6 +140,13 @@ def optimize(
     else:
         alpha, nfs, eps = best_alpha, best_nfs, best_eps
 
+    history = recorder.history()
+    timings = Timings.from_history(
+        history,
+        search_seconds=searched - start,
+        polish_seconds=time.perf_counter() - searched,
+        gp_fits=fits,
+    )
     dmp = _fitted(target, alpha, nfs)
     weights = getattr(dmp, "weights_", None)
     return OptimizationResult(
@@ -144,7 +156,7 @@ def optimize(
         weights=None if weights is None else np.asarray(weights, dtype=np.float64).copy(),
         pattern=problem if isinstance(problem, str) else getattr(target, "pattern", None),
         dmp=dmp,
-        history=recorder.history(),
+        history=history,
         polish=report,
         objective=objective,
         tolerance=tol if objective == "parsimonious" else None,
@@ -153,6 +165,7 @@ def optimize(
         best_epsilon=float(best_eps),
         seed=seed,
         budget=budget,
+        timings=timings,
     )
 
 

@@ -4,9 +4,15 @@ The Bayesian search places alpha_z to within the GP's resolution; the objective'
 derivative d epsilon / d alpha_z (CasADi AD in :class:`toolbox.dmp.FitObjective`) then takes it to
 the local minimum: L-BFGS-B (scipy) on ``u = log alpha_z`` within the log bounds, minimising
 ``epsilon / epsilon_0`` (scale-free) with gradient ``alpha_z * d epsilon / d alpha_z / epsilon_0``.
-The result never gets worse: the polish keeps the start when it finds nothing better. After the
-search, :func:`scan_and_polish` first checks the nfs next to the best and a short log-spaced scan
-of alpha_z, then polishes from the best point seen.
+The result never gets worse: the polish keeps the start when it finds nothing better.
+
+The exact gradient costs a symbolic graph per nfs (0.1 to 0.5 s at 10,000 samples, against 3 to
+30 ms for a numeric epsilon), so a start on a bound of alpha_z is checked first: when epsilon one
+step of :data:`BOUND_STEP` inside the bound is not lower (one numeric evaluation), the start is a
+bound-constrained minimum, where L-BFGS-B's projected gradient vanishes and it would stop at once;
+the report says so and no graph is built (the paper's epsilon often prefers alpha_z = 50). After
+the search, :func:`scan_and_polish` first checks the nfs next to the best and a short log-spaced
+scan of alpha_z, then polishes from the best point seen.
 """
 
 from __future__ import annotations
@@ -21,9 +27,23 @@ from .objective import Recorder
 from .result import PolishReport
 from .space import SearchSpace
 
-__all__ = ["METHOD", "NFS_WINDOW", "SCAN_POINTS", "polish_alpha", "scan_and_polish"]
+__all__ = [
+    "AT_BOUND",
+    "BOUND_STEP",
+    "METHOD",
+    "NFS_WINDOW",
+    "SCAN_POINTS",
+    "polish_alpha",
+    "scan_and_polish",
+]
 
 METHOD = "L-BFGS-B on log alpha_z, exact gradient of the objective"
+
+#: the method reported when the start is a minimum on a bound of alpha_z
+AT_BOUND = "alpha_z at its bound and epsilon higher just inside: a bound-constrained minimum"
+
+#: the step inside a bound of the check, in log alpha_z (0.1 % of alpha_z)
+BOUND_STEP = 1e-3
 
 #: alpha_z values of the scan that precedes the polish (log-spaced over the bounds)
 SCAN_POINTS = 16
@@ -89,6 +109,20 @@ def polish_alpha(
 
     lo, hi = space.log_alpha_bounds
     u0 = float(np.clip(math.log(alpha_z), lo, hi))
+    inward = 1.0 if u0 <= lo else -1.0 if u0 >= hi else 0.0
+    if inward and hi - lo > BOUND_STEP and math.isfinite(epsilon):
+        trial = float(np.clip(math.exp(u0 + inward * BOUND_STEP), *space.alpha_bounds))
+        if recorder(trial, nfs, stage) >= epsilon:
+            return PolishReport(
+                done=True,
+                method=AT_BOUND,
+                nfs=int(nfs),
+                alpha_before=float(alpha_z),
+                alpha_after=float(alpha_z),
+                epsilon_before=float(epsilon),
+                epsilon_after=float(epsilon),
+                n_evaluations=1,
+            )
     scipy.optimize.minimize(
         fun,
         np.array([u0]),

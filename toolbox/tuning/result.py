@@ -8,7 +8,10 @@ from typing import Any, NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["History", "OptimizationResult", "PolishReport"]
+__all__ = ["History", "OptimizationResult", "PolishReport", "StageCost", "Timings"]
+
+#: the stages of the search proper (the rest is the polish and the parsimonious stage)
+SEARCH_STAGES = ("initial", "bayes")
 
 
 class History(NamedTuple):
@@ -23,12 +26,14 @@ class History(NamedTuple):
             ``"bayes"`` (acquisition), ``"scan"`` (the nfs and alpha_z scans before the polish),
             ``"polish"`` (gradient refinement of alpha_z) or ``"parsimony"`` (the search for a
             smaller model).
+        seconds: wall time of each evaluation inside the objective, shape (n,) [s].
     """
 
     alpha_z: NDArray[np.float64]
     nfs: NDArray[np.int64]
     epsilon: NDArray[np.float64]
     stage: NDArray[np.str_]
+    seconds: NDArray[np.float64]
 
     def __len__(self) -> int:  # the number of evaluations, not of fields
         return int(self.epsilon.shape[0])
@@ -42,9 +47,11 @@ class PolishReport(NamedTuple):
     """The gradient refinement of alpha_z at a fixed nfs.
 
     Attributes:
-        done: whether a gradient refinement ran (``False`` when disabled or when the objective has
-            no ``value_and_grad``).
-        method: ``"L-BFGS-B on log alpha_z, exact CasADi gradient"`` or why it did not run.
+        done: whether the refinement ran (``False`` when disabled or when the objective has no
+            ``value_and_grad``); also ``True`` when the start, on a bound of alpha_z, was found a
+            bound-constrained minimum (see :mod:`toolbox.tuning.polish`).
+        method: the refinement (:data:`toolbox.tuning.polish.METHOD`), the bound check
+            (:data:`toolbox.tuning.polish.AT_BOUND`), or why it did not run.
         nfs: the nfs at which alpha_z was refined.
         alpha_before: alpha_z before [1/s].
         alpha_after: alpha_z after (equal to ``alpha_before`` if nothing better was found) [1/s].
@@ -70,6 +77,51 @@ class PolishReport(NamedTuple):
         return 1.0 - self.epsilon_after / self.epsilon_before
 
 
+class StageCost(NamedTuple):
+    """What one stage of :func:`toolbox.tuning.optimize` cost.
+
+    Attributes:
+        evaluations: objective evaluations the stage made.
+        objective_seconds: wall time spent inside the objective [s].
+        seconds: wall time of the whole stage [s].
+    """
+
+    evaluations: int
+    objective_seconds: float
+    seconds: float
+
+    @property
+    def overhead_seconds(self) -> float:
+        """Wall time of the stage outside the objective (GP, acquisition, line searches) [s]."""
+        return max(0.0, self.seconds - self.objective_seconds)
+
+
+class Timings(NamedTuple):
+    """The cost of a search, split into the search proper and what follows it.
+
+    Attributes:
+        search: the initial design and the Bayesian steps (the ``budget`` evaluations).
+        polish: the nfs and alpha_z scans, the gradient polish and the parsimonious stage.
+        gp_fits: hyperparameter fits of the GP during the search.
+    """
+
+    search: StageCost
+    polish: StageCost
+    gp_fits: int
+
+    @classmethod
+    def from_history(
+        cls, history: History, *, search_seconds: float, polish_seconds: float, gp_fits: int
+    ) -> Timings:
+        """Split ``history``'s evaluations into search and polish and attach the stage times [s]."""
+        in_search = np.isin(history.stage, SEARCH_STAGES)
+
+        def cost(mask: NDArray[np.bool_], seconds: float) -> StageCost:
+            return StageCost(int(mask.sum()), float(history.seconds[mask].sum()), float(seconds))
+
+        return cls(cost(in_search, search_seconds), cost(~in_search, polish_seconds), gp_fits)
+
+
 @dataclass(frozen=True)
 class OptimizationResult:
     """The outcome of :func:`toolbox.tuning.optimize`.
@@ -93,6 +145,8 @@ class OptimizationResult:
         seed: the seed the search used.
         budget: the number of evaluations given to the Bayesian search (the polish and the
             parsimonious stage add a few, counted in ``n_evaluations``).
+        timings: evaluations and wall time of the search and of the polish (:class:`Timings`);
+            ``None`` if the result was not made by :func:`toolbox.tuning.optimize`.
     """
 
     alpha_z: float
@@ -110,6 +164,7 @@ class OptimizationResult:
     best_epsilon: float
     seed: int
     budget: int
+    timings: Timings | None = None
 
     @property
     def polished(self) -> bool:
