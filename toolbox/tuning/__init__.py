@@ -23,7 +23,7 @@ scale) and ``nfs`` in [2, 200] (integer), the paper's bounds. Modules, one conce
 from .exceptions import InvalidBoundsError, InvalidBudgetError, ObjectiveError, TuningError
 from .objective import TuningObjective
 from .optimize import OBJECTIVES, SearchOptions, optimize, optimize_fit
-from .result import History, OptimizationResult, PolishReport
+from .result import History, OptimizationResult, PolishReport, StageCost, Timings
 from .space import SearchSpace
 
 __all__ = [
@@ -36,6 +36,8 @@ __all__ = [
     "PolishReport",
     "SearchOptions",
     "SearchSpace",
+    "StageCost",
+    "Timings",
     "TuningError",
     "TuningObjective",
     "optimize",

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import time
 from typing import TypedDict, Unpack
 
 import numpy as np
@@ -22,7 +23,7 @@ from .exceptions import InvalidBudgetError, ObjectiveError
 from .objective import Recorder, TuningObjective
 from .parsimony import smallest_within_tolerance
 from .polish import polish_alpha, scan_and_polish
-from .result import OptimizationResult, PolishReport
+from .result import OptimizationResult, PolishReport, Timings
 from .space import SearchSpace
 
 __all__ = ["OBJECTIVES", "SearchOptions", "optimize", "optimize_fit"]
@@ -155,7 +156,11 @@ def optimize(
 
     recorder = Recorder(target)
     tick = None if report_to is None else (lambda i, n, _best: report_to(i, n))
-    bayes_search(recorder, space, budget=budget, n_initial=n_initial, seed=seed, progress=tick)
+    start = time.perf_counter()
+    fits = bayes_search(
+        recorder, space, budget=budget, n_initial=n_initial, seed=seed, progress=tick
+    )
+    searched = time.perf_counter()
     alpha, nfs, eps = recorder.best()
     if polish:
         report = scan_and_polish(recorder, space, alpha_z=alpha, nfs=nfs, epsilon=eps)
@@ -179,6 +184,13 @@ def optimize(
     else:
         alpha, nfs, eps = best_alpha, best_nfs, best_eps
 
+    history = recorder.history()
+    timings = Timings.from_history(
+        history,
+        search_seconds=searched - start,
+        polish_seconds=time.perf_counter() - searched,
+        gp_fits=fits,
+    )
     dmp = _fitted(target, alpha, nfs)
     weights = getattr(dmp, "weights_", None)
     return OptimizationResult(
@@ -188,7 +200,7 @@ def optimize(
         weights=None if weights is None else np.asarray(weights, dtype=np.float64).copy(),
         pattern=getattr(target, "pattern", None),
         dmp=dmp,
-        history=recorder.history(),
+        history=history,
         polish=report,
         objective=objective,
         tolerance=tol if objective == "parsimonious" else None,
@@ -197,6 +209,7 @@ def optimize(
         best_epsilon=float(best_eps),
         seed=seed,
         budget=budget,
+        timings=timings,
     )
 
 
