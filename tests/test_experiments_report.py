@@ -1,9 +1,12 @@
-"""The report writer: staged folders (nothing left on failure), tables, JSON, the Markdown page."""
+"""The report writer: staged folders (nothing left on failure), tables, JSON, the Markdown and
+HTML pages."""
 
 from __future__ import annotations
 
+import base64
 import csv
 import json
+from html.parser import HTMLParser
 from pathlib import Path
 
 import numpy as np
@@ -98,3 +101,48 @@ def test_stages_report_one_overall_fraction() -> None:
     stages.update("unknown", 1, 1)
     stages.done()
     assert seen == [("a", 0.125), ("b note", 0.625), ("done", 1.0)]
+
+
+class _Media(HTMLParser):
+    """The src / href of every element of an HTML page, and the tags used."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.refs: list[tuple[str, str, str]] = []  # (tag, attribute, value)
+        self.tags: set[str] = set()
+
+    def handle_starttag(self, tag: str, attrs: list[tuple[str, str | None]]) -> None:
+        self.tags.add(tag)
+        self.refs += [(tag, k, v or "") for k, v in attrs if k in ("src", "href")]
+
+
+def test_html_page_embeds_images_and_video_and_loads_nothing(tmp_path: Path) -> None:
+    from matplotlib.figure import Figure
+
+    report = Report(tmp_path, "Run <1>")
+    report.text("The **words area** was wiped; see `results.json`.")
+    report.table("numbers", [{"name": "x", "value": 1.5}], caption="some numbers")
+    fig = Figure()
+    fig.subplots().plot([0, 1], [0, 1])
+    report.figure("plot", fig, "a line")
+    video = tmp_path / "run.webm"
+    video.write_bytes(b"\x1aE\xdf\xa3 not a real video, but bytes to embed")
+    report.video("run.webm", "the MuJoCo run")
+    markdown = report.write().read_text()
+    assert "[the MuJoCo run (video, WebM)](run.webm)" in markdown  # Markdown has no player
+    assert "![the MuJoCo run]" not in markdown
+    page = (tmp_path / "report.html").read_text()
+    parser = _Media()
+    parser.feed(page)
+    assert {"img", "video", "table", "strong", "code"} <= parser.tags
+    assert not {"script", "link", "iframe"} & parser.tags  # nothing loaded, nothing run
+    (img,) = [v for tag, k, v in parser.refs if tag == "img"]
+    assert (
+        base64.b64decode(img.removeprefix("data:image/png;base64,"))
+        == (tmp_path / "plot.png").read_bytes()
+    )
+    (clip,) = [v for tag, k, v in parser.refs if tag == "video"]
+    assert base64.b64decode(clip.removeprefix("data:video/webm;base64,")) == video.read_bytes()
+    remote = [v for _, _, v in parser.refs if "://" in v]
+    assert not remote, remote
+    assert "<title>Run &lt;1&gt;</title>" in page

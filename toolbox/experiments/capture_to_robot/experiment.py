@@ -23,7 +23,7 @@ from ..shared.board_geometry import MODES, WordsArea
 from ..shared.parameter_tables import pattern_rows
 from ..shared.progress import ProgressCallback, Stages
 from ..shared.report_folder import Report, check_destination, staged_folder
-from ..shared.skill_figures import plot_convergence
+from ..shared.skill_figures import CONVERGENCE_TITLE, plot_convergence
 from ..shared.wipe_new_area import WipeOutcome, wipe_new_area
 from ..whiteboard.task import DEFAULT_AREAS, MIN_COVERAGE
 from .sample import SAMPLE_SETTINGS, SAMPLES, capture_error
@@ -151,7 +151,7 @@ def run_capture(
         )
         report.figure(
             "convergence",
-            plot_convergence({"video": skill}, title="BO"),
+            plot_convergence({"video": skill}, title=CONVERGENCE_TITLE),
             "best epsilon so far over the Bayesian search, per dimension",
         )
         report.heading("Generalised to a new words area, run on the UR5 in MuJoCo")
@@ -165,7 +165,7 @@ def run_capture(
             report=report,
             label="wipe",
             title="Captured wipe",
-            n_frames=settings.frames(4),
+            render=settings.render,
             progress=stages.callback("robot"),
         )
         report.text(

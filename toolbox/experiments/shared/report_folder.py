@@ -1,4 +1,7 @@
-"""The shared report writer: tables as CSV, numbers as JSON, figures as PNG, one Markdown page.
+"""The report folder: tables as CSV, numbers as JSON, figures as PNG, videos, one page in two forms.
+
+The page is written as Markdown (``report.md``) and as a self-contained HTML page
+(``report.html``, :mod:`.report_html`).
 
 An experiment writes everything into a staging folder beside its output folder; only when the whole
 experiment succeeded is the staging folder moved into place (an older report there is replaced). A
@@ -113,7 +116,9 @@ class Report:
 
     def __init__(self, folder: str | os.PathLike[str], title: str) -> None:
         self.folder = Path(folder)
+        self.title = title
         self._lines: list[str] = [f"# {title}", ""]
+        self._videos: dict[str, str] = {}
 
     def text(self, markdown: str) -> None:
         """Add a paragraph (or any Markdown) to the page."""
@@ -183,13 +188,36 @@ class Report:
         """Show an image file of the report folder (a path relative to it) on the page."""
         self._lines += [f"![{caption}]({relative})", "", f"*{caption}*", ""]
 
+    def video(self, relative: str, caption: str) -> None:
+        """Show a video file of the report folder: a player on the HTML page, a link in Markdown."""
+        self._videos[relative] = caption
+        self._lines += [f"![{caption}]({relative})", "", f"*{caption}*", ""]
+
     def link(self, relative: str, what: str) -> None:
         """A bullet linking a file of the report folder."""
         self._lines.append(f"- [{relative}]({relative}): {what}")
 
+    def markdown(self) -> str:
+        """The page as Markdown (videos as links: Markdown has no video player)."""
+        text = "\n".join(self._lines).rstrip() + "\n"
+        for relative, caption in self._videos.items():
+            text = text.replace(
+                f"![{caption}]({relative})", f"[{caption} (video, WebM)]({relative})"
+            )
+        return text
+
     def write(self, name: str = "report") -> Path:
-        """Write the page to ``<name>.md``; returns its path."""
+        """Write the page to ``<name>.md`` and ``<name>.html``; returns the Markdown's path.
+
+        The HTML page embeds the folder's images and videos (:mod:`.report_html`): it can be
+        sent and read on its own, offline.
+        """
+        from .report_html import html_page
+
         path = self.folder / f"{name}.md"
         with atomic_write(path) as fh:
-            fh.write("\n".join(self._lines).rstrip() + "\n")
+            fh.write(self.markdown())
+        page = html_page("\n".join(self._lines), self.folder, self.title)
+        with atomic_write(self.folder / f"{name}.html") as fh:
+            fh.write(page)
         return path

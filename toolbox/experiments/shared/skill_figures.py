@@ -13,7 +13,10 @@ import numpy as np
 from ...demonstration import Demonstration
 from ...skill import Skill
 
-__all__ = ["new_figure", "plot_convergence", "plot_learning"]
+__all__ = ["CONVERGENCE_TITLE", "new_figure", "plot_convergence", "plot_learning"]
+
+#: the title of the search's progress figure
+CONVERGENCE_TITLE = "Bayesian optimisation of (alpha_z, nfs) per dimension: the best cost so far"
 
 
 def new_figure(width: float, height: float) -> Any:
@@ -29,6 +32,7 @@ def plot_learning(
     generalized: Demonstration,
     *,
     title: str,
+    asked: Mapping[str, str] | None = None,
     extra: tuple[str, Demonstration] | None = None,
 ) -> Any:
     """Demonstration, reproduction and generalisation of every dimension over time.
@@ -38,6 +42,8 @@ def plot_learning(
         demo: its demonstration.
         generalized: the generalised path.
         title: the figure's title.
+        asked: per dimension, what the generalisation was asked for, in words (e.g.
+            ``"start 0.22 m, goal 0.52 m"``); shown in each panel's legend.
         extra: optionally ``(label, path)`` of one more path to draw, dotted (e.g. the desired
             path beside a wrong-pattern generalisation).
     """
@@ -48,18 +54,25 @@ def plot_learning(
     for ax, d in zip(axes, skill.dimensions, strict=True):
         ax.plot(demo.t, demo.column(d.name), color="0.6", lw=2.5, label="demonstration")
         ax.plot(rep.t, rep.column(d.name), color="C0", lw=1.2, label="reproduction")
-        ax.plot(generalized.t, generalized.column(d.name), "C1--", lw=1.2, label="generalisation")
+        wish = (asked or {}).get(d.name)
+        ax.plot(
+            generalized.t,
+            generalized.column(d.name),
+            "C1--",
+            lw=1.2,
+            label=f"generalisation: {wish}" if wish else "generalisation",
+        )
         if extra is not None:
             ax.plot(extra[1].t, extra[1].column(d.name), "C3:", lw=1.4, label=extra[0])
         ax.set_title(
-            f"{d.name}: {d.pattern.capitalize()}({d.alpha_z:.3g}, {d.nfs}), "
-            f"epsilon {d.cost:.3g}, {'verified' if d.verified else 'NOT verified'}",
+            f"{d.name}: {d.pattern}, alpha_z = {d.alpha_z:.3g}, nfs = {d.nfs}, "
+            f"epsilon = {d.cost:.3g} (Eq. 9); {'verified' if d.verified else 'NOT verified'}",
             fontsize=9,
         )
         ax.set_ylabel(f"{d.name} [m]")
         ax.grid(alpha=0.3)
-    axes[-1].set_xlabel("t [s]")
-    axes[0].legend(loc="best", fontsize=7)
+        ax.legend(loc="best", fontsize=7)
+    axes[-1].set_xlabel("time t [s]")
     fig.suptitle(title, fontsize=10)
     return fig
 
@@ -91,8 +104,8 @@ def plot_convergence(skills: Mapping[str, Skill], *, title: str) -> Any:
             else:
                 ax.plot(x, best, lw=1.0, label=f"{label} {d.name} ({d.pattern})")
     ax.set_yscale("log")
-    ax.set_xlabel("evaluation")
-    ax.set_ylabel("best epsilon so far")
+    ax.set_xlabel("evaluations of the Bayesian search (alpha_z, nfs)")
+    ax.set_ylabel("best epsilon so far (Eq. 9, log scale)")
     ax.grid(alpha=0.3, which="both")
     if ax.lines:
         ax.legend(fontsize=7, ncol=2)

@@ -7,16 +7,16 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from pathlib import Path
 
 from ...demonstration import Demonstration
-from ...exceptions import ToolboxError
-from ...robot import Robot, Scene, render_frames, write_joint_csv, write_joint_json
+from ...robot import Robot, Scene, write_joint_csv, write_joint_json
+from ...robot.video import video_frame_count
 from ...skill import Skill
 from .board_figure import plot_board
 from .board_geometry import MODE_YAW, WordsArea
 from .board_run import BoardRun, run_on_board
 from .report_folder import Report
+from .run_media import write_run_media
 from .skill_figures import plot_learning
 from .wipe_request import WipeRequest, generalize_request, wipe_request
 
@@ -87,7 +87,8 @@ def wipe_new_area(
     label: str,
     title: str,
     rate_hz: float = 250.0,
-    n_frames: int = 4,
+    stills: int = 4,
+    render: bool = True,
     request: WipeRequest | None = None,
     desired: Demonstration | None = None,
     progress: Callable[[int, int], None] | None = None,
@@ -105,7 +106,8 @@ def wipe_new_area(
         label: file prefix.
         title: the plots' titles.
         rate_hz: rate of the path given to IK [Hz].
-        n_frames: MuJoCo frames to render (0: none).
+        stills: MuJoCo stills to show (evenly spaced over the run).
+        render: render the stills and the video of the run (:mod:`.run_media`).
         request: the generalisation request; default :func:`wipe_request` of ``mode`` and ``area``.
         desired: a path to draw beside the generalisation (dotted), e.g. the right-pattern one.
         progress: ``progress(done, total)`` of the simulation.
@@ -115,6 +117,7 @@ def wipe_new_area(
     """
     asked = request if request is not None else wipe_request(mode, area, demo)
     generalized, used = generalize_request(skill, asked)
+    duration = float(generalized.t[-1] - generalized.t[0])
     run = run_on_board(
         generalized,
         area,
@@ -122,14 +125,20 @@ def wipe_new_area(
         scene=scene,
         yaw=MODE_YAW[mode],
         rate_hz=rate_hz,
-        n_frames=n_frames,
+        n_frames=video_frame_count(duration) if render else 0,
         progress=progress,
     )
     files: list[str] = []
     folder = report.folder
     extra = None if desired is None else ("desired (right patterns)", desired)
     fig = plot_learning(
-        skill, demo, generalized, title=f"{title}: learning and generalisation", extra=extra
+        skill,
+        demo,
+        generalized,
+        title=f"{title}: learned, then generalised to the words area "
+        f"{tuple(round(v, 2) for v in area.rectangle)} m",
+        asked={name: used.describe(name) for name in skill.names},
+        extra=extra,
     )
     files.append(
         report.figure(
@@ -171,18 +180,7 @@ def wipe_new_area(
         report.link(f"{label}_joints.json", "joint trajectory (ROS JointTrajectory as JSON)")
         report.text("")
     if run.report is not None and run.report.frames:
-        files += _render(scene, run, report, label, title)
+        files += write_run_media(
+            scene, run.report.frames, report, label=label, title=title, stills=stills
+        )
     return WipeOutcome(label, mode, area, used, generalized, run, tuple(files))
-
-
-def _render(scene: Scene, run: BoardRun, report: Report, label: str, title: str) -> list[str]:
-    assert run.report is not None  # internal: only called for simulated runs
-    try:
-        paths = render_frames(scene, run.report.frames, report.folder, prefix=f"{label}_frame")
-    except ToolboxError as exc:
-        report.text(f"*MuJoCo frames not rendered: {exc}*")
-        return []
-    names = [Path(p).name for p in paths]
-    report.text(f"{title}, MuJoCo frames (evenly spaced over the run):")
-    report.text(" ".join(f"![{n}]({n})" for n in names))
-    return names

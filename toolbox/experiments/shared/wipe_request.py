@@ -50,6 +50,22 @@ class WipeRequest:
             "duration": self.duration,
         }
 
+    def describe(self, name: str) -> str:
+        """What was asked of dimension ``name``, in words, e.g. ``start 0.22 m, goal 0.52 m``."""
+        parts = []
+        if name in self.amplitude:
+            if name in self.goal:
+                parts.append(f"anchor {self.goal[name]:.3g} m")
+            parts.append(f"amplitude x{self.amplitude[name]:.3g}")
+        else:
+            if name in self.start:
+                parts.append(f"start {self.start[name]:.3g} m")
+            if name in self.goal:
+                parts.append(f"goal {self.goal[name]:.3g} m")
+        if self.duration is not None:
+            parts.append(f"duration {self.duration:.3g} s")
+        return ", ".join(parts) if parts else "as demonstrated"
+
     def to_dict(self) -> dict[str, Any]:
         """Plain values, for the report's JSON."""
         return {**self.kwargs(), "dropped": list(self.dropped)}

@@ -21,22 +21,23 @@ from typing import Any
 import numpy as np
 
 from ...demonstration import Demonstration
-from ...exceptions import InvalidParameterError, ToolboxError
+from ...exceptions import InvalidParameterError
 from ...learning import learn
 from ...robot import (
     CheckReport,
     Scene,
-    render_frames,
     write_joint_csv,
     write_joint_json,
 )
+from ...robot.video import video_frame_count
 from ...skill import Skill
 from ..settings import ExperimentSettings
 from ..shared.demonstrations import stacking_demonstration
 from ..shared.parameter_tables import pattern_rows, table_iii_markdown
 from ..shared.progress import ProgressCallback, Stages
 from ..shared.report_folder import Report, check_destination, staged_folder
-from ..shared.skill_figures import plot_convergence, plot_learning
+from ..shared.run_media import write_run_media
+from ..shared.skill_figures import CONVERGENCE_TITLE, plot_convergence, plot_learning
 from .execution import execute_stack
 from .figure import plot_stack
 from .plan import Clearance, StackPlan, check_stack_task, clearances, plan_stack
@@ -149,7 +150,8 @@ def run_stacking(
     rows = tuple(pattern_rows({(0, k): s for k, s in skills.items()}, {0: _all_discrete()}))
     plan = plan_stack(skills, where, order)
     stages.update("ik", 0, 1)
-    run = execute_stack(plan, where, n_frames=settings.frames(5), stages=stages)
+    keep = video_frame_count(float(plan.t[-1] - plan.t[0])) if settings.render else 0
+    run = execute_stack(plan, where, n_frames=keep, stages=stages)
     gaps = clearances(plan, where)
     result = StackingResult(
         Path(out_dir), rows, skills, plan, run.report, run.failure, run.errors, gaps
@@ -191,7 +193,7 @@ def _write(
         skill.save(folder / f"skill_demo{key}.json")
     report.figure(
         "convergence",
-        plot_convergence({f"D{k}": s for k, s in result.skills.items()}, title="BO"),
+        plot_convergence({f"D{k}": s for k, s in result.skills.items()}, title=CONVERGENCE_TITLE),
         "best epsilon so far over the Bayesian search, every dimension",
     )
     move0 = result.plan.moves[0]
@@ -201,7 +203,12 @@ def _write(
             result.skills[move0.skill],
             demos[move0.skill],
             move0.path,
-            title=f"demonstration {move0.skill} and its generalisation to the first move",
+            title=f"demonstration {move0.skill} and its generalisation to the first move "
+            f"({move0.box})",
+            asked={
+                n: f"start {move0.start[i]:.3g} m, goal {move0.goal[i]:.3g} m"
+                for i, n in enumerate(("x", "y", "z"))
+            },
         ),
         "demonstration, reproduction and generalisation (the first move of the stack)",
     )
@@ -249,12 +256,9 @@ def _write(
             "top view and height of the generalised box paths; final and target positions",
         )
         if result.report.frames:
-            try:
-                paths = render_frames(scene, result.report.frames, folder, prefix="stack_frame")
-                names = [p.name for p in paths]
-                report.text("MuJoCo frames: " + " ".join(f"![{n}]({n})" for n in names))
-            except ToolboxError as exc:  # no OpenGL context
-                report.text(f"*frames not rendered: {exc}*")
+            write_run_media(
+                scene, result.report.frames, report, label="stack", title="Stacking", stills=5
+            )
     if ik is not None:
         write_joint_csv(ik.trajectory, folder / "stack_joints.csv")
         write_joint_json(ik.trajectory, folder / "stack_joints.json")

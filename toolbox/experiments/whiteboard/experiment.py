@@ -28,7 +28,7 @@ from ..shared.demonstrations import whiteboard_demonstration
 from ..shared.parameter_tables import pattern_rows, table_ii_markdown
 from ..shared.progress import ProgressCallback, Stages
 from ..shared.report_folder import Report, check_destination, staged_folder
-from ..shared.skill_figures import plot_convergence
+from ..shared.skill_figures import CONVERGENCE_TITLE, plot_convergence
 from ..shared.wipe_new_area import WipeOutcome, wipe_new_area
 from ..shared.wipe_request import generalize_request, wipe_request
 from .task import DEFAULT_AREAS, MIN_COVERAGE
@@ -137,7 +137,9 @@ def run_whiteboard(
         report.heading("BO convergence")
         report.figure(
             "convergence",
-            plot_convergence({f"M{m}D{d}": s for (m, d), s in skills.items()}, title="BO"),
+            plot_convergence(
+                {f"M{m}D{d}": s for (m, d), s in skills.items()}, title=CONVERGENCE_TITLE
+            ),
             "best epsilon so far over the Bayesian search, every dimension",
         )
         robot = Robot.for_task("ur5", "whiteboard")
@@ -156,7 +158,7 @@ def run_whiteboard(
                 report=report,
                 label=f"mode{mode}",
                 title=f"Mode {mode}, demonstration {first}",
-                n_frames=settings.frames(4),
+                render=settings.render,
                 progress=stages.callback(f"mode {mode} on the robot"),
             )
             o = outcomes[mode]

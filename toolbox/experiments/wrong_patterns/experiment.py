@@ -184,7 +184,8 @@ def run_wrong_patterns(
                 "scene": scene,
                 "report": report,
                 "request": request,
-                "n_frames": settings.frames(3),
+                "stills": 3,
+                "render": settings.render,
             }
             stages.update(f"mode {mode} robot", 0, 2)
             ok = wipe_new_area(
