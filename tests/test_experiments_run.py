@@ -35,8 +35,8 @@ def test_whiteboard_report_for_one_demonstration(tmp_path: Path) -> None:
     assert outcome.run.passed, outcome.run.verdict()
     assert outcome.coverage >= 0.95
     names = {p.name for p in out.iterdir()}
-    for name in ("report.md", "table_ii.csv", "table_ii.md", "results.json", "bar.csv",
-                 "mode1_joints.csv", "mode1_joints.json", "mode1_board.png",
+    for name in ("report.md", "report.html", "table_ii.csv", "table_ii.md", "results.json",
+                 "success_criteria.csv", "mode1_joints.csv", "mode1_joints.json", "mode1_board.png",
                  "mode1_learning.png", "convergence.png", "skill_mode1_demo1.json"):  # fmt: skip
         assert name in names, name
     data = json.loads((out / "results.json").read_text())
@@ -72,15 +72,17 @@ def test_demo_command_rejects_bad_input_and_writes_nothing(
         main(["demo", "dance", "-o", str(out)])
 
 
-def test_demo_capture_runs_the_main_job(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    """The main job in its quick setting: video -> skill -> UR5 in MuJoCo -> report folder."""
+def test_demo_capture_runs_end_to_end(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """The bundled video in the quick setting: video -> skill -> UR5 in MuJoCo -> report folder."""
     out = tmp_path / "report"
     assert main(["demo", "capture", "-o", str(out), "--quick", "--quiet"]) == 0
-    assert "bar met" in capsys.readouterr().out
+    assert "success criteria met" in capsys.readouterr().out
     data = json.loads((out / "results.json").read_text())
     assert data["mode"] == 1 and data["outcome"]["mujoco_passed"]
     assert data["outcome"]["coverage"] >= 0.95
     assert max(data["capture_rmse_m"].values()) < 0.005  # the capture is within 5 mm RMS
+    html = (out / "report.html").read_text()
+    assert "data:image/png;base64," in html and "Success criteria" in html
     for name in ("report.md", "demonstration.csv", "skill.json", "wipe_joints.csv",
                  "wipe_joints.json", "wipe_board.png", "parameters.csv"):  # fmt: skip
         assert (out / name).is_file(), name

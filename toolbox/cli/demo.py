@@ -38,13 +38,14 @@ def add_parser(subparsers: Any) -> None:
         help="run one of the paper's experiments end to end and write its report folder",
         description=(
             "Run one of the paper's experiments end to end (learning, generalisation, inverse "
-            "kinematics onto the UR5, MuJoCo) and write its report folder DIR: report.md with "
-            "the tables and plots, CSV, JSON and PNG files and the joint trajectories. "
+            "kinematics onto the UR5, MuJoCo) and write its report folder DIR: report.html "
+            "(one page with the tables, plots and the video of the run, readable offline) and "
+            "report.md, CSV, JSON and PNG files and the joint trajectories. "
             + " ".join(f"{name}: {text}." for name, (_, text) in EXPERIMENTS.items())
         ),
         epilog=(
-            "Exit code 0 if the experiment met its bar (see the report's 'Bar' table), 1 if it "
-            "ran but fell short, 2 on bad input (nothing written)."
+            "Exit code 0 if the experiment met its success criteria (the report's 'Success "
+            "criteria' table), 1 if it ran but fell short, 2 on bad input (nothing written)."
         ),
     )
     p.add_argument("experiment", choices=list(EXPERIMENTS), help="which experiment")
@@ -66,7 +67,7 @@ def add_parser(subparsers: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run the experiment; exit 0 if it met its bar, 1 if it ran but fell short."""
+    """Run the experiment; exit 0 if it met its success criteria, 1 if it ran but fell short."""
     from .. import experiments
     from ..exceptions import InvalidParameterError
     from ..learning.learn import MIN_BUDGET
@@ -116,8 +117,9 @@ def run(args: argparse.Namespace) -> int:
             bar.close()
     elapsed = time.perf_counter() - start
     print(_summary(args.experiment, result))
-    print(f"report: {os.path.join(args.output, 'report.md')} ({elapsed:.0f} s)")
-    print("bar met" if result.passed else "bar NOT met")
+    page = os.path.join(args.output, "report.html")
+    print(f"report: {page} (also report.md; {elapsed:.0f} s)")
+    print("success criteria met" if result.passed else "success criteria NOT met (see the report)")
     return 0 if result.passed else 1
 
 

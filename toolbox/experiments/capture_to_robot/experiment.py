@@ -1,4 +1,4 @@
-"""Experiment 1 from the bundled video: captured, learned, generalised, executed (the main job).
+"""Experiment 1 from the bundled video: captured, learned, generalised, executed on the UR5.
 
 The sample video (``data/samples/wipe_mode1.mp4``: an eraser with an AprilTag wiping a whiteboard
 in mode 1) is tracked (:func:`toolbox.capture.capture_video`) into a demonstration of x, y in the
@@ -171,32 +171,29 @@ def run_capture(
         report.text(
             f"Words area {tuple(round(v, 3) for v in target.rectangle)} m: "
             f"**{100 * outcome.coverage:.1f}% wiped** in MuJoCo "
-            f"(bar {100 * MIN_COVERAGE:.0f}%); verdict **{outcome.run.verdict()}**."
+            f"(required: at least {100 * MIN_COVERAGE:.0f}%); verdict **{outcome.run.verdict()}**."
         )
         if outcome.run.report is not None:
             report.text("```\n" + outcome.run.report.summary() + "\n```")
         result = CaptureRunResult(
             Path(out_dir), demo, rmse, skill, mode, outcome, len(captured.missing_frames)
         )
-        report.heading("Bar (issue 6)")
         right = sum(1 for r in rows if r["pattern"] == r["expected"])
-        report.table(
-            "bar",
+        report.criteria(
             [
                 {
-                    "measure": "patterns right",
-                    "value": f"{right}/{len(rows)}",
-                    "bar": f"{len(rows)}/{len(rows)}",
+                    "criterion": "dimensions learned with the demonstrated pattern",
+                    "measured": f"{right}/{len(rows)}",
+                    "required": f"{len(rows)}/{len(rows)}",
                     "met": right == len(rows),
                 },
                 {
-                    "measure": "words area wiped in MuJoCo",
-                    "value": f"{100 * outcome.coverage:.1f}% ({outcome.run.verdict()[:40]})",
-                    "bar": f">= {100 * MIN_COVERAGE:.0f}%, PASS",
+                    "criterion": "words area wiped in MuJoCo, run passes",
+                    "measured": f"{100 * outcome.coverage:.1f}% ({outcome.run.verdict()[:40]})",
+                    "required": f">= {100 * MIN_COVERAGE:.0f}%, PASS",
                     "met": result.passed,
                 },
-            ],
-            caption="measured against the bar",
+            ]
         )
         report.json(
             "results",

@@ -167,6 +167,26 @@ class Report:
             self._lines.append("")
         return path
 
+    def criteria(self, rows: Sequence[Mapping[str, Any]]) -> Path:
+        """The experiment's success criteria: a heading, a table and ``success_criteria.csv``.
+
+        Args:
+            rows: one per criterion, keys ``criterion`` (what is measured), ``measured``,
+                ``required`` and ``met`` (bool).
+
+        Returns:
+            The CSV file's path.
+        """
+        met = all(bool(r["met"]) for r in rows)
+        self.heading("Success criteria")
+        path = self.table(
+            "success_criteria",
+            [{k: r[k] for k in ("criterion", "measured", "required", "met")} for r in rows],
+            caption="each criterion, measured in this run",
+        )
+        self.text(f"**{'All success criteria met.' if met else 'Success criteria NOT met.'}**")
+        return path
+
     def json(self, name: str, data: Mapping[str, Any]) -> Path:
         """Write ``data`` to ``<name>.json`` (numpy values converted, NaN as null)."""
         path = self.folder / f"{name}.json"

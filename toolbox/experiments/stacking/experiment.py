@@ -73,7 +73,7 @@ class StackingResult:
 
     @property
     def discrete(self) -> int:
-        """Dimensions learned as discrete (the bar: all of them)."""
+        """Dimensions learned as discrete (the success criterion: all of them)."""
         return sum(1 for r in self.rows if r["pattern"] == "discrete")
 
     @property
@@ -90,7 +90,7 @@ class StackingResult:
 
     @property
     def passed(self) -> bool:
-        """The bar: all dimensions discrete, the stack built, no collision (MuJoCo PASS, clear)."""
+        """The success criteria: all dimensions discrete, the stack built, no collision."""
         return (
             self.discrete == len(self.rows)
             and self.stacked
@@ -265,23 +265,21 @@ def _write(
         report.link("stack_joints.csv", "joint trajectory (CSV)")
         report.link("stack_joints.json", "joint trajectory (ROS JointTrajectory as JSON)")
         report.text("")
-    report.heading("Bar (issue 6)")
-    report.table(
-        "bar",
+    report.criteria(
         [
             {
-                "measure": "dimensions discrete",
-                "value": f"{result.discrete}/{len(rows)}",
-                "bar": f"{len(rows)}/{len(rows)}",
+                "criterion": "dimensions learned as discrete",
+                "measured": f"{result.discrete}/{len(rows)}",
+                "required": f"{len(rows)}/{len(rows)}",
                 "met": result.discrete == len(rows),
             },
             {
-                "measure": "four-box stack built, no collision",
-                "value": verdict[:60],
-                "bar": "PASS, every box in place, clear on the way",
+                "criterion": "four-box stack built in MuJoCo, no collision",
+                "measured": verdict[:60],
+                "required": "PASS, every box in place, clear on the way",
                 "met": result.stacked and result.clear and verdict == "PASS",
             },
-        ],
+        ]
     )
     report.json(
         "results",

@@ -73,7 +73,7 @@ class WhiteboardResult:
 
     @property
     def passed(self) -> bool:
-        """The bar: every pattern right, MuJoCo passes and wipes >= 95 % of each words area."""
+        """The success criteria: every pattern right, MuJoCo passes, >= 95 % of each area wiped."""
         return self.patterns_right == self.n_dimensions and all(
             o.run.passed and o.coverage >= MIN_COVERAGE for o in self.outcomes.values()
         )
@@ -174,25 +174,25 @@ def run_whiteboard(
             caption="each learned skill generalised to the new words area and run in MuJoCo",
         )
         result = WhiteboardResult(Path(out_dir), rows, skills, outcomes, tuple(others))
-        report.heading("Bar (issue 6)")
-        bar = [
-            {
-                "measure": "patterns right",
-                "value": f"{result.patterns_right}/{len(rows)}",
-                "bar": f"{len(rows)}/{len(rows)}",
-                "met": result.patterns_right == len(rows),
-            },
-            *[
+        report.criteria(
+            [
                 {
-                    "measure": f"mode {m} coverage",
-                    "value": f"{100 * c:.1f}%",
-                    "bar": f">= {100 * MIN_COVERAGE:.0f}%",
-                    "met": c >= MIN_COVERAGE and outcomes[m].run.passed,
-                }
-                for m, c in result.coverages.items()
-            ],
-        ]
-        report.table("bar", bar, caption="measured against the bar")
+                    "criterion": "dimensions learned with the demonstrated pattern",
+                    "measured": f"{result.patterns_right}/{len(rows)}",
+                    "required": f"{len(rows)}/{len(rows)}",
+                    "met": result.patterns_right == len(rows),
+                },
+                *[
+                    {
+                        "criterion": f"mode {m}: words area wiped in MuJoCo, run passes",
+                        "measured": f"{100 * c:.1f}% ({outcomes[m].run.verdict()[:40]})",
+                        "required": f">= {100 * MIN_COVERAGE:.0f}%, PASS",
+                        "met": c >= MIN_COVERAGE and outcomes[m].run.passed,
+                    }
+                    for m, c in result.coverages.items()
+                ],
+            ]
+        )
         report.json(
             "results",
             {

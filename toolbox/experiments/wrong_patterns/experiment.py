@@ -119,7 +119,7 @@ class WrongPatternResult:
 
     @property
     def passed(self) -> bool:
-        """The bar: in every mode the wrong patterns wipe measurably less (>= 10 points)."""
+        """The success criterion: in every mode the wrong patterns wipe >= 10 points less."""
         return bool(self.cases) and all(c.worse for c in self.cases.values())
 
 
@@ -244,9 +244,16 @@ def run_wrong_patterns(
         result = WrongPatternResult(Path(out_dir), cases)
         report.heading("Summary")
         report.table("summary", [c.row() for c in cases.values()], caption="right vs wrong")
-        report.text(
-            f"Bar: the wrong patterns must wipe at least {100 * WORSE_BY:.0f} points less of the "
-            f"words area in every mode: **{'met' if result.passed else 'NOT met'}**."
+        report.criteria(
+            [
+                {
+                    "criterion": f"mode {m}: wrong patterns wipe less of the words area in MuJoCo",
+                    "measured": f"{100 * c.wrong.coverage:.1f}% vs {100 * c.right.coverage:.1f}%",
+                    "required": f"at least {100 * WORSE_BY:.0f} points less",
+                    "met": c.worse,
+                }
+                for m, c in cases.items()
+            ]
         )
         report.json(
             "results",
