@@ -45,15 +45,30 @@ def test_learn_writes_skill_and_figure(work: Path) -> None:
     assert not list(work.glob(".*.tmp"))  # no temporary files left
 
 
-def test_learn_prints_one_line_per_dimension(
+def test_learn_prints_labelled_lines_per_dimension(
     work: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     out = work / "again.json"
     assert main(["learn", str(work / "demo.csv"), "-o", str(out), "--budget", "6",
                  "--no-preprocess", "--jobs", "1", "--quiet"]) == 0  # fmt: skip
-    lines = capsys.readouterr().out.strip().splitlines()
-    assert [line.split(":")[0] for line in lines] == ["x", "y"]
-    assert "discrete(" in lines[0] and "rhythmic(" in lines[1]
+    printed = capsys.readouterr()
+    lines = printed.out.strip().splitlines()
+    skill = tb.load_skill(out)
+    assert lines[0].startswith("learned 2 dimension(s)") and f"{skill.t.size} samples" in lines[0]
+    for line, d in zip(lines[1:3], skill.dimensions, strict=True):
+        fields = dict(f.split("=", 1) for f in line.split() if "=" in f)
+        assert line.split()[0] == d.name and fields["pattern"] == d.pattern
+        assert float(fields["alpha_z"]) == pytest.approx(d.alpha_z, rel=1e-2)
+        assert int(fields["nfs"]) == d.nfs
+        assert float(fields["epsilon"]) == pytest.approx(d.cost, rel=1e-3)
+        per_sample = float(line.split("epsilon=")[1].split("(")[1].split()[0])
+        assert per_sample == pytest.approx(d.cost / skill.t.size, rel=1e-2)
+        assert line.endswith("verified")
+    assert "Eq. 9" in lines[3] and "m/s^2" in lines[3]
+    # every optimum on the search box's edge is named, with what to do about it
+    on_edge = [d.name for d in skill.dimensions if d.nfs >= 198 or d.alpha_z >= 49.0]
+    warned = [w.split(":")[1].strip() for w in printed.err.splitlines() if "bound" in w]
+    assert warned == on_edge, printed.err
     assert tb.load_skill(out).dimensions[0].weights.tolist() == (
         tb.load_skill(work / "skill.json").dimensions[0].weights.tolist()
     )  # same seed, same skill
@@ -64,7 +79,8 @@ def test_progress_bar_goes_to_stderr(work: Path, capsys: pytest.CaptureFixture[s
     assert main(["learn", str(work / "demo.csv"), "-o", str(out), "--budget", "6",
                  "--no-preprocess"]) == 0  # fmt: skip
     captured = capsys.readouterr()
-    assert len(captured.out.strip().splitlines()) == 2  # the result only
+    assert len(captured.out.strip().splitlines()) == 4  # the result only: head, x, y, legend
+    assert "\r" not in captured.out
     assert "learn" in captured.err and "eval" in captured.err  # tqdm's bar
 
 
@@ -89,12 +105,16 @@ def test_learn_bad_input(work: Path, tmp_path: Path, capsys: pytest.CaptureFixtu
     assert "budget" in err
 
 
-def test_generalize_reaches_new_goal(work: Path) -> None:
+def test_generalize_reaches_new_goal(work: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = work / "traj.csv"
     argv = ["generalize", str(work / "skill.json"), "-o", str(out), "--goal", "x=0.9",
             "--amplitude", "y=1.5", "--duration", "12"]  # fmt: skip
     assert main(argv) == 0
+    head, x_line, y_line = capsys.readouterr().out.strip().splitlines()
     traj = tb.Demonstration.from_csv(out)
+    assert head.startswith(f"wrote {out}: {traj.t.size} samples over 12 s")
+    assert "-> goal 0.9 " in x_line and f"ends at {traj.column('x')[-1]:.4g}" in x_line
+    assert "amplitude x1.5" in y_line and f"{traj.column('y').max():.4g}]" in y_line
     assert traj.names == ("x", "y")
     assert traj.duration == pytest.approx(12.0, abs=1e-6)
     assert abs(traj.column("x")[-1] - 0.9) < 0.01

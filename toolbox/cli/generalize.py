@@ -85,4 +85,37 @@ def run(args: argparse.Namespace) -> int:
     skill = load_skill(args.skill)
     traj = skill.generalize(goal=goal, start=start, amplitude=amplitude, duration=args.duration)
     traj.to_csv(out)
+    print(summary(skill, traj, out, goal=goal, start=start, amplitude=amplitude))
     return 0
+
+
+def summary(
+    skill: Any,
+    traj: Any,
+    out: Any,
+    *,
+    goal: dict[str, float],
+    start: dict[str, float],
+    amplitude: dict[str, float],
+) -> str:
+    """What ``generalize`` wrote: the file, then per dimension what was asked and what came out."""
+    lines = [
+        f"wrote {out}: {traj.t.size} samples over {traj.duration:.4g} s (t,{','.join(traj.names)})"
+    ]
+    width = max(len(n) for n in traj.names)
+    for d in skill.dimensions:
+        y = traj.column(d.name)
+        if d.pattern == "discrete":
+            asked = (
+                f"start {start.get(d.name, d.start):.4g} -> goal {goal.get(d.name, d.goal):.4g}"
+                f" (demonstrated {d.start:.4g} -> {d.goal:.4g})"
+            )
+            got = f"ends at {y[-1]:.4g}"
+        else:
+            asked = (
+                f"anchor {goal.get(d.name, d.anchor):.4g}, amplitude x"
+                f"{amplitude.get(d.name, 1.0):.3g} (demonstrated anchor {d.anchor:.4g})"
+            )
+            got = f"range [{y.min():.4g}, {y.max():.4g}]"
+        lines.append(f"  {d.name:<{width}}  {d.pattern:<8}  asked: {asked};  {got}")
+    return "\n".join(lines)

@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import argparse
+import sys
 from typing import Any
 
 from ..exceptions import InvalidParameterError
 from ._common import check_output, progress_bar
 
-__all__ = ["add_parser", "run"]
+__all__ = ["add_parser", "bound_warnings", "run", "summary"]
 
 PLOT_FORMATS = ("png", "pdf", "svg")
 
@@ -32,6 +33,16 @@ def add_parser(subparsers: Any) -> None:
         "--budget", type=int, default=40, help="BO evaluations per dimension (default 40)"
     )
     p.add_argument("--seed", type=int, default=0, help="seed of the search (default 0)")
+    p.add_argument(
+        "--objective",
+        choices=("paper", "parsimonious"),
+        default="paper",
+        help=(
+            "what the search minimises: 'paper' the least epsilon (Eq. 9); 'parsimonious' the "
+            "fewest basis functions whose epsilon is within a tolerance of the least "
+            "(default paper)"
+        ),
+    )
     p.add_argument(
         "--plot", metavar="FIG.png", help="also draw demonstration, reproduction, generalisation"
     )
@@ -67,6 +78,7 @@ def run(args: argparse.Namespace) -> int:
             seed=args.seed,
             preprocess=not args.no_preprocess,
             n_jobs=args.jobs,
+            objective=args.objective,
             progress=progress,
         )
     image = None
@@ -80,5 +92,63 @@ def run(args: argparse.Namespace) -> int:
 
         with atomic_write(plot, "wb") as fh:
             fh.write(image)
-    print(skill.describe())
+    print(summary(skill, args.demo, out))
+    for line in bound_warnings(skill):
+        print(f"warning: {line}", file=sys.stderr)
     return 0
+
+
+def summary(skill: Any, source: str, out: Any) -> str:
+    """The labelled lines ``learn`` prints: one per dimension, then what the numbers mean."""
+    from ..learning.verification import DEFAULT_THRESHOLD
+
+    n = int(skill.t.size)
+    rate = (n - 1) / skill.duration if skill.duration > 0 else float("nan")
+    lines = [
+        f"learned {len(skill.dimensions)} dimension(s) from {source} -> {out} "
+        f"({n} samples, {skill.duration:.3g} s at {rate:.0f} Hz after preprocessing)"
+    ]
+    width = max(len(d.name) for d in skill.dimensions)
+    for d in skill.dimensions:
+        period = f"  period={d.period:.3g} s" if d.period is not None else ""
+        lines.append(
+            f"  {d.name:<{width}}  pattern={d.pattern:<8}  alpha_z={d.alpha_z:<7.3g}  "
+            f"nfs={d.nfs:<3d}{period}  epsilon={d.cost:.4g} ({d.cost / n:.3g} per sample)  "
+            f"r={d.similarity:.4f}  {'verified' if d.verified else 'NOT verified'}"
+        )
+    lines.append(
+        "  epsilon (Eq. 9): sum over the samples of |position error| + |velocity error| + "
+        "|acceleration error| of the fit, in the columns' unit, per s and per s^2 (m, m/s, m/s^2 "
+        "for metres); r (Eq. 13): similarity of the virtual generalisation, verified when "
+        f"|1 - r| < {DEFAULT_THRESHOLD:g}"
+    )
+    return "\n".join(lines)
+
+
+def bound_warnings(skill: Any) -> list[str]:
+    """A line per optimum that sits on the edge of the search box (alpha_z, nfs).
+
+    The search box is the paper's: alpha_z in [0.01, 50] (log scale), nfs in [2, 200]. An optimum
+    on its edge may lie beyond it.
+    """
+    from ..tuning.space import SearchSpace
+
+    space = SearchSpace()
+    (a_lo, a_hi), (n_lo, n_hi) = space.alpha_bounds, space.nfs_bounds
+    out = []
+    for d in skill.dimensions:
+        edges = []
+        if d.alpha_z >= a_hi * 0.98 or d.alpha_z <= a_lo * 1.02:
+            side = "upper" if d.alpha_z >= a_hi * 0.98 else "lower"
+            edges.append(f"alpha_z={d.alpha_z:.3g} is on the {side} bound of [{a_lo:g}, {a_hi:g}]")
+        if d.nfs >= n_hi - 2 or d.nfs <= n_lo:
+            side = "upper" if d.nfs >= n_hi - 2 else "lower"
+            edges.append(f"nfs={d.nfs} is on the {side} bound of [{n_lo}, {n_hi}]")
+        if edges:
+            out.append(
+                f"{d.name}: {' and '.join(edges)}: the best fit may lie beyond the search box "
+                "(the paper's); widen it with toolbox.tuning.optimize(alpha_bounds=..., "
+                "nfs_bounds=...) or accept the fit if its epsilon and the reproduction are good "
+                "enough (--plot FIG.png shows it)"
+            )
+    return out
