@@ -1,3 +1,5 @@
+import re
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -67,6 +69,12 @@ def test_too_fast_path_is_unreachable_at_its_timing():
     with pytest.raises(UnreachableError, match="velocity limits") as info:
         solve_ik(r, t / 40.0, P, task_frame="whiteboard")
     assert info.value.samples and len(info.value.samples) == len(info.value.distances)
+    # the message names the joints that hit their limit and the limit's value
+    named = re.findall(r"(\w+) at its velocity limit ([\d.]+) rad/s", str(info.value))
+    assert named, str(info.value)
+    for joint, limit in named:
+        j = r.joint_names.index(joint)
+        assert float(limit) == pytest.approx(r.velocity_limit[j], rel=1e-2)
 
 
 def test_unreachable_samples_listed_with_distances():

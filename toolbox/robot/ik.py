@@ -95,6 +95,47 @@ def targets_in_base(
     return np.ascontiguousarray(P), np.ascontiguousarray(R)
 
 
+def _limits_hit(
+    robot: Robot,
+    Q: NDArray[np.float64],
+    steps: NDArray[np.float64],
+    bad: NDArray[np.intp],
+) -> str:
+    """Which joints sit on a position or velocity limit at the unreachable samples, in words.
+
+    Args:
+        robot: the robot.
+        Q: the IK configurations (T, nq) [rad].
+        steps: the largest step of each joint at each sample (T, nq) [rad] (velocity limit x dt).
+        bad: the unreachable samples.
+
+    Returns:
+        ``"; joints at a limit there: <joint> at its upper position limit 3.14 rad (120
+        samples), ..."``, or ``""`` when no joint is at a limit.
+    """
+    tol = 1e-6
+    Qb = Q[bad]
+    dq = np.abs(np.diff(Q, axis=0, prepend=Q[:1]))[bad]
+    moving = steps[bad] > 0
+    found = []
+    for j, name in enumerate(robot.joint_names):
+        lo, hi = float(robot.lower[j]), float(robot.upper[j])
+        for count, what in (
+            (int(np.count_nonzero(Qb[:, j] <= lo + tol)), f"lower position limit {lo:.3g} rad"),
+            (int(np.count_nonzero(Qb[:, j] >= hi - tol)), f"upper position limit {hi:.3g} rad"),
+            (
+                int(np.count_nonzero(moving[:, j] & (dq[:, j] >= steps[bad][:, j] - tol))),
+                f"velocity limit {float(robot.velocity_limit[j]):.3g} rad/s",
+            ),
+        ):
+            if count:
+                found.append((count, f"{name} at its {what} ({count} samples)"))
+    if not found:
+        return ""
+    found.sort(key=lambda c: -c[0])
+    return "; joints at a limit there: " + ", ".join(text for _, text in found[:4])
+
+
 def _ranges(indices: NDArray[np.int64]) -> str:
     parts, start = [], 0
     for k in range(1, indices.size + 1):
@@ -231,7 +272,8 @@ def solve_ik(
             f"(position residual > {position_tolerance:g} m "
             f"or orientation residual > {orientation_tolerance:g} rad): samples {_ranges(bad)}; "
             f"largest distance {perr[bad].max():.4f} m, largest angle {rerr[bad].max():.4f} rad"
-            + (f"; {limited} of them limited by the joint velocity limits" if limited else ""),
+            + (f"; {limited} of them limited by the joint velocity limits" if limited else "")
+            + _limits_hit(robot, Q, steps, bad),
             samples=bad.tolist(),
             distances=perr[bad].tolist(),
         )
