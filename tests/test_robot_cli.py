@@ -6,6 +6,7 @@ from test_robot_helpers import board_path
 
 from toolbox.cli import main
 from toolbox.robot import read_joint_csv, read_joint_json
+from toolbox.robot.export import read_joint_setup
 
 
 def _write(path, t, P, names=("x", "y", "z")):
@@ -29,6 +30,20 @@ def test_to_joints_and_check_pass(tmp_path, capsys):
     js = tmp_path / "joints.json"
     assert main([*argv[:-1], str(js), "--quiet"]) == 0
     np.testing.assert_allclose(read_joint_json(js).q, joints.q, atol=1e-12)
+    # the JSON records what it was made for, and check takes its scene from there
+    setup = read_joint_setup(js)
+    assert setup == {
+        "robot": "ur5",
+        "tool_frame": setup["tool_frame"],
+        "task_frame": "whiteboard",
+        "scene": "whiteboard",
+    }
+    assert setup["tool_frame"]
+    capsys.readouterr()
+    assert main(["check", str(js), "--quiet"]) == 0
+    printed = capsys.readouterr()
+    assert "scene: whiteboard (recorded in joints.json" in printed.out
+    assert "warning" not in printed.err
 
 
 def test_to_joints_unreachable_exit_2_and_nothing_written(tmp_path, capsys):
@@ -40,6 +55,7 @@ def test_to_joints_unreachable_exit_2_and_nothing_written(tmp_path, capsys):
     assert main(["to-joints", str(traj), "--robot", "ur5", "-o", str(out), "--quiet"]) == 2
     err = capsys.readouterr().err
     assert "out of reach" in err and err.count("\n") == 1
+    assert "--task-frame" in err and "whiteboard" in err  # the flag that may fix it
     assert not out.exists() and not list(tmp_path.glob(".joints*"))
 
 
@@ -76,8 +92,9 @@ def test_check_fails_with_exit_1_on_a_planted_violation(tmp_path, capsys):
     path = tmp_path / "jump.csv"
     _write(path, t, q, r.joint_names)
     assert main(["check", str(path), "--robot", "ur5", "--quiet"]) == 1
-    out = capsys.readouterr().out
-    assert "verdict: FAIL" in out and "velocity" in out
+    printed = capsys.readouterr()
+    assert "verdict: FAIL" in printed.out and "velocity" in printed.out
+    assert "warning: no --scene" in printed.err and "whiteboard" in printed.err
 
 
 def test_check_bad_input_exit_2(tmp_path, capsys):
@@ -96,8 +113,7 @@ def test_check_renders_frames(tmp_path):
     t = np.linspace(0.0, 0.2, 101)
     path = tmp_path / "still.csv"
     _write(path, t, np.tile(r.home, (t.size, 1)), r.joint_names)
-    frames = tmp_path / "frames"
-    frames.mkdir()
+    frames = tmp_path / "new" / "frames"  # created by the command
     argv = ["check", str(path), "--frames", str(frames), "--n-frames", "2", "--quiet"]
     assert main(argv) == 0
     pngs = sorted(frames.glob("*.png"))

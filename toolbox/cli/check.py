@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -23,8 +24,19 @@ def add_parser(subparsers: Any) -> None:
         ),
     )
     p.add_argument("joints", type=Path, help="joint trajectory, .csv or .json")
-    p.add_argument("--robot", default="ur5", help="robot name; default ur5")
-    p.add_argument("--scene", default=None, help="scene of the robot config (whiteboard, table)")
+    p.add_argument(
+        "--robot",
+        default=None,
+        help="robot name; default the one a .json joint file records, else ur5",
+    )
+    p.add_argument(
+        "--scene",
+        default=None,
+        help=(
+            "scene of the robot config (whiteboard, table); default the one a .json joint file "
+            "records, else none: the robot alone, with nothing to touch or collide with"
+        ),
+    )
     p.add_argument(
         "--target",
         type=Path,
@@ -32,7 +44,12 @@ def add_parser(subparsers: Any) -> None:
         help="Cartesian TCP target CSV (t,x,y,z; in the scene's task frame, z may be left out) "
         "to report the tool path against",
     )
-    p.add_argument("--frames", type=Path, default=None, help="folder to render PNG frames into")
+    p.add_argument(
+        "--frames",
+        type=Path,
+        default=None,
+        help="folder to render PNG frames into (created if missing)",
+    )
     p.add_argument("--n-frames", type=int, default=8, help="number of frames with --frames (8)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(run=run)
@@ -45,31 +62,47 @@ def run(args: argparse.Namespace) -> int:
         Robot,
         Scene,
         check_trajectory,
+        load_config,
         read_joint_csv,
         read_joint_json,
         render_frames,
     )
     from ..robot.exceptions import TrajectoryFileError
+    from ..robot.export import read_joint_setup
 
     suffix = args.joints.suffix.lower()
     if suffix not in (".csv", ".json"):
         raise TrajectoryFileError(f"{args.joints}: the joint trajectory must be .csv or .json")
-    if args.frames is not None and not args.frames.is_dir():
-        raise InvalidParameterError(f"--frames {args.frames}: no such folder")
+    if args.frames is not None and args.frames.exists() and not args.frames.is_dir():
+        raise InvalidParameterError(
+            f"--frames {args.frames}: it is a file; give a folder (created if missing)"
+        )
     if args.n_frames < 1:
         raise InvalidParameterError(f"--n-frames must be >= 1, got {args.n_frames}")
     check_input(args.joints, "joint trajectory")
     if args.target is not None:
         check_input(args.target, "target trajectory")
     trajectory = read_joint_json(args.joints) if suffix == ".json" else read_joint_csv(args.joints)
+    setup = read_joint_setup(args.joints) if suffix == ".json" else {}
+    robot_name = args.robot or setup.get("robot") or "ur5"
+    scene_name = args.scene
+    if scene_name is None and setup.get("scene") and robot_name == setup.get("robot"):
+        scene_name = setup["scene"]
+        print(f"scene: {scene_name} (recorded in {args.joints.name}; --scene NAME overrides it)")
     task_frame = None
-    if args.scene is not None:
-        from ..robot import load_config
-
-        task_frame = load_config(args.robot).scene(args.scene).task_frame
-    robot = Robot.for_task(args.robot, task_frame)
+    if scene_name is not None:
+        task_frame = load_config(robot_name).scene(scene_name).task_frame
+    else:
+        names = ", ".join(load_config(robot_name).scenes) or "none"
+        print(
+            "warning: no --scene: the trajectory runs in an empty world (the robot alone, no "
+            f"board, table or boxes to touch or collide with); give --scene NAME (robot "
+            f"{robot_name!r} has: {names})",
+            file=sys.stderr,
+        )
+    robot = Robot.for_task(robot_name, task_frame)
     trajectory = trajectory.reorder(robot.joint_names)
-    scene = Scene(robot, args.scene)
+    scene = Scene(robot, scene_name)
     target = None
     if args.target is not None:
         import numpy as np
@@ -90,6 +123,7 @@ def run(args: argparse.Namespace) -> int:
         )
     print(report.summary())
     if args.frames is not None:
+        args.frames.mkdir(parents=True, exist_ok=True)
         paths = render_frames(scene, report.frames, args.frames)
         print(f"rendered {len(paths)} frames into {args.frames}")
     return 0 if report.passed else 1

@@ -10,7 +10,7 @@ import numpy as np
 
 from ._common import check_output, progress_bar
 
-__all__ = ["add_parser", "cartesian_positions", "run"]
+__all__ = ["add_parser", "cartesian_positions", "joint_setup", "run"]
 
 
 def add_parser(subparsers: Any) -> None:
@@ -54,8 +54,24 @@ def cartesian_positions(path: Path, task_frame: str | None) -> tuple[np.ndarray,
     return demo.t, np.column_stack([cols["x"], cols["y"], z])
 
 
+def joint_setup(robot: Any, task_frame: str | None) -> dict[str, str | None]:
+    """What a joint file records: the robot, its tool frame, the task frame and its scene.
+
+    The scene is the robot's scene whose task frame is ``task_frame`` (``None`` if none is, or
+    several are).
+    """
+    scenes = [s.name for s in robot.config.scenes.values() if s.task_frame == task_frame]
+    return {
+        "robot": robot.config.name,
+        "tool_frame": robot.tcp_frame,
+        "task_frame": task_frame,
+        "scene": scenes[0] if task_frame is not None and len(scenes) == 1 else None,
+    }
+
+
 def run(args: argparse.Namespace) -> int:
     """Run IK and write the output; returns the exit code."""
+    from ..exceptions import UnreachableError
     from ..robot import Robot, solve_ik, write_joint_csv, write_joint_json
     from ..robot.exceptions import TrajectoryFileError
 
@@ -65,10 +81,22 @@ def run(args: argparse.Namespace) -> int:
     out = check_output(args.output, "the joint trajectory", inputs=(args.trajectory,))
     t, positions = cartesian_positions(args.trajectory, args.task_frame)
     robot = Robot.for_task(args.robot, args.task_frame)
-    with progress_bar(args.quiet, desc="IK", unit="sample", total=t.size) as progress:
-        result = solve_ik(robot, t, positions, task_frame=args.task_frame, progress=progress)
+    try:
+        with progress_bar(args.quiet, desc="IK", unit="sample", total=t.size) as progress:
+            result = solve_ik(robot, t, positions, task_frame=args.task_frame, progress=progress)
+    except UnreachableError as exc:
+        if args.task_frame is not None:
+            raise
+        frames = ", ".join(robot.config.task_frames) or "none"
+        raise UnreachableError(
+            f"{exc}. The positions were read in the robot's base frame because --task-frame "
+            f"was not given; if they are in a task frame, give --task-frame NAME "
+            f"(robot {robot.config.name!r} has: {frames})",
+            samples=exc.samples,
+            distances=exc.distances,
+        ) from None
     if suffix == ".json":
-        write_joint_json(result.trajectory, out)
+        write_joint_json(result.trajectory, out, setup=joint_setup(robot, args.task_frame))
     else:
         write_joint_csv(result.trajectory, out)
     print(

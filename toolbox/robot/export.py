@@ -16,9 +16,15 @@ from ..demonstration.files import write_csv
 from .exceptions import TrajectoryFileError
 from .trajectory import JointTrajectory
 
+#: the key of a JointTrajectory JSON that records the set-up it was made for (robot, tool frame,
+#: task frame, scene); ROS readers ignore it
+SETUP_KEY = "dmp_toolbox_setup"
+
 __all__ = [
+    "SETUP_KEY",
     "read_joint_csv",
     "read_joint_json",
+    "read_joint_setup",
     "to_ros_dict",
     "write_joint_csv",
     "write_joint_json",
@@ -70,9 +76,25 @@ def to_ros_dict(trajectory: JointTrajectory) -> dict[str, Any]:
     }
 
 
-def write_joint_json(trajectory: JointTrajectory, path: str | os.PathLike[str]) -> None:
-    """Write :func:`to_ros_dict` as JSON, atomically."""
-    text = json.dumps(to_ros_dict(trajectory), separators=(",", ":"))
+def write_joint_json(
+    trajectory: JointTrajectory,
+    path: str | os.PathLike[str],
+    *,
+    setup: dict[str, str | None] | None = None,
+) -> None:
+    """Write :func:`to_ros_dict` as JSON, atomically.
+
+    Args:
+        trajectory: the joint trajectory.
+        path: the file.
+        setup: what the trajectory was made for, e.g. ``{"robot": "ur5", "tool_frame": ...,
+            "task_frame": "whiteboard", "scene": "whiteboard"}``, stored under
+            :data:`SETUP_KEY` (read back by :func:`read_joint_setup`).
+    """
+    message = to_ros_dict(trajectory)
+    if setup is not None:
+        message[SETUP_KEY] = {str(k): (None if v is None else str(v)) for k, v in setup.items()}
+    text = json.dumps(message, separators=(",", ":"))
     with atomic_write(path) as fh:
         fh.write(text)
 
@@ -107,3 +129,20 @@ def read_joint_json(path: str | os.PathLike[str]) -> JointTrajectory:
             f"(joint_names, points[positions, time_from_start]): {exc}"
         ) from None
     return JointTrajectory(t, q, tuple(names))
+
+
+def read_joint_setup(path: str | os.PathLike[str]) -> dict[str, str | None]:
+    """The set-up a joint trajectory JSON records (see :func:`write_joint_json`); ``{}`` if none.
+
+    Raises:
+        TrajectoryFileError: the file is not JSON, or its set-up is not a mapping of names.
+    """
+    p = Path(path)
+    try:
+        raw = json.loads(p.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise TrajectoryFileError(f"{p}: not a JointTrajectory JSON: {exc}") from None
+    setup = raw.get(SETUP_KEY, {}) if isinstance(raw, dict) else {}
+    if not isinstance(setup, dict) or not all(isinstance(v, str | None) for v in setup.values()):
+        raise TrajectoryFileError(f"{p}: {SETUP_KEY} must map names to strings, got {setup!r}")
+    return {str(k): v for k, v in setup.items()}
