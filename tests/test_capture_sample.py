@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 
+from toolbox._resources import data_dir
 from toolbox.capture import capture_video, load_camera
 from toolbox.demonstration import Demonstration
 
-SAMPLES = Path(__file__).resolve().parents[1] / "data" / "samples"
+SAMPLES = data_dir("samples")
 
 
 def test_sample_files():

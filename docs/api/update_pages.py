@@ -102,9 +102,9 @@ PAGES: dict[str, tuple[str, str, tuple[str, ...]]] = {
     "core": (
         "Exceptions and files",
         "The one exception hierarchy (every bad input a user can give raises a subclass of "
-        ":class:`toolbox.exceptions.ToolboxError`) and the atomic file writer every output goes "
-        "through.",
-        ("toolbox.exceptions", "toolbox._files"),
+        ":class:`toolbox.exceptions.ToolboxError`), the atomic file writer every output goes "
+        "through and the files that ship inside the package (robot configs, scenes, samples).",
+        ("toolbox.exceptions", "toolbox._files", "toolbox._resources"),
     ),
 }
 

@@ -1,6 +1,6 @@
 """Tutorial: from a video of a demonstration to a robot wiping a new area of the whiteboard.
 
-Every stage of the pipeline by hand, on the bundled sample video (``data/samples/``): capture the
+Every stage of the pipeline by hand, on the sample video that ships with the package: capture the
 AprilTag on the eraser, learn the skill, generalise it to a new area of words, map it through
 inverse kinematics onto the UR5, and run it in MuJoCo. Run it from the repository root
 (``DMP_TOOLBOX_SMOKE=1`` shrinks the optimisation budget)::
@@ -21,11 +21,12 @@ import numpy as np
 
 import toolbox as tb
 from toolbox.capture import capture_video
+from toolbox.experiments import capture_robot
 from toolbox.robot import Robot, Scene, check_trajectory, coverage, solve_ik, write_joint_csv
 
 SMOKE = os.environ.get("DMP_TOOLBOX_SMOKE") == "1"
 BUDGET = 10 if SMOKE else 40
-SAMPLES = Path(tb.__file__).resolve().parent.parent / "data" / "samples"
+SAMPLES = capture_robot.SAMPLES  # the sample video, its camera file and the true path
 OUT = Path(os.environ.get("DMP_TOOLBOX_OUT", "out/tutorials")) / "capture_to_robot"
 OUT.mkdir(parents=True, exist_ok=True)
 

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .._resources import data_dir, data_file
 from ..demonstration import Demonstration
 from ..learning import learn
 from ..robot import Robot, Scene
@@ -30,7 +31,7 @@ from .wiping import MODES, WordsArea
 __all__ = ["SAMPLES", "CaptureRunResult", "run_capture"]
 
 #: the bundled sample: video, camera file and the path the video was rendered from
-SAMPLES = Path(__file__).resolve().parents[2] / "data" / "samples"
+SAMPLES = data_dir("samples")
 #: the sample's tags: tool tag 8 cm; reference tag id 1, 10 cm, task origin at (0.1, 0.08, 0) in it
 SAMPLE_SETTINGS = {
     "tag_size": 0.08,
@@ -112,8 +113,8 @@ def run_capture(
     budget = min(budget, 8) if smoke else budget
     stages = Stages([("capture", 12.0), ("learn", 12.0), ("robot", 6.0)], progress)
     captured = capture_video(
-        SAMPLES / "wipe_mode1.mp4",
-        SAMPLES / "wipe_camera.json",
+        data_file("samples", "wipe_mode1.mp4"),
+        data_file("samples", "wipe_camera.json"),
         progress=stages.callback("capture"),
         **SAMPLE_SETTINGS,  # type: ignore[arg-type]
     )
@@ -126,7 +127,7 @@ def run_capture(
     with staged_folder(out_dir) as folder:
         report = Report(folder, "Experiment 1 from the bundled video: capture to robot")
         report.text(
-            f"Video `data/samples/wipe_mode1.mp4`: {captured.n_frames} frames, tool tag missing "
+            f"The bundled video `wipe_mode1.mp4`: {captured.n_frames} frames, tool tag missing "
             f"in {len(captured.missing_frames)}. The captured path (x, y in the board frame) is "
             f"learned with budget {budget}, seed {seed}; its patterns are mode {mode}'s."
         )

@@ -1,10 +1,14 @@
 """Per-robot configuration: ``robots/<name>/config.json`` (data, not code).
 
-A configuration names the model to load (example-robot-data), the tool frame, a home
+A configuration names the model to load (an example-robot-data name, or a URDF file of the user's
+own), the tool frame, a home
 configuration, joints to lock (the Panda's fingers), velocity limits when the model lacks them,
 tools mounted on the flange (the eraser) and the task frames and scenes placed in the robot's base
 frame. See
 ``robots/README.md`` for the file format.
+
+Robots are looked up by name in the user's folders (``DMP_TOOLBOX_ROBOTS``) and then among the
+robots that ship with the package (:mod:`toolbox._resources`).
 """
 
 from __future__ import annotations
@@ -16,6 +20,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from .._resources import bundled_robots_dir, robot_dirs, scenes_dir
 from .exceptions import RobotConfigError, UnknownNameError
 
 __all__ = [
@@ -28,10 +33,9 @@ __all__ = [
     "load_config",
 ]
 
-#: The repository's ``robots/`` folder (``DMP_TOOLBOX_ROBOTS`` overrides it).
-ROBOTS_DIR = Path(
-    os.environ.get("DMP_TOOLBOX_ROBOTS", Path(__file__).resolve().parents[2] / "robots")
-)
+#: The robots that ship with the package (``robots/`` of the repository); the user's folders named
+#: by ``DMP_TOOLBOX_ROBOTS`` are searched before it (:func:`toolbox._resources.robot_dirs`).
+ROBOTS_DIR = bundled_robots_dir()
 
 SCHEMA_VERSION = 1
 
@@ -101,7 +105,13 @@ class SceneConfig:
 
 @dataclass(frozen=True)
 class RobotConfig:
-    """Everything the toolbox needs to know about one robot (see the module docstring)."""
+    """Everything the toolbox needs to know about one robot (see the module docstring).
+
+    ``model`` is an example-robot-data name (``"ur5"``) or the path of a URDF file (it ends in
+    ``.urdf``; relative to ``folder``, the configuration's folder): the config's ``urdf`` or
+    ``model`` entry as written. ``srdf`` is the SRDF file of a URDF given by path (its
+    ``disable_collisions`` pairs), or ``None``.
+    """
 
     name: str
     model: str
@@ -113,6 +123,7 @@ class RobotConfig:
     tools: dict[str, ToolConfig] = field(default_factory=dict)
     task_frames: dict[str, TaskFrameConfig] = field(default_factory=dict)
     scenes: dict[str, SceneConfig] = field(default_factory=dict)
+    srdf: Path | None = None
 
     def task_frame(self, name: str) -> TaskFrameConfig:
         """The task frame ``name``; raises :class:`UnknownNameError` listing the valid names."""
@@ -135,10 +146,52 @@ def _pick(table: dict[str, Any], name: str, what: str) -> Any:
 
 
 def available_robots() -> list[str]:
-    """Names of the robots with a ``config.json`` in :data:`ROBOTS_DIR`."""
-    if not ROBOTS_DIR.is_dir():
-        return []
-    return sorted(p.parent.name for p in ROBOTS_DIR.glob("*/config.json"))
+    """Names of the robots with a ``config.json`` in the user's folders or the bundled ones."""
+    return sorted({p.parent.name for d in robot_dirs() for p in d.glob("*/config.json")})
+
+
+def _find_robot(name: str) -> Path | None:
+    """``<folder>/<name>/config.json`` of the first robot folder that has it, or ``None``."""
+    return next((p for d in robot_dirs() if (p := d / name / "config.json").is_file()), None)
+
+
+def _model_entry(raw: dict[str, Any], folder: Path, where: str) -> tuple[str, Path | None]:
+    """The ``urdf`` (or older ``model``) entry, checked, and the SRDF file if one is named."""
+    if "urdf" in raw and "model" in raw:
+        raise RobotConfigError(f"{where}: give either 'urdf' or 'model', not both")
+    model = raw.get("urdf", raw.get("model"))
+    if not isinstance(model, str) or not model:
+        raise RobotConfigError(
+            f"{where}: missing key 'urdf': a URDF file (relative to the config's folder) "
+            "or an example-robot-data name such as 'ur5'"
+        )
+    if model.endswith(".urdf") and not (folder / model).expanduser().is_file():
+        raise RobotConfigError(f"{where}: the URDF file {folder / model} does not exist")
+    srdf = raw.get("srdf")
+    if srdf is None:
+        return model, None
+    path = (folder / str(srdf)).expanduser().resolve()
+    if not path.is_file():
+        raise RobotConfigError(f"{where}: the SRDF file {path} does not exist")
+    return model, path
+
+
+def _scene_file(value: Any, folder: Path, where: str) -> Path:
+    """A scene's MJCF file: a path relative to the config's folder, or a bundled scene's name."""
+    name = str(value)
+    bundled = scenes_dir() / f"{name}.xml"
+    if "/" not in name and not name.endswith(".xml"):
+        if bundled.is_file():
+            return bundled
+        valid = ", ".join(sorted(p.stem for p in scenes_dir().glob("*.xml")))
+        raise RobotConfigError(
+            f"{where}: no bundled scene {name!r}; bundled: {valid}, or give an .xml file "
+            "relative to the config's folder"
+        )
+    path = (folder / name).expanduser().resolve()
+    if not path.is_file():
+        raise RobotConfigError(f"{where}: the scene file {path} does not exist")
+    return path
 
 
 def _floats(value: Any, n: int | None, where: str) -> tuple[float, ...]:
@@ -165,10 +218,11 @@ def _parse(raw: dict[str, Any], folder: Path, where: str) -> RobotConfig:
     if raw.get("schema_version") != SCHEMA_VERSION:
         raise RobotConfigError(f"{where}: schema_version must be {SCHEMA_VERSION}")
     try:
-        name, model, tool_frame = str(raw["name"]), str(raw["model"]), str(raw["tool_frame"])
+        name, tool_frame = str(raw["name"]), str(raw["tool_frame"])
         home = _floats(raw["home"], None, f"{where}: home")
     except KeyError as exc:
         raise RobotConfigError(f"{where}: missing key {exc.args[0]!r}") from None
+    model, srdf = _model_entry(raw, folder, where)
     tools = {
         k: ToolConfig(
             name=k,
@@ -203,7 +257,8 @@ def _parse(raw: dict[str, Any], folder: Path, where: str) -> RobotConfig:
                 f"{where}: scene {k!r} names unknown task frame {v.get('task_frame')!r}"
             )
         pairs = tuple((str(a), str(b)) for a, b in v.get("allowed_contacts", []))
-        scenes[k] = SceneConfig(k, (folder / str(v["file"])).resolve(), v["task_frame"], pairs)
+        file = _scene_file(v["file"], folder, f"{where}: scenes.{k}.file")
+        scenes[k] = SceneConfig(k, file, v["task_frame"], pairs)
     vlim = raw.get("velocity_limits")
     return RobotConfig(
         name=name,
@@ -218,11 +273,15 @@ def _parse(raw: dict[str, Any], folder: Path, where: str) -> RobotConfig:
         tools=tools,
         task_frames=frames,
         scenes=scenes,
+        srdf=srdf,
     )
 
 
 def load_config(robot: str | os.PathLike[str]) -> RobotConfig:
     """Load a robot's configuration by name (``"ur5"``, ``"panda"``) or from a ``config.json`` path.
+
+    A name is looked up in the folders of ``DMP_TOOLBOX_ROBOTS`` first, then among the bundled
+    robots.
 
     Raises:
         UnknownNameError: no such robot (the message lists the available ones).
@@ -230,10 +289,14 @@ def load_config(robot: str | os.PathLike[str]) -> RobotConfig:
     """
     path = Path(robot)
     if path.suffix != ".json":
-        path = ROBOTS_DIR / str(robot) / "config.json"
-        if not path.is_file():
+        found = _find_robot(str(robot))
+        if found is None:
             valid = ", ".join(available_robots()) or "none found"
-            raise UnknownNameError(f"unknown robot {str(robot)!r}; available: {valid}")
+            raise UnknownNameError(
+                f"unknown robot {str(robot)!r}; available: {valid} (add your own in a folder "
+                "named by DMP_TOOLBOX_ROBOTS, or give the path of its config.json)"
+            )
+        path = found
     try:
         raw = json.loads(path.read_text(encoding="utf-8"))
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:

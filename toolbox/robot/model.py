@@ -1,4 +1,4 @@
-"""The robot's kinematic model: Pinocchio loaded from example-robot-data, with its tool."""
+"""The robot's kinematic model: Pinocchio loaded from the config's URDF, with its tool."""
 
 from __future__ import annotations
 
@@ -16,13 +16,26 @@ from .transforms import matrix_from_rpy, pose
 __all__ = ["Robot", "urdf_path"]
 
 
-def urdf_path(model: str) -> Path:
-    """The URDF file of an example-robot-data model (``"ur5"``, ``"panda"``...).
+def urdf_path(model: str, folder: Path | None = None) -> Path:
+    """The URDF file of a robot model: a URDF file's path or an example-robot-data name.
+
+    Args:
+        model: a path ending in ``.urdf`` (relative to ``folder``), or an example-robot-data name
+            (``"ur5"``, ``"panda"``...).
+        folder: the folder a relative URDF path starts from (the robot config's folder); ``None``
+            for the current folder.
 
     Raises:
+        RobotConfigError: the URDF file does not exist.
         UnknownNameError: example-robot-data has no such robot (the message lists its names).
     """
     import example_robot_data as erd
+
+    if model.endswith(".urdf"):
+        path = (Path(folder or ".") / model).expanduser().resolve()
+        if not path.is_file():
+            raise RobotConfigError(f"the URDF file {path} does not exist")
+        return path
 
     loader = erd.ROBOTS.get(model)
     if loader is None:
@@ -36,10 +49,11 @@ def urdf_path(model: str) -> Path:
 class Robot:
     """A robot: Pinocchio model and data, joint limits, tool centre point and task frames.
 
-    The model is the example-robot-data URDF with the configuration's locked joints removed (the
-    Panda's fingers), so ``nq`` is the number of driven joints. The tool centre point (TCP) is the
-    configured tool frame (UR5 ``tool0``, Panda ``panda_hand_tcp``), or, when a tool is mounted, the
-    tool's TCP (the eraser's face), added as the frame ``"<tool>_tcp"``.
+    The model is the configuration's URDF (its own file, or an example-robot-data one) with the
+    configuration's locked joints removed (the Panda's fingers), so ``nq`` is the number of driven
+    joints. The tool centre point (TCP) is the configured tool frame (UR5 ``tool0``, Panda
+    ``panda_hand_tcp``), or, when a tool is mounted, the tool's TCP (the eraser's face), added as
+    the frame ``"<tool>_tcp"``.
 
     Args:
         config: the robot configuration (see :func:`load_config`).
@@ -59,7 +73,7 @@ class Robot:
     def __init__(self, config: RobotConfig, *, tool: str | None = None) -> None:
         self.config = config
         self.tool: ToolConfig | None = None if tool is None else config.tool(tool)
-        self.urdf = urdf_path(config.model)
+        self.urdf = urdf_path(config.model, config.folder)
         full = pin.buildModelFromUrdf(str(self.urdf))
         locked = []
         for name in config.locked_joints:

@@ -1,10 +1,11 @@
 """The MuJoCo model of a robot in a scene: Pinocchio's URDF, the tool, the scene, actuators.
 
-The URDF's ``package://`` mesh paths are resolved to the installed example-robot-data and its
-collision meshes are used (MuJoCo cannot read the visual ``.dae`` files). Link pairs that the
-robot's SRDF marks ``disable_collisions`` are excluded, as in Pinocchio's collision checking. Every
-driven joint gets a position actuator with gains ``kp``, ``kv``; the robot's links are gravity
-compensated, like a real arm's controller. The scene file is placed at its task frame.
+The URDF's mesh paths are made absolute (``package://`` names resolved, see
+:func:`toolbox.robot.urdf.mesh_path`) and its collision meshes are used (MuJoCo cannot read the
+visual ``.dae`` files). Link pairs that the robot's SRDF marks ``disable_collisions`` are
+excluded, as in Pinocchio's collision checking. Every driven joint gets a position actuator with
+gains ``kp``, ``kv``; the robot's links are gravity compensated, like a real arm's controller.
+The scene file is placed at its task frame.
 """
 
 from __future__ import annotations
@@ -64,8 +65,9 @@ class Scene:
         self.kp, self.kv = float(kp), float(kv)
         self.scene = None if scene is None else robot.config.scene(scene)
         self.prefix = "" if self.scene is None else f"{self.scene.name}/"
+        urdf_text = urdf_for_mujoco(robot.urdf)  # RobotConfigError names a mesh it cannot find
         try:
-            spec = mujoco.MjSpec.from_string(urdf_for_mujoco(robot.urdf))
+            spec = mujoco.MjSpec.from_string(urdf_text)
         except ValueError as exc:
             raise SceneError(f"MuJoCo cannot load {robot.urdf}: {exc}") from None
         spec.compiler.discardvisual = False  # keep the scene's decor (the URDF's visuals are gone)
@@ -75,7 +77,7 @@ class Scene:
         for body in spec.bodies:
             if body.name != "world":
                 body.gravcomp = 1.0
-        for a, b in disabled_pairs(robot.config.model):
+        for a, b in disabled_pairs(robot.config.model, robot.config.srdf):
             if a in robot_bodies and b in robot_bodies:
                 spec.add_exclude(bodyname1=a, bodyname2=b)
         self._add_tool(spec)

@@ -1,0 +1,89 @@
+"""Files that ship inside the package: robot configurations, MuJoCo scenes and sample recordings.
+
+The repository keeps them at its top level, ``robots/`` and ``data/``; ``toolbox/_data/robots`` and
+``toolbox/_data/data`` link to those folders, so the wheel carries copies of them (package data,
+``pyproject.toml``) and a checkout, an editable install and an installed wheel all read them here,
+with :mod:`importlib.resources`.
+
+A user's own robot configurations live in folders named by the environment variable
+``DMP_TOOLBOX_ROBOTS`` (several separated by ``os.pathsep``, ``:`` on Linux); they are searched
+before the bundled robots, so a folder there may also replace one of them.
+"""
+
+from __future__ import annotations
+
+import os
+from importlib.resources import files
+from pathlib import Path
+
+from .exceptions import ToolboxError
+
+__all__ = [
+    "ROBOTS_ENV",
+    "PackageDataError",
+    "bundled_robots_dir",
+    "data_dir",
+    "data_file",
+    "robot_dirs",
+    "scenes_dir",
+]
+
+#: environment variable naming the user's robot folders (searched before the bundled ones)
+ROBOTS_ENV = "DMP_TOOLBOX_ROBOTS"
+
+
+class PackageDataError(ToolboxError, FileNotFoundError):
+    """A file that should ship with the package is missing (a broken or partial install)."""
+
+
+def _package_dir(*parts: str) -> Path:
+    """The folder ``toolbox/_data/<parts>`` on disk."""
+    root = files("toolbox").joinpath("_data", *parts)
+    if not isinstance(root, Path):  # a zipped install: the robot models need real files
+        raise PackageDataError(
+            f"the package data folder _data/{'/'.join(parts)} is not on disk ({root!r}); "
+            "install dmp-toolbox unzipped (pip install does)"
+        )
+    if not root.is_dir():
+        raise PackageDataError(
+            f"the package data folder {root} is missing; reinstall dmp-toolbox "
+            "(pip install dmp-toolbox) or, in a checkout, restore toolbox/_data/"
+        )
+    return root
+
+
+def bundled_robots_dir() -> Path:
+    """The bundled robots: one ``<name>/config.json`` per robot, MJCF scenes in ``scenes/``."""
+    return _package_dir("robots")
+
+
+def scenes_dir() -> Path:
+    """The bundled MJCF scenes (``whiteboard.xml``, ``table.xml``)."""
+    return bundled_robots_dir() / "scenes"
+
+
+def robot_dirs() -> list[Path]:
+    """Folders searched for ``<name>/config.json``, first match wins.
+
+    The folders named by ``DMP_TOOLBOX_ROBOTS`` (read at each call, empty entries skipped), then
+    the bundled robots.
+    """
+    user = [Path(p).expanduser() for p in os.environ.get(ROBOTS_ENV, "").split(os.pathsep) if p]
+    return [*user, bundled_robots_dir()]
+
+
+def data_dir(*parts: str) -> Path:
+    """Where the bundled folder ``data/<parts>`` of the repository is installed (not checked)."""
+    return Path(str(files("toolbox").joinpath("_data", "data", *parts)))
+
+
+def data_file(*parts: str) -> Path:
+    """A bundled data file, ``data/<parts>`` of the repository (e.g. ``"samples", "wipe.mp4"``).
+
+    Raises:
+        PackageDataError: the file is not there.
+    """
+    path = data_dir(*parts)
+    if not path.is_file():
+        raise PackageDataError(f"the bundled data file data/{'/'.join(parts)} is missing ({path})")
+    return path
