@@ -4,8 +4,9 @@ Build (warnings are errors, as scripts/test.sh does)::
 
     .venv/bin/python -m sphinx -W --keep-going -b html docs docs/_build/html
 
-No extension reaches the network: intersphinx is off, and MathJax is loaded by the reader's
-browser only.
+No extension reaches the network and the built pages load nothing from it: intersphinx is off,
+MathJax ships inside the build (``_ext/offline_math.py``) and the theme (furo) bundles its assets.
+``scripts/check_docs_offline.py`` fails on any remote script or stylesheet in the output.
 """
 
 from __future__ import annotations
@@ -31,7 +32,7 @@ version = ".".join(release.split(".")[:2])
 extensions = [
     "sphinx.ext.autodoc",
     "sphinx.ext.napoleon",
-    "sphinx.ext.mathjax",
+    "offline_math",
     "sphinx.ext.viewcode",
     "clihelp",
     "reexports",
@@ -66,16 +67,11 @@ napoleon_use_rtype = False
 napoleon_attr_annotations = False  # types of fields are in the signatures
 
 # --- HTML ---------------------------------------------------------------------------------------
-html_theme = "alabaster"
+html_theme = "furo"
 html_title = f"dmp-toolbox {release}"
-html_static_path: list[str] = []
-html_theme_options = {
-    "description": "Teach a robot a skill by showing it once.",
-    "fixed_sidebar": True,
-    "page_width": "1100px",
-    "sidebar_width": "240px",
-}
-html_sidebars = {"**": ["about.html", "navigation.html", "relations.html", "searchbox.html"]}
+html_static_path = ["_static"]
+html_css_files = ["wrap.css"]
+html_theme_options = {"navigation_with_keys": True}
 
 # Keep numpy's aliases as written: expanded, ArrayLike is a union of numpy's private types.
 autodoc_type_aliases = {
