@@ -15,14 +15,10 @@ import example_robot_data as erd
 target = Path(sys.argv[1])
 source = Path(erd.getModelPath("xarm_description/urdf")) / "xarm_description"
 shutil.copytree(source, target / "xarm_description")
-# The meshes are named package://example-robot-data/robots/xarm_description/...: name them by the
-# folder that holds the URDF instead (a ROS package layout: NAME/urdf, NAME/meshes).
+# The meshes are named package://example-robot-data/robots/xarm_description/...:
+# name them by the folder that holds the URDF (a ROS package: NAME/urdf, NAME/meshes).
 urdf = target / "xarm_description" / "urdf" / "xarm7.urdf"
 text = urdf.read_text(encoding="utf-8")
-urdf.write_text(
-    text.replace(
-        "package://example-robot-data/robots/xarm_description/", "package://xarm_description/"
-    ),
-    encoding="utf-8",
-)
-print(f"{urdf}: {text.count('package://')} mesh paths now below {target / 'xarm_description'}")
+old = "package://example-robot-data/robots/xarm_description/"
+urdf.write_text(text.replace(old, "package://xarm_description/"), encoding="utf-8")
+print(f"{urdf}: {text.count(old)} mesh paths now name package://xarm_description/")
