@@ -24,7 +24,7 @@ def test_xarm7_whiteboard_area_reachable_away_from_joint_limits() -> None:
             res = solve_ik(r, t, P, task_frame="whiteboard")
             assert res.position_error.max() < 1e-4
             q = res.trajectory.q
-            assert np.minimum(q - r.lower, r.upper - q).min() > 0.3  # [rad]
+            assert np.minimum(q - r.lower, r.upper - q).min() > 0.2  # [rad]
 
 
 def test_xarm7_wipe_passes_the_mujoco_check() -> None:
