@@ -6,11 +6,12 @@ The last stage of the data flow::
     JointTrajectory  --check_trajectory (MuJoCo Scene)-->  CheckReport (pass / fail, why)
     JointTrajectory  --write_joint_csv / write_joint_json-->  CSV / ROS JointTrajectory JSON
 
-Robots are described by data in the repository's ``robots/`` folder:
-``robots/<name>/config.json`` (model, tool frame, home, tools, task frames, scenes) and MJCF scenes
-in ``robots/scenes/``. Task frames: the whiteboard frame has x right, y up on the board and z out of
-the board towards the robot, its origin at the lower-left corner of the working area; the table
-frame has z up from the table top.
+Robots are described by data that ships with the package (the repository's ``robots/`` folder,
+read with :mod:`toolbox._resources`): ``<name>/config.json`` (URDF, tool frame, home, tools, task
+frames, scenes) and MJCF scenes in ``scenes/``; a user's own configurations live in the folders
+named by ``DMP_TOOLBOX_ROBOTS``. Task frames: the whiteboard frame has x right, y up on the board
+and z out of the board towards the robot, its origin at the lower-left corner of the working area;
+the table frame has z up from the table top.
 
 Conventions: SI units (m, rad, s); joint names and order are Pinocchio's; quaternions are converted
 between MuJoCo (w, x, y, z) and Pinocchio (x, y, z, w) only in :mod:`toolbox.robot.transforms`.
