@@ -341,4 +341,4 @@ class OrientationPrimitive:
         from .quaternion_stepper import QuaternionStepper
 
         require_fitted(self)
-        return QuaternionStepper(self, self.problem(goal, start, amplitude, duration))
+        return QuaternionStepper(self, goal, start, amplitude, duration)
