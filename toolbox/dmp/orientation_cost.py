@@ -29,7 +29,7 @@ from ..demonstration.validation import as_time
 from ..exceptions import InvalidParameterError
 from . import symbolic
 from ._checks import MIN_SAMPLES, check_alpha_z, check_nfs, require_fitted
-from .angular import CASADI, NUMPY, angular_motion, exp_quaternion, norm, rotation_angle
+from .angular import CASADI, angular_motion, exp_quaternion, norm, rotation_angle
 from .cost import EpsilonGradient, check_k, check_smooth
 from .discrete_quaternion import DiscreteQuaternionDMP
 from .integration import default_substeps, fine_grid
@@ -56,7 +56,8 @@ def orientation_demo(t: ArrayLike, q: ArrayLike, goal: NDArray[np.float64]) -> O
     """A checked demonstrated orientation with its angular velocity and acceleration.
 
     Args:
-        t: time stamps (T,) [s]. q: unit quaternions (T, 4).
+        t: time stamps (T,) [s].
+        q: unit quaternions (T, 4).
         goal: the reference of the log error (the model's goal or anchor), (4,).
 
     Raises:
@@ -172,7 +173,8 @@ def orientation_epsilon_gradient(
 
     Args:
         dmp: a fitted quaternion DMP.
-        t: the grid (T,) [s]. q: the demonstrated orientation (T, 4).
+        t: the grid (T,) [s].
+        q: the demonstrated orientation (T, 4).
         k: (k1, k2, k3) of Eq. 9.
         smooth: None for the exact norms, or delta > 0.
 
@@ -291,9 +293,7 @@ class OrientationFitObjective:
         demo = self.demo
         a = ca.MX.sym("alpha_z")
         rel = self.t - self.t[0]
-        psi, xi = symbolic.basis_and_xi(
-            self.pattern, rel, problem.tau, a, n, alpha_value=a_val
-        )
+        psi, xi = symbolic.basis_and_xi(self.pattern, rel, problem.tau, a, n, alpha_value=a_val)
         tau = problem.tau
         weights = []
         for i in range(3):
