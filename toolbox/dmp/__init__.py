@@ -24,18 +24,40 @@ Basis functions are evenly distributed in time (:mod:`toolbox.dmp.basis`); weigh
 closed form (:mod:`toolbox.dmp.regression`); rollouts are exact discretisations of the linear
 system (:mod:`toolbox.dmp.integration`), numerically (SciPy) or symbolically (CasADi,
 :mod:`toolbox.dmp.symbolic`). The cost :func:`epsilon` is Eq. 9-12 (:mod:`toolbox.dmp.cost`).
+
+Orientation (a unit quaternion (w, x, y, z), scalar first as MuJoCo) is one group, never four
+scalars: :class:`DiscreteQuaternionDMP` (Ude et al. 2014) and :class:`RhythmicQuaternionDMP`
+(Abu-Dakka et al. 2021) move the log error :math:`e = \mathrm{Log}(g \bar q)` with the same
+transformation system (goal 0) and form :math:`q = \mathrm{Exp}(-e)\, g`, the form of Koutras and
+Doulgeri 2020 (:mod:`toolbox.dmp.orientation_primitive`); their cost
+:func:`orientation_epsilon` weighs angle, angular velocity and angular acceleration errors like
+Eq. 9 (:mod:`toolbox.dmp.orientation_cost`); :class:`QuaternionStepper` executes them online.
 """
 
 from .cost import EpsilonGradient, epsilon, epsilon_gradient
 from .discrete import DiscreteDMP
+from .discrete_quaternion import DiscreteQuaternionDMP
 from .objective import FitObjective
+from .orientation_cost import (
+    OrientationFitObjective,
+    orientation_epsilon,
+    orientation_epsilon_gradient,
+)
+from .quaternion_stepper import QuaternionStepper
 from .rhythmic import RhythmicDMP
+from .rhythmic_quaternion import RhythmicQuaternionDMP
 
 __all__ = [
     "DiscreteDMP",
+    "DiscreteQuaternionDMP",
     "EpsilonGradient",
     "FitObjective",
+    "OrientationFitObjective",
+    "QuaternionStepper",
     "RhythmicDMP",
+    "RhythmicQuaternionDMP",
     "epsilon",
     "epsilon_gradient",
+    "orientation_epsilon",
+    "orientation_epsilon_gradient",
 ]

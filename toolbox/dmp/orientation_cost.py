@@ -157,8 +157,8 @@ def _symbolic_epsilon(
     da = tuple(ca.DM(demo.omega_dot[:, i]) - omega_dot[i] for i in range(3))
     return (
         k[0] * ca.sum1(ang)
-        + k[1] * ca.sum1(norm(CASADI, dv, smooth))  # type: ignore[arg-type]
-        + k[2] * ca.sum1(norm(CASADI, da, smooth))  # type: ignore[arg-type]
+        + k[1] * ca.sum1(norm(CASADI, dv, smooth))
+        + k[2] * ca.sum1(norm(CASADI, da, smooth))
     )
 
 

@@ -115,7 +115,7 @@ def motion_of(
     edd: NDArray[np.float64],
 ) -> OrientationMotion:
     """The orientation, angular velocity and acceleration of a log-error trajectory."""
-    omega, omega_dot = angular_motion(NUMPY, tuple(e.T), tuple(ed.T), tuple(edd.T))  # type: ignore[arg-type]
+    omega, omega_dot = angular_motion(NUMPY, tuple(e.T), tuple(ed.T), tuple(edd.T))
     return OrientationMotion(
         t, from_log_error(goal, e), np.stack(omega, axis=1), np.stack(omega_dot, axis=1), e, ed, edd
     )
@@ -147,6 +147,9 @@ class OrientationPrimitive:
         self.substeps = check_substeps(substeps)
         self.weights_: NDArray[np.float64] | None = None
         self.t_: NDArray[np.float64] | None = None
+        self.goal_: NDArray[np.float64] = np.array([1.0, 0.0, 0.0, 0.0])
+        self.start_: NDArray[np.float64] = np.array([1.0, 0.0, 0.0, 0.0])
+        self.z0_: NDArray[np.float64] = np.zeros(3)
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}(alpha_z={self.alpha_z:g}, nfs={self.nfs})"

@@ -17,11 +17,11 @@ def _array(state: dict[str, Any], key: str, shape: tuple[int, ...] | None) -> np
         arr = np.array(state.get(key), dtype=float)  # a copy: the model owns it
     except (TypeError, ValueError):
         raise InvalidParameterError(f"orientation DMP state: {key!r} must hold numbers") from None
-    ok = arr.ndim >= 1 and np.all(np.isfinite(arr))
+    ok = bool(arr.ndim >= 1 and np.all(np.isfinite(arr)))
     if shape is not None:
-        ok = ok and arr.shape == shape
+        ok = ok and bool(arr.shape == shape)
     else:
-        ok = ok and arr.ndim == 1
+        ok = ok and bool(arr.ndim == 1)
     if not ok:
         want = f"shape {shape}" if shape else "a 1-D list"
         raise InvalidParameterError(
