@@ -5,6 +5,7 @@ The data flow, one subpackage a stage::
     capture (video)  or  Demonstration.from_csv  ->  Demonstration        toolbox.demonstration
     analyze_pattern: discrete or rhythmic, per dimension                  toolbox.analysis
     DiscreteDMP / RhythmicDMP, epsilon (Eq. 9-12)                         toolbox.dmp
+    DiscreteQuaternionDMP / RhythmicQuaternionDMP (orientation qw..qz)    toolbox.dmp
     optimize: BoTorch search of (alpha_z, nfs)                            toolbox.tuning
     learn -> Skill (verified by virtual generalisation, Eq. 13)           toolbox.learning, .skill
     Skill.generalize -> Cartesian path -> IK -> MuJoCo check -> export    toolbox.robot
@@ -25,8 +26,11 @@ _EXPORTS: dict[str, str] = {
     "Demonstration": "toolbox.demonstration",
     "DiscreteDMP": "toolbox.dmp",
     "RhythmicDMP": "toolbox.dmp",
+    "DiscreteQuaternionDMP": "toolbox.dmp",
+    "RhythmicQuaternionDMP": "toolbox.dmp",
     "epsilon": "toolbox.dmp",
     "analyze_pattern": "toolbox.analysis",
+    "analyze_orientation": "toolbox.analysis",
     "PatternAnalysis": "toolbox.analysis",
     "recognition": "toolbox.analysis",
     "optimize": "toolbox.tuning",
@@ -52,16 +56,19 @@ __all__ = [
     "Demonstration",
     "DimensionSkill",
     "DiscreteDMP",
+    "DiscreteQuaternionDMP",
     "JointTrajectory",
     "OptimizationResult",
     "PatternAnalysis",
     "RhythmicDMP",
+    "RhythmicQuaternionDMP",
     "Robot",
     "Skill",
     "SkillLibrary",
     "ToolboxError",
     "ToolboxWarning",
     "__version__",
+    "analyze_orientation",
     "analyze_pattern",
     "capture_video",
     "check_trajectory",
@@ -75,10 +82,16 @@ __all__ = [
 ]
 
 if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
-    from .analysis import PatternAnalysis, analyze_pattern, recognition
+    from .analysis import PatternAnalysis, analyze_orientation, analyze_pattern, recognition
     from .capture import CameraModel, capture_video, load_camera
     from .demonstration import Demonstration
-    from .dmp import DiscreteDMP, RhythmicDMP, epsilon
+    from .dmp import (
+        DiscreteDMP,
+        DiscreteQuaternionDMP,
+        RhythmicDMP,
+        RhythmicQuaternionDMP,
+        epsilon,
+    )
     from .exceptions import ToolboxError, ToolboxWarning
     from .learning import learn
     from .library import SkillLibrary

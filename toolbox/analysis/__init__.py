@@ -3,6 +3,8 @@
 - :func:`analyze_pattern` decides, for one dimension, whether a demonstration is a discrete
   (point-to-point) or a rhythmic (periodic) movement: the paper's repeat test and extremum
   analysis (Algorithm 1, lines 1-12 and 29-37), made robust to raw recordings.
+- :func:`analyze_orientation` makes the same decision for an orientation (qw, qx, qy, qz) as a
+  whole, on the log map relative to its mean rotation.
 - :func:`estimate_noise` measures the noise of a raw recording, for :func:`analyze_pattern` on a
   smoothed copy (``noise=``).
 - :func:`recognition` is the cosine similarity of two DMP weight vectors (Eq. 13), used to verify
@@ -10,12 +12,15 @@
 """
 
 from .noise import estimate_noise
+from .orientation import OrientationPatternAnalysis, analyze_orientation
 from .pattern import PatternAnalysis, analyze_pattern
 from .recognition import ZeroWeightsError, recognition
 
 __all__ = [
+    "OrientationPatternAnalysis",
     "PatternAnalysis",
     "ZeroWeightsError",
+    "analyze_orientation",
     "analyze_pattern",
     "estimate_noise",
     "recognition",
