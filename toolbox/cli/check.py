@@ -19,7 +19,8 @@ def add_parser(subparsers: Any) -> None:
         description=(
             "Track the joint trajectory (CSV t,<joint names> or ROS JointTrajectory JSON) with "
             "position actuators in MuJoCo, in the robot's scene, and report tracking error, joint "
-            "limit violations, collisions and the tool path. Exit 0 pass, 1 fail, 2 bad input."
+            "limit violations, collisions, the tool path and the tool orientation. Exit 0 pass, "
+            "1 fail, 2 bad input."
         ),
     )
     p.add_argument("joints", type=Path, help="joint trajectory, .csv or .json")
@@ -29,8 +30,8 @@ def add_parser(subparsers: Any) -> None:
         "--target",
         type=Path,
         default=None,
-        help="Cartesian TCP target CSV (t,x,y,z; in the scene's task frame, z may be left out) "
-        "to report the tool path against",
+        help="Cartesian TCP target CSV (t,x,y,z, optionally qw,qx,qy,qz; in the scene's task "
+        "frame, z may be left out) to report the tool path (and orientation) against",
     )
     p.add_argument("--frames", type=Path, default=None, help="folder to render PNG frames into")
     p.add_argument("--n-frames", type=int, default=8, help="number of frames with --frames (8)")
@@ -67,21 +68,25 @@ def run(args: argparse.Namespace) -> int:
     robot = Robot.for_task(args.robot, task_frame)
     trajectory = trajectory.reorder(robot.joint_names)
     scene = Scene(robot, args.scene)
-    target = None
+    target = target_rotations = None
     if args.target is not None:
         import numpy as np
 
         from ..robot import targets_in_base
-        from .to_joints import cartesian_positions
+        from .to_joints import cartesian_pose
 
-        t_target, positions = cartesian_positions(args.target, task_frame)
-        base, _ = targets_in_base(robot, positions, task_frame=task_frame)
+        t_target, positions, rotations = cartesian_pose(args.target, task_frame)
+        base, base_rot = targets_in_base(robot, positions, rotations, task_frame=task_frame)
         target = np.column_stack([np.interp(trajectory.t, t_target, base[:, i]) for i in range(3)])
+        if rotations is not None:
+            nearest = np.clip(np.searchsorted(t_target, trajectory.t), 0, t_target.size - 1)
+            target_rotations = base_rot[nearest]
     with progress_bar(args.quiet, desc="MuJoCo", unit="step", total=1) as progress:
         report = check_trajectory(
             scene,
             trajectory,
             target_positions=target,
+            target_rotations=target_rotations,
             n_frames=args.n_frames if args.frames else 0,
             progress=progress,
         )

@@ -10,23 +10,26 @@ import numpy as np
 
 from ._common import progress_bar
 
-__all__ = ["add_parser", "cartesian_positions", "run"]
+__all__ = ["add_parser", "cartesian_pose", "cartesian_positions", "run"]
 
 
 def add_parser(subparsers: Any) -> None:
     """Register the sub-command."""
     p = subparsers.add_parser(
         "to-joints",
-        help="map a Cartesian trajectory (t,x,y,z) to joints by inverse kinematics",
+        help="map a Cartesian trajectory (t,x,y,z[,qw,qx,qy,qz]) to joints by inverse kinematics",
         description=(
             "Read a Cartesian TCP trajectory (CSV with columns t,x,y,z in metres; base frame, "
             "or the task frame named by --task-frame, where a missing z column means z = 0, on "
             "the surface) and write the joint trajectory: CSV (t,<joint names>, radians) or, "
-            "for a .json output, a ROS JointTrajectory message. The tool keeps the task frame's "
-            "orientation."
+            "for a .json output, a ROS JointTrajectory message. With the columns qw,qx,qy,qz "
+            "(a unit quaternion, scalar first, the TCP orientation in the same frame) the IK "
+            "follows the full pose; without them the tool keeps the task frame's orientation."
         ),
     )
-    p.add_argument("trajectory", type=Path, help="Cartesian trajectory CSV (t,x,y,z)")
+    p.add_argument(
+        "trajectory", type=Path, help="Cartesian trajectory CSV (t,x,y,z and optionally qw..qz)"
+    )
     p.add_argument(
         "--robot", default="ur5", help="robot name (robots/<name>/config.json); default ur5"
     )
@@ -34,6 +37,13 @@ def add_parser(subparsers: Any) -> None:
         "--task-frame", default=None, help="task frame of the robot config (whiteboard, table)"
     )
     p.add_argument("-o", "--output", type=Path, required=True, help="output file, .csv or .json")
+    p.add_argument(
+        "--orientation-tolerance",
+        type=float,
+        default=0.01,
+        metavar="RAD",
+        help="largest accepted TCP orientation residual [rad]; default 0.01",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(run=run)
 
@@ -54,6 +64,31 @@ def cartesian_positions(path: Path, task_frame: str | None) -> tuple[np.ndarray,
     return demo.t, np.column_stack([cols["x"], cols["y"], z])
 
 
+def cartesian_pose(
+    path: Path, task_frame: str | None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    """Times (T,) [s], positions (T, 3) [m] and TCP rotations (T, 3, 3) or None of a CSV.
+
+    The rotations come from the columns qw, qx, qy, qz (all four or none; sign flips between
+    samples are fixed, norms a little off 1 normalised with a warning).
+
+    Raises:
+        TrajectoryFileError: missing position columns. QuaternionError: only some of qw..qz,
+            NaN, norms far from 1, or a tracking flip between samples.
+    """
+    from ..demonstration import Demonstration
+    from ..dmp.quaternion import as_quaternions, continuous, quaternion_columns
+    from ..robot.transforms import quaternion_matrices
+
+    t, positions = cartesian_positions(path, task_frame)
+    demo = Demonstration.from_csv(path)
+    cols = quaternion_columns(demo.names)
+    if cols is None:
+        return t, positions, None
+    q = continuous(as_quaternions(demo.Y[:, list(cols)]))
+    return t, positions, quaternion_matrices(q)
+
+
 def run(args: argparse.Namespace) -> int:
     """Run IK and write the output; returns the exit code."""
     from ..robot import Robot, solve_ik, write_joint_csv, write_joint_json
@@ -62,18 +97,28 @@ def run(args: argparse.Namespace) -> int:
     suffix = args.output.suffix.lower()
     if suffix not in (".csv", ".json"):
         raise TrajectoryFileError(f"output {args.output} must end in .csv or .json")
-    t, positions = cartesian_positions(args.trajectory, args.task_frame)
+    t, positions, rotations = cartesian_pose(args.trajectory, args.task_frame)
     robot = Robot.for_task(args.robot, args.task_frame)
     with progress_bar(args.quiet, desc="IK", unit="sample", total=t.size) as progress:
-        result = solve_ik(robot, t, positions, task_frame=args.task_frame, progress=progress)
+        result = solve_ik(
+            robot,
+            t,
+            positions,
+            rotations,
+            task_frame=args.task_frame,
+            orientation_tolerance=args.orientation_tolerance,
+            progress=progress,
+        )
     if suffix == ".json":
         write_joint_json(result.trajectory, args.output)
     else:
         write_joint_csv(result.trajectory, args.output)
     print(
         f"{args.output}: {t.size} samples, {robot.nq} joints "
-        f"({robot.config.name}, TCP {robot.tcp_frame}); "
-        f"residual max {result.position_error.max() * 1e3:.3f} mm, "
-        f"{np.degrees(result.orientation_error.max()):.3f} deg"
+        f"({robot.config.name}, TCP {robot.tcp_frame}, "
+        f"{'full pose' if rotations is not None else 'position, fixed tool orientation'}); "
+        f"residual max {result.position_error.max() * 1e3:.3f} mm position, "
+        f"{result.orientation_error.max():.4f} rad "
+        f"({np.degrees(result.orientation_error.max()):.3f} deg) orientation"
     )
     return 0

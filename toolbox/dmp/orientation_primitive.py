@@ -38,13 +38,10 @@ from ._checks import (
 )
 from .angular import NUMPY, angular_motion
 from .basis import BandedBasis, normalized_forcing
-from .quaternion import as_quaternions, continuous, exp_map, log_map, multiply
+from .quaternion import QUATERNION_NAMES, as_quaternions, continuous, exp_map, log_map, multiply
 from .regression import RIDGE, check_regression, fit_weights
 
 __all__ = ["QUATERNION_NAMES", "OrientationMotion", "OrientationPrimitive", "OrientationProblem"]
-
-#: Column names of an orientation, scalar first as MuJoCo.
-QUATERNION_NAMES = ("qw", "qx", "qy", "qz")
 
 
 class OrientationProblem(NamedTuple):

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -37,6 +38,7 @@ __all__ = [
     "MAX_STEP_ANGLE",
     "NORM_REFUSE",
     "NORM_SILENT",
+    "QUATERNION_NAMES",
     "angle_between",
     "as_quaternions",
     "as_rotation",
@@ -46,8 +48,11 @@ __all__ = [
     "log_map",
     "mean_rotation",
     "multiply",
+    "quaternion_columns",
 ]
 
+#: Column names of an orientation group, scalar first as MuJoCo.
+QUATERNION_NAMES = ("qw", "qx", "qy", "qz")
 #: Norms within this of 1 are normalised silently (rounding in files) [-].
 NORM_SILENT = 1e-6
 #: Norms further than this from 1 are refused; in between they are normalised with a warning.
@@ -228,3 +233,22 @@ def as_rotation(value: Any, what: str = "goal") -> NDArray[np.float64]:
     except QuaternionError as exc:
         raise NotARotationError(str(exc)) from None
     return out if out[0] >= 0 else -out
+
+
+def quaternion_columns(names: Sequence[str]) -> tuple[int, int, int, int] | None:
+    """Indices of the columns qw, qx, qy, qz in ``names``, or None if there are none of them.
+
+    Raises:
+        QuaternionError: only some of the four are there (an orientation needs all four).
+    """
+    found = [n for n in QUATERNION_NAMES if n in names]
+    if not found:
+        return None
+    if len(found) < 4:
+        missing = [n for n in QUATERNION_NAMES if n not in names]
+        raise QuaternionError(
+            f"the orientation needs all four columns qw, qx, qy, qz (a unit quaternion, scalar "
+            f"first); found {', '.join(found)} but not {', '.join(missing)}"
+        )
+    i = list(names).index
+    return i("qw"), i("qx"), i("qy"), i("qz")

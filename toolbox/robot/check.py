@@ -35,9 +35,11 @@ def check_trajectory(
     trajectory: JointTrajectory,
     *,
     target_positions: ArrayLike | None = None,
+    target_rotations: ArrayLike | None = None,
     grasps: Sequence[GraspEvent] = (),
     tracking_tolerance: float = 0.02,
     path_tolerance: float = 0.005,
+    orientation_tolerance: float = 0.0872664626,
     penetration_tolerance: float = 1e-4,
     max_press_depth: float = 0.005,
     touch_distance: float = 0.002,
@@ -53,9 +55,13 @@ def check_trajectory(
         trajectory: joint trajectory; its joint names must be the robot's (any order).
         target_positions: Cartesian TCP target in the base frame, (T, 3) on the trajectory's time
             base [m] (e.g. :attr:`IKResult.target_positions`), or ``None``.
+        target_rotations: Cartesian TCP target orientations in the base frame, (T, 3, 3) on the
+            trajectory's time base (e.g. :attr:`IKResult.target_rotations`), or ``None``.
         grasps: weld / release events (a box's grasp schedule).
         tracking_tolerance: largest accepted joint tracking error [rad].
         path_tolerance: largest accepted TCP distance from the target [m].
+        orientation_tolerance: largest accepted TCP rotation from the target orientation [rad]
+            (default 5 degrees).
         penetration_tolerance: contacts deeper than this count as collisions [m].
         max_press_depth: allowed tool contacts (the eraser on the board) deeper than this fail [m].
         touch_distance: an allowed tool contact closer than this counts as touching [m].
@@ -176,6 +182,22 @@ def check_trajectory(
                 f"target_positions must have shape ({traj.t.size}, 3), got {target.shape}"
             )
         path_error = float(np.linalg.norm(P - _interp(t, traj.t, target), axis=1).max())
+    orientation_error = float("nan")
+    if target_rotations is not None:
+        from .transforms import rotation_angle
+
+        goal = np.asarray(target_rotations, dtype=float)
+        if goal.shape != (traj.t.size, 3, 3) or not np.all(np.isfinite(goal)):
+            raise InvalidParameterError(
+                f"target_rotations must be finite, shape ({traj.t.size}, 3, 3), got {goal.shape}"
+            )
+        nearest = np.clip(np.searchsorted(traj.t, t - 0.5 * dt), 0, traj.t.size - 1)
+        orientation_error = float(rotation_angle(R, goal[nearest]).max())
+    tilt = float("nan")
+    if scene.scene is not None:
+        normal = robot.task_frame(scene.scene.task_frame).rotation[:, 2]
+        cos = np.clip(np.abs(RF[:, :, 2] @ normal), 0.0, 1.0)
+        tilt = float(np.arccos(cos).max())
     reasons = []
     if tracking > tracking_tolerance:
         reasons.append(f"tracking error {tracking:.3g} rad > {tracking_tolerance:g} rad")
@@ -195,6 +217,11 @@ def check_trajectory(
     if path_error > path_tolerance:
         reasons.append(
             f"tool path {path_error * 1e3:.2f} mm from the target > {path_tolerance * 1e3:g} mm"
+        )
+    if orientation_error > orientation_tolerance:
+        reasons.append(
+            f"tool orientation {np.degrees(orientation_error):.2f} deg from the target > "
+            f"{np.degrees(orientation_tolerance):g} deg"
         )
     boxes = {b: scene.box_position(b) for b in scene.box_names}
     touching = in_contact.copy()
@@ -220,6 +247,8 @@ def check_trajectory(
         touching=touching,
         press_depth=press,
         path_error=path_error,
+        orientation_error=orientation_error,
+        tool_tilt=tilt,
         boxes=boxes,
         real_time_factor=(t[-1] - t[0]) / wall if wall > 0 else float("inf"),
         frames=tuple(frames),

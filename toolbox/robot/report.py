@@ -56,6 +56,10 @@ class CheckReport:
             ``touch_distance`` to the scene's task surface (the plane z = 0 of its task frame).
         press_depth: deepest allowed tool contact [m].
         path_error: max distance of the TCP from the Cartesian target [m] (NaN without a target).
+        orientation_error: max rotation angle of the TCP from the target orientation [rad] (NaN
+            without target orientations).
+        tool_tilt: max angle between the tool face's axis and the normal of the scene's task
+            surface [rad] (0 when the eraser lies flat on the board; NaN without a scene).
         boxes: final box positions in the scene's task frame [m]. real_time_factor: simulated time
             per wall-clock time.
     """
@@ -77,6 +81,8 @@ class CheckReport:
     touching: NDArray[np.bool_]
     press_depth: float
     path_error: float
+    orientation_error: float = float("nan")
+    tool_tilt: float = float("nan")
     boxes: dict[str, NDArray[np.float64]] = field(default_factory=dict)
     real_time_factor: float = float("nan")
     frames: tuple[NDArray[np.float64], ...] = ()
@@ -99,6 +105,14 @@ class CheckReport:
         ]
         if np.isfinite(self.path_error):
             lines.append(f"tool path vs target (max): {self.path_error * 1e3:.2f} mm")
+        if np.isfinite(self.orientation_error):
+            lines.append(
+                f"tool orientation vs target (max): {np.degrees(self.orientation_error):.2f} deg"
+            )
+        if np.isfinite(self.tool_tilt):
+            lines.append(
+                f"tool tilt from the surface normal (max): {np.degrees(self.tool_tilt):.2f} deg"
+            )
         if self.touching.any():
             lines.append(f"tool touching the scene: {100 * self.touching.mean():.1f}% of the steps")
         if self.press_depth > 0:
