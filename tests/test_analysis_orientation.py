@@ -87,3 +87,17 @@ def test_bad_input():
         analyze_orientation(t, bad)
     with pytest.raises(QuaternionError, match="qw, qx, qy, qz"):
         analyze_orientation(t, q[:, :3])
+
+
+def test_tilt_noise_of_a_camera_does_not_turn_a_rhythmic_yaw_discrete():
+    """A +-4 degree yaw wobble of an eraser, with the tag's tilt poorly observed (1.5 degrees)."""
+    t = np.arange(0.0, 7.7, 1.0 / RATE)
+    rng = np.random.default_rng(3)
+    yaw = math.radians(4.0) * np.sin(2 * np.pi * t / 1.2)
+    noise = rng.normal(size=(t.size, 3)) * np.radians([1.5, 1.5, 0.3])
+    q = Rotation.from_rotvec(noise + np.outer(yaw, [0.0, 0.0, 1.0])).as_quat(scalar_first=True)
+    pa = analyze_orientation(t, q)
+    assert pa.pattern == "rhythmic", pa.reason
+    assert pa.period is not None and abs(pa.period - 1.2) < 0.05
+    assert not any(pa.significant[1:])
+    assert not all(a.above_noise_floor for a in pa.analyses)

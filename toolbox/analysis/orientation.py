@@ -13,8 +13,9 @@ An orientation is one thing, not four numbers: its quaternion components are not
    noise floor) on each of the three principal angles.
 
 The call is the first principal angle's, with one proviso: an orientation is rhythmic only if
-every *significant* other principal angle (range at least :data:`SIGNIFICANT` of the first's) is
-rhythmic too, so a turn that oscillates about one axis while drifting about another is
+every *significant* other principal angle (range at least :data:`SIGNIFICANT` of the first's,
+and above the noise floor of :func:`~toolbox.analyze_pattern`: a camera's tilt noise is not a
+motion) is rhythmic too, so a turn that oscillates about one axis while drifting about another is
 discrete (a mixture, which the paper's method does not model). The per-angle analyses are the
 evidence.
 """
@@ -52,7 +53,7 @@ class OrientationPatternAnalysis:
             the principal directions.
         ranges: peak-to-peak of each principal angle (3,) [rad].
         analyses: :func:`~toolbox.analyze_pattern` of each principal angle.
-        significant: which principal angles take part in the call.
+        significant: which principal angles take part in the call (the first always does).
         ambiguous: a deciding analysis was doubtful (a PatternAmbiguityWarning was issued).
         reason: one line saying why the call was made.
     """
@@ -108,13 +109,14 @@ def analyze_orientation(t: ArrayLike, q: ArrayLike, **options: Any) -> Orientati
     qq = continuous(as_quaternions(q, tt.size))
     mean, axes, angles = principal_angles(qq)
     ranges = np.ptp(angles, axis=0)
-    significant = tuple(bool(r >= SIGNIFICANT * ranges[0]) and ranges[0] > 0 for r in ranges)
-    analyses, doubts = [], []
+    analyses, doubts, significant = [], [], []
     for i in range(3):
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", PatternAmbiguityWarning)
             analyses.append(analyze_pattern(tt, angles[:, i], **options))
-        if significant[i] or i == 0:
+        above = bool(getattr(analyses[i], "above_noise_floor", True))
+        significant.append(i == 0 or (above and bool(ranges[i] >= SIGNIFICANT * ranges[0])))
+        if significant[i]:
             doubts += [f"principal angle {i + 1}: {w.message}" for w in caught]
     first = analyses[0]
     others = [i for i in (1, 2) if significant[i]]
@@ -149,7 +151,7 @@ def analyze_orientation(t: ArrayLike, q: ArrayLike, **options: Any) -> Orientati
         angles=angles,
         ranges=ranges,
         analyses=tuple(analyses),
-        significant=significant,
+        significant=tuple(significant),
         ambiguous=bool(doubts),
         reason=reason,
     )
