@@ -19,6 +19,7 @@ from toolbox.dmp import (
 )
 from toolbox.dmp import quaternion as quat
 from toolbox.dmp.angular import CASADI, NUMPY, angular_motion
+from toolbox.dmp.orientation_state import quaternion_dmp_from_state
 from toolbox.dmp.quaternion_errors import (
     NotARotationError,
     OrientationFlipError,
@@ -146,10 +147,20 @@ def test_state_round_trip_gives_the_same_rollout():
     state = discrete.state()
     with pytest.raises(ToolboxError, match="'goal' must be a unit quaternion"):
         DiscreteQuaternionDMP(20.0, 25).set_state({**state, "goal": [2.0, 0, 0, 0]})
-    with pytest.raises(ToolboxError, match="'weights' must be finite numbers of shape"):
+    with pytest.raises(ToolboxError, match="'nfs' is 25; the model has 24"):
         DiscreteQuaternionDMP(20.0, 24).set_state(state)
-    with pytest.raises(ToolboxError, match="'period' must be a finite number"):
+    with pytest.raises(ToolboxError, match="'weights' must be finite numbers of shape"):
+        DiscreteQuaternionDMP(20.0, 25).set_state({**state, "weights": [[1.0, 2.0]] * 25})
+    with pytest.raises(ToolboxError, match="'weights' must lie within"):
+        DiscreteQuaternionDMP(20.0, 25).set_state({**state, "weights": [[1e300] * 3] * 25})
+    with pytest.raises(ToolboxError, match="is 'discrete'; this model is 'rhythmic'"):
         RhythmicQuaternionDMP(20.0, 25).set_state(state)
+    with pytest.raises(ToolboxError, match="unknown keys"):
+        DiscreteQuaternionDMP(20.0, 25).set_state({**state, "exec": "rm"})
+    with pytest.raises(ToolboxError, match="'duration' must be a finite number in"):
+        DiscreteQuaternionDMP(20.0, 25).set_state({**state, "duration": 1e9})
+    back = quaternion_dmp_from_state(json.loads(json.dumps(rhythmic.state())))
+    assert_close(back.rollout().Y, rhythmic.rollout().Y, atol=1e-15, what="from the state alone")
 
 
 def test_stepper_reproduces_the_rollout_and_switches_goal_smoothly():

@@ -36,6 +36,7 @@ _EXPORTS: dict[str, str] = {
     "optimize": "toolbox.tuning",
     "OptimizationResult": "toolbox.tuning",
     "learn": "toolbox.learning",
+    "skill_from_dmps": "toolbox.learning",
     "Skill": "toolbox.skill",
     "DimensionSkill": "toolbox.skill",
     "load_skill": "toolbox.skill",
@@ -78,6 +79,7 @@ __all__ = [
     "load_skill",
     "optimize",
     "recognition",
+    "skill_from_dmps",
     "solve_ik",
 ]
 
@@ -93,7 +95,7 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
         epsilon,
     )
     from .exceptions import ToolboxError, ToolboxWarning
-    from .learning import learn
+    from .learning import learn, skill_from_dmps
     from .library import SkillLibrary
     from .robot import JointTrajectory, Robot, check_trajectory, solve_ik
     from .skill import DimensionSkill, Skill, load_skill

@@ -82,8 +82,6 @@ class DiscreteQuaternionDMP(OrientationPrimitive):
     """
 
     pattern = "discrete"
-    _float_fields = ("duration", "range", "scale")
-    _str_fields = ("scaling",)
 
     def __init__(
         self,
@@ -143,9 +141,14 @@ class DiscreteQuaternionDMP(OrientationPrimitive):
         turn = float(np.linalg.norm(e[0]))
         moves = turn >= self.goal_tolerance * self.range_ and turn > 0.0
         self.scaling_ = "goal" if moves else "range"
-        self.scale_ = turn if moves else self.range_
+        self._derive()
         self._fit_tangent(tt, e)
         return self
+
+    def _derive(self) -> None:
+        """The scale: the angle from start to goal (``"goal"``) or the range [rad]."""
+        turn = float(np.linalg.norm(log_error(self.goal_, self.start_[None, :])[0]))
+        self.scale_ = turn if self.scaling_ == "goal" and turn > 0.0 else self.range_
 
     def _fitted_problem(
         self, e0: NDArray[np.float64], ed0: NDArray[np.float64]

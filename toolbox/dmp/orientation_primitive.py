@@ -123,10 +123,6 @@ class OrientationPrimitive:
 
     #: "discrete" or "rhythmic"
     pattern: str = ""
-    #: fitted float attributes stored by :meth:`state` (without the trailing underscore)
-    _float_fields: tuple[str, ...] = ()
-    #: fitted string attributes stored by :meth:`state`
-    _str_fields: tuple[str, ...] = ()
 
     def __init__(
         self,
@@ -282,13 +278,24 @@ class OrientationPrimitive:
     def state(self) -> dict[str, Any]:
         """The fitted state as JSON-safe values (floats, strings, lists); see :meth:`from_state`.
 
+        The fields are declared once, in :mod:`toolbox.dmp.orientation_state`.
+
         Raises:
             NotFittedError: before ``fit``.
         """
+        from .orientation_state import ORIENTATION_FIELDS
+
         require_fitted(self)
         assert self.t_ is not None and self.weights_ is not None
-        out: dict[str, Any] = {k: float(getattr(self, f"{k}_")) for k in self._float_fields}
-        out.update({k: str(getattr(self, f"{k}_")) for k in self._str_fields})
+        out: dict[str, Any] = {
+            "pattern": self.pattern,
+            "alpha_z": self.alpha_z,
+            "nfs": self.nfs,
+            "substeps": self.substeps,
+        }
+        for f in ORIENTATION_FIELDS[self.pattern]:
+            value = getattr(self, f"{f.name}_")
+            out[f.name] = str(value) if f.choices is not None else float(value)
         out.update(
             goal=self.goal_.tolist(),
             start=self.start_.tolist(),
@@ -306,12 +313,15 @@ class OrientationPrimitive:
         """
         from .orientation_state import check_orientation_state
 
-        fields = check_orientation_state(state, self._float_fields, self._str_fields, self.nfs)
-        for key, value in fields.items():
+        for key, value in check_orientation_state(state, self.pattern, self.nfs).items():
             setattr(self, key, value)
         assert self.t_ is not None
+        self._derive()
         self.substeps_ = self.substeps or integration.default_substeps(self.t_)
         return self
+
+    def _derive(self) -> None:
+        """Recompute the derived numbers (not stored) from the fitted fields."""
 
     @classmethod
     def from_state(cls, state: dict[str, Any], **params: Any) -> Self:

@@ -73,7 +73,6 @@ class RhythmicQuaternionDMP(OrientationPrimitive):
     """
 
     pattern = "rhythmic"
-    _float_fields = ("period", "amplitude", "duration", "tau")
 
     def __init__(
         self,
@@ -144,9 +143,13 @@ class RhythmicQuaternionDMP(OrientationPrimitive):
             self.goal_ = mean_rotation(qq[keep])
         self.start_ = qq[0].copy()
         self.duration_ = float(tt[-1] - tt[0])
-        self.tau_ = tau_of_period(self.period_)
+        self._derive()
         self._fit_tangent(tt, log_error(self.goal_, qq))
         return self
+
+    def _derive(self) -> None:
+        """The time constant tau = P / 2 pi [s]."""
+        self.tau_ = tau_of_period(self.period_)
 
     def _fitted_problem(
         self, e0: NDArray[np.float64], ed0: NDArray[np.float64]
