@@ -12,6 +12,15 @@ Per dimension (the paper: "the algorithm will be performed in each dimension"):
 
 Dimensions are independent, so with several of them they run in parallel worker processes (torch
 limited to one thread per worker); all share the preprocessed demonstration's time base.
+
+**Orientation.** Columns named ``qw, qx, qy, qz`` (a unit quaternion, scalar first, as MuJoCo) are
+one orientation group, learned by one quaternion DMP (:mod:`toolbox.learning.orientation`), never
+as four scalars. Before anything else their samples are checked (all four columns, finite, norms
+near 1: normalised with a warning when a little off, refused when far) and made continuous: sign
+flips between samples (q and -q are the same rotation) are fixed, a turn of more than 90 degrees
+between two samples (a tracking flip, not a sign flip) is refused. After the preprocessing
+(smoothing and resampling treat the four continuous components as signals) they are normalised
+again. ``patterns={"q": ...}`` forces the orientation's pattern.
 """
 
 from __future__ import annotations
@@ -24,8 +33,10 @@ import numpy as np
 
 from ..demonstration import Demonstration
 from ..exceptions import InvalidParameterError, NamesMismatchError
-from ..skill import Skill
+from ..skill import DimensionSkill, Skill
+from ..skill.orientation_skill import ORIENTATION_KEY, OrientationSkill
 from .dimension import Job
+from .orientation import OrientationJob
 from .preprocessing import Preprocessing
 from .preprocessing import preprocess as preprocess_demo
 from .verification import DEFAULT_THRESHOLD
@@ -119,7 +130,31 @@ def learn(
         NamesMismatchError: ``patterns`` names an unknown dimension.
         DemonstrationError: the (preprocessed) demonstration cannot be learned (too short...).
     """
+    from ..dmp.quaternion import as_quaternions, continuous, quaternion_columns
+
+    q_cols = quaternion_columns(demo.names) if isinstance(demo, Demonstration) else None
+    q_forced: str | None = None
+    if q_cols is not None and isinstance(patterns, Mapping) and ORIENTATION_KEY in patterns:
+        q_forced = patterns[ORIENTATION_KEY]
+        if q_forced not in PATTERNS:
+            raise InvalidParameterError(
+                f"pattern of the orientation {ORIENTATION_KEY!r} must be one of {PATTERNS}, "
+                f"got {q_forced!r}"
+            )
+        patterns = {n: p for n, p in patterns.items() if n != ORIENTATION_KEY}
     kk, forced = _check_args(demo, budget, seed, k, patterns, objective)
+    for name in forced:
+        if q_cols is not None and demo.index(name) in q_cols:
+            raise InvalidParameterError(
+                f"{name!r} is part of the orientation (qw, qx, qy, qz), learned as one group: "
+                f"force its pattern with patterns={{{ORIENTATION_KEY!r}: ...}}"
+            )
+    raw_q = None
+    if q_cols is not None:
+        raw_q = continuous(as_quaternions(demo.Y[:, list(q_cols)]))
+        Y = demo.Y.copy()
+        Y[:, list(q_cols)] = raw_q
+        demo = Demonstration(demo.t, Y, demo.names)
     if isinstance(threshold, bool) or not isinstance(threshold, int | float):
         raise InvalidParameterError(f"threshold must be a number in (0, 1), got {threshold!r}")
     if not 0.0 < threshold < 1.0:
@@ -133,7 +168,8 @@ def learn(
     else:
         settings = Preprocessing() if preprocess else Preprocessing.off()
     data, used = preprocess_demo(demo, settings)
-    jobs = [
+    scalar = [i for i in range(len(data.names)) if q_cols is None or i not in q_cols]
+    jobs: list[Job | OrientationJob] = [
         Job(
             name,
             data.t,
@@ -147,11 +183,32 @@ def learn(
             demo.t,
             demo.Y[:, i].copy(),
         )
-        for i, name in enumerate(data.names)
+        for i, name in ((i, data.names[i]) for i in scalar)
     ]
+    if q_cols is not None:
+        q = data.Y[:, list(q_cols)]
+        jobs.append(
+            OrientationJob(
+                data.t,
+                q / np.linalg.norm(q, axis=1, keepdims=True),
+                q_forced,
+                int(budget),
+                int(seed),
+                kk,
+                objective,
+                float(threshold),
+                demo.t,
+                raw_q,
+            )
+        )
     workers = min(len(jobs), os.cpu_count() or 1) if n_jobs is None else min(n_jobs, len(jobs))
-    dims = run_jobs(jobs, workers, progress)
+    learned = run_jobs(jobs, workers, progress)
+    dims = [d for d in learned if isinstance(d, DimensionSkill)]
+    orientation = next((o for o in learned if isinstance(o, OrientationSkill)), None)
+    if q_forced is not None:
+        forced[ORIENTATION_KEY] = q_forced
     return Skill(
+        orientation=orientation,
         dimensions=tuple(dims),
         t=data.t,
         preprocessing=used.to_dict(),

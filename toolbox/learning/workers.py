@@ -12,7 +12,9 @@ from typing import Any
 
 from ..exceptions import ToolboxWarning
 from ..skill import DimensionSkill
+from ..skill.orientation_skill import OrientationSkill
 from .dimension import Job, learn_dimension
+from .orientation import OrientationJob, learn_orientation
 
 __all__ = ["run_jobs"]
 
@@ -38,12 +40,23 @@ def _worker_init(queue: Any = None) -> None:
     _LIMITS = threadpool_limits(limits=1)
 
 
-def _worker_learn(job: Job) -> tuple[DimensionSkill, list[tuple[str, type[Warning]]]]:
+def _learn(
+    job: Job | OrientationJob, tick: Callable[[], None] | None
+) -> DimensionSkill | OrientationSkill:
+    """One job: a dimension, or the orientation group (qw..qz)."""
+    if isinstance(job, OrientationJob):
+        return learn_orientation(job, tick)
+    return learn_dimension(job, tick)
+
+
+def _worker_learn(
+    job: Job | OrientationJob,
+) -> tuple[DimensionSkill | OrientationSkill, list[tuple[str, type[Warning]]]]:
     """Learn in a worker; its toolbox warnings go back to the caller, who re-issues them."""
     queue = _QUEUE
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", ToolboxWarning)
-        dim = learn_dimension(job, None if queue is None else (lambda: queue.put(1)))
+        dim = _learn(job, None if queue is None else (lambda: queue.put(1)))
     kept: list[tuple[str, type[Warning]]] = [
         (str(w.message), w.category) for w in caught if issubclass(w.category, ToolboxWarning)
     ]
@@ -51,12 +64,12 @@ def _worker_learn(job: Job) -> tuple[DimensionSkill, list[tuple[str, type[Warnin
 
 
 def run_jobs(
-    jobs: list[Job], workers: int, progress: Callable[[int, int], None] | None
-) -> list[DimensionSkill]:
+    jobs: list[Job | OrientationJob], workers: int, progress: Callable[[int, int], None] | None
+) -> list[DimensionSkill | OrientationSkill]:
     """Learn every job, in ``workers`` processes (fork where available) or here if 1.
 
     Args:
-        jobs: one per dimension.
+        jobs: one per dimension (and one for the orientation group, if any).
         workers: number of worker processes; 1 (or a single job) runs in this process.
         progress: ``progress(done, total)`` over the BO evaluations of all jobs, or None.
 
@@ -72,12 +85,12 @@ def run_jobs(
             progress(min(done[0], total), total)
 
     if workers <= 1 or len(jobs) == 1:
-        return [learn_dimension(job, tick if progress is not None else None) for job in jobs]
+        return [_learn(job, tick if progress is not None else None) for job in jobs]
     ctx = multiprocessing.get_context(
         "fork" if "fork" in multiprocessing.get_all_start_methods() else None
     )
     queue = ctx.Queue() if progress is not None else None
-    results: dict[int, DimensionSkill] = {}
+    results: dict[int, DimensionSkill | OrientationSkill] = {}
     pool = cf.ProcessPoolExecutor(
         max_workers=workers, mp_context=ctx, initializer=_worker_init, initargs=(queue,)
     )

@@ -8,12 +8,18 @@ A skill file is one JSON object::
      "dimensions": [{"name": "x", "cost": 0.42, "polished": false,
                      "dmp": {"pattern": "discrete", "alpha_z": 3.2, "nfs": 138, "substeps": null,
                              "weights": [...], "start": 0.1, "goal": 0.7, ...},
-                     "verification": {...}, "history": {...}}]}
+                     "verification": {...}, "history": {...}}],
+     "orientation": null}                # or the orientation group qw..qz, see below
+
+``"orientation"`` (schema 3) is ``null`` or ``{"dmp": ..., "cost", "polished", "history",
+"verification", "analysis"}``: the quaternion DMP's own
+:meth:`~toolbox.dmp.DiscreteQuaternionDMP.state` (fields and bounds in
+:mod:`toolbox.dmp.orientation_state`) beside the same evidence as a dimension's.
 
 The ``"dmp"`` object is the DMP's own :meth:`~toolbox.dmp.DiscreteDMP.state` (its fields and
 bounds are declared once, in :mod:`toolbox.dmp.state`), validated by the same
 :func:`~toolbox.dmp.state.check_state` that ``set_state`` uses. Schema 1 files (the fitted numbers
-side by side with the evidence) are still read.
+side by side with the evidence) and schema 2 files (no orientation) are still read.
 
 Loading never unpickles and never evaluates anything: the file is parsed by :func:`json.loads`
 (``NaN``/``Infinity`` and duplicate keys rejected), then every field is checked for its type, range
@@ -37,6 +43,7 @@ from ..dmp.state import FIELDS, MAX_DURATION, MAX_NFS, MAX_SAMPLES, check_time, 
 from ..exceptions import SkillFileError, ToolboxError
 from ._validation import MAX_NAME, Checker
 from .dimension_skill import DimensionSkill, Verification
+from .orientation_skill import OrientationSkill
 from .skill import Skill
 
 __all__ = [
@@ -50,12 +57,13 @@ __all__ = [
 ]
 
 FORMAT = "dmp-toolbox skill"
-#: The schema written. 2: each dimension stores its DMP's state (``"dmp"``, the dict of
+#: The schema written. 3: as 2, plus ``"orientation"`` (the qw..qz group, or null).
+#: 2: each dimension stores its DMP's state (``"dmp"``, the dict of
 #: :meth:`toolbox.dmp.DiscreteDMP.state` without ``t`` and ``name``) beside the evidence.
 #: 1: the fitted numbers beside the evidence (still read).
-SCHEMA_VERSION = 2
+SCHEMA_VERSION = 3
 #: Schemas read.
-READABLE_SCHEMAS = (1, 2)
+READABLE_SCHEMAS = (1, 2, 3)
 #: Largest skill file read [bytes].
 MAX_FILE_BYTES = 64 * 2**20
 #: Limits that keep a hostile file from allocating without bound.
@@ -89,6 +97,14 @@ def _verification_to_dict(v: Verification) -> dict[str, Any]:
     }
 
 
+def _history_to_dict(history: np.ndarray) -> dict[str, Any]:
+    return {
+        "alpha_z": [float(v) for v in history[:, 0]],
+        "nfs": [int(v) for v in history[:, 1]],
+        "epsilon": [float(v) if math.isfinite(v) else None for v in history[:, 2]],
+    }
+
+
 def _dimension_to_dict(d: DimensionSkill) -> dict[str, Any]:
     state = d.dmp.state()
     del state["t"], state["name"]  # the skill stores the time base once, the name beside
@@ -97,12 +113,23 @@ def _dimension_to_dict(d: DimensionSkill) -> dict[str, Any]:
         "dmp": state,
         "cost": float(d.cost),
         "polished": bool(d.polished),
-        "history": {
-            "alpha_z": [float(v) for v in d.history[:, 0]],
-            "nfs": [int(v) for v in d.history[:, 1]],
-            "epsilon": [float(v) if math.isfinite(v) else None for v in d.history[:, 2]],
-        },
+        "history": _history_to_dict(d.history),
         "verification": _verification_to_dict(d.verification),
+    }
+
+
+def _orientation_to_dict(o: OrientationSkill | None) -> dict[str, Any] | None:
+    if o is None:
+        return None
+    state = o.dmp.state()
+    del state["t"]  # the skill stores the time base once
+    return {
+        "dmp": state,
+        "cost": float(o.cost),
+        "polished": bool(o.polished),
+        "history": _history_to_dict(o.history),
+        "verification": _verification_to_dict(o.verification),
+        "analysis": o.analysis,
     }
 
 
@@ -116,6 +143,7 @@ def skill_to_dict(skill: Skill) -> dict[str, Any]:
         "preprocessing": dict(skill.preprocessing),
         "settings": dict(skill.settings),
         "dimensions": [_dimension_to_dict(d) for d in skill.dimensions],
+        "orientation": _orientation_to_dict(skill.orientation),
     }
 
 
@@ -264,21 +292,56 @@ def _dimension_from(obj: Any, i: int, t: np.ndarray, schema: int) -> DimensionSk
         dmp = dmp_from_state({**dmp_state, "name": name}, t)
     except ToolboxError as exc:
         raise SkillFileError(f"{where}.dmp: {exc}") from exc
-    h = Checker(obj["history"], f"{where}.history", {"alpha_z", "nfs", "epsilon"})
+    return DimensionSkill(
+        name=name,
+        dmp=dmp,
+        cost=c.real("cost"),
+        polished=c.boolean("polished"),
+        history=_history_from(obj["history"], f"{where}.history"),
+        verification=_verification_from(obj["verification"], f"{where}.verification", dmp.pattern),
+    )
+
+
+def _history_from(obj: Any, where: str) -> np.ndarray:
+    h = Checker(obj, where, {"alpha_z", "nfs", "epsilon"})
     cols = [
         h.array("alpha_z", MAX_HISTORY),
         h.array("nfs", MAX_HISTORY, integer=True),
         h.array("epsilon", MAX_HISTORY, nullable_items=True),
     ]
     if len({col.size for col in cols}) != 1:
-        raise SkillFileError(f"{where}.history columns must have equal lengths")
-    return DimensionSkill(
-        name=name,
-        dmp=dmp,
+        raise SkillFileError(f"{where} columns must have equal lengths")
+    return np.column_stack(cols) if cols[0].size else np.zeros((0, 3))
+
+
+def _orientation_from(obj: Any, t: np.ndarray) -> OrientationSkill | None:
+    """The orientation group of a schema-3 file (or None)."""
+    from ..dmp.orientation_state import quaternion_dmp_from_state
+
+    if obj is None:
+        return None
+    where = "orientation"
+    keys = {"dmp", "cost", "polished", "history", "verification", "analysis"}
+    c = Checker(obj, where, keys)
+    state = obj["dmp"]
+    if not isinstance(state, dict):
+        raise SkillFileError(f"{where}.dmp must be a JSON object")
+    weights = state.get("weights")
+    if isinstance(weights, list) and len(weights) > MAX_NFS:
+        raise SkillFileError(f"{where}.dmp.weights has more than {MAX_NFS} rows")
+    if "t" in state:
+        raise SkillFileError(f"{where}.dmp holds no 't' (the skill stores it)")
+    try:
+        dmp = quaternion_dmp_from_state(state, t)
+    except ToolboxError as exc:
+        raise SkillFileError(f"{where}.dmp: {exc}") from exc
+    return OrientationSkill(
+        dmp,
         cost=c.real("cost"),
         polished=c.boolean("polished"),
-        history=np.column_stack(cols) if cols[0].size else np.zeros((0, 3)),
+        history=_history_from(obj["history"], f"{where}.history"),
         verification=_verification_from(obj["verification"], f"{where}.verification", dmp.pattern),
+        analysis=c.string("analysis"),
     )
 
 
@@ -313,7 +376,8 @@ def skill_from_dict(data: Any) -> Skill:
     """
     top = {"format", "schema_version", "toolbox_version", "time", "preprocessing", "settings",
            "dimensions"}  # fmt: skip
-    c = Checker(data, "skill", top)
+    schema = data.get("schema_version") if isinstance(data, dict) else None
+    c = Checker(data, "skill", top | ({"orientation"} if schema == 3 else set()))
     if data["format"] != FORMAT:
         raise SkillFileError(
             f"not a skill file: format is {data['format']!r:.60}, expected {FORMAT!r}"
@@ -326,11 +390,15 @@ def skill_from_dict(data: Any) -> Skill:
         )
     version = c.string("toolbox_version")
     dims = data["dimensions"]
-    if not isinstance(dims, list) or not 1 <= len(dims) <= MAX_DIMENSIONS:
-        raise SkillFileError(f"skill.dimensions must be a list of 1 to {MAX_DIMENSIONS} objects")
+    least = 0 if schema == 3 and data["orientation"] is not None else 1
+    if not isinstance(dims, list) or not least <= len(dims) <= MAX_DIMENSIONS:
+        raise SkillFileError(
+            f"skill.dimensions must be a list of {least} to {MAX_DIMENSIONS} objects"
+        )
     t = _time_from(data["time"])
     try:
         return Skill(
+            orientation=_orientation_from(data["orientation"], t) if schema == 3 else None,
             dimensions=tuple(_dimension_from(d, i, t, int(schema)) for i, d in enumerate(dims)),
             t=t,
             preprocessing=_preprocessing_from(data["preprocessing"]),

@@ -15,6 +15,7 @@ from numpy.typing import NDArray
 from ..demonstration import Demonstration
 from ..exceptions import InvalidParameterError, NamesMismatchError, ToolboxError
 from .dimension_skill import DimensionSkill
+from .orientation_skill import ORIENTATION_KEY, OrientationSkill
 
 __all__ = ["Skill"]
 
@@ -44,6 +45,9 @@ class Skill:
             :class:`toolbox.learning.preprocessing.Preprocessing`), as plain values.
         settings: the learning settings (budget, seed, k, objective, forced patterns), plain values.
         version: the toolbox version that learned the skill.
+        orientation: the tool's orientation (columns qw, qx, qy, qz learned as one quaternion
+            DMP, :class:`OrientationSkill`), or ``None``. Its columns come after the dimensions'
+            in :attr:`names` and in every rollout.
     """
 
     dimensions: tuple[DimensionSkill, ...]
@@ -51,14 +55,27 @@ class Skill:
     preprocessing: Mapping[str, Any] = field(default_factory=dict)
     settings: Mapping[str, Any] = field(default_factory=dict)
     version: str = ""
+    orientation: OrientationSkill | None = None
 
     def __post_init__(self) -> None:
         t = np.array(self.t, dtype=np.float64).reshape(-1)
         t.flags.writeable = False
         object.__setattr__(self, "t", t)
         object.__setattr__(self, "dimensions", tuple(self.dimensions))
-        if not self.dimensions:
-            raise InvalidParameterError("a skill needs at least one dimension")
+        if not self.dimensions and self.orientation is None:
+            raise InvalidParameterError("a skill needs at least one dimension or an orientation")
+        if self.orientation is not None:
+            if not isinstance(self.orientation, OrientationSkill):
+                raise InvalidParameterError(
+                    "a skill's orientation is an OrientationSkill, got "
+                    f"{type(self.orientation).__name__}"
+                )
+            t_o = self.orientation.dmp.t_
+            if t_o is None or not np.array_equal(t_o, t):
+                raise InvalidParameterError(
+                    "the orientation was fitted on another time base than the skill's; every "
+                    "dimension shares one"
+                )
         for d in self.dimensions:
             if not isinstance(d, DimensionSkill):
                 raise InvalidParameterError(
@@ -71,7 +88,7 @@ class Skill:
                     f"dimension {d.name!r} was fitted on another time base than the skill's "
                     f"({n} vs {t.size} samples); every dimension shares one"
                 )
-        names = [d.name for d in self.dimensions]
+        names = list(self.names)
         if len(set(names)) != len(names):
             raise NamesMismatchError(f"dimension names must be unique, got {names}")
         if not self.version:
@@ -82,8 +99,9 @@ class Skill:
     # --- access -----------------------------------------------------------------------------------
     @property
     def names(self) -> tuple[str, ...]:
-        """The dimension names, in order."""
-        return tuple(d.name for d in self.dimensions)
+        """The column names of a rollout: the dimensions', then qw, qx, qy, qz (orientation)."""
+        extra = () if self.orientation is None else self.orientation.names
+        return (*(d.name for d in self.dimensions), *extra)
 
     @property
     def duration(self) -> float:
@@ -92,8 +110,9 @@ class Skill:
 
     @property
     def verified(self) -> bool:
-        """Whether every dimension passed the virtual generalisation."""
-        return all(d.verified for d in self.dimensions)
+        """Whether every dimension (and the orientation) passed the virtual generalisation."""
+        ok = self.orientation is None or self.orientation.verified
+        return ok and all(d.verified for d in self.dimensions)
 
     def __getitem__(self, name: str) -> DimensionSkill:
         """The dimension called ``name``.
@@ -104,14 +123,19 @@ class Skill:
         for d in self.dimensions:
             if d.name == name:
                 return d
-        raise NamesMismatchError(f"no dimension named {name!r}; valid names: {list(self.names)}")
+        valid = [d.name for d in self.dimensions]
+        hint = "; the orientation (qw..qz) is skill.orientation" if self.orientation else ""
+        raise NamesMismatchError(f"no dimension named {name!r}; valid names: {valid}{hint}")
 
     def __repr__(self) -> str:
         return f"Skill(names={list(self.names)}, duration={self.duration:.3g} s)"
 
     def describe(self) -> str:
         """One line per dimension (the paper's ``Pattern(alpha_z, nfs)`` and the checks)."""
-        return "\n".join(d.describe() for d in self.dimensions)
+        lines = [d.describe() for d in self.dimensions]
+        if self.orientation is not None:
+            lines.append(self.orientation.describe())
+        return "\n".join(lines)
 
     # --- motion -----------------------------------------------------------------------------------
     def reproduce(self) -> Demonstration:
@@ -126,27 +150,36 @@ class Skill:
     def generalize(
         self,
         *,
-        goal: Mapping[str, float] | None = None,
-        start: Mapping[str, float] | None = None,
+        goal: Mapping[str, Any] | None = None,
+        start: Mapping[str, Any] | None = None,
         amplitude: Mapping[str, float] | None = None,
         duration: float | None = None,
     ) -> Demonstration:
         """Roll the skill out in a new situation.
 
         Args:
-            goal: new goal per dimension name [m]; for a rhythmic dimension, its new anchor.
-            start: new start per dimension name [m].
-            amplitude: new amplitude factor per rhythmic dimension name [-] (1 = as demonstrated).
+            goal: new goal per dimension name [m]; for a rhythmic dimension, its new anchor. The
+                key ``"q"`` gives the orientation's new goal (anchor, if rhythmic) as a unit
+                quaternion ``(w, x, y, z)``.
+            start: new start per dimension name [m]; ``"q"``: a new start orientation.
+            amplitude: new amplitude factor per rhythmic dimension name [-] (1 = as demonstrated);
+                ``"q"``: of a rhythmic orientation's angular amplitude.
             duration: new duration [s] for every dimension (temporal scaling); ``None`` keeps it.
 
         Returns:
-            Demonstration of shape (T', D) starting at the demonstration's first time stamp.
+            Demonstration of shape (T', D) starting at the demonstration's first time stamp; with
+            an orientation, its last four columns are qw, qx, qy, qz (unit norm to rounding).
 
         Raises:
-            NamesMismatchError: a name that is not a dimension of the skill (lists the valid ones).
+            NamesMismatchError: a name that is not a dimension of the skill (lists the valid ones),
+                or ``"q"`` for a skill without orientation.
             InvalidParameterError: a non-finite value, an amplitude for a discrete dimension, or a
-                duration that is not positive.
+                duration that is not positive. NotARotationError: a ``"q"`` that is not a unit
+                quaternion.
         """
+        q_goal, goal = self._orientation_value(goal, "goal")
+        q_start, start = self._orientation_value(start, "start")
+        q_amp, amplitude = self._orientation_value(amplitude, "amplitude")
         goals = self._per_dimension(goal, "goal")
         starts = self._per_dimension(start, "start")
         amps = self._per_dimension(amplitude, "amplitude")
@@ -178,11 +211,52 @@ class Skill:
             )
             for d in self.dimensions
         ]
+        cols = [(o.Y, o.Yd, o.Ydd) for o in outs]
+        if self.orientation is not None:
+            o = self.orientation
+            if q_amp is not None and o.pattern != "rhythmic":
+                raise InvalidParameterError(
+                    "amplitude applies to a rhythmic orientation only; this one is discrete: "
+                    "give it a new goal orientation instead"
+                )
+            rot = _guarded(
+                "q",
+                lambda: o.dmp.rollout(
+                    goal=q_goal,
+                    start=q_start,
+                    amplitude=q_amp,
+                    duration=None if duration is None else float(duration),
+                ),
+            )
+            outs.append(rot)
+            cols.append((rot.Y, rot.Yd, rot.Ydd))
         t = outs[0].t
-        Y = np.column_stack([o.Y[:, 0] for o in outs])
-        Yd = np.column_stack([o.Yd[:, 0] for o in outs])
-        Ydd = np.column_stack([o.Ydd[:, 0] for o in outs])
+        Y, Yd, Ydd = (np.hstack([c[i] for c in cols]) for i in range(3))
         return Demonstration(t, Y, self.names, Yd=Yd, Ydd=Ydd)
+
+    def _orientation_value(
+        self, values: Mapping[str, Any] | None, what: str
+    ) -> tuple[Any, Mapping[str, Any] | None]:
+        """Split the orientation's entry (key ``"q"``) off a per-dimension mapping."""
+        if not isinstance(values, Mapping) or ORIENTATION_KEY not in values:
+            return None, values
+        if self.orientation is None:
+            raise NamesMismatchError(
+                f"{what} names {ORIENTATION_KEY!r}, the orientation, but this skill has none "
+                f"(no columns qw, qx, qy, qz); valid names: {[d.name for d in self.dimensions]}"
+            )
+        rest = {k: v for k, v in values.items() if k != ORIENTATION_KEY}
+        value = values[ORIENTATION_KEY]
+        if what == "amplitude":
+            if isinstance(value, bool) or not isinstance(value, int | float | np.number):
+                raise InvalidParameterError(
+                    f"amplitude of 'q' must be a number (a factor on the angular amplitude), "
+                    f"got {value!r}"
+                )
+            return float(value), rest
+        from ..dmp.quaternion import as_rotation
+
+        return as_rotation(value, what), rest
 
     def _per_dimension(self, values: Mapping[str, float] | None, what: str) -> dict[str, float]:
         if values is None:
@@ -192,10 +266,16 @@ class Skill:
                 f"{what} must map dimension names to numbers, got {type(values).__name__}"
             )
         out: dict[str, float] = {}
+        valid = [d.name for d in self.dimensions]
         for name, value in values.items():
-            if name not in self.names:
+            if name not in valid:
+                hint = (
+                    f" (the orientation is {ORIENTATION_KEY!r}: a quaternion (w, x, y, z))"
+                    if self.orientation is not None
+                    else ""
+                )
                 raise NamesMismatchError(
-                    f"{what} names unknown dimension {name!r}; valid names: {list(self.names)}"
+                    f"{what} names unknown dimension {name!r}; valid names: {valid}{hint}"
                 )
             if isinstance(value, bool) or not isinstance(
                 value, int | float | np.floating | np.integer
