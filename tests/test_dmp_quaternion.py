@@ -249,7 +249,7 @@ def test_norms_normalised_when_close_refused_when_far():
         DiscreteQuaternionDMP(20.0, 20).fit(t, q * 1.01)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        DiscreteQuaternionDMP(20.0, 20).fit(t, q * (1 + 1e-9))
+        DiscreteQuaternionDMP(20.0, 20).fit(t, q * (1 + 1e-4))
     far = q.copy()
     far[40] *= 1.5
     with pytest.raises(QuaternionError, match=r"norm 1\.5 \(sample 40\)"):

@@ -47,7 +47,7 @@ def test_a_turn_is_learned_as_one_discrete_orientation(turn_skill):
     assert rms <= 1.0  # against the noisy 30 Hz recording (0.5 degree noise)
     assert rep.names == NAMES
     assert np.abs(np.linalg.norm(rep.Y[:, 1:], axis=1) - 1.0).max() <= 1e-9
-    assert "orientation (qw..qz): Discrete(" in skill.describe()
+    assert "orientation (qw..qz): discrete(" in skill.describe()
 
 
 def test_new_goal_orientation_within_half_a_degree(turn_skill):
@@ -144,3 +144,23 @@ def test_generalize_refuses_a_goal_that_is_not_a_rotation(turn_skill):
         skill.generalize(amplitude={"q": 2.0})
     with pytest.raises(NamesMismatchError, match="the orientation is 'q'"):
         skill.generalize(goal={"qw": 1.0})
+
+
+def test_cli_generalize_goal_q(turn_skill, tmp_path, capsys):
+    from toolbox.cli import main
+
+    _, _, skill = turn_skill
+    skill.save(tmp_path / "s.json")
+    g = Rotation.from_euler("z", 120, degrees=True).as_quat(scalar_first=True)
+    out = tmp_path / "g.csv"
+    text = ",".join(f"{v:.6f}" for v in g)
+    assert (
+        main(["generalize", str(tmp_path / "s.json"), "-o", str(out), "--goal", f"q={text}"]) == 0
+    )
+    traj = tb.Demonstration.from_csv(out)
+    assert traj.names == NAMES
+    assert math.degrees(float(angle_between(traj.Y[-1, 1:], g))) <= 0.5
+    bad = tmp_path / "bad.csv"
+    assert main(["generalize", str(tmp_path / "s.json"), "-o", str(bad), "--goal", "q=1,0"]) == 2
+    assert "q=W,X,Y,Z, four finite numbers" in capsys.readouterr().err
+    assert not bad.exists()

@@ -8,7 +8,7 @@ from scipy.spatial.transform import Rotation
 from test_robot_helpers import board_path
 
 from toolbox.cli import main
-from toolbox.robot import Robot, solve_ik
+from toolbox.robot import Robot, read_joint_csv, solve_ik
 from toolbox.robot.transforms import quaternion_matrices, rotation_angle
 
 TOLERANCE = 0.01  # rad, the bar of full-pose IK
@@ -51,10 +51,16 @@ def test_full_pose_ik_orientation_residual_below_0_01_rad(name):
     assert np.allclose(result.target_rotations, frame @ quaternion_matrices(q), atol=1e-12)
 
 
+def relative_turn(t, degrees=3.0):
+    """The tool's rotation from its rest orientation: +-degrees about x, 30 degrees of yaw."""
+    u = t / t[-1]
+    angles = np.column_stack([math.radians(30) * u, math.radians(degrees) * np.sin(2 * np.pi * u)])
+    return Rotation.from_euler("zx", angles).as_quat(scalar_first=True)
+
+
 def test_to_joints_full_pose_and_check_reports_the_orientation(tmp_path, capsys):
-    robot = Robot.for_task("ur5", "whiteboard")
     t, P = board_path(duration=2.0, rate=250.0, depth=0.002)
-    q = turning_tool(robot, t, "whiteboard", degrees=3.0)
+    q = relative_turn(t)
     q[::5] *= -1.0  # sign flips are fixed
     traj = tmp_path / "wipe.csv"
     _write(traj, t, P, q)
@@ -68,6 +74,14 @@ def test_to_joints_full_pose_and_check_reports_the_orientation(tmp_path, capsys)
     report = capsys.readouterr().out
     assert "tool orientation vs target (max)" in report, report
     assert "tool tilt from the surface normal (max)" in report
+    # the target is the rest orientation turned by q, in the board frame
+    robot = Robot.for_task("ur5", "whiteboard")
+    joints = read_joint_csv(out)
+    _, rot = robot.tcp_path(joints.q)
+    frame = robot.task_frame("whiteboard").rotation
+    rest = _rpy(robot.config.task_frame("whiteboard"))
+    want = frame @ quaternion_matrices(q) @ rest
+    assert rotation_angle(rot, want).max() <= TOLERANCE
     line = next(x for x in report.splitlines() if x.startswith("tool orientation vs target"))
     assert float(line.split(":")[1].split()[0]) <= 1.0  # degrees, MuJoCo vs target
     tilt = next(x for x in report.splitlines() if x.startswith("tool tilt"))
@@ -76,10 +90,9 @@ def test_to_joints_full_pose_and_check_reports_the_orientation(tmp_path, capsys)
 
 
 def test_orientation_tolerance_flag(tmp_path, capsys):
-    robot = Robot.for_task("ur5", "whiteboard")
     t, P = board_path(duration=0.5, rate=100.0, depth=0.002)
     traj = tmp_path / "wipe.csv"
-    _write(traj, t, P, turning_tool(robot, t, "whiteboard"))
+    _write(traj, t, P, relative_turn(t))
     out = tmp_path / "joints.csv"
     argv = ["to-joints", str(traj), "--task-frame", "whiteboard", "-o", str(out), "--quiet"]
     assert main([*argv, "--orientation-tolerance", "-1"]) == 2
@@ -105,9 +118,8 @@ def test_partial_quaternion_group_refused(tmp_path, capsys, names, message):
 
 
 def test_far_from_unit_quaternions_refused(tmp_path, capsys):
-    robot = Robot.for_task("ur5", "whiteboard")
     t, P = board_path(duration=0.5, rate=100.0)
-    q = turning_tool(robot, t, "whiteboard") * 2.0
+    q = relative_turn(t) * 2.0
     traj = tmp_path / "wipe.csv"
     _write(traj, t, P, q)
     out = tmp_path / "joints.csv"

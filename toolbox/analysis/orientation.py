@@ -117,7 +117,11 @@ def analyze_orientation(t: ArrayLike, q: ArrayLike, **options: Any) -> Orientati
         above = bool(getattr(analyses[i], "above_noise_floor", True))
         significant.append(i == 0 or (above and bool(ranges[i] >= SIGNIFICANT * ranges[0])))
         if significant[i]:
-            doubts += [f"principal angle {i + 1}: {w.message}" for w in caught]
+            for w in caught:
+                text = str(w.message)
+                if text.startswith("doubtful") and ": " in text:
+                    text = text.split(": ", 1)[1]  # "doubtful rhythmic call: <why>"
+                doubts.append(f"principal angle {i + 1}: {text}")
     first = analyses[0]
     others = [i for i in (1, 2) if significant[i]]
     discrete_others = [i for i in others if analyses[i].pattern == "discrete"]

@@ -76,9 +76,11 @@ def run(args: argparse.Namespace) -> int:
         import numpy as np
 
         from ..robot import targets_in_base
-        from .to_joints import cartesian_pose
+        from .to_joints import cartesian_pose, tool_rotations
 
         t_target, positions, rotations = cartesian_pose(args.target, task_frame)
+        if rotations is not None:
+            rotations = tool_rotations(robot, rotations, task_frame)
         base, base_rot = targets_in_base(robot, positions, rotations, task_frame=task_frame)
         target = np.column_stack([np.interp(trajectory.t, t_target, base[:, i]) for i in range(3)])
         if rotations is not None:

@@ -18,7 +18,9 @@ def add_parser(subparsers: Any) -> None:
         help="roll a skill out with new goals, starts, amplitudes or duration; write a CSV",
         description=(
             "Generalise SKILL.json to a new situation and write the trajectory (t,<name>,... "
-            "columns) to TRAJ.csv. Without options it reproduces the demonstration."
+            "columns) to TRAJ.csv. Without options it reproduces the demonstration. A skill with "
+            "an orientation (qw, qx, qy, qz) takes its new goal as --goal q=W,X,Y,Z (a unit "
+            "quaternion, scalar first) and writes the quaternion columns."
         ),
     )
     p.add_argument("skill", metavar="SKILL.json", help="a skill written by 'dmp-toolbox learn'")
@@ -28,14 +30,15 @@ def add_parser(subparsers: Any) -> None:
         action="append",
         default=[],
         metavar="NAME=VALUE",
-        help="new goal of a dimension [m] (rhythmic: its anchor); repeatable",
+        help="new goal of a dimension [m] (rhythmic: its anchor), or of the orientation as "
+        "q=W,X,Y,Z (a unit quaternion); repeatable",
     )
     p.add_argument(
         "--start",
         action="append",
         default=[],
         metavar="NAME=VALUE",
-        help="new start of a dimension [m]; repeatable",
+        help="new start of a dimension [m], or q=W,X,Y,Z; repeatable",
     )
     p.add_argument(
         "--amplitude",
@@ -48,16 +51,22 @@ def add_parser(subparsers: Any) -> None:
     p.set_defaults(run=run)
 
 
-def parse_assignments(items: list[str], option: str) -> dict[str, float]:
-    """``["x=0.4", "y=1"]`` -> ``{"x": 0.4, "y": 1.0}``.
+def parse_assignments(items: list[str], option: str, *, quaternion: bool = False) -> dict[str, Any]:
+    """``["x=0.4", "y=1"]`` -> ``{"x": 0.4, "y": 1.0}``; with ``quaternion``, ``q=w,x,y,z`` too.
 
     Raises:
-        InvalidParameterError: an item that is not ``NAME=NUMBER`` or repeats a name.
+        InvalidParameterError: an item that is not ``NAME=NUMBER`` (or ``q=W,X,Y,Z``: four finite
+            numbers), or that repeats a name.
     """
-    out: dict[str, float] = {}
+    out: dict[str, Any] = {}
     for item in items:
         name, sep, value = item.partition("=")
         name = name.strip()
+        if quaternion and name == "q":
+            if name in out:
+                raise InvalidParameterError(f"{option} gives {name!r} twice")
+            out[name] = _quaternion(item, value, option)
+            continue
         try:
             number = float(value)
         except ValueError:
@@ -72,6 +81,19 @@ def parse_assignments(items: list[str], option: str) -> dict[str, float]:
     return out
 
 
+def _quaternion(item: str, value: str, option: str) -> tuple[float, ...]:
+    try:
+        parts = tuple(float(v) for v in value.split(","))
+    except ValueError:
+        parts = ()
+    if len(parts) != 4 or not all(math.isfinite(v) for v in parts):
+        raise InvalidParameterError(
+            f"{option} {item!r}: the orientation is q=W,X,Y,Z, four finite numbers of a unit "
+            f"quaternion (scalar first), e.g. {option} q=1,0,0,0"
+        )
+    return parts
+
+
 def run(args: argparse.Namespace) -> int:
     """Load, generalise, then write the CSV atomically."""
     from ..skill import load_skill
@@ -79,8 +101,8 @@ def run(args: argparse.Namespace) -> int:
 
     out = check_output(args.output, "the trajectory", inputs=(args.skill,))
     check_input(args.skill, "skill file")
-    goal = parse_assignments(args.goal, "--goal")
-    start = parse_assignments(args.start, "--start")
+    goal = parse_assignments(args.goal, "--goal", quaternion=True)
+    start = parse_assignments(args.start, "--start", quaternion=True)
     amplitude = parse_assignments(args.amplitude, "--amplitude")
     skill = load_skill(args.skill)
     traj = skill.generalize(goal=goal, start=start, amplitude=amplitude, duration=args.duration)

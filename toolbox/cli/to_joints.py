@@ -10,7 +10,7 @@ import numpy as np
 
 from ._common import check_output, progress_bar
 
-__all__ = ["add_parser", "cartesian_pose", "cartesian_positions", "run"]
+__all__ = ["add_parser", "cartesian_pose", "cartesian_positions", "run", "tool_rotations"]
 
 
 def add_parser(subparsers: Any) -> None:
@@ -23,8 +23,10 @@ def add_parser(subparsers: Any) -> None:
             "or the task frame named by --task-frame, where a missing z column means z = 0, on "
             "the surface) and write the joint trajectory: CSV (t,<joint names>, radians) or, "
             "for a .json output, a ROS JointTrajectory message. With the columns qw,qx,qy,qz "
-            "(a unit quaternion, scalar first, the TCP orientation in the same frame) the IK "
-            "follows the full pose; without them the tool keeps the task frame's orientation."
+            "(a unit quaternion, scalar first: the tool's rotation from its rest orientation, "
+            "expressed in the same frame; 1,0,0,0 is the rest orientation, the task frame's tool "
+            "orientation or, without --task-frame, the home TCP orientation) the IK follows the "
+            "full pose; without them the tool keeps its rest orientation."
         ),
     )
     p.add_argument(
@@ -89,6 +91,24 @@ def cartesian_pose(
     return t, positions, quaternion_matrices(q)
 
 
+def tool_rotations(robot: Any, rotations: np.ndarray, task_frame: str | None) -> np.ndarray:
+    """TCP orientations (T, 3, 3) in the task (or base) frame from the quaternion columns.
+
+    The columns are the tool's rotation from its rest orientation, in the task frame (or the base
+    frame): ``R_tcp = R(q) R_rest`` with ``R_rest`` the task frame's tool orientation
+    (``tool_rpy``), or the home TCP orientation without a task frame. So a captured tag lying
+    flat on the board (q near 1, 0, 0, 0 in the board frame) keeps the tool at rest, and the
+    tag's turns about the board's axes turn the tool about them.
+    """
+    from ..robot.transforms import matrix_from_rpy
+
+    if task_frame is None:
+        rest = robot.tool_rotation(None)
+    else:
+        rest = matrix_from_rpy(robot.config.task_frame(task_frame).tool_rpy)
+    return np.asarray(rotations @ rest)
+
+
 def run(args: argparse.Namespace) -> int:
     """Run IK and write the output; returns the exit code."""
     from ..robot import Robot, solve_ik, write_joint_csv, write_joint_json
@@ -100,6 +120,8 @@ def run(args: argparse.Namespace) -> int:
     out = check_output(args.output, "the joint trajectory", inputs=(args.trajectory,))
     t, positions, rotations = cartesian_pose(args.trajectory, args.task_frame)
     robot = Robot.for_task(args.robot, args.task_frame)
+    if rotations is not None:
+        rotations = tool_rotations(robot, rotations, args.task_frame)
     with progress_bar(args.quiet, desc="IK", unit="sample", total=t.size) as progress:
         result = solve_ik(
             robot,

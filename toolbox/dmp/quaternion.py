@@ -53,8 +53,8 @@ __all__ = [
 
 #: Column names of an orientation group, scalar first as MuJoCo.
 QUATERNION_NAMES = ("qw", "qx", "qy", "qz")
-#: Norms within this of 1 are normalised silently (rounding in files) [-].
-NORM_SILENT = 1e-6
+#: Norms within this of 1 are normalised silently (values rounded in files or typed by hand) [-].
+NORM_SILENT = 1e-3
 #: Norms further than this from 1 are refused; in between they are normalised with a warning.
 NORM_REFUSE = 0.1
 #: Largest rotation between two consecutive samples accepted as motion [rad] (90 degrees); a
@@ -120,8 +120,9 @@ def _normalised(q: NDArray[np.float64], what: str) -> NDArray[np.float64]:
     worst = int(np.argmax(off))
     if not norms[worst] > 0 or off[worst] > NORM_REFUSE:
         where = f" (sample {worst})" if q.ndim == 2 else ""
+        kind = "unit quaternions" if q.ndim == 2 else "a unit quaternion"
         raise QuaternionError(
-            f"{what} must be unit quaternions (w, x, y, z): norm {norms[worst]:.4g}{where} is "
+            f"{what} must be {kind} (w, x, y, z): norm {norms[worst]:.4g}{where} is "
             f"more than {NORM_REFUSE:g} from 1; accepted are norms within {NORM_REFUSE:g} of 1 "
             "(they are normalised)"
         )

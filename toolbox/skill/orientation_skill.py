@@ -128,10 +128,10 @@ class OrientationSkill:
         return self.verification.similarity
 
     def describe(self) -> str:
-        """One line: ``orientation (qw..qz): Pattern(alpha_z, nfs)`` and the checks."""
+        """One line: ``orientation (qw..qz): pattern(alpha_z, nfs)`` and the checks."""
+        mark = "verified" if self.verified else "NOT verified"
         extra = "" if self.period is None else f", period {self.period:.3g} s"
         return (
-            f"orientation (qw..qz): {self.pattern.capitalize()}({self.alpha_z:.2f}, {self.nfs})"
-            f"{extra}, epsilon {self.cost:.4g}, r {self.similarity:.4f}, "
-            f"verified {self.verified}"
+            f"orientation (qw..qz): {self.pattern}({self.alpha_z:.3g}, {self.nfs}){extra}, "
+            f"epsilon {self.cost:.4g}, r {self.similarity:.4f}, {mark}"
         )
