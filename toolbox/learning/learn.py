@@ -12,6 +12,15 @@ Per dimension (the paper: "the algorithm will be performed in each dimension"):
 
 Dimensions are independent, so with several of them they run in parallel worker processes (torch
 limited to one thread per worker); all share the preprocessed demonstration's time base.
+
+**Orientation.** Columns named ``qw, qx, qy, qz`` (a unit quaternion, scalar first, as MuJoCo) are
+one orientation group, learned by one quaternion DMP (:mod:`toolbox.learning.orientation`), never
+as four scalars. Before anything else their samples are checked (all four columns, finite, norms
+near 1: normalised with a warning when a little off, refused when far) and made continuous: sign
+flips between samples (q and -q are the same rotation) are fixed, a turn of more than 90 degrees
+between two samples (a tracking flip, not a sign flip) is refused. After the preprocessing
+(smoothing and resampling treat the four continuous components as signals) they are normalised
+again. ``patterns={"q": ...}`` forces the orientation's pattern.
 """
 
 from __future__ import annotations
@@ -20,10 +29,13 @@ import os
 from collections.abc import Mapping, Sequence
 from typing import Any
 
+import numpy as np
+
 from ..demonstration import Demonstration
 from ..exceptions import InvalidParameterError, NamesMismatchError
 from ..progress import Progress, check_progress, stderr_progress
-from ..skill import Skill
+from ..skill import DimensionSkill, Skill
+from ..skill.orientation_skill import ORIENTATION_KEY, OrientationSkill
 from ..validation import (
     check_budget,
     check_count,
@@ -35,6 +47,7 @@ from ..validation import (
     check_seed,
 )
 from .dimension import Job
+from .orientation import OrientationJob
 from .preprocessing import Preprocessing
 from .preprocessing import preprocess as preprocess_demo
 from .verification import DEFAULT_THRESHOLD
@@ -109,7 +122,28 @@ def learn(
         NamesMismatchError: ``patterns`` names an unknown dimension.
         DemonstrationError: the (preprocessed) demonstration cannot be learned (too short...).
     """
+    from ..dmp.quaternion import as_quaternions, continuous, quaternion_columns
+
+    q_cols = quaternion_columns(demo.names) if isinstance(demo, Demonstration) else None
+    q_forced: str | None = None
+    if q_cols is not None and isinstance(patterns, Mapping) and ORIENTATION_KEY in patterns:
+        q_forced = check_pattern(
+            patterns[ORIENTATION_KEY], f"pattern of the orientation {ORIENTATION_KEY!r}"
+        ).value
+        patterns = {n: p for n, p in patterns.items() if n != ORIENTATION_KEY}
     kk, forced = _check_args(demo, budget, seed, k, patterns, objective)
+    for name in forced:
+        if q_cols is not None and demo.index(name) in q_cols:
+            raise InvalidParameterError(
+                f"{name!r} is part of the orientation (qw, qx, qy, qz), learned as one group: "
+                f"force its pattern with patterns={{{ORIENTATION_KEY!r}: ...}}"
+            )
+    raw_q = None
+    if q_cols is not None:
+        raw_q = continuous(as_quaternions(demo.Y[:, list(q_cols)]))
+        Y = demo.Y.copy()
+        Y[:, list(q_cols)] = raw_q
+        demo = Demonstration(demo.t, Y, demo.names)
     check_number(threshold, "threshold", lo=0.0, hi=1.0, open_lo=True, open_hi=True)
     if n_jobs is not None:
         check_count(n_jobs, "n_jobs (None or)", minimum=1)
@@ -121,7 +155,8 @@ def learn(
     else:
         settings = Preprocessing() if preprocess else Preprocessing.off()
     data, used = preprocess_demo(demo, settings)
-    jobs = [
+    scalar = [i for i in range(len(data.names)) if q_cols is None or i not in q_cols]
+    jobs: list[Job | OrientationJob] = [
         Job(
             name,
             data.t,
@@ -135,11 +170,32 @@ def learn(
             demo.t,
             demo.Y[:, i].copy(),
         )
-        for i, name in enumerate(data.names)
+        for i, name in ((i, data.names[i]) for i in scalar)
     ]
+    if q_cols is not None:
+        q = data.Y[:, list(q_cols)]
+        jobs.append(
+            OrientationJob(
+                data.t,
+                q / np.linalg.norm(q, axis=1, keepdims=True),
+                q_forced,
+                int(budget),
+                int(seed),
+                kk,
+                objective,
+                float(threshold),
+                demo.t,
+                raw_q,
+            )
+        )
     workers = min(len(jobs), os.cpu_count() or 1) if n_jobs is None else min(n_jobs, len(jobs))
-    dims = run_jobs(jobs, workers, report)
+    learned = run_jobs(jobs, workers, report)
+    dims = [d for d in learned if isinstance(d, DimensionSkill)]
+    orientation = next((o for o in learned if isinstance(o, OrientationSkill)), None)
+    if q_forced is not None:
+        forced[ORIENTATION_KEY] = q_forced
     return Skill(
+        orientation=orientation,
         dimensions=tuple(dims),
         t=data.t,
         preprocessing=used.to_dict(),
