@@ -1,0 +1,132 @@
+"""Online stepping at 1 kHz, nfs = 200, 7 dimensions: dmp-toolbox's Executor vs movement_primitives.
+
+    .venv/bin/python bench/bench_online.py [--steps 2000] [--repeats 7]
+
+Time per control step (dt = 1 ms) over a whole movement of 1 s, median over repeats, in one run
+so that the ratios are fair on a shared machine. Ours: ``toolbox.execution.Executor`` over seven
+fitted DMPs (the columns x, y, z, qw, qx, qy, qz stepped as seven scalar DMPs: the quaternion DMP
+is not part of the executor yet), nominal steps, steps while a moved goal is being filtered in,
+and steps with phase stopping. Peers: movement_primitives 0.9.1 ``DMP.step`` (7 dimensions,
+RK4 in Cython) and ``CartesianDMP.step`` (position + quaternion), both with 200 weights per
+dimension and an integration step of 1 ms.
+"""
+
+from __future__ import annotations
+
+import argparse
+import platform
+import statistics
+import time
+from collections.abc import Callable
+
+import numpy as np
+from movement_primitives.dmp import DMP, CartesianDMP
+
+from toolbox.dmp import DiscreteDMP
+from toolbox.execution import Executor
+
+NFS, DT, DURATION = 200, 1e-3, 1.0
+NAMES = ("x", "y", "z", "qw", "qx", "qy", "qz")
+
+
+def demo() -> tuple[np.ndarray, np.ndarray]:
+    t = np.linspace(0.0, DURATION, 1001)
+    u = t / DURATION
+    ramp = u**3 * (10 - 15 * u + 6 * u**2)
+    pos = np.column_stack([0.4 + 0.2 * ramp, 0.1 * np.sin(np.pi * u), 0.3 - 0.1 * ramp])
+    half = 0.5 * np.pi / 2 * ramp  # a quarter turn about z
+    quat = np.column_stack([np.cos(half), 0.0 * u, 0.0 * u, np.sin(half)])
+    quat[:, 1] = 0.02 * np.sin(np.pi * u)  # keep every column moving
+    quat[:, 2] = 0.02 * np.sin(2 * np.pi * u)
+    quat /= np.linalg.norm(quat, axis=1, keepdims=True)
+    return t, np.hstack([pos, quat])
+
+
+def per_step(run: Callable[[], int], repeats: int) -> float:
+    """Median time per step [us] of ``run`` (which returns its number of steps)."""
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        n = run()
+        times.append((time.perf_counter() - t0) / n * 1e6)
+    return statistics.median(times)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--repeats", type=int, default=7)
+    args = parser.parse_args()
+    t, Y = demo()
+    n_steps = round(DURATION / DT)
+    models = [DiscreteDMP(25.0, NFS).fit(t, Y[:, i], name=n) for i, n in enumerate(NAMES)]
+
+    def ours() -> int:
+        ex = Executor(models)
+        for _ in range(n_steps):
+            ex.step(DT)
+        return n_steps
+
+    def ours_goal_moving() -> int:
+        ex = Executor(models, goal_gain=2.0)  # slow filter: the goal moves during all steps
+        ex.set_goal({"x": 0.7, "z": 0.1})
+        for _ in range(n_steps):
+            ex.step(DT)
+        return n_steps
+
+    def ours_phase_stopping() -> int:
+        ex = Executor(models)
+        for _ in range(n_steps):
+            ex.step(DT, error=0.002)
+        return n_steps
+
+    mp = DMP(n_dims=7, execution_time=DURATION, dt=DT, n_weights_per_dim=NFS, int_dt=DT)
+    mp.imitate(t, Y)
+    mp.configure(start_y=Y[0], goal_y=Y[-1])
+
+    def peer() -> int:
+        mp.reset()
+        y, yd = Y[0].copy(), np.zeros(7)
+        for _ in range(n_steps):
+            y, yd = mp.step(y, yd)
+        return n_steps
+
+    cart = CartesianDMP(execution_time=DURATION, dt=DT, n_weights_per_dim=NFS, int_dt=DT)
+    cart.imitate(t, Y)
+    cart.configure(start_y=Y[0], goal_y=Y[-1])
+
+    def peer_cartesian() -> int:
+        cart.reset()
+        y, yd = Y[0].copy(), np.zeros(6)
+        for _ in range(n_steps):
+            y, yd = cart.step(y, yd)
+        return n_steps
+
+    # warm-up, then interleave the contenders
+    for run in (ours, peer, peer_cartesian):
+        run()
+    results: dict[str, list[float]] = {}
+    contenders = {
+        "toolbox Executor, nominal": ours,
+        "toolbox Executor, goal moving": ours_goal_moving,
+        "toolbox Executor, phase stopping": ours_phase_stopping,
+        "movement_primitives DMP.step (7-D)": peer,
+        "movement_primitives CartesianDMP.step": peer_cartesian,
+    }
+    for _ in range(args.repeats):
+        for name, run in contenders.items():
+            results.setdefault(name, []).append(per_step(run, 1))
+    print(
+        f"machine: {platform.processor() or platform.machine()}, Python {platform.python_version()}"
+    )
+    print(
+        f"7 dimensions, nfs = {NFS}, dt = {DT * 1e3:g} ms, {n_steps} steps per run, "
+        f"median of {args.repeats} runs"
+    )
+    ref = statistics.median(results["toolbox Executor, nominal"])
+    for name, values in results.items():
+        med = statistics.median(values)
+        print(f"  {name:40s} {med:8.2f} us/step   x{med / ref:6.2f} of ours (nominal)")
+
+
+if __name__ == "__main__":
+    main()
