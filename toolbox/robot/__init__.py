@@ -4,7 +4,7 @@ The last stage of the data flow::
 
     Cartesian path (t, x, y, z [, orientation])  --solve_ik-->  JointTrajectory
     JointTrajectory  --check_trajectory (MuJoCo Scene)-->  CheckReport (pass / fail, why)
-    JointTrajectory  --write_joint_csv / write_joint_json-->  CSV / ROS JointTrajectory JSON
+    JointTrajectory  --write_joint_csv / _json / _bag-->  CSV / ROS JointTrajectory JSON / rosbag2
 
 Robots are described by data in the repository's ``robots/`` folder:
 ``robots/<name>/config.json`` (model, tool frame, home, tools, task frames, scenes) and MJCF scenes
@@ -38,6 +38,7 @@ from .ik import IKResult, solve_ik, targets_in_base
 from .model import Robot
 from .render import render_frames
 from .report import CheckReport, Collision, GraspEvent
+from .rosbag import read_joint_bag, write_joint_bag
 from .scene import Scene
 from .trajectory import JointTrajectory
 
@@ -64,6 +65,7 @@ __all__ = [
     "coverage",
     "coverage_mask",
     "load_config",
+    "read_joint_bag",
     "read_joint_csv",
     "read_joint_json",
     "render_frames",
@@ -71,6 +73,7 @@ __all__ = [
     "targets_in_base",
     "to_ros_dict",
     "wiped_fraction",
+    "write_joint_bag",
     "write_joint_csv",
     "write_joint_json",
 ]
