@@ -4,13 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from utils import assert_close, discrete_demo, rhythmic_demo, wipe_demo
 
 from toolbox.dmp import DiscreteDMP, RhythmicDMP
 from toolbox.exceptions import InvalidParameterError, NamesMismatchError, ToolboxError
 from toolbox.execution import CouplingError, Executor, InvalidStepError
 from toolbox.execution.forcing import BandedForcing
-
-from utils import assert_close, discrete_demo, rhythmic_demo, wipe_demo
 
 
 @pytest.fixture(scope="module")

@@ -98,12 +98,24 @@ class UnreachableError(RobotError):
     Attributes:
         samples: indices of the unreachable samples.
         distances: for each of them, the remaining position error of the best IK solution [m].
+        configurations: for each of them, that solution's joint positions [rad] (or empty).
+        velocity_limited: for each of them, whether the joint velocity limits clipped the step.
     """
 
-    def __init__(self, message: str, samples: Sequence[int], distances: Sequence[float]) -> None:
+    def __init__(
+        self,
+        message: str,
+        samples: Sequence[int],
+        distances: Sequence[float],
+        *,
+        configurations: Sequence[Sequence[float]] = (),
+        velocity_limited: Sequence[bool] = (),
+    ) -> None:
         super().__init__(message)
         self.samples = list(samples)
         self.distances = list(distances)
+        self.configurations = [list(q) for q in configurations]
+        self.velocity_limited = list(velocity_limited)
 
 
 # --- warnings -------------------------------------------------------------------------------------

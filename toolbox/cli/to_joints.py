@@ -34,6 +34,19 @@ def add_parser(subparsers: Any) -> None:
         "--task-frame", default=None, help="task frame of the robot config (whiteboard, table)"
     )
     p.add_argument("-o", "--output", type=Path, required=True, help="output file, .csv or .json")
+    p.add_argument(
+        "--fit-limits",
+        action="store_true",
+        help="slow the path down to the shortest duration that keeps every joint within its "
+        "position, velocity (and, with --max-acceleration, acceleration) limits",
+    )
+    p.add_argument(
+        "--max-acceleration",
+        type=float,
+        default=None,
+        metavar="RAD_S2",
+        help="joint acceleration limit [rad/s^2] for --fit-limits (default: not limited)",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(run=run)
 
@@ -65,7 +78,21 @@ def run(args: argparse.Namespace) -> int:
     t, positions = cartesian_positions(args.trajectory, args.task_frame)
     robot = Robot.for_task(args.robot, args.task_frame)
     with progress_bar(args.quiet, desc="IK", unit="sample", total=t.size) as progress:
-        result = solve_ik(robot, t, positions, task_frame=args.task_frame, progress=progress)
+        if args.fit_limits:
+            from ..robot.timing import fit_limits
+
+            timed = fit_limits(
+                robot, t, positions, task_frame=args.task_frame,
+                acceleration_limit=args.max_acceleration, progress=progress,
+            )  # fmt: skip
+            result = timed.ik
+            if timed.limiting_joint is not None:
+                print(
+                    f"timing: {timed.duration:.3f} s (x{timed.stretch:.3f}), set by the "
+                    f"{timed.limiting_kind} limit of {timed.limiting_joint}"
+                )
+        else:
+            result = solve_ik(robot, t, positions, task_frame=args.task_frame, progress=progress)
     if suffix == ".json":
         write_joint_json(result.trajectory, args.output)
     else:

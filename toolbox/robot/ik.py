@@ -234,6 +234,8 @@ def solve_ik(
             + (f"; {limited} of them limited by the joint velocity limits" if limited else ""),
             samples=bad.tolist(),
             distances=perr[bad].tolist(),
+            configurations=Q[bad].tolist(),
+            velocity_limited=vlim[bad].tolist(),
         )
     trajectory = JointTrajectory(tt, Q, robot.joint_names)
     return IKResult(trajectory, perr, rerr, iters, vlim, P, R)
