@@ -17,5 +17,25 @@ obstacles), :mod:`.exceptions`.
 
 from .exceptions import CouplingError, ExecutionError, InvalidStepError
 from .executor import Coupling, Executor
+from .obstacles import (
+    AvoidanceGains,
+    ObstacleAvoidance,
+    PointObstacle,
+    SphereObstacle,
+    choose_gains,
+    clearance_of,
+)
 
-__all__ = ["Coupling", "CouplingError", "ExecutionError", "Executor", "InvalidStepError"]
+__all__ = [
+    "AvoidanceGains",
+    "Coupling",
+    "CouplingError",
+    "ExecutionError",
+    "Executor",
+    "InvalidStepError",
+    "ObstacleAvoidance",
+    "PointObstacle",
+    "SphereObstacle",
+    "choose_gains",
+    "clearance_of",
+]
