@@ -183,9 +183,12 @@ class Executor:
         self._tau = tau_fit * (self._duration / self._fitted_duration)
         self._forcing = BandedForcing(models)
         # the filtered goal and amplitude factor, and their targets
-        self._g, self._g_target = g0.copy(), g0.copy()
-        self._amp, self._amp_target = a0.copy(), a0.copy()
+        self._ga, self._ga_target = np.concatenate([g0, a0]), np.concatenate([g0, a0])
+        self._g, self._amp = self._ga[:d], self._ga[d:]
+        self._g_target, self._amp_target = self._ga_target[:d], self._ga_target[d:]
         self._filtering = False
+        self._deviation = 0.0  # bound on |filtered - target| while filtering
+        self._tolerance = 0.0
         self._scale = a0 * (mg * g0 + cs)
         # the stacked state (y, v, w_k, w_k+1) and work buffers
         self._z = np.zeros(4 * d)
@@ -266,7 +269,7 @@ class Executor:
         """
         for name, value in _per_dimension(goal, self.names, "goal").items():
             self._g_target[self.names.index(name)] = value
-        self._filtering = True
+        self._start_filter()
 
     def set_amplitude(self, amplitude: Mapping[str, float]) -> None:
         """Change the amplitude factor (1 = as fitted) of some dimensions; filtered as the goal.
@@ -276,7 +279,7 @@ class Executor:
         """
         for name, value in _per_dimension(amplitude, self.names, "amplitude").items():
             self._amp_target[self.names.index(name)] = value
-        self._filtering = True
+        self._start_filter()
 
     def set_duration(self, duration: float) -> None:
         """Change the movement's duration [s] from now on (position and velocity stay continuous).
@@ -312,25 +315,32 @@ class Executor:
         if not self._filtering:
             self._block_w = self._block * self._scale + self._ab * self._g
 
-    def _filter(self, decay: NDArray[np.float64]) -> None:
-        g, gt, a, at = self._g, self._g_target, self._amp, self._amp_target
-        g -= gt
-        g *= decay
-        g += gt
-        a -= at
-        a *= decay
-        a += at
-        if np.abs(g - gt).max() <= 1e-15 * (1.0 + np.abs(gt).max()) and (
-            np.abs(a - at).max() <= 1e-15 * (1.0 + np.abs(at).max())
-        ):
-            g[:] = gt
-            a[:] = at
-            self._filtering = False
-        np.multiply(self._mg, g, out=self._scale)
+    def _start_filter(self) -> None:
+        ga, target = self._ga, self._ga_target
+        self._deviation = float(np.abs(ga - target).max())
+        self._tolerance = 1e-15 * (1.0 + float(np.abs(target).max()))
+        self._filtering = self._deviation > self._tolerance
+        if not self._filtering:
+            ga[:] = target
+            self._rescale()
+
+    def _rescale(self) -> None:
+        np.multiply(self._mg, self._g, out=self._scale)
         self._scale += self._cs
-        self._scale *= a
+        self._scale *= self._amp
         if not self._filtering:
             self._scaled_block()
+
+    def _filter(self, decay: NDArray[np.float64], slowest: float) -> None:
+        ga, target = self._ga, self._ga_target
+        ga -= target
+        ga *= decay
+        ga += target
+        self._deviation *= slowest
+        if self._deviation <= self._tolerance:
+            ga[:] = target
+            self._filtering = False
+        self._rescale()
 
     def _phase_rate(self, h: float, error: Any) -> tuple[float, bool]:
         rate = h / self._duration
@@ -406,7 +416,7 @@ class Executor:
                 self._refill(rate, BLOCK)
             row = self._row
             if self._filtering:
-                self._filter(maps.goal_decay)
+                self._filter(maps.goal_decay, maps.slowest_decay)
                 np.multiply(self._block[row], self._scale, out=w1)
                 w1 += self._ab * self._g
             else:

@@ -103,6 +103,8 @@ class BandedForcing:
         self._big = big
         self._alpha_s = np.array([alpha_s_of(m.alpha_z) for m in models])
         self._cols = np.arange(w)
+        self._all_discrete = not self.rhythmic.any()
+        self._zeros = np.zeros((1, len(models)))
 
     def shape_at(self, u: NDArray[np.float64]) -> NDArray[np.float64]:
         """The forcing terms without their scale at phases ``u``.
@@ -116,14 +118,19 @@ class BandedForcing:
             (rhythmic); 0 where every basis value underflows (long after a discrete movement).
         """
         r = self.rhythmic
-        x = np.where(r, np.cos(u), np.exp(-self._alpha_s * u))
-        y = np.where(r, np.sin(u), 0.0)
-        j = np.floor(u * self._slope + self._shift) if r.any() else np.rint(u * self._slope)
-        if not r.all():
-            j = np.where(r, j, np.rint(u * self._slope))
-        j -= self._half
-        start = np.where(r, np.mod(j, self._n), np.clip(j, 0.0, self._last))
-        start = np.where(self._big, start, 0.0)
+        if self._all_discrete:
+            x = np.exp(-self._alpha_s * u)
+            y = self._zeros if u.shape == self._zeros.shape else np.zeros_like(u)
+            start = np.clip(np.rint(u * self._slope) - self._half, 0.0, self._last)
+        else:
+            x = np.where(r, np.cos(u), np.exp(-self._alpha_s * u))
+            y = np.where(r, np.sin(u), 0.0)
+            j = np.floor(u * self._slope + self._shift)
+            if not r.all():
+                j = np.where(r, j, np.rint(u * self._slope))
+            j -= self._half
+            start = np.where(r, np.mod(j, self._n), np.clip(j, 0.0, self._last))
+            start = np.where(self._big, start, 0.0)
         idx = (start.astype(np.intp) + self._base)[..., None] + self._cols  # (B, D, W)
         dx = x[..., None] - self._cx[idx]
         dy = y[..., None] - self._cy[idx]
@@ -136,4 +143,7 @@ class BandedForcing:
         total = psi.sum(axis=-1)
         num = np.einsum("bdw,bdw->bd", psi, self._w[idx])
         out: NDArray[np.float64] = num / np.maximum(total, 1e-300)
+        if self._all_discrete:
+            out *= x
+            return out
         return np.where(r, out, out * x)

@@ -33,13 +33,16 @@ class StepMatrices(NamedTuple):
         substeps: steps per control step (each at most :data:`~toolbox.dmp.integration.MAX_STEP`).
         h: their length [s].
         update: the (2D, 4D) matrix mapping ``(y, v, w_k, w_{k+1})`` to ``(y, v)`` after h.
-        goal_decay: per dimension, the goal filter's factor ``exp(-alpha_g h / tau)``, (D,).
+        goal_decay: the goal filter's factor ``exp(-alpha_g h / tau)``, per dimension, for the
+            goal and again for the amplitude factor, (2D,).
+        slowest_decay: its largest entry.
     """
 
     substeps: int
     h: float
     update: NDArray[np.float64]
     goal_decay: NDArray[np.float64]
+    slowest_decay: float
 
 
 def substeps_of(dt: float) -> int:
@@ -59,7 +62,8 @@ def step_matrices(
         dt: the control step [s], > 0.
         alpha_z: spring gains (D,).
         tau: time constants (D,) [s].
-        alpha_g: goal filter gains (D,): ``tau dg/dt = alpha_g (g_target - g)``.
+        alpha_g: goal filter gains (D,): ``tau dg/dt = alpha_g (g_target - g)`` (the amplitude
+            factor is filtered alike).
     """
     m = substeps_of(dt)
     h = dt / m
@@ -70,4 +74,5 @@ def step_matrices(
     for row, entries in ((0, (e11, e12, g0y, g1y)), (d, (e21, e22, g0v, g1v))):
         for block, values in enumerate(entries):
             update[row + idx, block * d + idx] = values
-    return StepMatrices(m, h, update, np.exp(-alpha_g * h / tau))
+    decay = np.exp(-alpha_g * h / tau)
+    return StepMatrices(m, h, update, np.concatenate([decay, decay]), float(decay.max()))
