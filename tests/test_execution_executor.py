@@ -207,3 +207,64 @@ def test_stepping_after_done_holds_the_goal(models) -> None:
     assert abs(Y[-1, 0] - 0.6) < 1e-6
     assert np.all(np.isfinite(Y))
     assert np.abs(np.diff(Y[-1000:, 0])).max() < 1e-9
+
+
+class _TurnAboutZ:
+    """A stand-in orientation stepper: turns about z at a constant rate until t = duration."""
+
+    def __init__(self, rate: float = 0.8, duration: float = 1.0) -> None:
+        self.rate, self.duration, self.t = rate, duration, 0.0
+        self.goals: list = []
+        self._update()
+
+    def _update(self) -> None:
+        half = 0.5 * self.rate * self.t
+        self.q = np.array([np.cos(half), 0.0, 0.0, np.sin(half)])
+        self.velocity = np.array([0.0, 0.0, self.rate])
+        self.acceleration = np.zeros(3)
+
+    @property
+    def done(self) -> bool:
+        return self.t >= self.duration - 1e-12
+
+    def step(self, dt: float) -> np.ndarray:
+        self.t += dt
+        self._update()
+        return self.q.copy()
+
+    def set_goal(self, goal) -> None:
+        self.goals.append(tuple(goal))
+
+    def set_duration(self, duration: float) -> None:
+        self.duration = duration
+
+
+def test_an_orientation_part_fills_the_quaternion_columns(models) -> None:
+    columns = ("x", "qw", "qx", "qy", "qz", "y", "z")
+    part = _TurnAboutZ()
+    ex = Executor(models, orientation=part, columns=columns)
+    plain = Executor(models)
+    assert ex.names == columns and ex.scalar_names == ("x", "y", "z")
+    dt = 0.002
+    for _ in range(100):
+        y = ex.step(dt)
+        ref = plain.step(dt)
+    assert_close(y[[0, 5, 6]], ref, atol=0, what="scalar columns")
+    assert_close(y[1:5], part.q, atol=0, what="quaternion columns")
+    # dq/dt from the angular velocity agrees with the quaternion's finite difference
+    q_before = ex.position[1:5]
+    qd = ex.velocity[1:5]
+    ex.step(1e-6)
+    assert_close((ex.position[1:5] - q_before) / 1e-6, qd, atol=1e-6, what="dq/dt")
+    assert_close(ex.acceleration[1:5], -0.25 * 0.8**2 * ex.position[1:5], atol=1e-12, what="q''")
+    ex.set_goal({"q": (1.0, 0.0, 0.0, 0.0), "x": 0.5})
+    assert part.goals == [(1.0, 0.0, 0.0, 0.0)] and ex.goal["x"] == 0.5
+    ex.set_duration(2.0)
+    assert part.duration == 2.0
+    p_time = part.t
+    ex.step(0.001, error=0.01)  # phase stopping halves the rate: the orientation waits too
+    assert part.t - p_time == pytest.approx(0.0005, rel=1e-9)
+    with pytest.raises(NamesMismatchError, match="permutation"):
+        Executor(models, orientation=_TurnAboutZ(), columns=("x", "y", "z"))
+    with pytest.raises(InvalidParameterError, match="stepper"):
+        Executor(models, orientation=object())  # type: ignore[arg-type]

@@ -59,7 +59,7 @@ def test_gains_chosen_for_a_clearance_keep_it() -> None:
     )
     assert achieved >= 0.02
     ex = Executor(models)
-    ex.coupling = ObstacleAvoidance(obstacles, gains, ex.names)
+    ex.coupling = ObstacleAvoidance(obstacles, gains, ex.scalar_names)
     path = ex.run(0.004)
     assert clearance_of(path, obstacles) == pytest.approx(achieved, abs=1e-12)
     settled = ex.run(0.004, duration=1.0)[-1]  # and the goal is still reached

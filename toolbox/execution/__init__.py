@@ -12,7 +12,8 @@ avoidance (Hoffmann et al. 2009) is one (:mod:`toolbox.execution.obstacles`).
 
 Modules: :mod:`.executor` (the executor), :mod:`.transition` (the per-step matrices),
 :mod:`.forcing` (the forcing terms at any phase), :mod:`.obstacles` (point and sphere
-obstacles), :mod:`.exceptions`.
+obstacles), :mod:`.orientation` (the plug for a quaternion DMP's stepper, the qw..qz columns),
+:mod:`.exceptions`.
 """
 
 from .exceptions import CouplingError, ExecutionError, InvalidStepError
@@ -25,8 +26,10 @@ from .obstacles import (
     choose_gains,
     clearance_of,
 )
+from .orientation import QUATERNION_COLUMNS, OrientationStepper, quaternion_rates
 
 __all__ = [
+    "QUATERNION_COLUMNS",
     "AvoidanceGains",
     "Coupling",
     "CouplingError",
@@ -34,8 +37,10 @@ __all__ = [
     "Executor",
     "InvalidStepError",
     "ObstacleAvoidance",
+    "OrientationStepper",
     "PointObstacle",
     "SphereObstacle",
     "choose_gains",
     "clearance_of",
+    "quaternion_rates",
 ]

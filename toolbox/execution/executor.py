@@ -45,6 +45,7 @@ from ..dmp.primitive import Primitive
 from ..exceptions import InvalidParameterError, NamesMismatchError
 from .exceptions import CouplingError, ExecutionError, InvalidStepError
 from .forcing import BandedForcing
+from .orientation import QUATERNION_COLUMNS, OrientationStepper, quaternion_rates
 from .transition import StepMatrices, step_matrices
 
 __all__ = ["DEFAULT_PHASE_STOPPING_GAIN", "Coupling", "Executor"]
@@ -97,10 +98,17 @@ class Executor:
         goal_gain: alpha_g of the goal filter, one number for every dimension (None: alpha_z / 2
             of each).
         phase_stopping_gain: alpha_e of phase stopping [1/units^2], >= 0.
-        coupling: an acceleration term ``c(t, y, yd) -> (D,)`` [units/s^2], or None.
+        coupling: an acceleration term ``c(t, y, yd) -> (D,)`` [units/s^2] on the scalar
+            dimensions (:attr:`scalar_names`), or None.
+        orientation: the stepper of the skill's quaternion DMP (its columns are ``qw, qx, qy,
+            qz``; its goal is set with the key ``"q"``), or None; see
+            :mod:`toolbox.execution.orientation`.
+        columns: the order of the output columns (the skill's), a permutation of the models'
+            names and, with an orientation, the quaternion columns; default: models first.
 
     Attributes:
-        names: the column names (D,).
+        names: the column names (D,), the order of :meth:`step`'s result.
+        scalar_names: the models' names, the columns the coupling term sees.
         coupling: the coupling term (may be replaced between steps).
 
     Raises:
@@ -120,6 +128,8 @@ class Executor:
         goal_gain: float | None = None,
         phase_stopping_gain: float = DEFAULT_PHASE_STOPPING_GAIN,
         coupling: Coupling | None = None,
+        orientation: OrientationStepper | None = None,
+        columns: Sequence[str] | None = None,
     ) -> None:
         models = list(models)
         if not models or not all(isinstance(m, Primitive) for m in models):
@@ -131,15 +141,18 @@ class Executor:
         self.names = tuple(m.name_ for m in models)
         if len(set(self.names)) != len(self.names):
             raise NamesMismatchError(f"the models' names must differ, got {list(self.names)}")
+        self.scalar_names = self.names
+        self._orientation = orientation
+        self._columns(columns)
         durations = np.array([m.duration_ for m in models])  # type: ignore[attr-defined]
         if np.ptp(durations) > 1e-9 * durations.max():
             raise InvalidParameterError(
                 f"the models must be fitted on one time base; their durations differ: "
                 f"{dict(zip(self.names, durations.tolist(), strict=True))} s"
             )
-        goals = _per_dimension(goal, self.names, "goal")
-        starts = _per_dimension(start, self.names, "start")
-        amps = _per_dimension(amplitude, self.names, "amplitude")
+        goals = _per_dimension(goal, self.scalar_names, "goal")
+        starts = _per_dimension(start, self.scalar_names, "start")
+        amps = _per_dimension(amplitude, self.scalar_names, "amplitude")
         gain = float(phase_stopping_gain)
         if not (gain >= 0.0 and math.isfinite(gain)):
             raise InvalidParameterError(
@@ -213,6 +226,35 @@ class Executor:
         self._row = 0
         self._u_grid = np.arange(1, BLOCK + 1, dtype=float)[:, None]
 
+    def _columns(self, columns: Sequence[str] | None) -> None:
+        """Set :attr:`names` and the positions of the scalar and quaternion columns."""
+        if self._orientation is not None and not isinstance(self._orientation, OrientationStepper):
+            raise InvalidParameterError(
+                "orientation must be a quaternion DMP's stepper (q, velocity, acceleration, "
+                f"done, step, set_goal, set_duration), got {type(self._orientation).__name__}"
+            )
+        quat = QUATERNION_COLUMNS if self._orientation is not None else ()
+        clash = [q for q in quat if q in self.scalar_names]
+        if clash:
+            raise NamesMismatchError(
+                f"the columns {clash} belong to the orientation; scalar models cannot use them"
+            )
+        default = self.scalar_names + quat
+        order = default if columns is None else tuple(columns)
+        if sorted(order) != sorted(default):
+            raise NamesMismatchError(
+                f"columns must be a permutation of {list(default)}, got {list(order)}"
+            )
+        self.names = order
+        self._scalar_pos = np.array([order.index(n) for n in self.scalar_names], dtype=np.intp)
+        self._quat_pos = np.array([order.index(n) for n in quat], dtype=np.intp)
+
+    def _assemble(self, scalar: NDArray[np.float64], quat: ArrayLike) -> NDArray[np.float64]:
+        out = np.empty(len(self.names))
+        out[self._scalar_pos] = scalar
+        out[self._quat_pos] = quat
+        return out
+
     # --- reading ------------------------------------------------------------------------------
     @property
     def t(self) -> float:
@@ -226,8 +268,9 @@ class Executor:
 
     @property
     def done(self) -> bool:
-        """Whether the phase has reached the end of the duration."""
-        return self._phase >= 1.0 - 1e-12
+        """Whether the phase has reached the end of the duration (and the orientation's)."""
+        scalar = self._phase >= 1.0 - 1e-12
+        return scalar and (self._orientation is None or bool(self._orientation.done))
 
     @property
     def duration(self) -> float:
@@ -237,37 +280,53 @@ class Executor:
     @property
     def position(self) -> NDArray[np.float64]:
         """Current positions (D,), the columns of :attr:`names`."""
-        return self._y.copy()
+        if self._orientation is None:
+            return self._y.copy()
+        return self._assemble(self._y, self._orientation.q)
 
     @property
     def velocity(self) -> NDArray[np.float64]:
-        """Current velocities dy/dt (D,) [units/s]."""
-        return self._v / self._tau
+        """Current velocities dy/dt (D,) [units/s] (dq/dt for the quaternion columns)."""
+        v = self._v / self._tau
+        if self._orientation is None:
+            return v
+        o = self._orientation
+        return self._assemble(v, quaternion_rates(o.q, o.velocity, o.acceleration)[0])
 
     @property
     def acceleration(self) -> NDArray[np.float64]:
         """Current accelerations d2y/dt2 (D,) [units/s^2], the coupling term included."""
         acc = self._w_now() - self._ab * self._y - self._alpha * self._v
-        return acc / (self._tau * self._tau) + self._coupled
+        acc = acc / (self._tau * self._tau) + self._coupled
+        if self._orientation is None:
+            return acc
+        o = self._orientation
+        return self._assemble(acc, quaternion_rates(o.q, o.velocity, o.acceleration)[1])
 
     @property
     def goal(self) -> dict[str, float]:
         """The goal targets per dimension (the filtered goal follows them)."""
-        return dict(zip(self.names, self._g_target.tolist(), strict=True))
+        return dict(zip(self.scalar_names, self._g_target.tolist(), strict=True))
 
     def _w_now(self) -> NDArray[np.float64]:
         """The pure input w = f + alpha_z beta_z g at the current sample (no coupling)."""
         return self._w0
 
     # --- changing -----------------------------------------------------------------------------
-    def set_goal(self, goal: Mapping[str, float]) -> None:
+    def set_goal(self, goal: Mapping[str, Any]) -> None:
         """Move the goal (anchor, if rhythmic) of some dimensions; the change is filtered.
+
+        With an orientation, the key ``"q"`` sets its goal (w, x, y, z) (the stepper switches
+        without a jump in orientation or angular velocity).
 
         Raises:
             NamesMismatchError: an unknown dimension (the message lists them).
             InvalidParameterError: a value that is not a finite number.
         """
-        for name, value in _per_dimension(goal, self.names, "goal").items():
+        if self._orientation is not None and isinstance(goal, Mapping) and "q" in goal:
+            goal = dict(goal)
+            self._orientation.set_goal(goal.pop("q"))
+        for name, value in _per_dimension(goal, self.scalar_names, "goal").items():
             self._g_target[self.names.index(name)] = value
         self._start_filter()
 
@@ -277,7 +336,7 @@ class Executor:
         Raises:
             NamesMismatchError: an unknown dimension. InvalidParameterError: not finite.
         """
-        for name, value in _per_dimension(amplitude, self.names, "amplitude").items():
+        for name, value in _per_dimension(amplitude, self.scalar_names, "amplitude").items():
             self._amp_target[self.names.index(name)] = value
         self._start_filter()
 
@@ -293,6 +352,8 @@ class Executor:
         self._tau, self._duration = tau_new, new
         self._maps.clear()
         self._block_rate = -1.0
+        if self._orientation is not None:
+            self._orientation.set_duration(new)
 
     # --- stepping -----------------------------------------------------------------------------
     def _matrices(self, dt: float) -> StepMatrices:
@@ -350,11 +411,12 @@ class Executor:
             e = np.asarray(error, dtype=float)
         except (TypeError, ValueError):
             raise InvalidStepError(
-                f"error must be a number or an array of {self._d} numbers, got {error!r}"
+                f"error must be a number or an array of {len(self.names)} numbers, got {error!r}"
             ) from None
-        if e.ndim > 1 or (e.ndim == 1 and e.size != self._d) or not np.all(np.isfinite(e)):
+        n = len(self.names)
+        if e.ndim > 1 or (e.ndim == 1 and e.size != n) or not np.all(np.isfinite(e)):
             raise InvalidStepError(
-                f"error must be a finite tracking error: one number >= 0 or {self._d} numbers "
+                f"error must be a finite tracking error: one number >= 0 or {n} numbers "
                 f"(one per dimension), got {error!r}"
             )
         if e.ndim == 0 and e < 0:
@@ -376,7 +438,7 @@ class Executor:
         if c.shape != (self._d,) or not np.all(np.isfinite(c)):
             raise CouplingError(
                 f"the coupling term must return {self._d} finite accelerations (one per "
-                f"dimension {list(self.names)}), got shape {c.shape}"
+                f"dimension {list(self.scalar_names)}), got shape {c.shape}"
                 + ("" if c.shape != (self._d,) else " with non-finite values")
             )
         self._coupled = c
@@ -389,7 +451,7 @@ class Executor:
             dt: the control step [s], finite and > 0 (steps longer than 2 ms are integrated in
                 equal substeps of at most 2 ms, as the batch rollout does).
             error: the tracking error for phase stopping: None (no stopping), one number >= 0
-                (its magnitude) or one number per dimension, shape (D,) [units].
+                (its magnitude) or one number per column of :attr:`names`, shape (D,) [units].
 
         Returns:
             Positions after the step, shape (D,), the columns of :attr:`names` (a new array).
@@ -435,7 +497,10 @@ class Executor:
             self._row = row + 1
             self._phase = self._block_p0 + rate * self._row
         self._t += h_dt
-        return self._y.copy()
+        if self._orientation is None:
+            return self._y.copy()
+        factor = rate * self._duration / maps.h  # the phase rate factor, 1 without stopping
+        return self._assemble(self._y, self._orientation.step(h_dt * factor))
 
     def run(self, dt: float, duration: float | None = None) -> NDArray[np.float64]:
         """Step at a fixed ``dt`` until ``duration`` [s] has passed (default: until ``done``).
@@ -455,4 +520,4 @@ class Executor:
             except InvalidParameterError as exc:
                 raise ExecutionError(str(exc)) from None
             n = math.ceil(total / h - 1e-9)
-        return np.array([self.step(h) for _ in range(n)]).reshape(n, self._d)
+        return np.array([self.step(h) for _ in range(n)]).reshape(n, len(self.names))

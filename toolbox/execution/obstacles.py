@@ -91,7 +91,7 @@ class ObstacleAvoidance:
     Args:
         obstacles: the spheres (and points).
         gains: :class:`AvoidanceGains`.
-        names: the executor's column names (:attr:`Executor.names`).
+        names: the columns the coupling sees (:attr:`Executor.scalar_names`).
         axes: the three position columns among them.
 
     Raises:
@@ -206,7 +206,7 @@ def choose_gains(
 
     def path(gains: AvoidanceGains) -> NDArray[np.float64]:
         ex = make_executor()
-        ex.coupling = ObstacleAvoidance(obstacles, gains, ex.names, axes)
+        ex.coupling = ObstacleAvoidance(obstacles, gains, ex.scalar_names, axes)
         return ex.run(dt)[:, idx]
 
     def cost(alpha_z: float, nfs: int) -> float:  # the tuner's axes hold gamma and beta
