@@ -92,10 +92,11 @@ class ObstacleAvoidance:
         obstacles: the spheres (and points).
         gains: :class:`AvoidanceGains`.
         names: the columns the coupling sees (:attr:`Executor.scalar_names`).
-        axes: the three position columns among them.
+        axes: the position columns among them: three, or two for a skill on a surface (then
+            the obstacles' first two coordinates are their centres in that plane).
 
     Raises:
-        NamesMismatchError: an axis that is not a column.
+        NamesMismatchError: an axis that is not a column, or not 2 or 3 axes.
     """
 
     def __init__(
@@ -107,15 +108,19 @@ class ObstacleAvoidance:
     ) -> None:
         names = tuple(names)
         missing = [a for a in axes if a not in names]
-        if len(axes) != 3 or missing:
+        if len(axes) not in (2, 3) or missing:
             raise NamesMismatchError(
-                f"obstacle avoidance needs 3 position columns; {list(axes)} are not all among "
-                f"the columns {list(names)}"
+                f"obstacle avoidance needs 2 or 3 position columns; {list(axes)} are not all "
+                f"among the columns {list(names)}"
             )
-        i, j, k = (names.index(a) for a in axes)
-        self._axes = (i, j, k)
+        idx = [names.index(a) for a in axes]
+        self._planar = len(idx) == 2
+        self._axes = (idx[0], idx[1], idx[1] if self._planar else idx[2])
         self._d = len(names)
-        self._obstacles = [(tuple(o.center), float(o.radius)) for o in obstacles]
+        keep = 2 if self._planar else 3
+        self._obstacles = [
+            ((*o.center[:keep], *(0.0,) * (3 - keep)), float(o.radius)) for o in obstacles
+        ]
         self.gains = gains
 
     def __call__(
@@ -124,8 +129,8 @@ class ObstacleAvoidance:
         """The steering acceleration (D,): nonzero on the position columns only."""
         out = np.zeros(self._d)
         i, j, k = self._axes
-        x0, x1, x2 = float(y[i]), float(y[j]), float(y[k])
-        v0, v1, v2 = float(yd[i]), float(yd[j]), float(yd[k])
+        x0, x1, v0, v1 = float(y[i]), float(y[j]), float(yd[i]), float(yd[j])
+        x2, v2 = (0.0, 0.0) if self._planar else (float(y[k]), float(yd[k]))
         speed = math.sqrt(v0 * v0 + v1 * v1 + v2 * v2)
         if speed < 1e-12:
             return out
@@ -143,16 +148,18 @@ class ObstacleAvoidance:
             s0 += w * (r1 * v2 - r2 * v1)  # (r_hat x v), r_hat = r / norm
             s1 += w * (r2 * v0 - r0 * v2)
             s2 += w * (r0 * v1 - r1 * v0)
-        out[i], out[j], out[k] = s0, s1, s2
+        out[i], out[j] = s0, s1
+        if not self._planar:
+            out[k] = s2
         return out
 
 
 def clearance_of(positions: ArrayLike, obstacles: Sequence[SphereObstacle]) -> float:
-    """The smallest distance from a path (T, 3) [m] to the obstacles' surfaces [m]."""
+    """The smallest distance from a path (T, 3) or (T, 2) to the obstacles' surfaces [m]."""
     P = np.asarray(positions, dtype=float)
     best = math.inf
     for o in obstacles:
-        gap = np.linalg.norm(P - np.asarray(o.center), axis=1) - o.radius
+        gap = np.linalg.norm(P - np.asarray(o.center)[: P.shape[1]], axis=1) - o.radius
         best = min(best, float(gap.min()))
     return best
 
