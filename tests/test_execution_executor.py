@@ -42,7 +42,7 @@ def test_banded_forcing_matches_the_batch_basis(models) -> None:
     [
         {},
         {"goal": {"x": 0.7, "y": 0.1}, "amplitude": {"y": 1.4, "z": 0.8}, "duration": 1.6},
-        {"start": {"x": 0.0, "z": 0.3}, "duration": 0.7},
+        {"start": {"x": 0.0, "z": 0.3}},
     ],
 )
 def test_stepping_reproduces_the_rollout(models, overrides) -> None:
@@ -69,13 +69,15 @@ def test_stepping_reproduces_the_rollout(models, overrides) -> None:
     assert ex.done and ex.t == pytest.approx(duration)
 
 
-def test_coarse_steps_are_substepped_as_the_rollout(models) -> None:
-    m = models[0]
-    ref = m.rollout()  # 400 Hz grid: one substep of 2.5 ms -> 2 substeps
-    ex = Executor([m])
-    dt = float(ref.t[1] - ref.t[0])
-    Y = np.array([ex.step(dt) for _ in range(ref.t.size - 1)])
-    assert_close(Y[:, 0], ref.Y[1:, 0], atol=1e-9, what="positions")
+@pytest.mark.parametrize("duration", [None, 0.7, 2.3])
+def test_coarse_steps_are_substepped_as_the_rollout(models, duration) -> None:
+    """On its default grid (400 Hz, stretched) the rollout takes 2 substeps per sample."""
+    ex = Executor(models, duration=duration)
+    refs = [m.rollout(duration=duration) for m in models]
+    dt = float(refs[0].t[1] - refs[0].t[0])
+    Y = np.array([ex.step(dt) for _ in range(refs[0].t.size - 1)])
+    R = np.column_stack([r.Y[1:, 0] for r in refs])
+    assert_close(Y, R, atol=1e-9, what="positions")
 
 
 def _moved_goal_run(models, dt=0.001, when=0.4, new_goal=0.75):
@@ -268,3 +270,27 @@ def test_an_orientation_part_fills_the_quaternion_columns(models) -> None:
         Executor(models, orientation=_TurnAboutZ(), columns=("x", "y", "z"))
     with pytest.raises(InvalidParameterError, match="stepper"):
         Executor(models, orientation=object())  # type: ignore[arg-type]
+
+
+def test_skill_executor_reproduces_generalize(models) -> None:
+    from toolbox.skill import DimensionSkill, Skill, Verification
+
+    dims = [
+        DimensionSkill(
+            m.name_,
+            m,
+            cost=0.0,
+            verification=Verification((1.0,), (1.0,), 0.01, True, (m.pattern,), True, m.pattern),
+        )
+        for m in models
+    ]
+    skill = Skill(tuple(dims), models[0].t_)
+    kw = {"goal": {"x": 0.6}, "amplitude": {"y": 1.3}, "duration": 2.0}
+    ref = skill.generalize(**kw)
+    ex = skill.executor(**kw)
+    dt = float(ref.t[1] - ref.t[0])
+    assert ex.names == skill.names
+    Y = np.array([ex.step(dt) for _ in range(ref.t.size - 1)])
+    assert_close(Y, ref.Y[1:], atol=1e-9, what="positions")
+    with pytest.raises(InvalidParameterError, match="rhythmic dimensions only"):
+        skill.executor(amplitude={"x": 2.0})

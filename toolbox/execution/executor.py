@@ -359,7 +359,8 @@ class Executor:
     def _matrices(self, dt: float) -> StepMatrices:
         maps = self._maps.get(dt)
         if maps is None:
-            maps = step_matrices(dt, self._alpha, self._tau, self._alpha_g)
+            stretch = self._duration / self._fitted_duration
+            maps = step_matrices(dt, self._alpha, self._tau, self._alpha_g, stretch)
             if len(self._maps) > 16:
                 self._maps.clear()
             self._maps[dt] = maps
@@ -448,8 +449,10 @@ class Executor:
         """Advance by one control step and return the new positions.
 
         Args:
-            dt: the control step [s], finite and > 0 (steps longer than 2 ms are integrated in
-                equal substeps of at most 2 ms, as the batch rollout does).
+            dt: the control step [s], finite and > 0 (longer steps are integrated in equal
+                substeps of at most 2 ms of the fitted timing, as the batch rollout on its
+                default grid; so stepping at the interval of ``rollout()`` or
+                ``Skill.generalize`` reproduces it).
             error: the tracking error for phase stopping: None (no stopping), one number >= 0
                 (its magnitude) or one number per column of :attr:`names`, shape (D,) [units].
 

@@ -45,9 +45,14 @@ class StepMatrices(NamedTuple):
     slowest_decay: float
 
 
-def substeps_of(dt: float) -> int:
-    """Substeps of a control step, as the batch rollout chooses them for a sample interval."""
-    return max(1, math.ceil(dt / MAX_STEP - 1e-9))
+def substeps_of(dt: float, stretch: float = 1.0) -> int:
+    """Substeps of a control step ``dt`` [s] of a movement slowed by ``stretch``.
+
+    As the batch rollout on its default grid (the demonstration's, stretched with the duration):
+    steps of at most :data:`~toolbox.dmp.integration.MAX_STEP` of the fitted timing, that is
+    ``MAX_STEP * stretch`` [s] of the stretched one.
+    """
+    return max(1, math.ceil(dt / (MAX_STEP * stretch) - 1e-9))
 
 
 def step_matrices(
@@ -55,6 +60,7 @@ def step_matrices(
     alpha_z: NDArray[np.float64],
     tau: NDArray[np.float64],
     alpha_g: NDArray[np.float64],
+    stretch: float = 1.0,
 ) -> StepMatrices:
     """The update matrices of a control step ``dt`` [s] for D systems.
 
@@ -64,8 +70,9 @@ def step_matrices(
         tau: time constants (D,) [s].
         alpha_g: goal filter gains (D,): ``tau dg/dt = alpha_g (g_target - g)`` (the amplitude
             factor is filtered alike).
+        stretch: the duration over the fitted one (sets the substeps, :func:`substeps_of`).
     """
-    m = substeps_of(dt)
+    m = substeps_of(dt, stretch)
     h = dt / m
     d = alpha_z.size
     e11, e12, e21, e22, g0y, g0v, g1y, g1v = step_maps(alpha_z, tau, np.full(d, h))

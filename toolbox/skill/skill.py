@@ -7,7 +7,7 @@ import os
 import sys
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -15,6 +15,9 @@ from numpy.typing import NDArray
 from ..demonstration import Demonstration
 from ..exceptions import InvalidParameterError, NamesMismatchError, ToolboxError
 from .dimension_skill import DimensionSkill
+
+if TYPE_CHECKING:
+    from ..execution import Executor
 
 __all__ = ["Skill"]
 
@@ -147,6 +150,68 @@ class Skill:
             InvalidParameterError: a non-finite value, an amplitude for a discrete dimension, or a
                 duration that is not positive.
         """
+        goals, starts, amps = self._request(goal, start, amplitude, duration)
+        outs = [
+            _guarded(
+                d.name,
+                lambda d=d: d.dmp.rollout(  # type: ignore[misc]
+                    goal=goals.get(d.name),
+                    start=starts.get(d.name),
+                    amplitude=amps.get(d.name),
+                    duration=None if duration is None else float(duration),
+                ),
+            )
+            for d in self.dimensions
+        ]
+        t = outs[0].t
+        Y = np.column_stack([o.Y[:, 0] for o in outs])
+        Yd = np.column_stack([o.Yd[:, 0] for o in outs])
+        Ydd = np.column_stack([o.Ydd[:, 0] for o in outs])
+        return Demonstration(t, Y, self.names, Yd=Yd, Ydd=Ydd)
+
+    def executor(
+        self,
+        *,
+        goal: Mapping[str, float] | None = None,
+        start: Mapping[str, float] | None = None,
+        amplitude: Mapping[str, float] | None = None,
+        duration: float | None = None,
+    ) -> Executor:
+        """An executor that steps the skill in a control loop (:mod:`toolbox.execution`).
+
+        Takes the arguments of :meth:`generalize`; stepping it with nothing changed reproduces
+        the generalised motion. Goal, amplitude and duration may then change at any time
+        (``set_goal``, ``set_amplitude``, ``set_duration``) without a jump.
+
+        Example::
+
+            ex = skill.executor(goal={"x": 0.4})
+            while not ex.done:
+                y = ex.step(0.001)          # positions (D,), the skill's column order
+
+        Raises:
+            NamesMismatchError: a name that is not a dimension of the skill.
+            InvalidParameterError: as :meth:`generalize`.
+        """
+        from ..execution import Executor
+
+        goals, starts, amps = self._request(goal, start, amplitude, duration)
+        return Executor(
+            [d.dmp for d in self.dimensions],
+            goal=goals,
+            start=starts,
+            amplitude=amps,
+            duration=None if duration is None else float(duration),
+        )
+
+    def _request(
+        self,
+        goal: Mapping[str, float] | None,
+        start: Mapping[str, float] | None,
+        amplitude: Mapping[str, float] | None,
+        duration: float | None,
+    ) -> tuple[dict[str, float], dict[str, float], dict[str, float]]:
+        """The checked goals, starts and amplitudes of :meth:`generalize` / :meth:`executor`."""
         goals = self._per_dimension(goal, "goal")
         starts = self._per_dimension(start, "start")
         amps = self._per_dimension(amplitude, "amplitude")
@@ -166,23 +231,7 @@ class Skill:
             raise InvalidParameterError(
                 f"duration must be a positive number of seconds, got {duration!r}"
             )
-        outs = [
-            _guarded(
-                d.name,
-                lambda d=d: d.dmp.rollout(  # type: ignore[misc]
-                    goal=goals.get(d.name),
-                    start=starts.get(d.name),
-                    amplitude=amps.get(d.name),
-                    duration=None if duration is None else float(duration),
-                ),
-            )
-            for d in self.dimensions
-        ]
-        t = outs[0].t
-        Y = np.column_stack([o.Y[:, 0] for o in outs])
-        Yd = np.column_stack([o.Yd[:, 0] for o in outs])
-        Ydd = np.column_stack([o.Ydd[:, 0] for o in outs])
-        return Demonstration(t, Y, self.names, Yd=Yd, Ydd=Ydd)
+        return goals, starts, amps
 
     def _per_dimension(self, values: Mapping[str, float] | None, what: str) -> dict[str, float]:
         if values is None:
