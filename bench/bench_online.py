@@ -14,6 +14,7 @@ dimension and an integration step of 1 ms.
 from __future__ import annotations
 
 import argparse
+import os
 import platform
 import statistics
 import time
@@ -42,14 +43,11 @@ def demo() -> tuple[np.ndarray, np.ndarray]:
     return t, np.hstack([pos, quat])
 
 
-def per_step(run: Callable[[], int], repeats: int) -> float:
-    """Median time per step [us] of ``run`` (which returns its number of steps)."""
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        n = run()
-        times.append((time.perf_counter() - t0) / n * 1e6)
-    return statistics.median(times)
+def per_step(run: Callable[[], int]) -> tuple[float, float]:
+    """Wall-clock and CPU time per step [us] of one ``run`` (which returns its step count)."""
+    t0, c0 = time.perf_counter(), time.process_time()
+    n = run()
+    return (time.perf_counter() - t0) / n * 1e6, (time.process_time() - c0) / n * 1e6
 
 
 def main() -> None:
@@ -104,7 +102,7 @@ def main() -> None:
     # warm-up, then interleave the contenders
     for run in (ours, peer, peer_cartesian):
         run()
-    results: dict[str, list[float]] = {}
+    results: dict[str, list[tuple[float, float]]] = {}
     contenders = {
         "toolbox Executor, nominal": ours,
         "toolbox Executor, goal moving": ours_goal_moving,
@@ -114,18 +112,23 @@ def main() -> None:
     }
     for _ in range(args.repeats):
         for name, run in contenders.items():
-            results.setdefault(name, []).append(per_step(run, 1))
+            results.setdefault(name, []).append(per_step(run))
     print(
-        f"machine: {platform.processor() or platform.machine()}, Python {platform.python_version()}"
+        f"machine: {platform.machine()}, {os.cpu_count()} cores, load average "
+        f"{os.getloadavg()[0]:.1f}, Python {platform.python_version()}"
     )
     print(
         f"7 dimensions, nfs = {NFS}, dt = {DT * 1e3:g} ms, {n_steps} steps per run, "
-        f"median of {args.repeats} runs"
+        f"median of {args.repeats} runs (wall clock; CPU time of this process)"
     )
-    ref = statistics.median(results["toolbox Executor, nominal"])
+    ref = statistics.median(w for w, _ in results["toolbox Executor, nominal"])
     for name, values in results.items():
-        med = statistics.median(values)
-        print(f"  {name:40s} {med:8.2f} us/step   x{med / ref:6.2f} of ours (nominal)")
+        wall = statistics.median(w for w, _ in values)
+        cpu = statistics.median(c for _, c in values)
+        print(
+            f"  {name:40s} {wall:8.2f} us/step wall  {cpu:8.2f} us/step CPU   "
+            f"x{wall / ref:6.2f} of ours (nominal)"
+        )
 
 
 if __name__ == "__main__":

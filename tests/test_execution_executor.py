@@ -102,14 +102,14 @@ def test_a_moved_goal_is_reached_without_a_jump(models) -> None:
     # the acceleration itself is continuous: its change per step stays far below its range
     assert np.abs(np.diff(A)).max() < 0.05 * np.ptp(A)
     assert abs(Y[-1] - 0.75) < 1e-3
-    assert ex.goal == {"x": 0.75}
+    assert ex.goals == {"x": 0.75}
 
 
 def test_a_goal_set_to_its_value_changes_nothing(models) -> None:
     a, b = Executor(models), Executor(models)
     for k in range(300):
         if k == 100:
-            b.set_goal({"x": a.goal["x"]})
+            b.set_goal({"x": a.goals["x"]})
         assert_close(b.step(0.002), a.step(0.002), atol=1e-12, what=f"step {k}")
 
 
@@ -260,7 +260,7 @@ def test_an_orientation_part_fills_the_quaternion_columns(models) -> None:
     assert_close((ex.position[1:5] - q_before) / 1e-6, qd, atol=1e-6, what="dq/dt")
     assert_close(ex.acceleration[1:5], -0.25 * 0.8**2 * ex.position[1:5], atol=1e-12, what="q''")
     ex.set_goal({"q": (1.0, 0.0, 0.0, 0.0), "x": 0.5})
-    assert part.goals == [(1.0, 0.0, 0.0, 0.0)] and ex.goal["x"] == 0.5
+    assert part.goals == [(1.0, 0.0, 0.0, 0.0)] and ex.goals["x"] == 0.5
     ex.set_duration(2.0)
     assert part.duration == 2.0
     p_time = part.t

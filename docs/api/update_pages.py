@@ -64,6 +64,13 @@ PAGES: dict[str, tuple[str, str, tuple[str, ...]]] = {
         "line 13).",
         ("toolbox.tuning",),
     ),
+    "execution": (
+        "Online execution",
+        "Fitted DMPs stepped in a control loop (``Skill.executor``): the rollout's exact update "
+        "one step at a time, goals, amplitudes and duration that change without a jump, phase "
+        "stopping, coupling terms and obstacle avoidance.",
+        ("toolbox.execution",),
+    ),
     "dmp": (
         "Dynamic Movement Primitives",
         "Discrete and rhythmic DMPs (Eq. 1-8), their basis functions, canonical systems, "

@@ -304,7 +304,7 @@ class Executor:
         return self._assemble(acc, quaternion_rates(o.q, o.velocity, o.acceleration)[1])
 
     @property
-    def goal(self) -> dict[str, float]:
+    def goals(self) -> dict[str, float]:
         """The goal targets per dimension (the filtered goal follows them)."""
         return dict(zip(self.scalar_names, self._g_target.tolist(), strict=True))
 

@@ -24,7 +24,7 @@ from ...robot import Robot, Scene, targets_in_base
 
 __all__ = ["ClosedLoopRun", "Event", "run_closed_loop"]
 
-#: (time [s], action): ``action(executor)`` is called before the control step starting at time
+# an event: (when [s], action); ``action(executor)`` is called before the step starting then
 Event = tuple[float, Callable[[Executor], None]]
 
 
@@ -127,7 +127,8 @@ def run_closed_loop(
             seconds more (at most five times the executor's duration in all).
         settle: see ``duration`` [s].
         dt: the control step [s], a multiple of MuJoCo's time step.
-        events: ``(time, action)`` pairs, see :data:`Event`.
+        events: ``(when, action)`` pairs: ``action(executor)`` is called before the control
+            step that starts at ``when`` [s].
         offset: added to the executor's position (3,) [m] (``(0, 0, -depth)`` presses a tool
             into a surface; a gripper holds a box half its height above the box's centre).
         axes: the executor's columns for x, y, z (z may be absent).
