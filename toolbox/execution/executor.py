@@ -408,6 +408,10 @@ class Executor:
         rate = h / self._duration
         if error is None:
             return rate, False
+        if type(error) is float and error >= 0.0 and error < math.inf:  # the common case, fast
+            return (
+                (rate, False) if error == 0.0 else (rate / (1.0 + self._stop_gain * error**2), True)
+            )
         try:
             e = np.asarray(error, dtype=float)
         except (TypeError, ValueError):

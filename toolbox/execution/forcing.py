@@ -121,7 +121,7 @@ class BandedForcing:
         if self._all_discrete:
             x = np.exp(-self._alpha_s * u)
             y = self._zeros if u.shape == self._zeros.shape else np.zeros_like(u)
-            start = np.clip(np.rint(u * self._slope) - self._half, 0.0, self._last)
+            start = np.minimum(np.maximum(np.rint(u * self._slope) - self._half, 0.0), self._last)
         else:
             x = np.where(r, np.cos(u), np.exp(-self._alpha_s * u))
             y = np.where(r, np.sin(u), 0.0)
@@ -141,7 +141,7 @@ class BandedForcing:
         np.negative(dx, out=dx)
         psi = np.exp(dx, out=dx)
         total = psi.sum(axis=-1)
-        num = np.einsum("bdw,bdw->bd", psi, self._w[idx])
+        num = (self._w[idx] * psi).sum(axis=-1)
         out: NDArray[np.float64] = num / np.maximum(total, 1e-300)
         if self._all_discrete:
             out *= x
