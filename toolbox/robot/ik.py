@@ -276,6 +276,8 @@ def solve_ik(
             + _limits_hit(robot, Q, steps, bad),
             samples=bad.tolist(),
             distances=perr[bad].tolist(),
+            configurations=Q[bad].tolist(),
+            velocity_limited=vlim[bad].tolist(),
         )
     trajectory = JointTrajectory(tt, Q, robot.joint_names)
     return IKResult(trajectory, perr, rerr, iters, vlim, P, R)
