@@ -84,13 +84,17 @@ def mp_discrete(t: np.ndarray, y: np.ndarray) -> np.ndarray:
     return dmp.open_loop()[1]
 
 
-def median_ms(jobs: dict[str, Callable[[], object]], repeats: int) -> dict[str, float]:
+def median_ms(
+    jobs: dict[str, Callable[[], object]],
+    repeats: int,
+    clock: Callable[[], float] = time.perf_counter,
+) -> dict[str, float]:
     times: dict[str, list[float]] = {k: [] for k in jobs}
     for _ in range(repeats):  # interleaved: every library once per round
         for name, job in jobs.items():
-            start = time.perf_counter()
+            start = clock()
             job()
-            times[name].append(time.perf_counter() - start)
+            times[name].append(clock() - start)
     return {k: 1e3 * statistics.median(v) for k, v in times.items()}
 
 
@@ -138,6 +142,20 @@ def main() -> None:
     )
     ours_e = ms["toolbox rhythmic, period estimated (fit+rollout+epsilon)"]
     print(f"rhythmic, period estimated: faster of the other two / toolbox = {best_r / ours_e:.1f}x")
+    # the same comparison in CPU time (a loaded machine inflates short wall times the most)
+    rhythmic_jobs = {
+        k: jobs[k]
+        for k in (
+            "pydmps rhythmic (imitate+rollout)",
+            "movement_primitives on the rhythmic demo (imitate+open_loop)",
+            "toolbox rhythmic, period estimated (fit+rollout+epsilon)",
+        )
+    }
+    cpu = median_ms(rhythmic_jobs, args.repeats, clock=time.process_time)
+    names = list(cpu)
+    ratio = min(cpu[names[0]], cpu[names[1]]) / cpu[names[2]]
+    listed = ", ".join(f"{k.split(' (')[0]} {cpu[k]:.1f} ms" for k in names)
+    print(f"CPU time: {listed}; faster of the other two / toolbox = {ratio:.1f}x")
     period = estimate_period(t, yr).period
     cpu = time.process_time()
     for _ in range(20):

@@ -13,24 +13,37 @@ Period (``toolbox.dmp.period.estimate_period``) against two common estimators: t
 the detrended signal (zero-padded 16x, parabolic interpolation) and the first autocorrelation
 peak (the coarse stage alone).
 
+Real recordings (``data/real``, see its README; or any folder with the same ``manifest.csv``
+given by ``--real``): accuracy per source of ``analyze_pattern`` (cycles, the default), of the
+paper's literal extremum test (``method="paper"``) and of the naive Algorithm 1. And the
+whiteboard (both modes) and stacking demonstrations of the paper's experiments.
+
 Prints per-case accuracy, period error statistics and time per call (CPU time). Usage::
 
-    .venv/bin/python bench/bench_pattern.py [--n 600] [--quick]
+    .venv/bin/python bench/bench_pattern.py [--n 600] [--quick] [--real DIR]
 """
 
 from __future__ import annotations
 
 import argparse
 import collections
+import csv
 import time
 import warnings
+from pathlib import Path
 
 import numpy as np
 from scipy import signal
 
 from toolbox import Demonstration
 from toolbox.analysis import analyze_pattern, estimate_noise
-from toolbox.datasets import CASES, pattern_family, rhythmic_family
+from toolbox.datasets import (
+    CASES,
+    pattern_family,
+    rhythmic_family,
+    stacking_demo,
+    whiteboard_demo,
+)
 from toolbox.dmp import period as period_module
 from toolbox.dmp.period import estimate_period
 from toolbox.exceptions import PatternAmbiguityWarning
@@ -76,6 +89,7 @@ def bench_pattern(n: int) -> None:
     signals = pattern_family(n, seed=1)
     settings: dict[str, object] = {
         "analyze_pattern": lambda s: analyze_pattern(s.t, s.y).pattern,
+        "method='paper'": lambda s: analyze_pattern(s.t, s.y, method="paper").pattern,
         "analyze_pattern, 1 kHz": "1k",
         "smoothed 5 Hz + 1 kHz": "smooth",
         "same, noise of raw given": "smooth+noise",
@@ -137,13 +151,66 @@ def bench_period(n: int) -> None:
             )
 
 
+REAL = Path(__file__).resolve().parents[1] / "data" / "real"
+
+
+def bench_real(folder: Path) -> None:
+    with (folder / "manifest.csv").open() as fh:
+        rows = list(csv.DictReader(fh))
+    demos: dict[str, Demonstration] = {}
+    settings = {
+        "analyze_pattern": lambda t, y: analyze_pattern(t, y).pattern,
+        "method='paper'": lambda t, y: analyze_pattern(t, y, method="paper").pattern,
+        "naive Alg. 1": lambda t, y: naive_pattern(y),
+    }
+    print(f"== real recordings: {len(rows)} signals from {folder}")
+    sources = sorted({r["source"] for r in rows})
+    for name, fn in settings.items():
+        hits: dict[str, list[bool]] = collections.defaultdict(list)
+        cpu = 0.0
+        for r in rows:
+            if r["file"] not in demos:
+                demos[r["file"]] = Demonstration.from_csv(folder / r["file"])
+            demo = demos[r["file"]]
+            y = demo.column(r["column"])
+            start = time.process_time()
+            call = fn(demo.t, y)
+            cpu += time.process_time() - start
+            hits[r["source"]].append(call == r["pattern"])
+        per = "  ".join(
+            f"{src} ({rows_of[0]}) {sum(hits[src])}/{len(hits[src])} = "
+            f"{np.mean(hits[src]) * 100:5.1f} %"
+            for src in sources
+            for rows_of in [[r["pattern"] for r in rows if r["source"] == src]]
+        )
+        print(f"{name:16s} {per}   {cpu / len(rows) * 1e3:5.1f} ms/call")
+
+
+def bench_experiments() -> None:
+    print("== the paper's demonstrations (whiteboard mode 1 and 2, stacking), 30 Hz, 1 mm noise")
+    truth = {1: ("discrete", "rhythmic"), 2: ("rhythmic", "discrete")}
+    for method in ("cycles", "paper"):
+        calls: list[bool] = []
+        for seed in range(5):
+            cases = [(whiteboard_demo(m, seed, seed=seed), want) for m, want in truth.items()]
+            cases += [(stacking_demo(i, seed=seed), ("discrete",) * 3) for i in range(8)]
+            for demo, expected in cases:
+                for col, want in zip(demo.names, expected, strict=True):
+                    pa = analyze_pattern(demo.t, demo.column(col), method=method)
+                    calls.append(pa.pattern == want)
+        print(f"method={method!r:9s} {sum(calls)}/{len(calls)} dimensions right")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--n", type=int, default=600)
     parser.add_argument("--quick", action="store_true", help="60 signals (a smoke run)")
+    parser.add_argument("--real", type=Path, default=REAL, help="folder with a manifest.csv")
     args = parser.parse_args()
     n = 60 if args.quick else args.n
     warnings.simplefilter("ignore", PatternAmbiguityWarning)
+    bench_real(args.real)
+    bench_experiments()
     bench_pattern(n)
     bench_period(max(n // 2, 30))
 
