@@ -12,10 +12,9 @@ from toolbox.datasets import whiteboard_demo
 from toolbox.dmp import DiscreteDMP, RhythmicDMP
 from toolbox.exceptions import InvalidParameterError, SkillFileError
 from toolbox.learning import Preprocessing, preprocess
-from toolbox.skill import Verification
-from toolbox.skill.model import dimension_from_dmp
+from toolbox.skill import DimensionSkill, Verification
 
-#: Recognition compares weights, and the forcing target of a slow discrete motion is tau^2 times the
+#: SkillMatch compares weights, and the forcing target of a slow discrete motion is tau^2 times the
 #: acceleration: camera noise dominates it unless the cutoff is low. 1 Hz, spline to 100 Hz (speed).
 FAST = Preprocessing(cutoff_hz=1.0, rate_hz=100.0)
 
@@ -41,7 +40,7 @@ def fixed_skill(demo: tb.Demonstration, patterns: dict[str, str]) -> tb.Skill:
         cls = DiscreteDMP if patterns[name] == "discrete" else RhythmicDMP
         dmp = cls(alpha_z=10.0, nfs=40).fit(data.t, y)
         ver = Verification((1.0,), (1.0,), 0.01, True, (patterns[name],), True, patterns[name])
-        dims.append(dimension_from_dmp(name, dmp, cost=0.0, verification=ver))
+        dims.append(DimensionSkill(name, dmp, cost=0.0, verification=ver))
     return tb.Skill(tuple(dims), data.t, preprocessing=FAST.to_dict())
 
 
@@ -126,3 +125,35 @@ def test_recognize_skips_skills_with_missing_dimensions(library: tb.SkillLibrary
     assert library.recognize(one) == []
     with pytest.raises(InvalidParameterError, match="Demonstration"):
         library.recognize("demo.csv")  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize(
+    "settings",
+    [
+        {"rate_hz": 1e7},  # 10^8 samples to resample: refused, not minutes of work
+        {"rate_hz": 1e300},
+        {"cutoff_hz": 1e-300, "rate_hz": None},  # a singular filter
+        {"order": 10**6},
+    ],
+)
+def test_recognize_survives_one_extreme_stored_skill(
+    library: tb.SkillLibrary, settings: dict[str, object]
+) -> None:
+    import json
+    import time
+
+    path = library.folder / "lift.json"
+    raw = json.loads(path.read_text())
+    raw["preprocessing"].update(settings)
+    path.write_text(json.dumps(raw))
+    start = time.perf_counter()
+    with pytest.warns(tb.exceptions.ToolboxWarning, match="'lift' left out of the ranking"):
+        ranking = library.recognize(whiteboard_demo(1, 1))
+    assert time.perf_counter() - start < 30.0
+    assert ranking[0].name == "wipe-mode1"
+    assert "lift" not in [r.name for r in ranking]
+    library.folder.joinpath("broken.json").write_text("[" * 10_000)  # a damaged file too
+    with pytest.warns(tb.exceptions.ToolboxWarning) as caught:
+        assert library.recognize(whiteboard_demo(1, 1))[0].name == "wipe-mode1"
+    left_out = sorted(str(w.message).split("'")[1] for w in caught)
+    assert left_out == ["broken", "lift"]

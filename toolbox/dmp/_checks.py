@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
@@ -15,12 +14,14 @@ from ..exceptions import (
     NotFittedError,
     ShapeMismatchError,
 )
+from ..validation import check_count, check_number
 
 __all__ = [
     "MIN_SAMPLES",
     "check_alpha_z",
     "check_factor",
     "check_fit_data",
+    "check_grid_size",
     "check_nfs",
     "check_positive",
     "check_substeps",
@@ -36,52 +37,60 @@ CONSTANT_RTOL = 1e-12
 
 def check_alpha_z(alpha_z: Any) -> float:
     """alpha_z as a float; raises InvalidParameterError unless finite and > 0."""
-    if isinstance(alpha_z, bool) or not isinstance(alpha_z, int | float | np.number):
-        raise InvalidParameterError(f"alpha_z must be a positive number, got {alpha_z!r}")
-    value = float(alpha_z)
-    if not math.isfinite(value) or value <= 0:
-        raise InvalidParameterError(f"alpha_z must be finite and > 0, got {alpha_z!r}")
-    return value
+    return check_number(alpha_z, "alpha_z", lo=0.0, open_lo=True)
 
 
 def check_nfs(nfs: Any) -> int:
     """Nfs as an int; raises InvalidParameterError unless an integer >= 2."""
-    if isinstance(nfs, bool) or not isinstance(nfs, int | np.integer):
-        raise InvalidParameterError(f"nfs must be an integer >= 2, got {nfs!r}")
-    if nfs < 2:
-        raise InvalidParameterError(f"nfs must be an integer >= 2, got {nfs}")
-    return int(nfs)
+    return check_count(nfs, "nfs", minimum=2)
 
 
 def check_positive(value: Any, what: str) -> float:
     """A finite, strictly positive float (a duration, a period...)."""
-    try:
-        out = float(value)
-    except (TypeError, ValueError):
-        raise InvalidParameterError(f"{what} must be a positive number, got {value!r}") from None
-    if not math.isfinite(out) or out <= 0:
-        raise InvalidParameterError(f"{what} must be finite and > 0, got {value!r}")
-    return out
+    return check_number(value, what, lo=0.0, open_lo=True)
 
 
 def check_factor(value: Any, what: str) -> float:
     """A finite float (a goal, a start, an amplitude factor)."""
-    try:
-        out = float(value)
-    except (TypeError, ValueError):
-        raise InvalidParameterError(f"{what} must be a finite number, got {value!r}") from None
-    if not math.isfinite(out):
-        raise InvalidParameterError(f"{what} must be finite, got {value!r}")
-    return out
+    return check_number(value, what)
 
 
 def check_substeps(substeps: Any) -> int | None:
     """None (automatic) or an integer >= 1."""
-    if substeps is None:
-        return None
-    if isinstance(substeps, bool) or not isinstance(substeps, int | np.integer) or substeps < 1:
-        raise InvalidParameterError(f"substeps must be None or an integer >= 1, got {substeps!r}")
-    return int(substeps)
+    return None if substeps is None else check_count(substeps, "substeps (None or)", minimum=1)
+
+
+#: Most points of an integration grid (samples times substeps): 8 MB per array, 33 min at 2 ms.
+MAX_GRID_POINTS = 1_000_000
+
+
+def check_grid_size(t: NDArray[np.float64], substeps: int) -> int:
+    """The number of integration points ``(T - 1) * substeps + 1``, if at most the bound.
+
+    Args:
+        t: the sample times, shape (T,) [s].
+        substeps: integration steps per sample interval.
+
+    Raises:
+        InvalidParameterError: more than :data:`MAX_GRID_POINTS` points; the message says when
+            the time stamps look like milliseconds (steps of a second or more over many minutes).
+    """
+    n = (t.size - 1) * substeps + 1
+    if n <= MAX_GRID_POINTS:
+        return n
+    steps = np.diff(t)
+    median = float(np.median(steps)) if steps.size else 0.0
+    duration = float(t[-1] - t[0]) if t.size else 0.0
+    hint = ""
+    if median >= 0.5 and duration >= 600.0:
+        hint = (
+            f" The time stamps look like milliseconds (median step {median:g}, duration "
+            f"{duration:g}): give t in seconds (divide by 1000)."
+        )
+    raise InvalidParameterError(
+        f"the rollout needs {n} integration points ({t.size} samples over {duration:g} s, "
+        f"{substeps} substeps each); at most {MAX_GRID_POINTS} are computed.{hint}"
+    )
 
 
 def check_fit_data(t: ArrayLike, y: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:

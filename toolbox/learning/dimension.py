@@ -5,15 +5,17 @@ from __future__ import annotations
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..exceptions import PatternAmbiguityWarning
 from ..skill import DimensionSkill
-from ..skill.model import dimension_from_dmp
 from .verification import virtual_generalization
+
+if TYPE_CHECKING:
+    from ..dmp import FitObjective
 
 __all__ = ["Job", "learn_dimension"]
 
@@ -36,8 +38,13 @@ class Job:
 
 
 def _objective(
-    pattern: str, t: NDArray[np.float64], y: NDArray[np.float64], k: Any, *, forced: bool
-) -> tuple[str, Any]:
+    pattern: str,
+    t: NDArray[np.float64],
+    y: NDArray[np.float64],
+    k: tuple[float, float, float],
+    *,
+    forced: bool,
+) -> tuple[str, FitObjective]:
     """The pattern to fit and its DMP fit objective.
 
     A rhythmic model needs a period. When none can be estimated: if the pattern was forced (the
@@ -79,9 +86,8 @@ def learn_dimension(job: Job, progress: Callable[[], None] | None = None) -> Dim
         obj,
         budget=job.budget,
         seed=job.seed,
-        k=job.k,
         objective=job.objective,
-        progress=None if progress is None else (lambda *_: progress()),
+        progress=None if progress is None else (lambda _done, _total: progress()),
     )
     dmp = res.dmp
     ver = virtual_generalization(
@@ -96,7 +102,7 @@ def learn_dimension(job: Job, progress: Callable[[], None] | None = None) -> Dim
     )
     h = res.history
     history = np.column_stack([h.alpha_z, h.nfs, h.epsilon]) if len(h) else np.zeros((0, 3))
-    return dimension_from_dmp(
+    return DimensionSkill(
         job.name,
         dmp,
         cost=float(res.epsilon),

@@ -2,15 +2,16 @@
 
 Learn the eight demonstrations of moving one box onto another (x, y, z of the box, all discrete),
 tabulate (alpha_z, nfs) per dimension as the paper's Table III, then stack four boxes in a given
-order from new positions: each box is carried by the skill whose demonstration is most like its move
-(:mod:`toolbox.experiments.stack_plan`), generalised to the new start and goal, mapped onto the UR5
-with its gripper and run in MuJoCo, where grasp and release are a weld switched on and off.
+order from new positions: each box is carried by the skill whose demonstration is most like its
+move (:mod:`toolbox.experiments.stacking.plan`), generalised to the new start and goal, mapped onto
+the UR5 with its gripper and run in MuJoCo, where grasp and release are a weld switched on and off.
 Success: every box ends within tolerance of its place in the stack and MuJoCo reports no collision,
 no limit violated.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -19,43 +20,30 @@ from typing import Any
 
 import numpy as np
 
-from ..demonstration import Demonstration
-from ..exceptions import InvalidParameterError, ToolboxError
-from ..learning import learn
-from ..robot import (
+from ...demonstration import Demonstration
+from ...exceptions import InvalidParameterError
+from ...learning import learn
+from ...robot import (
     CheckReport,
     Scene,
-    render_frames,
     write_joint_csv,
     write_joint_json,
 )
-from ..skill import Skill
-from .data import stacking_demonstration
-from .plots import plot_convergence, plot_learning, plot_stack
-from .progress import ProgressCallback, Stages
-from .report import Report, check_destination, staged_folder
-from .stack_plan import Clearance, StackPlan, check_stack_task, clearances, plan_stack
-from .stack_run import execute_stack
-from .tables import pattern_rows, table_iii_markdown
+from ...robot.video import video_frame_count
+from ...skill import Skill
+from ..settings import ExperimentSettings
+from ..shared.demonstrations import stacking_demonstration
+from ..shared.parameter_tables import pattern_rows, table_iii_markdown
+from ..shared.progress import ProgressCallback, Stages
+from ..shared.report_folder import Report, check_destination, staged_folder
+from ..shared.run_media import write_run_media
+from ..shared.skill_figures import CONVERGENCE_TITLE, plot_convergence, plot_learning
+from .execution import execute_stack
+from .figure import plot_stack
+from .plan import Clearance, StackPlan, check_stack_task, clearances, plan_stack
+from .task import DEFAULT_ORDER, DEFAULT_POSITIONS, TOLERANCE_XY, TOLERANCE_Z
 
-__all__ = [
-    "DEFAULT_ORDER",
-    "DEFAULT_POSITIONS",
-    "StackingResult",
-    "run_stacking",
-]
-
-#: the four boxes' new positions on the table (x, y of their centres, table frame) [m]
-DEFAULT_POSITIONS: dict[str, tuple[float, float]] = {
-    "box_0": (-0.15, -0.12),
-    "box_1": (0.16, -0.14),
-    "box_2": (0.05, 0.02),
-    "box_3": (-0.12, 0.16),
-}
-#: the stack from the bottom up
-DEFAULT_ORDER = ("box_2", "box_0", "box_3", "box_1")
-#: a box is in place if its centre is this close to its target, horizontally / vertically [m]
-TOLERANCE_XY, TOLERANCE_Z = 0.01, 0.005
+__all__ = ["StackingResult", "run_stacking"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -71,7 +59,7 @@ class StackingResult:
         failure: why the plan was not simulated, else ``""``.
         errors: box -> distance of its final centre from its target, (horizontal, vertical) [m].
         clearances: box -> how close its planned carry comes to the other boxes
-            (:func:`toolbox.experiments.stack_plan.clearances`).
+            (:func:`toolbox.experiments.stacking.plan.clearances`).
     """
 
     out_dir: Path
@@ -85,7 +73,7 @@ class StackingResult:
 
     @property
     def discrete(self) -> int:
-        """Dimensions learned as discrete (the bar: all of them)."""
+        """Dimensions learned as discrete (the success criterion: all of them)."""
         return sum(1 for r in self.rows if r["pattern"] == "discrete")
 
     @property
@@ -102,7 +90,7 @@ class StackingResult:
 
     @property
     def passed(self) -> bool:
-        """The bar: all dimensions discrete, the stack built, no collision (MuJoCo PASS, clear)."""
+        """The success criteria: all dimensions discrete, the stack built, no collision."""
         return (
             self.discrete == len(self.rows)
             and self.stacked
@@ -114,10 +102,8 @@ class StackingResult:
 
 def run_stacking(
     out_dir: str | os.PathLike[str],
+    settings: ExperimentSettings | None = None,
     *,
-    budget: int = 40,
-    seed: int = 0,
-    smoke: bool = False,
     demonstrations: Mapping[int, Demonstration] | None = None,
     positions: Mapping[str, Sequence[float]] | None = None,
     order: Sequence[str] = DEFAULT_ORDER,
@@ -127,11 +113,11 @@ def run_stacking(
 
     Args:
         out_dir: the report folder (replaced if it exists; written only if the run succeeds).
-        budget: evaluations of the Bayesian search per dimension.
-        seed: the seed of every search.
-        smoke: a quick setting for tests: four demonstrations, at most 8 evaluations, no frames.
+        settings: budget, seed, how many demonstrations, rendering; default
+            :class:`ExperimentSettings` () (the full run: eight demonstrations).
         demonstrations: number (from 1) -> demonstration (``x, y, z`` of the box centre, table
-            frame); default the project's synthetic set of eight.
+            frame); default the first ``settings.demonstrations`` of the project's synthetic set
+            of eight.
         positions: box -> (x, y) of its new position; default :data:`DEFAULT_POSITIONS`.
         order: the stack from the bottom up; default :data:`DEFAULT_ORDER`.
         progress: ``progress(message, fraction)``.
@@ -139,9 +125,11 @@ def run_stacking(
     Returns:
         The :class:`StackingResult`; the report is ``out_dir/report.md``.
     """
+    settings = ExperimentSettings() if settings is None else settings
+    budget, seed = settings.budget, settings.seed
     check_destination(out_dir)
     if demonstrations is None:
-        count = 4 if smoke else 8
+        count = settings.first(8)
         demos = {i + 1: stacking_demonstration(i) for i in range(count)}
     else:
         demos = dict(demonstrations)
@@ -154,7 +142,6 @@ def run_stacking(
         raise InvalidParameterError(
             f"unknown boxes {unknown}; the table scene has {sorted(DEFAULT_POSITIONS)}"
         )
-    budget = min(budget, 8) if smoke else budget
     stages = Stages([("learn", 10.0 * len(demos)), ("ik", 3.0), ("mujoco", 6.0)], progress)
     skills: dict[int, Skill] = {}
     for i, key in enumerate(sorted(demos)):
@@ -163,13 +150,14 @@ def run_stacking(
     rows = tuple(pattern_rows({(0, k): s for k, s in skills.items()}, {0: _all_discrete()}))
     plan = plan_stack(skills, where, order)
     stages.update("ik", 0, 1)
-    run = execute_stack(plan, where, n_frames=0 if smoke else 5, stages=stages)
+    keep = video_frame_count(float(plan.t[-1] - plan.t[0])) if settings.render else 0
+    run = execute_stack(plan, where, n_frames=keep, stages=stages)
     gaps = clearances(plan, where)
     result = StackingResult(
         Path(out_dir), rows, skills, plan, run.report, run.failure, run.errors, gaps
     )
     with staged_folder(out_dir) as folder:
-        _write(folder, result, demos, run.scene, run.ik, budget, seed, smoke)
+        _write(folder, result, demos, run.scene, run.ik, settings)
     stages.done()
     return result
 
@@ -184,10 +172,9 @@ def _write(
     demos: Mapping[int, Demonstration],
     scene: Scene,
     ik: Any,
-    budget: int,
-    seed: int,
-    smoke: bool,
+    settings: ExperimentSettings,
 ) -> None:
+    budget, seed = settings.budget, settings.seed
     report = Report(folder, "Experiment 2: stack boxes (paper Sec. III-B)")
     rows = result.rows
     report.text(
@@ -197,7 +184,7 @@ def _write(
     report.heading("Table III: pattern and optimal parameters")
     report.text(table_iii_markdown(rows))
     report.table("table_iii", list(rows), show=False)
-    from .._files import atomic_write
+    from ..._files import atomic_write
 
     with atomic_write(folder / "table_iii.md") as fh:
         fh.write(table_iii_markdown(rows) + "\n")
@@ -206,7 +193,7 @@ def _write(
         skill.save(folder / f"skill_demo{key}.json")
     report.figure(
         "convergence",
-        plot_convergence({f"D{k}": s for k, s in result.skills.items()}, title="BO"),
+        plot_convergence({f"D{k}": s for k, s in result.skills.items()}, title=CONVERGENCE_TITLE),
         "best epsilon so far over the Bayesian search, every dimension",
     )
     move0 = result.plan.moves[0]
@@ -216,7 +203,12 @@ def _write(
             result.skills[move0.skill],
             demos[move0.skill],
             move0.path,
-            title=f"demonstration {move0.skill} and its generalisation to the first move",
+            title=f"demonstration {move0.skill} and its generalisation to the first move "
+            f"({move0.box})",
+            asked={
+                n: f"start {move0.start[i]:.3g} m, goal {move0.goal[i]:.3g} m"
+                for i, n in enumerate(("x", "y", "z"))
+            },
         ),
         "demonstration, reproduction and generalisation (the first move of the stack)",
     )
@@ -264,35 +256,30 @@ def _write(
             "top view and height of the generalised box paths; final and target positions",
         )
         if result.report.frames:
-            try:
-                paths = render_frames(scene, result.report.frames, folder, prefix="stack_frame")
-                names = [p.name for p in paths]
-                report.text("MuJoCo frames: " + " ".join(f"![{n}]({n})" for n in names))
-            except ToolboxError as exc:  # no OpenGL context
-                report.text(f"*frames not rendered: {exc}*")
+            write_run_media(
+                scene, result.report.frames, report, label="stack", title="Stacking", stills=5
+            )
     if ik is not None:
         write_joint_csv(ik.trajectory, folder / "stack_joints.csv")
         write_joint_json(ik.trajectory, folder / "stack_joints.json")
         report.link("stack_joints.csv", "joint trajectory (CSV)")
         report.link("stack_joints.json", "joint trajectory (ROS JointTrajectory as JSON)")
         report.text("")
-    report.heading("Bar (issue 6)")
-    report.table(
-        "bar",
+    report.criteria(
         [
             {
-                "measure": "dimensions discrete",
-                "value": f"{result.discrete}/{len(rows)}",
-                "bar": f"{len(rows)}/{len(rows)}",
+                "criterion": "dimensions learned as discrete",
+                "measured": f"{result.discrete}/{len(rows)}",
+                "required": f"{len(rows)}/{len(rows)}",
                 "met": result.discrete == len(rows),
             },
             {
-                "measure": "four-box stack built, no collision",
-                "value": verdict[:60],
-                "bar": "PASS, every box in place, clear on the way",
+                "criterion": "four-box stack built in MuJoCo, no collision",
+                "measured": verdict[:60],
+                "required": "PASS, every box in place, clear on the way",
                 "met": result.stacked and result.clear and verdict == "PASS",
             },
-        ],
+        ]
     )
     report.json(
         "results",
@@ -300,7 +287,7 @@ def _write(
             "experiment": "stacking",
             "budget": budget,
             "seed": seed,
-            "smoke": smoke,
+            "settings": dataclasses.asdict(settings),
             "discrete": result.discrete,
             "dimensions": len(rows),
             "table_iii": list(rows),
