@@ -96,19 +96,25 @@ class PatternAnalysis:
     Attributes:
         pattern: "discrete" or "rhythmic".
         repeat_ratio: c/m of the repeat test, in [0, 1].
-        maxima: values of the prominent maxima of the smoothed signal [units of y].
-        minima: values of the prominent minima [units of y].
+        maxima: values of the smoothed signal at the compared maxima [units of y]: one per
+            compared cycle with ``method="cycles"`` (the ramp cycles left out), every prominent
+            maximum otherwise.
+        minima: the same for the minima [units of y].
         maxima_t: their times [s].
         minima_t: their times [s].
         period: the estimated period for a rhythmic call [s]; None for discrete (or if no
             period could be estimated, which also warns).
         repeat_test: c/m > threshold_1.
         extremum_test: the extremum analysis passed (enough extrema, maxima and minima alike).
-        max_spread: spread of the compared maxima after drift removal, as a fraction of range.
+        max_spread: spread of the compared maxima after drift removal: per cycle their
+            inter-quartile range over the typical cycle's peak-to-peak (max - min with fewer than
+            three cycles); with ``method="paper"`` max - min over the range R. Inf when nothing
+            could be compared.
         min_spread: the same for the minima.
         value_range: peak-to-peak of the smoothed signal R [units of y].
         noise: estimated noise standard deviation of the raw samples [units of y].
-        above_noise_floor: R >= noise_floor * noise.
+        above_noise_floor: R >= noise_floor * noise, or a signal that repeats over at least 5
+            whole cycles (see the module docstring).
         ambiguous: the call was close to a threshold (a PatternAmbiguityWarning was issued).
         reason: one line saying why the call was made.
         thresholds: (threshold_1, threshold_2, threshold_3) used.
