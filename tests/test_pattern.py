@@ -178,3 +178,39 @@ def test_bad_inputs() -> None:
     ):
         with pytest.raises(InvalidParameterError):
             analyze_pattern(t, y, **kwargs)  # type: ignore[arg-type]
+
+
+def _cycles_case(kind: str) -> tuple[np.ndarray, np.ndarray]:
+    """20 s at 30 Hz of a 1.5 s oscillation (5 cm) with 1 mm noise, changed as ``kind`` says."""
+    rng = np.random.default_rng(0)
+    t = np.arange(0.0, 20.0, 1.0 / 30.0)
+    w = 2 * np.pi / 1.5
+    if kind == "drift":  # the amplitude grows by 30 %
+        y = 0.05 * (1 + 0.3 * t / t[-1]) * np.sin(w * t)
+    elif kind == "pause":  # holds still for one period after 8 s, then goes on
+        y = 0.05 * np.sin(w * np.where(t < 8, t, np.where(t < 9.5, 8, t - 1.5)))
+    elif kind == "multi":  # three peaks per cycle
+        y = 0.05 * (np.sin(w * t) + 0.8 * np.sin(2 * w * t + 0.5) + 0.3 * np.sin(3 * w * t))
+    else:  # "last": the last two swings 50 % larger
+        y = 0.05 * np.sin(w * t) * np.where(t > 17, 1.5, 1.0)
+    return t, 0.3 + y + rng.normal(0.0, 0.001, t.size)
+
+
+@pytest.mark.parametrize("kind", ["drift", "pause", "multi", "last"])
+def test_irregular_cycles_stay_rhythmic(kind: str) -> None:
+    t, y = _cycles_case(kind)
+    pa = _quiet(t, y)
+    assert pa.pattern == "rhythmic" and not pa.ambiguous, pa.reason
+    assert pa.cycle_period == pytest.approx(1.5, rel=0.05)
+    assert pa.n_cycles >= 11
+    assert pa.max_spread < 0.15 and pa.min_spread < 0.15
+
+
+def test_w_shaped_stroke_is_discrete_per_cycle_but_not_for_the_paper() -> None:
+    rng = np.random.default_rng(1)
+    t = np.arange(0.0, 4.0, 1.0 / 30.0)
+    u = t / t[-1]
+    y = 0.1 * np.cos(4 * np.pi * u) * np.sqrt(np.sin(np.pi * u)) + rng.normal(0, 0.001, t.size)
+    assert _quiet(t, y).pattern == "discrete"
+    assert "fewer than two whole cycles" in _quiet(t, y).reason
+    assert _quiet(t, y, method="paper").pattern == "rhythmic"  # two alike dips and one peak

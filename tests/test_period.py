@@ -132,3 +132,15 @@ def test_bad_inputs() -> None:
         estimate_period(t, y, min_periods=0.5)
     with pytest.raises(InvalidParameterError, match="min_correlation"):
         estimate_period(t, y, min_correlation=1.5)
+
+
+def test_a_pause_does_not_turn_the_period_into_a_multiple() -> None:
+    # after a pause of one period the phase is shifted: the normalised autocorrelation of long
+    # lags (short overlaps) is higher than at the period; the biased ranking keeps the period
+    t = np.arange(0.0, 20.0, 1.0 / 30.0)
+    w = 2 * np.pi / 1.5
+    y = 0.05 * np.sin(w * np.where(t < 8, t, np.where(t < 9.5, 8, t - 1.5)))
+    y = y + np.random.default_rng(0).normal(0.0, 0.001, t.size)
+    est = estimate_period(t, y)
+    assert est.coarse_period == pytest.approx(1.5, rel=0.02)
+    assert est.period == pytest.approx(1.5, rel=0.01)

@@ -11,8 +11,10 @@ ramp-in from rest, a slowly drifting anchor, a few percent of period jitter) in 
 
    (sums over the overlap) is searched for its peaks at lags up to 2/3 of the duration. The first
    peak within 85 % of the highest one is the coarse period (this avoids both the sub-harmonic at
-   twice the period and the spurious peaks of higher harmonics). A highest peak below
-   ``min_correlation`` means there is no repetition (noise, a discrete motion).
+   twice the period and the spurious peaks of higher harmonics); peaks are ranked by
+   :math:`\rho(k)\,(1 - k/T)`, so that a long lag, whose normalised correlation rests on a short
+   overlap, cannot win over the period (a pause that shifts the phase makes such lags high). A
+   highest peak below ``min_correlation`` means there is no repetition (noise, a discrete motion).
 2. **Active span.** The moving RMS over one coarse period marks where the signal really
    oscillates; samples before the ramp-in (rest) and after a ramp-out are left out.
 3. **Refinement.** On the active span a linear trend plus a Fourier series of ``harmonics`` terms
@@ -199,8 +201,16 @@ def _normalized_autocorrelation(x: NDArray[np.float64], max_lag: int) -> NDArray
     return np.asarray(acf / denom, dtype=float)
 
 
-def _coarse_lag(rho: NDArray[np.float64], min_lag: int) -> tuple[float, float]:
-    """The period as a (fractional) lag in samples, and the correlation there."""
+def _coarse_lag(
+    rho: NDArray[np.float64], min_lag: int, n: int | None = None
+) -> tuple[float, float]:
+    """The period as a (fractional) lag in samples, and the correlation there.
+
+    The peaks are ranked by ``rho(k) (1 - k / n)`` (the weight of the biased autocorrelation,
+    ``n`` the signal's length; none without ``n``): the normalised ``rho`` of a long lag rests on
+    a short overlap and can exceed that of the period itself (a pause in the oscillation shifts
+    the phase of the part after it), so it must not win over the fundamental.
+    """
     negative = np.flatnonzero(rho[min_lag:] < 0.0)
     first = min_lag + int(negative[0]) if negative.size else rho.size
     peaks, _ = signal.find_peaks(rho)
@@ -211,8 +221,8 @@ def _coarse_lag(rho: NDArray[np.float64], min_lag: int) -> tuple[float, float]:
             "no repetition found in the signal (its autocorrelation has no positive peak within "
             "2/3 of the duration); a period needs at least 1.5 cycles of an oscillation"
         )
-    best = float(np.max(rho[peaks]))
-    k = int(peaks[np.argmax(rho[peaks] >= PEAK_FRACTION * best)])
+    score = rho[peaks] * (1.0 - peaks / n if n else 1.0)
+    k = int(peaks[np.argmax(score >= PEAK_FRACTION * float(np.max(score)))])
     lag = float(k)
     if 0 < k < rho.size - 1:  # parabolic interpolation of the peak
         a, b, c = rho[k - 1], rho[k], rho[k + 1]
@@ -235,7 +245,7 @@ def coarse_period_lag(x: NDArray[np.float64]) -> tuple[float, float]:
         NoPeriodError: the autocorrelation has no positive peak within 2/3 of the duration.
     """
     max_lag = int(np.floor(MAX_LAG_FRACTION * (x.size - 1)))
-    return _coarse_lag(_normalized_autocorrelation(x, max_lag), min_lag=2)
+    return _coarse_lag(_normalized_autocorrelation(x, max_lag), min_lag=2, n=x.size)
 
 
 def active_span(x: NDArray[np.float64], window: int) -> tuple[int, int]:
