@@ -21,6 +21,7 @@ __all__ = [
     "NonFiniteError",
     "NotFittedError",
     "PatternAmbiguityWarning",
+    "PatternVoteError",
     "RobotError",
     "ShapeMismatchError",
     "SkillFileError",
@@ -63,6 +64,10 @@ class TooFewSamplesError(DemonstrationError):
 
 class ConstantSignalError(DemonstrationError):
     """The signal is constant where a model needs it to move."""
+
+
+class PatternVoteError(DemonstrationError):
+    """Several recordings of one skill disagree evenly on a dimension's pattern."""
 
 
 # --- models ---------------------------------------------------------------------------------------

@@ -47,6 +47,9 @@ def plot_skill(
 ) -> Any:
     """Draw demonstration, reproduction and a generalisation of every dimension.
 
+    A skill learned from several recordings also shows its spread (:meth:`Skill.band`, the mean
+    plus or minus two standard deviations of the members) around the reproduction.
+
     Args:
         skill: the learned skill.
         demo: the demonstration it was learned from (drawn if given; dimensions matched by name).
@@ -60,12 +63,25 @@ def plot_skill(
 
     rep = skill.reproduce()
     gen = skill.generalize(**(generalization or default_generalization(skill, demo)))
+    several = any(d.members for d in skill.dimensions)
+    low, high = skill.band() if several else (rep, rep)
     n = len(skill.dimensions)
     fig = Figure(figsize=(8.0, 2.6 * n), layout="constrained")
     axes = fig.subplots(n, 1, squeeze=False)[:, 0]
     for ax, d in zip(axes, skill.dimensions, strict=True):
         if demo is not None and d.name in demo.names:
             ax.plot(demo.t, demo.column(d.name), color="0.6", lw=2.5, label="demonstration")
+        if d.members:
+            n_rec = len(d.members)
+            ax.fill_between(
+                low.t,
+                low.column(d.name),
+                high.column(d.name),
+                color="C0",
+                alpha=0.2,
+                lw=0,
+                label=f"spread of {n_rec} recordings (mean +- 2 sd)",
+            )
         ax.plot(rep.t, rep.column(d.name), color="C0", lw=1.2, label="reproduction")
         ax.plot(gen.t, gen.column(d.name), color="C1", lw=1.2, ls="--", label="generalisation")
         mark = "verified" if d.verified else "NOT verified"

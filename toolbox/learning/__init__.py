@@ -2,14 +2,25 @@
 
 - :func:`learn`: preprocessing, then per dimension pattern analysis, BO of (alpha_z, nfs) and the
   virtual generalisation, into a :class:`toolbox.skill.Skill`.
+- :func:`learn` given a list: one skill from several recordings of one task
+  (:mod:`~toolbox.learning.several`; alignment in :mod:`~toolbox.learning.alignment`).
 - :func:`skill_from_dmps`: a skill from DMPs you fitted yourself, with the same evidence.
 - :mod:`~toolbox.learning.preprocessing`: the paper's filter and resampling.
 - :mod:`~toolbox.learning.verification`: virtual generalisation and recognition (Eq. 13).
 """
 
+from .alignment import Aligned, align_demonstrations
 from .assemble import skill_from_dmps
 from .learn import learn
 from .preprocessing import Preprocessing, preprocess
 from .verification import virtual_generalization
 
-__all__ = ["Preprocessing", "learn", "preprocess", "skill_from_dmps", "virtual_generalization"]
+__all__ = [
+    "Aligned",
+    "Preprocessing",
+    "align_demonstrations",
+    "learn",
+    "preprocess",
+    "skill_from_dmps",
+    "virtual_generalization",
+]

@@ -34,9 +34,11 @@ from ..validation import (
     check_pattern,
     check_seed,
 )
+from .alignment import align_demonstrations, check_demonstrations
 from .dimension import Job
 from .preprocessing import Preprocessing
 from .preprocessing import preprocess as preprocess_demo
+from .several import learn_dimensions_jointly, vote_patterns
 from .verification import DEFAULT_THRESHOLD
 from .workers import run_jobs
 
@@ -46,8 +48,6 @@ __all__ = ["learn"]
 def _check_args(
     demo: Demonstration, budget: int, seed: int, k: Sequence[float], patterns: Any, objective: str
 ) -> tuple[tuple[float, float, float], dict[str, str]]:
-    if not isinstance(demo, Demonstration):
-        raise InvalidParameterError(f"learn() takes a Demonstration, got {type(demo).__name__}")
     check_budget(budget)
     check_seed(seed)
     kk = check_k(k)
@@ -66,7 +66,7 @@ def _check_args(
 
 
 def learn(
-    demo: Demonstration,
+    demo: Demonstration | Sequence[Demonstration],
     *,
     budget: int = 40,
     seed: int = 0,
@@ -79,10 +79,17 @@ def learn(
     progress: Progress | None = None,
     verbose: bool = False,
 ) -> Skill:
-    r"""Learn a skill from one demonstration (paper Alg. 1 on every dimension).
+    r"""Learn a skill from one demonstration, or from several of one task (Alg. 1 per dimension).
+
+    With a list of recordings (same column names, durations within a factor of 2), the pattern
+    of each dimension is the majority call over the recordings, the recordings are aligned
+    (time normalisation if discrete, phase alignment if rhythmic), the DMP is their joint fit
+    with (alpha_z, nfs) searched on epsilon summed over them, and the skill keeps one member DMP
+    per recording as its spread (:meth:`~toolbox.skill.Skill.band`,
+    :meth:`~toolbox.skill.Skill.sample`); see :mod:`toolbox.learning.several`.
 
     Args:
-        demo: the recording, shape (T, D).
+        demo: the recording, shape (T, D), or a list of recordings of the same task.
         budget: objective evaluations of the Bayesian search per dimension (at least 5).
         seed: seed of the search (the same for every dimension); same seed, same skill.
         k: weights (k1, k2, k3) of position, velocity and acceleration errors in epsilon (Eq. 9).
@@ -106,10 +113,14 @@ def learn(
 
     Raises:
         InvalidParameterError: a bad budget, seed, k, pattern, objective, threshold or n_jobs.
-        NamesMismatchError: ``patterns`` names an unknown dimension.
+        NamesMismatchError: ``patterns`` names an unknown dimension, or recordings with other
+            column names.
+        PatternVoteError: recordings that disagree evenly on a dimension's pattern (a minority
+            that disagrees is learned by the majority, with a PatternAmbiguityWarning).
         DemonstrationError: the (preprocessed) demonstration cannot be learned (too short...).
     """
-    kk, forced = _check_args(demo, budget, seed, k, patterns, objective)
+    demos = check_demonstrations(demo)
+    kk, forced = _check_args(demos[0], budget, seed, k, patterns, objective)
     check_number(threshold, "threshold", lo=0.0, hi=1.0, open_lo=True, open_hi=True)
     if n_jobs is not None:
         check_count(n_jobs, "n_jobs (None or)", minimum=1)
@@ -120,6 +131,38 @@ def learn(
         settings = preprocess
     else:
         settings = Preprocessing() if preprocess else Preprocessing.off()
+    record = {
+        "budget": int(budget),
+        "seed": int(seed),
+        "k": list(kk),
+        "objective": objective,
+        "threshold": float(threshold),
+        "patterns": dict(forced),
+    }
+    if len(demos) > 1:
+        prepared = [preprocess_demo(d, settings) for d in demos]
+        votes = vote_patterns(demos, forced)
+        aligned = align_demonstrations(
+            [p[0] for p in prepared], {name: v[0] for name, v in votes.items()}
+        )
+        joint = learn_dimensions_jointly(
+            aligned,
+            votes,
+            budget=int(budget),
+            seed=int(seed),
+            k=kk,
+            objective=objective,
+            threshold=float(threshold),
+            forced=forced,
+            progress=report,
+        )
+        return Skill(
+            dimensions=tuple(joint),
+            t=aligned.t,
+            preprocessing=prepared[0][1].to_dict(),
+            settings={**record, "demonstrations": len(demos)},
+        )
+    demo = demos[0]
     data, used = preprocess_demo(demo, settings)
     jobs = [
         Job(
@@ -143,12 +186,5 @@ def learn(
         dimensions=tuple(dims),
         t=data.t,
         preprocessing=used.to_dict(),
-        settings={
-            "budget": int(budget),
-            "seed": int(seed),
-            "k": list(kk),
-            "objective": objective,
-            "threshold": float(threshold),
-            "patterns": dict(forced),
-        },
+        settings=record,
     )

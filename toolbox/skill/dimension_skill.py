@@ -87,6 +87,11 @@ class DimensionSkill:
         verification: the virtual-generalisation evidence.
         history: the BO history, shape (n, 3): ``alpha_z, nfs, epsilon`` of each evaluation.
         polished: whether alpha_z was polished by a gradient method after BO.
+        members: learned from several recordings: one DMP per aligned recording, fitted with the
+            same (alpha_z, nfs), the spread of the skill (:meth:`toolbox.skill.Skill.band`);
+            empty for a skill of one recording.
+        votes: learned from several recordings: the pattern analysis' call on each recording
+            (the majority is ``pattern`` unless forced); empty otherwise.
     """
 
     name: str
@@ -95,6 +100,8 @@ class DimensionSkill:
     verification: Verification
     history: NDArray[np.float64] = field(default_factory=lambda: np.zeros((0, 3)))
     polished: bool = False
+    members: tuple[DMP, ...] = ()
+    votes: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         from ..dmp import DiscreteDMP, RhythmicDMP
@@ -110,6 +117,16 @@ class DimensionSkill:
         own.t_ = np.array(self.dmp.t_, dtype=np.float64)
         own.name_ = self.name
         object.__setattr__(self, "dmp", own)
+        members = tuple(self.members)
+        for m in members:
+            same_grid = m.t_ is not None and np.array_equal(m.t_, own.t_)
+            if type(m) is not type(own) or m.nfs != own.nfs or not same_grid:
+                raise InvalidParameterError(
+                    f"dimension {self.name!r}: every member is a fitted {type(own).__name__} "
+                    f"with nfs {own.nfs} on the skill's time base"
+                )
+        object.__setattr__(self, "members", members)
+        object.__setattr__(self, "votes", tuple(str(v) for v in self.votes))
         h = np.array(self.history, dtype=np.float64).reshape(-1, 3)
         h.flags.writeable = False
         object.__setattr__(self, "history", h)

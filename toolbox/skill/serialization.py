@@ -2,18 +2,20 @@
 
 A skill file is one JSON object::
 
-    {"format": "dmp-toolbox skill", "schema_version": 2, "toolbox_version": "0.1.0",
+    {"format": "dmp-toolbox skill", "schema_version": 3, "toolbox_version": "0.1.0",
      "time": {"start": 0.0, "stop": 10.0, "n_samples": 10001}      # or {"values": [...]}
      "preprocessing": {...}, "settings": {...},
      "dimensions": [{"name": "x", "cost": 0.42, "polished": false,
                      "dmp": {"pattern": "discrete", "alpha_z": 3.2, "nfs": 138, "substeps": null,
                              "weights": [...], "start": 0.1, "goal": 0.7, ...},
+                     "members": [{...}, ...], "votes": ["discrete", ...],
                      "verification": {...}, "history": {...}}]}
 
 The ``"dmp"`` object is the DMP's own :meth:`~toolbox.dmp.DiscreteDMP.state` (its fields and
 bounds are declared once, in :mod:`toolbox.dmp.state`), validated by the same
-:func:`~toolbox.dmp.state.check_state` that ``set_state`` uses. Schema 1 files (the fitted numbers
-side by side with the evidence) are still read.
+:func:`~toolbox.dmp.state.check_state` that ``set_state`` uses; so are the ``"members"`` (one
+DMP per recording, for a skill learned from several; empty otherwise). Schema 1 files (the fitted
+numbers side by side with the evidence) and schema 2 files (no members) are still read.
 
 Loading never unpickles and never evaluates anything: the file is parsed by :func:`json.loads`
 (``NaN``/``Infinity`` and duplicate keys rejected), then every field is checked for its type, range
@@ -37,7 +39,7 @@ from ..dmp.state import FIELDS, MAX_DURATION, MAX_NFS, MAX_SAMPLES, check_time, 
 from ..exceptions import SkillFileError, ToolboxError
 from ..validation import check_count, check_number
 from ._validation import MAX_NAME, Checker
-from .dimension_skill import DimensionSkill, Verification
+from .dimension_skill import DMP, DimensionSkill, Verification
 from .skill import Skill
 
 __all__ = [
@@ -51,18 +53,22 @@ __all__ = [
 ]
 
 FORMAT = "dmp-toolbox skill"
-#: The schema written. 2: each dimension stores its DMP's state (``"dmp"``, the dict of
+#: The schema written. 3: beside the DMP, a skill learned from several recordings stores one
+#: member DMP per recording (``"members"``, its spread) and each recording's pattern call
+#: (``"votes"``). 2: each dimension stores its DMP's state (``"dmp"``, the dict of
 #: :meth:`toolbox.dmp.DiscreteDMP.state` without ``t`` and ``name``) beside the evidence.
 #: 1: the fitted numbers beside the evidence (still read).
-SCHEMA_VERSION = 2
+SCHEMA_VERSION = 3
 #: Schemas read.
-READABLE_SCHEMAS = (1, 2)
+READABLE_SCHEMAS = (1, 2, 3)
 #: Largest skill file read [bytes].
 MAX_FILE_BYTES = 64 * 2**20
 #: Limits that keep a hostile file from allocating without bound.
 MAX_DIMENSIONS = 64
 MAX_HISTORY = 10_000
 MAX_SETTINGS = 32
+#: Most member DMPs (recordings) per dimension.
+MAX_MEMBERS = 1000
 #: Stored preprocessing: bounds of its rates [Hz] and filter order.
 MAX_RATE_HZ = 1e5
 MAX_FILTER_ORDER = 10
@@ -90,12 +96,18 @@ def _verification_to_dict(v: Verification) -> dict[str, Any]:
     }
 
 
-def _dimension_to_dict(d: DimensionSkill) -> dict[str, Any]:
-    state = d.dmp.state()
+def _state_to_dict(dmp: DMP) -> dict[str, Any]:
+    state = dmp.state()
     del state["t"], state["name"]  # the skill stores the time base once, the name beside
+    return state
+
+
+def _dimension_to_dict(d: DimensionSkill) -> dict[str, Any]:
     return {
         "name": d.name,
-        "dmp": state,
+        "dmp": _state_to_dict(d.dmp),
+        "members": [_state_to_dict(m) for m in d.members],
+        "votes": list(d.votes),
         "cost": float(d.cost),
         "polished": bool(d.polished),
         "history": {
@@ -243,20 +255,25 @@ def _dimension_from(obj: Any, i: int, t: np.ndarray, schema: int) -> DimensionSk
     where = f"dimensions[{i}]"
     if schema == 1:
         obj = _v1_dimension(obj, where)
-    c = Checker(obj, where, {"name", "dmp", "cost", "polished", "history", "verification"})
+    keys = {"name", "dmp", "cost", "polished", "history", "verification"}
+    c = Checker(obj, where, keys, {"members", "votes"} if schema >= 3 else set())
     name = c.string("name")
-    dmp_state = obj["dmp"]
-    Checker(
-        dmp_state, f"{where}.dmp", set(), set(dmp_state) if isinstance(dmp_state, dict) else set()
+    dmp = _dmp_from(obj["dmp"], f"{where}.dmp", name, t)
+    members_raw = obj.get("members", [])
+    votes = obj.get("votes", [])
+    if not isinstance(members_raw, list) or len(members_raw) > MAX_MEMBERS:
+        raise SkillFileError(f"{where}.members must be a list of at most {MAX_MEMBERS} DMP states")
+    members = tuple(
+        _dmp_from(m, f"{where}.members[{i}]", name, t) for i, m in enumerate(members_raw)
     )
-    if isinstance(dmp_state.get("weights"), list) and len(dmp_state["weights"]) > MAX_NFS:
-        raise SkillFileError(f"{where}.dmp.weights has more than {MAX_NFS} entries")
-    if "t" in dmp_state or "name" in dmp_state:
-        raise SkillFileError(f"{where}.dmp holds no 't' nor 'name' (the skill stores them)")
-    try:
-        dmp = dmp_from_state({**dmp_state, "name": name}, t)
-    except ToolboxError as exc:
-        raise SkillFileError(f"{where}.dmp: {exc}") from exc
+    if any(m.pattern != dmp.pattern or m.nfs != dmp.nfs for m in members):
+        raise SkillFileError(f"{where}.members must be {dmp.pattern} DMPs with nfs {dmp.nfs}")
+    if (
+        not isinstance(votes, list)
+        or len(votes) > MAX_MEMBERS
+        or not all(v in ("discrete", "rhythmic") for v in votes)
+    ):
+        raise SkillFileError(f"{where}.votes must list 'discrete' or 'rhythmic' per recording")
     h = Checker(obj["history"], f"{where}.history", {"alpha_z", "nfs", "epsilon"})
     cols = [
         h.array("alpha_z", MAX_HISTORY),
@@ -272,7 +289,24 @@ def _dimension_from(obj: Any, i: int, t: np.ndarray, schema: int) -> DimensionSk
         polished=c.boolean("polished"),
         history=np.column_stack(cols) if cols[0].size else np.zeros((0, 3)),
         verification=_verification_from(obj["verification"], f"{where}.verification", dmp.pattern),
+        members=members,
+        votes=tuple(votes),
     )
+
+
+def _dmp_from(state: Any, where: str, name: str, t: np.ndarray) -> DMP:
+    """A DMP state of the file (no ``t``, no ``name``), through the one validator."""
+    if not isinstance(state, dict):
+        raise SkillFileError(f"{where} must be a JSON object (a DMP state)")
+    if isinstance(state.get("weights"), list) and len(state["weights"]) > MAX_NFS:
+        raise SkillFileError(f"{where}.weights has more than {MAX_NFS} entries")
+    if "t" in state or "name" in state:
+        raise SkillFileError(f"{where} holds no 't' nor 'name' (the skill stores them)")
+    try:
+        dmp: DMP = dmp_from_state({**state, "name": name}, t)
+    except ToolboxError as exc:
+        raise SkillFileError(f"{where}: {exc}") from exc
+    return dmp
 
 
 def _plain_mapping(obj: Any, where: str) -> dict[str, Any]:

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import os
 import sys
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -14,10 +14,19 @@ from numpy.typing import NDArray
 from ..demonstration import Demonstration
 from ..dmp.state import MAX_DURATION
 from ..exceptions import InvalidParameterError, NamesMismatchError, ToolboxError
-from ..validation import check_number
+from ..validation import check_count, check_number, check_seed
 from .dimension_skill import DimensionSkill
 
 __all__ = ["Skill"]
+
+
+class _Situation(NamedTuple):
+    """The checked overrides of a rollout (see :meth:`Skill.generalize`)."""
+
+    goals: dict[str, float]
+    starts: dict[str, float]
+    amps: dict[str, float]
+    duration: float | None
 
 
 def _guarded(name: str, rollout: Callable[[], Demonstration]) -> Demonstration:
@@ -148,6 +157,101 @@ class Skill:
             InvalidParameterError: a non-finite value, an amplitude for a discrete dimension, or a
                 duration that is not positive.
         """
+        return self._roll(
+            [d.dmp for d in self.dimensions], self._situation(goal, start, amplitude, duration)
+        )
+
+    def band(
+        self,
+        *,
+        goal: Mapping[str, float] | None = None,
+        start: Mapping[str, float] | None = None,
+        amplitude: Mapping[str, float] | None = None,
+        duration: float | None = None,
+        width: float = 2.0,
+    ) -> tuple[Demonstration, Demonstration]:
+        """The spread of a skill learned from several recordings, in a (new) situation.
+
+        Every member (one DMP per recording, :attr:`DimensionSkill.members`) is generalised as
+        :meth:`generalize` would; the band is their mean minus and plus ``width`` standard
+        deviations, sample by sample. A dimension without members has a band of zero width
+        around :meth:`generalize`.
+
+        Args:
+            goal: as :meth:`generalize`.
+            start: as :meth:`generalize`.
+            amplitude: as :meth:`generalize`.
+            duration: as :meth:`generalize` [s].
+            width: the band's half-width in standard deviations, finite and >= 0.
+
+        Returns:
+            ``(lower, upper)``, Demonstrations of the shape of :meth:`generalize`'s.
+
+        Raises:
+            InvalidParameterError: as :meth:`generalize`, or a bad ``width``.
+        """
+        k = check_number(width, "width", lo=0.0)
+        runs = self._member_rollouts(self._situation(goal, start, amplitude, duration))
+        Y = np.stack([r.Y for r in runs])
+        mid, sd = Y.mean(axis=0), (Y.std(axis=0, ddof=1) if len(runs) > 1 else 0.0 * Y[0])
+        t = runs[0].t
+        return Demonstration(t, mid - k * sd, self.names), Demonstration(
+            t, mid + k * sd, self.names
+        )
+
+    def sample(
+        self,
+        n: int,
+        *,
+        seed: int = 0,
+        goal: Mapping[str, float] | None = None,
+        start: Mapping[str, float] | None = None,
+        amplitude: Mapping[str, float] | None = None,
+        duration: float | None = None,
+    ) -> list[Demonstration]:
+        """Draw ``n`` motions from the skill's weight distribution (several recordings).
+
+        Per dimension, weight vectors are drawn from the normal distribution of the members'
+        weights (their mean and covariance, as a ProMP keeps them) and rolled out with the skill's
+        fitted start, goal, scale and period, generalised as :meth:`generalize` says. Same seed,
+        same samples. A dimension without members always rolls out its mean model.
+
+        Args:
+            n: number of samples, >= 1.
+            seed: the seed of the draw, a non-negative integer.
+            goal: as :meth:`generalize`.
+            start: as :meth:`generalize`.
+            amplitude: as :meth:`generalize`.
+            duration: as :meth:`generalize` [s].
+
+        Raises:
+            InvalidParameterError: a bad ``n`` or ``seed``, or as :meth:`generalize`.
+        """
+        count = check_count(n, "n", minimum=1)
+        rng = np.random.default_rng(check_seed(seed))
+        situation = self._situation(goal, start, amplitude, duration)
+        draws: list[list[Any]] = []
+        for d in self.dimensions:
+            if not d.members:
+                draws.append([d.dmp] * count)
+                continue
+            W = np.stack([np.asarray(m.weights_) for m in d.members])  # (N, nfs)
+            mean = W.mean(axis=0)
+            # N(mean, sample covariance) drawn through its square root (W - mean) / sqrt(N - 1)
+            root = (W - mean) / np.sqrt(max(len(W) - 1, 1))
+            ws = mean + rng.standard_normal((count, len(W))) @ root
+            state = d.dmp.state()
+            draws.append([type(d.dmp).from_state({**state, "weights": w}) for w in ws])
+        return [self._roll([col[i] for col in draws], situation) for i in range(count)]
+
+    # --- rollouts ---------------------------------------------------------------------------------
+    def _situation(
+        self,
+        goal: Mapping[str, float] | None,
+        start: Mapping[str, float] | None,
+        amplitude: Mapping[str, float] | None,
+        duration: float | None,
+    ) -> _Situation:
         goals = self._per_dimension(goal, "goal")
         starts = self._per_dimension(start, "start")
         amps = self._per_dimension(amplitude, "amplitude")
@@ -159,18 +263,30 @@ class Skill:
                     f"(rhythmic dimensions: {rhythmic}); give it a new goal instead"
                 )
         if duration is not None:
-            check_number(duration, "duration [s] (positive)", lo=0.0, hi=MAX_DURATION, open_lo=True)
+            what = "duration [s] (positive)"
+            duration = check_number(duration, what, lo=0.0, hi=MAX_DURATION, open_lo=True)
+        return _Situation(goals, starts, amps, duration)
+
+    def _member_rollouts(self, situation: _Situation) -> list[Demonstration]:
+        n = max((len(d.members) for d in self.dimensions), default=0)
+        if n == 0:
+            return [self._roll([d.dmp for d in self.dimensions], situation)]
+        pick = [list(d.members) if d.members else [d.dmp] * n for d in self.dimensions]
+        return [self._roll([col[i] for col in pick], situation) for i in range(n)]
+
+    def _roll(self, models: Sequence[Any], situation: _Situation) -> Demonstration:
+        goals, starts, amps, duration = situation
         outs = [
             _guarded(
                 d.name,
-                lambda d=d: d.dmp.rollout(  # type: ignore[misc]
+                lambda d=d, m=m: m.rollout(  # type: ignore[misc]
                     goal=goals.get(d.name),
                     start=starts.get(d.name),
                     amplitude=amps.get(d.name),
-                    duration=None if duration is None else float(duration),
+                    duration=duration,
                 ),
             )
-            for d in self.dimensions
+            for d, m in zip(self.dimensions, models, strict=True)
         ]
         t = outs[0].t
         Y = np.column_stack([o.Y[:, 0] for o in outs])
