@@ -36,7 +36,13 @@ def package_modules() -> set[str]:
                 names |= walk(path / info.name.rsplit(".", 1)[-1], info.name + ".")
         return names
 
-    return ({"toolbox"} | walk(Path(toolbox.__file__).parent, "toolbox.")) - set(NOT_DOCUMENTED)
+    found = {"toolbox"} | walk(Path(toolbox.__file__).parent, "toolbox.")
+    return {m for m in found if not is_private(m)} - set(NOT_DOCUMENTED)
+
+
+def is_private(name: str) -> bool:
+    """An internal module (a name component starting with ``_``): not in the reference."""
+    return any(part.startswith("_") for part in name.split(".")[1:])
 
 
 def documented_modules() -> dict[str, Path]:
@@ -55,6 +61,25 @@ def test_every_module_is_in_the_api_reference() -> None:
         "or add '.. automodule:: NAME' to its subpackage's page in docs/api/): "
         + ", ".join(missing)
     )
+
+
+def test_no_internal_module_in_the_api_reference() -> None:
+    private = sorted(m for m in documented_modules() if is_private(m))
+    assert not private, f"docs/api/ documents internal modules: {private}"
+
+
+def test_the_reference_starts_with_what_users_call_first() -> None:
+    """learn, Skill, Demonstration, the DMPs and the robot come first, on the "Start here" page."""
+    index = (DOCS / "api" / "index.rst").read_text()
+    toc = re.findall(r"^   (\w+)\s*$", index.split(".. toctree::")[1], re.MULTILINE)
+    assert toc[:3] == ["start", "learning", "skill"], toc
+    start = (DOCS / "api" / "start.rst").read_text()
+    order = [start.index(f"{name}\n") for name in (
+        "toolbox.learning.learn.learn", "toolbox.skill.skill.Skill",
+        "toolbox.demonstration.demonstration.Demonstration", "toolbox.dmp.discrete.DiscreteDMP",
+        "toolbox.robot.model.Robot",
+    )]  # fmt: skip
+    assert order == sorted(order)
 
 
 def test_api_reference_lists_no_stale_module() -> None:

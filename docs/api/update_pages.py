@@ -20,7 +20,20 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 PACKAGE = HERE.parent.parent / "toolbox"
 
-#: page name -> (title, intro, the subpackages or top-level modules on it), in layer order
+#: What a user calls first, in the order of a first session: the "Start here" page documents
+#: these (``tb.<name>``), the subpackage pages follow.
+FIRST: tuple[tuple[str, tuple[str, ...]], ...] = (
+    ("Learn a skill", ("learn", "Skill", "DimensionSkill", "load_skill", "skill_from_dmps")),
+    ("Demonstrations", ("Demonstration",)),
+    ("DMPs", ("DiscreteDMP", "RhythmicDMP", "epsilon", "analyze_pattern", "optimize")),
+    ("Robots", ("Robot", "solve_ik", "check_trajectory", "JointTrajectory")),
+    ("Skill libraries", ("SkillLibrary",)),
+)
+#: the pages in the order of the reference: what users call first, internals last
+ORDER = ("learning", "skill", "demonstration", "dmp", "robot", "library", "analysis", "tuning",
+         "capture", "datasets", "plotting", "cli", "experiments", "core")  # fmt: skip
+
+#: page name -> (title, intro, the subpackages or top-level modules on it)
 PAGES: dict[str, tuple[str, str, tuple[str, ...]]] = {
     "cli": (
         "Command line",
@@ -100,13 +113,39 @@ PAGES: dict[str, tuple[str, str, tuple[str, ...]]] = {
         ("toolbox.plotting",),
     ),
     "core": (
-        "Exceptions and files",
+        "Exceptions, input checks and progress",
         "The one exception hierarchy (every bad input a user can give raises a subclass of "
-        ":class:`toolbox.exceptions.ToolboxError`) and the atomic file writer every output goes "
-        "through.",
-        ("toolbox.exceptions", "toolbox._files"),
+        ":class:`toolbox.exceptions.ToolboxError`), the checks every public entry point makes, "
+        "and the one progress protocol ``progress(done, total)``.",
+        ("toolbox.exceptions", "toolbox.validation", "toolbox.progress"),
     ),
 }
+
+
+def is_private(name: str) -> bool:
+    """Whether a module is internal: a component of its name starts with ``_`` (not documented)."""
+    return any(part.startswith("_") for part in name.split(".")[1:])
+
+
+def start_page() -> str:
+    """The RST of the "Start here" page: the names of :data:`FIRST`, documented in place."""
+    sys.path.insert(0, str(PACKAGE.parent))
+    import toolbox
+
+    title = "Start here"
+    lines = [title, "=" * len(title), "",
+             "What a first session calls, in that order; every name is ``tb.<name>`` after "
+             "``import toolbox as tb``. The pages after this one document each subpackage whole.",
+             ""]  # fmt: skip
+    for heading, names in FIRST:
+        lines += [heading, "-" * len(heading), ""]
+        for name in names:
+            obj = getattr(toolbox, name)
+            kind = "autoclass" if isinstance(obj, type) else "autofunction"
+            lines += [f".. {kind}:: {obj.__module__}.{obj.__qualname__}", "   :no-index:", ""]
+            if kind == "autoclass":
+                lines.insert(-1, "   :members:")
+    return "\n".join(lines)
 
 
 def tracked_files() -> set[Path]:
@@ -127,6 +166,8 @@ def modules_of(name: str, tracked: set[Path] | None = None) -> list[str]:
     def exists(path: Path) -> bool:
         return path.exists() and (tracked is None or path in tracked)
 
+    if is_private(name):
+        return []
     rel = name.split(".")[1:]
     path = PACKAGE.joinpath(*rel)
     if not path.is_dir():
@@ -139,7 +180,7 @@ def modules_of(name: str, tracked: set[Path] | None = None) -> list[str]:
             found += modules_of(info.name, tracked)
         elif exists(path / (info.name.rsplit(".", 1)[-1] + ".py")):
             found.append(info.name)
-    return found
+    return [m for m in found if not is_private(m)]
 
 
 def page_text(title: str, intro: str, modules: list[str]) -> str:
@@ -176,10 +217,12 @@ def main() -> None:
     others = tuple(
         info.name
         for info in pkgutil.iter_modules([str(PACKAGE)], "toolbox.")
-        if info.name not in listed and info.name != "toolbox.__main__"
+        if info.name not in listed and info.name != "toolbox.__main__" and not is_private(info.name)
     )
-    pages = {**PAGES, "other": ("Other modules", "Modules without a page of their own.", others)}
-    written = []
+    pages = {name: PAGES[name] for name in ORDER}
+    pages["other"] = ("Other modules", "Modules without a page of their own.", others)
+    (HERE / "start.rst").write_text(start_page())
+    written = ["start"]
     for page, (title, intro, roots) in pages.items():
         modules = [m for root in roots for m in modules_of(root, tracked)]
         target = HERE / f"{page}.rst"

@@ -3,8 +3,9 @@
 :meth:`~toolbox.dmp.DiscreteDMP.state` writes, and :meth:`~toolbox.dmp.DiscreteDMP.set_state`
 reads (through :func:`check_state`), exactly the fields of :data:`FIELDS`; a skill file stores
 the same dict per dimension (:mod:`toolbox.skill.serialization`). Adding a fitted attribute is
-one entry in :data:`FIELDS` (plus the line of ``fit`` that sets it): ``state``, ``set_state``,
-the skill file and its validation follow from the table.
+one entry in :data:`FIELDS` (plus the line of ``fit`` that sets it; give it a ``default`` so that
+older states and skill files still load): ``state``, ``set_state``, the skill file and its
+validation follow from the table.
 
 Every number is range-checked, so that a hostile or corrupted state cannot make a rollout
 allocate without bound (a time base of 1e5 s, say) or overflow (weights of 1e299).
@@ -61,6 +62,8 @@ class Field:
         hi: largest accepted value (numbers).
         open_lo: whether ``lo`` itself is refused (amplitude > 0).
         choices: the accepted strings (a string field), else ``None``.
+        default: the value for a state written before the field existed (older skill files);
+            ``None``: the field is required.
     """
 
     name: str
@@ -68,6 +71,7 @@ class Field:
     hi: float = MAX_POSITION
     open_lo: bool = False
     choices: tuple[str, ...] | None = None
+    default: float | str | None = None
 
     def check(self, value: Any) -> float | str:
         """The value, checked; raises InvalidParameterError naming the field and the range."""
@@ -189,14 +193,14 @@ def check_state(
         raise InvalidParameterError(
             f"DMP state has unknown keys {extra}; accepted: {sorted(known - set(DERIVED))}"
         )
-    missing = sorted(f.name for f in fields if f.name not in state)
+    missing = sorted(f.name for f in fields if f.name not in state and f.default is None)
     if missing:
         raise InvalidParameterError(f"DMP state lacks the keys {missing}")
     if state.get("pattern", pattern) != pattern:
         raise InvalidParameterError(
             f"DMP state is {state['pattern']!r:.30}; this model is {pattern!r}"
         )
-    out: dict[str, Any] = {f"{f.name}_": f.check(state[f.name]) for f in fields}
+    out: dict[str, Any] = {f"{f.name}_": f.check(state.get(f.name, f.default)) for f in fields}
     out["weights_"] = _weights(state.get("weights"), nfs)
     if state.get("substeps", substeps) != substeps:
         raise InvalidParameterError(

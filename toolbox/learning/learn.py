@@ -34,13 +34,13 @@ from ..validation import (
     check_pattern,
     check_seed,
 )
+from ._dimension import Job
+from ._workers import run_jobs
 from .alignment import align_demonstrations, check_demonstrations
-from .dimension import Job
 from .preprocessing import Preprocessing
 from .preprocessing import preprocess as preprocess_demo
 from .several import learn_dimensions_jointly, vote_patterns
 from .verification import DEFAULT_THRESHOLD
-from .workers import run_jobs
 
 __all__ = ["learn"]
 

@@ -12,7 +12,7 @@ from typing import Any
 
 from ..exceptions import ToolboxWarning
 from ..skill import DimensionSkill
-from .dimension import Job, learn_dimension
+from ._dimension import Job, learn_dimension
 
 __all__ = ["run_jobs"]
 
