@@ -245,7 +245,7 @@ def _v1_dimension(obj: Any, where: str) -> dict[str, Any]:
         raise SkillFileError(f"{where}: a rhythmic dimension has null scaling and range")
     if pattern == "discrete" and (obj["period"], obj["anchor"], obj["amplitude"]) != (None,) * 3:
         raise SkillFileError(f"{where}: a discrete dimension has null period, anchor and amplitude")
-    state = {f.name: obj[f.name] for f in FIELDS[pattern]}
+    state = {f.name: obj[f.name] for f in FIELDS[pattern] if f.name in obj}  # later ones default
     state.update(pattern=pattern, alpha_z=obj["alpha_z"], nfs=obj["nfs"], weights=obj["weights"])
     evidence = ("name", "cost", "polished", "history", "verification")
     return {"dmp": state, **{k: obj[k] for k in evidence}}
