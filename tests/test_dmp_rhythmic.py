@@ -93,3 +93,21 @@ def test_bad_inputs(rhythmic):
         RhythmicDMP(period=0.5).rollout()
     with pytest.raises(ConstantSignalError):
         RhythmicDMP(period=0.5).fit(t, np.full_like(y, 2.0))
+
+
+def test_drift_is_fitted_stored_and_defaults_for_older_states(tmp_path) -> None:
+    """drift_, a fitted attribute added by one entry in toolbox.dmp.state.FIELDS."""
+    import json
+
+    from toolbox.dmp.state import dmp_from_state
+
+    t = np.linspace(0.0, 6.0, 601)
+    y = 0.2 + 0.01 * t + 0.05 * np.sin(2 * np.pi * t / 0.75)
+    dmp = RhythmicDMP(10.0, 20).fit(t, y)
+    assert dmp.drift_ == pytest.approx(0.01, abs=2e-3)  # [m/s], the line under the oscillation
+    back = dmp_from_state(json.loads(json.dumps(dmp.state())))
+    assert back.drift_ == dmp.drift_
+    old = {k: v for k, v in dmp.state().items() if k != "drift"}  # written before drift existed
+    assert dmp_from_state(old).drift_ == 0.0
+    with pytest.raises(InvalidParameterError, match="drift"):
+        dmp_from_state({**dmp.state(), "drift": float("nan")})

@@ -62,6 +62,8 @@ class RhythmicDMP(Primitive):
         amplitude_: its amplitude r.
         start_: its start y0.
         duration_: its duration [s].
+        drift_: the slope of the least-squares line through the demonstration [m/s]: how fast
+            its anchor wanders (evidence; the model itself keeps a fixed anchor).
     """
 
     pattern = "rhythmic"
@@ -123,6 +125,7 @@ class RhythmicDMP(Primitive):
             raise ConstantSignalError("the signal does not oscillate (amplitude 0)")
         self.start_ = float(yy[0])
         self.duration_ = float(tt[-1] - tt[0])
+        self.drift_ = float(np.polyfit(tt - tt[0], yy, 1)[0])  # the anchor's drift [m/s]
         self._derive()
         self.v0_ = self.tau_ * float(yd[0])
         problem = self._problem(None, None, 1.0, None)

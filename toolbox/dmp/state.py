@@ -104,6 +104,7 @@ FIELDS: dict[str, tuple[Field, ...]] = {
         Field("start"),
         Field("duration", lo=MIN_DURATION, hi=MAX_DURATION),
         Field("v0"),
+        Field("drift", default=0.0),  # [m/s]; 0.0 for states written before it
     ),
 }
 #: Keys of a state besides the fitted fields: the parameters a rollout needs, and the data.
