@@ -1,4 +1,4 @@
-"""Experiment 1 from the bundled video: captured, learned, generalised, executed (the main job).
+"""Experiment 1 from the bundled video: captured, learned, generalised, executed on the UR5.
 
 The sample video (``data/samples/wipe_mode1.mp4``: an eraser with an AprilTag wiping a whiteboard
 in mode 1) is tracked (:func:`toolbox.capture.capture_video`) into a demonstration of x, y in the
@@ -13,6 +13,7 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..._resources import data_file
 from ...demonstration import Demonstration
 from ...learning import learn
 from ...robot import Robot, Scene
@@ -23,10 +24,10 @@ from ..shared.board_geometry import MODES, WordsArea
 from ..shared.parameter_tables import pattern_rows
 from ..shared.progress import ProgressCallback, Stages
 from ..shared.report_folder import Report, check_destination, staged_folder
-from ..shared.skill_figures import plot_convergence
+from ..shared.skill_figures import CONVERGENCE_TITLE, plot_convergence
 from ..shared.wipe_new_area import WipeOutcome, wipe_new_area
 from ..whiteboard.task import DEFAULT_AREAS, MIN_COVERAGE
-from .sample import SAMPLE_SETTINGS, SAMPLES, capture_error
+from .sample import SAMPLE_SETTINGS, capture_error
 
 __all__ = ["CaptureRunResult", "run_capture"]
 
@@ -100,8 +101,8 @@ def run_capture(
     check_destination(out_dir)
     stages = Stages([("capture", 12.0), ("learn", 12.0), ("robot", 6.0)], progress)
     captured = capture_video(
-        SAMPLES / "wipe_mode1.mp4",
-        SAMPLES / "wipe_camera.json",
+        data_file("samples", "wipe_mode1.mp4"),
+        data_file("samples", "wipe_camera.json"),
         progress=stages.callback("capture"),
         **SAMPLE_SETTINGS,  # type: ignore[arg-type]
     )
@@ -114,7 +115,7 @@ def run_capture(
     with staged_folder(out_dir) as folder:
         report = Report(folder, "Experiment 1 from the bundled video: capture to robot")
         report.text(
-            f"Video `data/samples/wipe_mode1.mp4`: {captured.n_frames} frames, tool tag missing "
+            f"The bundled video `wipe_mode1.mp4`: {captured.n_frames} frames, tool tag missing "
             f"in {len(captured.missing_frames)}. The captured path (x, y in the board frame) is "
             f"learned with budget {budget}, seed {seed}; its patterns are mode {mode}'s."
         )
@@ -151,7 +152,7 @@ def run_capture(
         )
         report.figure(
             "convergence",
-            plot_convergence({"video": skill}, title="BO"),
+            plot_convergence({"video": skill}, title=CONVERGENCE_TITLE),
             "best epsilon so far over the Bayesian search, per dimension",
         )
         report.heading("Generalised to a new words area, run on the UR5 in MuJoCo")
@@ -165,38 +166,35 @@ def run_capture(
             report=report,
             label="wipe",
             title="Captured wipe",
-            n_frames=settings.frames(4),
+            render=settings.render,
             progress=stages.callback("robot"),
         )
         report.text(
             f"Words area {tuple(round(v, 3) for v in target.rectangle)} m: "
             f"**{100 * outcome.coverage:.1f}% wiped** in MuJoCo "
-            f"(bar {100 * MIN_COVERAGE:.0f}%); verdict **{outcome.run.verdict()}**."
+            f"(required: at least {100 * MIN_COVERAGE:.0f}%); verdict **{outcome.run.verdict()}**."
         )
         if outcome.run.report is not None:
             report.text("```\n" + outcome.run.report.summary() + "\n```")
         result = CaptureRunResult(
             Path(out_dir), demo, rmse, skill, mode, outcome, len(captured.missing_frames)
         )
-        report.heading("Bar (issue 6)")
         right = sum(1 for r in rows if r["pattern"] == r["expected"])
-        report.table(
-            "bar",
+        report.criteria(
             [
                 {
-                    "measure": "patterns right",
-                    "value": f"{right}/{len(rows)}",
-                    "bar": f"{len(rows)}/{len(rows)}",
+                    "criterion": "dimensions learned with the demonstrated pattern",
+                    "measured": f"{right}/{len(rows)}",
+                    "required": f"{len(rows)}/{len(rows)}",
                     "met": right == len(rows),
                 },
                 {
-                    "measure": "words area wiped in MuJoCo",
-                    "value": f"{100 * outcome.coverage:.1f}% ({outcome.run.verdict()[:40]})",
-                    "bar": f">= {100 * MIN_COVERAGE:.0f}%, PASS",
+                    "criterion": "words area wiped in MuJoCo, run passes",
+                    "measured": f"{100 * outcome.coverage:.1f}% ({outcome.run.verdict()[:40]})",
+                    "required": f">= {100 * MIN_COVERAGE:.0f}%, PASS",
                     "met": result.passed,
                 },
-            ],
-            caption="measured against the bar",
+            ]
         )
         report.json(
             "results",

@@ -6,16 +6,15 @@ rendered from a known path (``wipe_mode1_truth.csv``) with the camera of ``wipe_
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 
+from ..._resources import data_dir
 from ...demonstration import Demonstration
 
 __all__ = ["SAMPLES", "SAMPLE_SETTINGS", "capture_error"]
 
 #: the bundled sample: video, camera file and the path the video was rendered from
-SAMPLES = Path(__file__).resolve().parents[3] / "data" / "samples"
+SAMPLES = data_dir("samples")
 #: the sample's tags: tool tag 8 cm; reference tag id 1, 10 cm, task origin at (0.1, 0.08, 0) in it
 SAMPLE_SETTINGS = {
     "tag_size": 0.08,
