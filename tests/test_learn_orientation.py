@@ -66,7 +66,7 @@ def test_skill_file_round_trip_and_schema(turn_skill, tmp_path):
     path = tmp_path / "turn.json"
     skill.save(path)
     data = json.loads(path.read_text())
-    assert data["schema_version"] == 3 and data["orientation"]["dmp"]["pattern"] == "discrete"
+    assert data["schema_version"] == 4 and data["orientation"]["dmp"]["pattern"] == "discrete"
     back = tb.load_skill(path)
     assert back.orientation is not None and back.orientation.verified
     np.testing.assert_array_equal(back.reproduce().Y, skill.reproduce().Y)
@@ -91,6 +91,8 @@ def test_schema_2_files_without_orientation_still_load(tmp_path):
     data = skill.to_dict()
     assert data["orientation"] is None
     del data["orientation"]
+    for d in data["dimensions"]:  # schema 4's members and votes, unknown to schema 2
+        del d["members"], d["votes"]
     data["schema_version"] = 2
     (tmp_path / "v2.json").write_text(json.dumps(data))
     back = tb.load_skill(tmp_path / "v2.json")

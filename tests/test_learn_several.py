@@ -81,12 +81,16 @@ def test_the_skill_file_stores_the_spread(
     (tmp_path / "bad.json").write_text(json.dumps(data))
     with pytest.raises(tb.exceptions.SkillFileError, match=r"members\[0\]"):
         tb.load_skill(tmp_path / "bad.json")
-    old = json.loads((tmp_path / "wipe.json").read_text())  # schema 2: no members, no votes
-    old["schema_version"] = 2
+    old = json.loads((tmp_path / "wipe.json").read_text())  # schema 3: no members, no votes
+    old["schema_version"] = 3
     for d in old["dimensions"]:
         del d["members"], d["votes"]
     (tmp_path / "v2.json").write_text(json.dumps(old))
     assert tb.load_skill(tmp_path / "v2.json")["x"].members == ()
+    old["dimensions"][0]["members"] = []  # members belong to schema 4
+    (tmp_path / "v3.json").write_text(json.dumps(old))
+    with pytest.raises(tb.exceptions.SkillFileError, match="unknown keys"):
+        tb.load_skill(tmp_path / "v3.json")
 
 
 T = np.linspace(0.0, 3.0, 91)

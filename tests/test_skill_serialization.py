@@ -117,7 +117,7 @@ def test_round_trip_non_uniform_time(tmp_path: Path) -> None:
 def test_file_is_plain_json_with_versions(tmp_path: Path) -> None:
     make_skill().save(tmp_path / "s.json")
     data = json.loads((tmp_path / "s.json").read_text())
-    assert data["schema_version"] == 3
+    assert data["schema_version"] == 4
     assert data["format"] == "dmp-toolbox skill"
     assert data["toolbox_version"]
     assert data["time"] == {"start": 0.0, "stop": 2.0, "n_samples": 201}
@@ -137,7 +137,7 @@ def _mutated(change: Any) -> dict[str, Any]:
 
 
 HOSTILE = {
-    "wrong version": lambda d: d.update(schema_version=4),
+    "wrong version": lambda d: d.update(schema_version=5),
     "version as bool": lambda d: d.update(schema_version=True),
     "wrong format": lambda d: d.update(format="something else"),
     "extra top key": lambda d: d.update(__class__="os.system"),

@@ -30,7 +30,7 @@ FIRST: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("Skill libraries", ("SkillLibrary",)),
 )
 #: the pages in the order of the reference: what users call first, internals last
-ORDER = ("learning", "skill", "demonstration", "dmp", "robot", "library", "analysis", "tuning",
+ORDER = ("learning", "skill", "demonstration", "dmp", "robot", "execution", "library", "analysis", "tuning",
          "capture", "datasets", "plotting", "cli", "experiments", "core")  # fmt: skip
 
 #: page name -> (title, intro, the subpackages or top-level modules on it)
@@ -226,7 +226,8 @@ def main() -> None:
         for info in pkgutil.iter_modules([str(PACKAGE)], "toolbox.")
         if info.name not in listed and info.name != "toolbox.__main__" and not is_private(info.name)
     )
-    pages = {name: PAGES[name] for name in ORDER}
+    order = [name for name in ORDER if name in PAGES] + [n for n in PAGES if n not in ORDER]
+    pages = {name: PAGES[name] for name in order}
     pages["other"] = ("Other modules", "Modules without a page of their own.", others)
     (HERE / "start.rst").write_text(start_page())
     written = ["start"]
