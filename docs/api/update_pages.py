@@ -30,8 +30,8 @@ FIRST: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("Skill libraries", ("SkillLibrary",)),
 )
 #: the pages in the order of the reference: what users call first, internals last
-ORDER = ("learning", "skill", "demonstration", "dmp", "robot", "execution", "library", "analysis", "tuning",
-         "capture", "datasets", "plotting", "cli", "experiments", "core")  # fmt: skip
+ORDER = ("learning", "skill", "demonstration", "dmp", "robot", "execution", "library", "analysis",
+         "tuning", "capture", "datasets", "plotting", "cli", "experiments", "core")  # fmt: skip
 
 #: page name -> (title, intro, the subpackages or top-level modules on it)
 PAGES: dict[str, tuple[str, str, tuple[str, ...]]] = {
