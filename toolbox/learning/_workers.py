@@ -13,7 +13,7 @@ from typing import Any
 from ..exceptions import ToolboxWarning
 from ..skill import DimensionSkill
 from ..skill.orientation_skill import OrientationSkill
-from .dimension import Job, learn_dimension
+from ._dimension import Job, learn_dimension
 from .orientation import OrientationJob, learn_orientation
 
 __all__ = ["run_jobs"]
