@@ -173,3 +173,24 @@ def test_failed_command_keeps_an_existing_output(
     out.write_text("previous\n")
     assert main(["generalize", str(work / "skill.json"), "-o", str(out), "--goal", "q=1"]) == 2
     assert out.read_text() == "previous\n"
+
+
+def test_learn_search_box_flags_and_the_warning_names_them(
+    work: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = work / "small.json"
+    assert main(["learn", str(work / "demo.csv"), "-o", str(out), "--budget", "6",
+                 "--no-preprocess", "--jobs", "1", "--quiet", "--nfs-max", "12",
+                 "--alpha-max", "20"]) == 0  # fmt: skip
+    skill = tb.load_skill(out)
+    assert skill.settings["nfs_bounds"] == [2, 12] and skill.settings["alpha_bounds"] == [0.01, 20]
+    assert all(d.nfs <= 12 and d.alpha_z <= 20.0 for d in skill.dimensions)
+    err = capsys.readouterr().err
+    for d in skill.dimensions:
+        line = next((w for w in err.splitlines() if w.startswith(f"warning: {d.name}:")), "")
+        assert ("--nfs-max (now 12)" in line) == (d.nfs >= 10), (d.nfs, line)
+        assert ("--alpha-max (now 20)" in line) == (d.alpha_z >= 19.6), (d.alpha_z, line)
+    assert main(["learn", str(work / "demo.csv"), "-o", str(out), "--nfs-max", "1"]) == 2
+    assert "--nfs-max" in capsys.readouterr().err
+    assert main(["learn", str(work / "demo.csv"), "-o", str(out), "--alpha-min", "0"]) == 2
+    assert "--alpha-min" in capsys.readouterr().err

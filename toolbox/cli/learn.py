@@ -34,6 +34,34 @@ def add_parser(subparsers: Any) -> None:
     )
     p.add_argument("--seed", type=int, default=0, help="seed of the search (default 0)")
     p.add_argument(
+        "--alpha-max",
+        type=float,
+        default=50.0,
+        metavar="A",
+        help="upper bound of the alpha_z search [1/s] (default the paper's 50)",
+    )
+    p.add_argument(
+        "--alpha-min",
+        type=float,
+        default=0.01,
+        metavar="A",
+        help="lower bound of the alpha_z search [1/s] (default the paper's 0.01)",
+    )
+    p.add_argument(
+        "--nfs-max",
+        type=int,
+        default=200,
+        metavar="N",
+        help="most basis functions the search tries (default the paper's 200)",
+    )
+    p.add_argument(
+        "--nfs-min",
+        type=int,
+        default=2,
+        metavar="N",
+        help="fewest basis functions the search tries (default the paper's 2)",
+    )
+    p.add_argument(
         "--objective",
         choices=("paper", "parsimonious"),
         default="paper",
@@ -70,6 +98,16 @@ def run(args: argparse.Namespace) -> int:
         if plot.suffix.lower().lstrip(".") not in PLOT_FORMATS:
             accepted = ", ".join("." + f for f in PLOT_FORMATS)
             raise InvalidParameterError(f"--plot {plot}: the suffix must be one of {accepted}")
+    if not 2 <= args.nfs_min <= args.nfs_max:
+        raise InvalidParameterError(
+            f"--nfs-min and --nfs-max must be integers with 2 <= --nfs-min <= --nfs-max, got "
+            f"{args.nfs_min} and {args.nfs_max}"
+        )
+    if not 0.0 < args.alpha_min < args.alpha_max < float("inf"):
+        raise InvalidParameterError(
+            f"--alpha-min and --alpha-max must be numbers with 0 < --alpha-min < --alpha-max, "
+            f"got {args.alpha_min:g} and {args.alpha_max:g}"
+        )
     demo = Demonstration.from_csv(args.demo)
     with progress_bar(args.quiet, desc="learn", unit="eval") as progress:
         skill = learn(
@@ -79,6 +117,8 @@ def run(args: argparse.Namespace) -> int:
             preprocess=not args.no_preprocess,
             n_jobs=args.jobs,
             objective=args.objective,
+            alpha_bounds=(args.alpha_min, args.alpha_max),
+            nfs_bounds=(args.nfs_min, args.nfs_max),
             progress=progress,
         )
     image = None
@@ -126,29 +166,34 @@ def summary(skill: Any, source: str, out: Any) -> str:
 
 
 def bound_warnings(skill: Any) -> list[str]:
-    """A line per optimum that sits on the edge of the search box (alpha_z, nfs).
+    """A line per optimum that sits on the edge of the search box (alpha_z, nfs), with the flag.
 
-    The search box is the paper's: alpha_z in [0.01, 50] (log scale), nfs in [2, 200]. An optimum
-    on its edge may lie beyond it.
+    The box is the one the skill was learned with (its settings; the paper's alpha_z in
+    [0.01, 50], nfs in [2, 200] by default). An optimum on its edge may lie beyond it.
     """
-    from ..tuning.space import SearchSpace
-
-    space = SearchSpace()
-    (a_lo, a_hi), (n_lo, n_hi) = space.alpha_bounds, space.nfs_bounds
+    a_lo, a_hi = (float(v) for v in skill.settings.get("alpha_bounds", (0.01, 50.0)))
+    n_lo, n_hi = (int(v) for v in skill.settings.get("nfs_bounds", (2, 200)))
+    flags = {
+        "alpha_z upper": f"--alpha-max (now {a_hi:g})",
+        "alpha_z lower": f"--alpha-min (now {a_lo:g})",
+        "nfs upper": f"--nfs-max (now {n_hi})",
+        "nfs lower": f"--nfs-min (now {n_lo})",
+    }
     out = []
     for d in skill.dimensions:
-        edges = []
+        edges, widen = [], []
         if d.alpha_z >= a_hi * 0.98 or d.alpha_z <= a_lo * 1.02:
             side = "upper" if d.alpha_z >= a_hi * 0.98 else "lower"
             edges.append(f"alpha_z={d.alpha_z:.3g} is on the {side} bound of [{a_lo:g}, {a_hi:g}]")
-        if d.nfs >= n_hi - 2 or d.nfs <= n_lo:
+            widen.append(flags[f"alpha_z {side}"])
+        if d.nfs >= n_hi - 2 or (d.nfs <= n_lo and n_lo > 2):
             side = "upper" if d.nfs >= n_hi - 2 else "lower"
             edges.append(f"nfs={d.nfs} is on the {side} bound of [{n_lo}, {n_hi}]")
+            widen.append(flags[f"nfs {side}"])
         if edges:
             out.append(
-                f"{d.name}: {' and '.join(edges)}: the best fit may lie beyond the search box "
-                "(the paper's); widen it with toolbox.tuning.optimize(alpha_bounds=..., "
-                "nfs_bounds=...) or accept the fit if its epsilon and the reproduction are good "
-                "enough (--plot FIG.png shows it)"
+                f"{d.name}: {' and '.join(edges)}: the best fit may lie beyond the search box; "
+                f"widen it with {' and '.join(widen)}, or keep the fit if its epsilon and the "
+                "reproduction are good enough (--plot FIG.png shows them)"
             )
     return out

@@ -32,6 +32,8 @@ class Job:
     threshold: float
     raw_t: NDArray[np.float64] | None = None
     raw_y: NDArray[np.float64] | None = None
+    alpha_bounds: tuple[float, float] = (0.01, 50.0)
+    nfs_bounds: tuple[int, int] = (2, 200)
 
 
 def _objective(
@@ -80,6 +82,8 @@ def learn_dimension(job: Job, progress: Callable[[], None] | None = None) -> Dim
         seed=job.seed,
         k=job.k,
         objective=job.objective,
+        alpha_bounds=job.alpha_bounds,
+        nfs_bounds=job.nfs_bounds,
         progress=None if progress is None else (lambda *_: progress()),
     )
     dmp = res.dmp

@@ -89,6 +89,8 @@ def learn(
     preprocess: bool | Preprocessing = True,
     objective: str = "paper",
     threshold: float = DEFAULT_THRESHOLD,
+    alpha_bounds: tuple[float, float] = (0.01, 50.0),
+    nfs_bounds: tuple[int, int] = (2, 200),
     n_jobs: int | None = None,
     progress: ProgressCallback | None = None,
 ) -> Skill:
@@ -107,6 +109,10 @@ def learn(
         objective: ``"paper"`` (least epsilon) or ``"parsimonious"`` (see
             :func:`toolbox.tuning.optimize`).
         threshold: :math:`\text{threshold}_4` of the Eq. 13 test.
+        alpha_bounds: the search box's ``(lo, hi)`` of alpha_z, ``0 < lo < hi``; default the
+            paper's ``(0.01, 50)``.
+        nfs_bounds: the search box's ``(lo, hi)`` of nfs, integers ``2 <= lo <= hi``; default the
+            paper's ``(2, 200)``.
         n_jobs: worker processes over dimensions; ``None`` is one per dimension up to the number of
             CPUs, 1 runs in this process.
         progress: called as ``progress(done, total)`` with evaluations made over all dimensions.
@@ -132,6 +138,9 @@ def learn(
         settings = preprocess
     else:
         settings = Preprocessing() if preprocess else Preprocessing.off()
+    from ..tuning.space import SearchSpace
+
+    box = SearchSpace(alpha_bounds=alpha_bounds, nfs_bounds=nfs_bounds)  # checked at the door
     data, used = preprocess_demo(demo, settings)
     jobs = [
         Job(
@@ -146,6 +155,8 @@ def learn(
             float(threshold),
             demo.t,
             demo.Y[:, i].copy(),
+            alpha_bounds=box.alpha_bounds,
+            nfs_bounds=box.nfs_bounds,
         )
         for i, name in enumerate(data.names)
     ]
@@ -162,5 +173,7 @@ def learn(
             "objective": objective,
             "threshold": float(threshold),
             "patterns": dict(forced),
+            "alpha_bounds": list(box.alpha_bounds),
+            "nfs_bounds": list(box.nfs_bounds),
         },
     )
