@@ -3,9 +3,9 @@
     MUJOCO_GL=egl .venv/bin/python bench/bench_experiments.py [OUT_DIR] [--budget 40]
 
 For each experiment (``dmp-toolbox demo capture|whiteboard|stack|wrong-pattern``) it prints the
-wall-clock time, its ratio to the main job's 5-minute limit and the numbers of issue 6's bar, and
-writes the report folders into OUT_DIR (default ``out/bench_experiments``). The figures are on
-docs/benchmarks/experiments.rst.
+wall-clock time, its ratio to the 5-minute limit of ``scripts/run.sh`` and the numbers of the
+experiment's success criteria, and writes the report folders into OUT_DIR (default
+``out/bench_experiments``). The figures are on docs/benchmarks/experiments.rst.
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ from toolbox.experiments import (
     run_wrong_patterns,
 )
 
-LIMIT_S = 300.0  # the main job's limit (issue 6)
+LIMIT_S = 300.0  # the time limit of scripts/run.sh (demo capture) [s]
 
 
 def main() -> None:
@@ -37,7 +37,7 @@ def main() -> None:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     for name, fn in (
-        ("capture (main job)", run_capture),
+        ("capture (bundled video)", run_capture),
         ("whiteboard", run_whiteboard),
         ("stack", run_stacking),
         ("wrong-pattern", run_wrong_patterns),
@@ -47,25 +47,25 @@ def main() -> None:
         wall = time.perf_counter() - start
         if name.startswith("capture"):
             o = result.outcome
-            bar = f"coverage {100 * o.coverage:.1f}%, MuJoCo {o.run.verdict()}"
+            measured = f"coverage {100 * o.coverage:.1f}%, MuJoCo {o.run.verdict()}"
         elif name == "whiteboard":
             cov = ", ".join(f"mode {m} {100 * c:.1f}%" for m, c in result.coverages.items())
-            bar = f"patterns {result.patterns_right}/{result.n_dimensions}, coverage {cov}"
+            measured = f"patterns {result.patterns_right}/{result.n_dimensions}, coverage {cov}"
         elif name == "stack":
             worst = max((max(e) for e in result.errors.values()), default=float("nan"))
-            bar = (
+            measured = (
                 f"discrete {result.discrete}/{len(result.rows)}, stacked {result.stacked}, "
                 f"worst box error {1e3 * worst:.1f} mm"
             )
         else:
-            bar = "; ".join(
+            measured = "; ".join(
                 f"mode {m}: coverage right {100 * c.right.coverage:.0f}% / wrong "
                 f"{100 * c.wrong.coverage:.0f}%"
                 for m, c in result.cases.items()
             )
         line = (
             f"{name:20s} {wall:7.1f} s  ({wall / LIMIT_S:.2f} of 5 min)  "
-            f"bar {'met' if result.passed else 'NOT met'}: {bar}"
+            f"success criteria {'met' if result.passed else 'NOT met'}: {measured}"
         )
         print(line, flush=True)
     print(f"load average at the end: {os.getloadavg()[0]:.1f} (2 cores)")

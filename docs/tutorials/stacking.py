@@ -80,4 +80,4 @@ assert result.discrete == len(result.rows)  # the paper: 24 of 24 discrete
 assert result.report is not None and result.report.passed, result.failure  # MuJoCo's verdict
 assert not result.report.collisions
 assert result.stacked, result.errors  # every box within 1 cm / 5 mm of its place
-assert (OUT / "report.md").exists()
+assert (OUT / "report.md").exists() and (OUT / "report.html").exists()

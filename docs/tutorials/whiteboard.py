@@ -85,4 +85,4 @@ assert set(result.outcomes) == {1, 2}
 assert all(o.run.passed for o in result.outcomes.values())  # MuJoCo's verdict
 assert all(o.coverage >= MIN_COVERAGE for o in result.outcomes.values()), result.coverages
 assert len(result.all_runs) == len(result.skills)  # every skill was sent to the board
-assert (OUT / "report.md").exists()
+assert (OUT / "report.md").exists() and (OUT / "report.html").exists()
