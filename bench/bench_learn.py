@@ -1,4 +1,4 @@
-"""Speed of ``learn`` on a 3-D, 10 s demonstration recorded at 30 Hz (issue 3's speed benchmark).
+"""Speed of ``learn`` on a 3-D, 10 s demonstration recorded at 30 Hz.
 
 The demonstration is resampled to 1 kHz by the default preprocessing (5 Hz Butterworth, spline), so
 each dimension is learned on 10,001 samples with the default budget of 40 evaluations. Runs the

@@ -1,4 +1,4 @@
-"""Optimiser quality: BO at budget 40 against a dense grid and random search (issue 3).
+"""Optimiser quality: BO at budget 40 against a dense grid and random search.
 
 On 20 seeded demonstrations (10 discrete, 10 rhythmic; smooth, 1 kHz, 1.2-3 s), for the paper's
 epsilon (Eq. 9-12, k = 1) in the paper's bounds:
