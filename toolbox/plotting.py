@@ -59,7 +59,8 @@ def plot_skill(
     from matplotlib.figure import Figure
 
     rep = skill.reproduce()
-    gen = skill.generalize(**(generalization or default_generalization(skill, demo)))
+    asked = generalization or default_generalization(skill, demo)
+    gen = skill.generalize(**asked)
     n = len(skill.dimensions)
     fig = Figure(figsize=(8.0, 2.6 * n), layout="constrained")
     axes = fig.subplots(n, 1, squeeze=False)[:, 0]
@@ -67,7 +68,14 @@ def plot_skill(
         if demo is not None and d.name in demo.names:
             ax.plot(demo.t, demo.column(d.name), color="0.6", lw=2.5, label="demonstration")
         ax.plot(rep.t, rep.column(d.name), color="C0", lw=1.2, label="reproduction")
-        ax.plot(gen.t, gen.column(d.name), color="C1", lw=1.2, ls="--", label="generalisation")
+        ax.plot(
+            gen.t,
+            gen.column(d.name),
+            color="C1",
+            lw=1.2,
+            ls="--",
+            label=f"generalisation: {_asked(asked, d.name)}",
+        )
         mark = "verified" if d.verified else "NOT verified"
         period = f", period {d.period:.3g} s" if d.period is not None else ""
         ax.set_title(
@@ -77,9 +85,21 @@ def plot_skill(
         )
         ax.set_ylabel(d.name)
         ax.grid(alpha=0.3)
-    axes[-1].set_xlabel("t [s]")
-    axes[0].legend(loc="best", fontsize=8)
+        ax.legend(loc="best", fontsize=8)
+    axes[-1].set_xlabel("time t [s]")
     return fig
+
+
+def _asked(generalization: dict[str, Any], name: str) -> str:
+    """What :meth:`Skill.generalize` was asked for dimension ``name``, in words."""
+    parts = []
+    for key, word in (("start", "start"), ("goal", "goal"), ("amplitude", "amplitude x")):
+        value = (generalization.get(key) or {}).get(name)
+        if value is not None:
+            parts.append(f"{word} {value:.3g}" if word != "amplitude x" else f"{word}{value:.3g}")
+    if generalization.get("duration") is not None:
+        parts.append(f"duration {generalization['duration']:.3g} s")
+    return ", ".join(parts) if parts else "as demonstrated"
 
 
 def figure_bytes(fig: Any, fmt: str = "png", *, dpi: int = 120) -> bytes:

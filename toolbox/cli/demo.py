@@ -151,7 +151,8 @@ def _summary(name: str, result: Any) -> str:
         return (
             "Table II: Pattern (alpha_z, nfs)\n"
             + table_ii_markdown(result.rows)
-            + f"\npatterns right: {result.patterns_right}/{result.n_dimensions}; coverage: {cov}"
+            + f"\npatterns right: {result.patterns_right}/{result.n_dimensions}; words area wiped "
+            f"in MuJoCo: {cov}"
         )
     if name == "stack":
         verdict = (
@@ -167,12 +168,15 @@ def _summary(name: str, result: Any) -> str:
         )
     if name == "wrong-pattern":
         return "; ".join(
-            f"mode {m}: coverage right {100 * c.right.coverage:.1f}% wrong "
-            f"{100 * c.wrong.coverage:.1f}%"
+            f"mode {m}: words area wiped with the right patterns {100 * c.right.coverage:.1f}%, "
+            f"with the wrong ones {100 * c.wrong.coverage:.1f}%"
             for m, c in result.cases.items()
         )
-    o = result.outcome
-    return (
-        f"mode {result.mode}; {result.skill.describe()}\n"
-        f"coverage {100 * o.coverage:.1f}%; MuJoCo: {o.run.verdict()}"
-    )
+    from .learn import dimension_line
+
+    o, skill = result.outcome, result.skill
+    width = max(len(d.name) for d in skill.dimensions)
+    lines = [f"captured wiping mode {result.mode}; learned:"]
+    lines += ["  " + dimension_line(d, skill.t.size, width) for d in skill.dimensions]
+    lines.append(f"words area wiped in MuJoCo: {100 * o.coverage:.1f}%; MuJoCo: {o.run.verdict()}")
+    return "\n".join(lines)

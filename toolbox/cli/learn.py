@@ -9,7 +9,7 @@ from typing import Any
 from ..exceptions import InvalidParameterError
 from ._common import check_output, progress_bar
 
-__all__ = ["add_parser", "bound_warnings", "run", "summary"]
+__all__ = ["add_parser", "bound_warnings", "dimension_line", "run", "summary"]
 
 PLOT_FORMATS = ("png", "pdf", "svg")
 
@@ -149,13 +149,7 @@ def summary(skill: Any, source: str, out: Any) -> str:
         f"({n} samples, {skill.duration:.3g} s at {rate:.0f} Hz after preprocessing)"
     ]
     width = max(len(d.name) for d in skill.dimensions)
-    for d in skill.dimensions:
-        period = f"  period={d.period:.3g} s" if d.period is not None else ""
-        lines.append(
-            f"  {d.name:<{width}}  pattern={d.pattern:<8}  alpha_z={d.alpha_z:<7.3g}  "
-            f"nfs={d.nfs:<3d}{period}  epsilon={d.cost:.4g} ({d.cost / n:.3g} per sample)  "
-            f"r={d.similarity:.4f}  {'verified' if d.verified else 'NOT verified'}"
-        )
+    lines += ["  " + dimension_line(d, n, width) for d in skill.dimensions]
     lines.append(
         "  epsilon (Eq. 9): sum over the samples of |position error| + |velocity error| + "
         "|acceleration error| of the fit, in the columns' unit, per s and per s^2 (m, m/s, m/s^2 "
@@ -163,6 +157,22 @@ def summary(skill: Any, source: str, out: Any) -> str:
         f"|1 - r| < {DEFAULT_THRESHOLD:g}"
     )
     return "\n".join(lines)
+
+
+def dimension_line(d: Any, n_samples: int, width: int = 0) -> str:
+    """One learned dimension, labelled: ``x  pattern=discrete  alpha_z=2.29  nfs=200 ...``.
+
+    Args:
+        d: the :class:`~toolbox.skill.DimensionSkill`.
+        n_samples: samples of the grid epsilon was summed over (for epsilon per sample).
+        width: the name's column width.
+    """
+    period = f"  period={d.period:.3g} s" if d.period is not None else ""
+    return (
+        f"{d.name:<{width}}  pattern={d.pattern:<8}  alpha_z={d.alpha_z:<7.3g}  "
+        f"nfs={d.nfs:<3d}{period}  epsilon={d.cost:.4g} ({d.cost / n_samples:.3g} per sample)  "
+        f"r={d.similarity:.4f}  {'verified' if d.verified else 'NOT verified'}"
+    )
 
 
 def bound_warnings(skill: Any) -> list[str]:

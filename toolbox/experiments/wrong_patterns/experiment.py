@@ -230,8 +230,16 @@ def run_wrong_patterns(
                 plot_board(
                     areas[mode],
                     [
-                        ("DT: right patterns (MuJoCo)", ok.run.tool_xy, ok.run.touching),
-                        ("GT: wrong patterns", bad.run.tool_xy, bad.run.touching),
+                        (
+                            "right patterns, eraser in MuJoCo (desired, DT)",
+                            ok.run.tool_xy,
+                            ok.run.touching,
+                        ),
+                        (
+                            "wrong patterns, eraser (generalised, GT)",
+                            bad.run.tool_xy,
+                            bad.run.touching,
+                        ),
                     ],
                     title=f"Mode {mode}: right {100 * ok.coverage:.1f}% vs wrong "
                     f"{100 * bad.coverage:.1f}% of the words area wiped in MuJoCo"
