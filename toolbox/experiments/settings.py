@@ -11,9 +11,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..exceptions import InvalidParameterError
-from ..learning.learn import MIN_BUDGET
 from ..tuning.exceptions import InvalidBudgetError
+from ..validation import check_budget, check_count, check_flag, check_seed
 
 __all__ = ["ExperimentSettings"]
 
@@ -38,22 +37,13 @@ class ExperimentSettings:
     render: bool = True
 
     def __post_init__(self) -> None:
-        if not _is_int(self.budget) or self.budget < MIN_BUDGET:
-            raise InvalidBudgetError(
-                f"budget must be an integer >= {MIN_BUDGET} (the search's initial design alone "
-                f"takes {MIN_BUDGET} evaluations), got {self.budget!r}"
+        check_budget(self.budget, error=InvalidBudgetError)
+        check_seed(self.seed)
+        if self.demonstrations is not None:
+            check_count(
+                self.demonstrations, "demonstrations", minimum=1, why="or None: all of them"
             )
-        if not _is_int(self.seed) or self.seed < 0:
-            raise InvalidParameterError(f"seed must be a non-negative integer, got {self.seed!r}")
-        if self.demonstrations is not None and (
-            not _is_int(self.demonstrations) or self.demonstrations < 1
-        ):
-            raise InvalidParameterError(
-                "demonstrations must be a positive integer (how many of each set to learn) or "
-                f"None (all), got {self.demonstrations!r}"
-            )
-        if not isinstance(self.render, bool):
-            raise InvalidParameterError(f"render must be True or False, got {self.render!r}")
+        check_flag(self.render, "render")
 
     def first(self, available: int) -> int:
         """How many of ``available`` demonstrations to learn."""
@@ -62,7 +52,3 @@ class ExperimentSettings:
     def frames(self, wanted: int) -> int:
         """MuJoCo states to keep for rendering: ``wanted``, or 0 when not rendering."""
         return wanted if self.render else 0
-
-
-def _is_int(value: object) -> bool:
-    return isinstance(value, int) and not isinstance(value, bool)
