@@ -6,7 +6,7 @@ import os
 import sys
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -17,6 +17,9 @@ from ..exceptions import InvalidParameterError, NamesMismatchError, ToolboxError
 from ..validation import check_number
 from .dimension_skill import DimensionSkill
 from .orientation_skill import ORIENTATION_KEY, OrientationSkill
+
+if TYPE_CHECKING:
+    from ..execution import Executor
 
 __all__ = ["Skill"]
 
@@ -181,18 +184,7 @@ class Skill:
         q_goal, goal = self._orientation_value(goal, "goal")
         q_start, start = self._orientation_value(start, "start")
         q_amp, amplitude = self._orientation_value(amplitude, "amplitude")
-        goals = self._per_dimension(goal, "goal")
-        starts = self._per_dimension(start, "start")
-        amps = self._per_dimension(amplitude, "amplitude")
-        for name in amps:
-            if self[name].pattern != "rhythmic":
-                rhythmic = [d.name for d in self.dimensions if d.pattern == "rhythmic"]
-                raise InvalidParameterError(
-                    f"amplitude applies to rhythmic dimensions only; {name!r} is discrete "
-                    f"(rhythmic dimensions: {rhythmic}); give it a new goal instead"
-                )
-        if duration is not None:
-            check_number(duration, "duration [s] (positive)", lo=0.0, hi=MAX_DURATION, open_lo=True)
+        goals, starts, amps = self._request(goal, start, amplitude, duration)
         outs = [
             _guarded(
                 d.name,
@@ -227,6 +219,63 @@ class Skill:
         t = outs[0].t
         Y, Yd, Ydd = (np.hstack([c[i] for c in cols]) for i in range(3))
         return Demonstration(t, Y, self.names, Yd=Yd, Ydd=Ydd)
+
+    def executor(
+        self,
+        *,
+        goal: Mapping[str, float] | None = None,
+        start: Mapping[str, float] | None = None,
+        amplitude: Mapping[str, float] | None = None,
+        duration: float | None = None,
+    ) -> Executor:
+        """An executor that steps the skill in a control loop (:mod:`toolbox.execution`).
+
+        Takes the arguments of :meth:`generalize`; stepping it with nothing changed reproduces
+        the generalised motion. Goal, amplitude and duration may then change at any time
+        (``set_goal``, ``set_amplitude``, ``set_duration``) without a jump.
+
+        Example::
+
+            ex = skill.executor(goal={"x": 0.4})
+            while not ex.done:
+                y = ex.step(0.001)          # positions (D,), the skill's column order
+
+        Raises:
+            NamesMismatchError: a name that is not a dimension of the skill.
+            InvalidParameterError: as :meth:`generalize`.
+        """
+        from ..execution import Executor
+
+        goals, starts, amps = self._request(goal, start, amplitude, duration)
+        return Executor(
+            [d.dmp for d in self.dimensions],
+            goal=goals,
+            start=starts,
+            amplitude=amps,
+            duration=None if duration is None else float(duration),
+        )
+
+    def _request(
+        self,
+        goal: Mapping[str, float] | None,
+        start: Mapping[str, float] | None,
+        amplitude: Mapping[str, float] | None,
+        duration: float | None,
+    ) -> tuple[dict[str, float], dict[str, float], dict[str, float]]:
+        """The checked goals, starts and amplitudes of :meth:`generalize` / :meth:`executor`."""
+        goals = self._per_dimension(goal, "goal")
+        starts = self._per_dimension(start, "start")
+        amps = self._per_dimension(amplitude, "amplitude")
+        for name in amps:
+            if self[name].pattern != "rhythmic":
+                rhythmic = [d.name for d in self.dimensions if d.pattern == "rhythmic"]
+                raise InvalidParameterError(
+                    f"amplitude applies to rhythmic dimensions only; {name!r} is discrete "
+                    f"(rhythmic dimensions: {rhythmic}); give it a new goal instead"
+                )
+        if duration is not None:
+            check_number(duration, "duration [s] (positive)", lo=0.0, hi=MAX_DURATION, open_lo=True)
+        return goals, starts, amps
 
     def _orientation_value(
         self, values: Mapping[str, Any] | None, what: str
