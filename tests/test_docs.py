@@ -1,4 +1,5 @@
-"""The documentation covers the package: every module in the API pages, every tutorial on a page.
+"""The documentation covers the package: every module in the API pages, every tutorial in
+the gallery.
 
 The Sphinx build itself (warnings as errors) runs in scripts/test.sh; these checks are the ones the
 build cannot make: a module nobody listed is simply absent from the site, not a warning.
@@ -71,33 +72,49 @@ def test_every_api_page_is_in_the_toctree() -> None:
     )
 
 
-def test_every_tutorial_script_is_shown_on_a_page() -> None:
+def _gallery_conf() -> dict:
+    """``sphinx_gallery_conf`` of docs/conf.py, read without running the file."""
+    tree = ast.parse((DOCS / "conf.py").read_text())
+    for node in tree.body:
+        if isinstance(node, ast.Assign) and any(
+            isinstance(t, ast.Name) and t.id == "sphinx_gallery_conf" for t in node.targets
+        ):
+            return ast.literal_eval(node.value)
+    raise AssertionError("docs/conf.py sets no sphinx_gallery_conf")
+
+
+def test_every_tutorial_script_is_an_executed_gallery_page() -> None:
+    """sphinx-gallery runs every script of docs/tutorials/ and gives each a page with a title."""
+    conf = _gallery_conf()
+    assert conf["examples_dirs"] == "tutorials" and conf["gallery_dirs"] == "gallery"
+    assert conf["abort_on_example_error"] is True
     tutorials = DOCS / "tutorials"
-    index = (tutorials / "index.rst").read_text()
+    assert (tutorials / "GALLERY_HEADER.rst").is_file()
     problems = []
     for script in sorted(tutorials.glob("*.py")):
-        page = script.with_suffix(".rst")
-        if not page.exists():
-            problems.append(f"{script.name}: no page {page.name}")
-            continue
-        if f".. literalinclude:: {script.name}" not in page.read_text():
-            problems.append(f"{page.name} does not literalinclude {script.name}")
-        if not re.search(rf"^   {script.stem}\s*$", index, re.MULTILINE):
-            problems.append(f"{page.name} is not in tutorials/index.rst's toctree")
+        if not re.match(conf["filename_pattern"], script.name):
+            problems.append(f"{script.name} is not executed (filename_pattern)")
+        doc = ast.get_docstring(ast.parse(script.read_text())) or ""
+        lines = doc.splitlines()
+        if len(lines) < 2 or not re.fullmatch(r"=+", lines[1]) or len(lines[1]) < len(lines[0]):
+            problems.append(f"{script.name}: the docstring must start with a title underlined =")
     assert not problems, problems
+    spec = importlib.util.spec_from_file_location("order", DOCS / "_ext" / "tutorial_order.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    assert sorted(module.ORDER) == sorted(p.name for p in tutorials.glob("*.py"))
 
 
-def test_tutorial_pages_cite_existing_cells() -> None:
-    """Every ``:start-after:`` / ``:end-before:`` marker of a page is a line of its script."""
+def test_tutorial_cells_are_explained() -> None:
+    """Every ``# %%`` cell but the setup starts with prose (sphinx-gallery's text block)."""
     problems = []
-    for page in sorted((DOCS / "tutorials").glob("*.rst")):
-        script = page.with_suffix(".py")
-        if not script.exists():
-            continue
-        lines = {line.strip() for line in script.read_text().splitlines()}
-        for marker in re.findall(r":(?:start-after|end-before): (.+)$", page.read_text(), re.M):
-            if marker.strip() not in lines:
-                problems.append(f"{page.name}: {marker.strip()!r} is not a line of {script.name}")
+    for script in sorted((DOCS / "tutorials").glob("*.py")):
+        lines = script.read_text().splitlines()
+        for i, line in enumerate(lines):
+            if line.startswith("# %%") and line.strip() != "# %% setup":
+                if i + 1 >= len(lines) or not lines[i + 1].startswith("# "):
+                    problems.append(f"{script.name}: {line.strip()!r} has no text")
     assert not problems, problems
 
 
@@ -185,18 +202,3 @@ def test_every_public_name_is_in_the_api_index() -> None:
         f"run '.venv/bin/python docs/api/update_pages.py': missing {sorted(exported - listed)}, "
         f"stale {sorted(listed - exported)}"
     )
-
-
-def test_tutorial_pages_show_every_cell() -> None:
-    """Every ``# %%`` cell of a tutorial script is shown on its page (nothing runs unseen)."""
-    problems = []
-    for script in sorted((DOCS / "tutorials").glob("*.py")):
-        page = script.with_suffix(".rst")
-        if not page.exists():
-            continue  # reported by test_every_tutorial_script_is_shown_on_a_page
-        cells = [
-            line.strip() for line in script.read_text().splitlines() if line.startswith("# %%")
-        ]
-        shown = {m.strip() for m in re.findall(r":start-after: (.+)$", page.read_text(), re.M)}
-        problems += [f"{page.name} does not show {cell!r}" for cell in cells if cell not in shown]
-    assert not problems, problems

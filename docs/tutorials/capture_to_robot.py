@@ -1,9 +1,15 @@
-"""Tutorial: from a video of a demonstration to a robot wiping a new area of the whiteboard.
+"""From a video to the robot
+=========================
 
-Every stage of the pipeline by hand, on the sample video that ships with the package: capture the
-AprilTag on the eraser, learn the skill, generalise it to a new area of words, map it through
-inverse kinematics onto the UR5, and run it in MuJoCo. Run it from the repository root
-(``DMP_TOOLBOX_SMOKE=1`` shrinks the optimisation budget)::
+The whole pipeline, stage by stage, on the bundled sample: a synthetic video of an eraser wiping a
+whiteboard (``data/samples/wipe_mode1.mp4``, made by ``scripts/make_sample_video.py`` from a known
+path, so the capture can be checked against the truth). The eraser moves across the board
+(``x``, discrete) while wiping up and down (``y``, rhythmic): the paper's mode 1. The script is
+:download:`docs/tutorials/capture_to_robot.py <capture_to_robot.py>`. The same stages
+as one call with a report folder are :func:`toolbox.experiments.run_capture`, on the command line
+``dmp-toolbox demo capture -o DIR``.
+
+Run it from the repository root (``DMP_TOOLBOX_SMOKE=1`` shrinks the optimisation budget)::
 
     .venv/bin/python docs/tutorials/capture_to_robot.py
 
@@ -31,6 +37,16 @@ OUT = Path(os.environ.get("DMP_TOOLBOX_OUT", "out/tutorials")) / "capture_to_rob
 OUT.mkdir(parents=True, exist_ok=True)
 
 # %% capture
+# Capture
+# -------
+#
+# :func:`toolbox.capture.capture_video` detects the AprilTags in every frame, estimates the tool
+# tag's pose from its printed size and the camera intrinsics, and expresses it in the frame of the
+# reference tag on the board. The result is a
+# :class:`~toolbox.demonstration.demonstration.Demonstration` at the video's 30 Hz, plus a report of
+# the frames where the tag was missing and of the gaps filled. The board-plane columns ``x`` and
+# ``y`` are what the robot has to reproduce.
+
 # The camera looks at the board; a reference tag (id 1, 10 cm) stuck on it defines the task frame
 # (x right, y up, z out of the board), and the tool tag (id 0, 8 cm) rides on the eraser.
 captured = capture_video(
@@ -51,12 +67,23 @@ capture_rmse = np.sqrt(np.mean((demo.Y - truth_xy) ** 2, axis=0))
 print("capture error against the truth, RMS [mm]:", np.round(1000 * capture_rmse, 2))
 
 # %% learn
+# Learn
+# -----
+#
+# Nothing to set: ``learn`` smooths and resamples the recording, finds that ``x`` is discrete and
+# ``y`` rhythmic, optimises :math:`(\alpha_z, nfs)` for each and verifies the choice.
+
 skill = tb.learn(demo, budget=BUDGET, seed=0)
 for d in skill.dimensions:
     print(f"{d.name}: {d.pattern:8s} alpha_z={d.alpha_z:7.3f} nfs={d.nfs:3d} verified={d.verified}")
 skill.save(OUT / "wipe.json")
 
 # %% generalize
+# Generalise to a new area
+# ------------------------
+#
+# The discrete dimension takes a new goal, the rhythmic one a new amplitude, both a new duration.
+
 # A new area of words: the sweep across ends earlier (x goal 0.45 m instead of about 0.60 m), the
 # wipe is smaller (80 % of the demonstrated amplitude) and slower (10 s instead of 8 s: the arm's
 # position servos lag less behind a slower path). The eraser stays 2 mm pressed into the board
@@ -68,18 +95,38 @@ board_path = np.column_stack([plan.Y, np.full(plan.t.size, -PRESS)])
 plan.to_csv(OUT / "plan.csv")
 
 # %% ik
+# Inverse kinematics
+# ------------------
+#
+# :func:`toolbox.robot.solve_ik` maps the board-frame path to the UR5's joints (Pinocchio, damped
+# least squares, warm-started along the path, within the joint position and velocity limits). The
+# eraser's orientation is the whiteboard task frame's default: its face flat on the board.
+
 robot = Robot.for_task("ur5", "whiteboard")
 ik = solve_ik(robot, plan.t, board_path, task_frame="whiteboard")
 write_joint_csv(ik.trajectory, OUT / "joints.csv")
 print(f"IK: {plan.t.size} samples, largest residual {1000 * ik.position_error.max():.3f} mm")
 
 # %% check
+# Check in MuJoCo
+# ---------------
+#
+# The same robot model, with the eraser and the whiteboard, tracks the joint trajectory with
+# position actuators; the report says whether anything collided, whether a limit was violated and
+# how far the tool strayed from the path.
+
 report = check_trajectory(
     Scene(robot, "whiteboard"), ik.trajectory, target_positions=ik.target_positions
 )
 print(report.summary())
 
 # %% coverage
+# How much of the area was wiped
+# ------------------------------
+#
+# The eraser's simulated path, back in the board frame, and the fraction of the new words area its
+# face swept while touching the board (:func:`toolbox.robot.coverage`).
+
 # Where did the eraser really go? MuJoCo's tool path, back in the board frame, and the fraction of
 # the words area it swept while touching the board. The words area: from where the stroke is up to
 # speed to the new goal across, the new wipe's extent up and down.
@@ -94,6 +141,9 @@ covered = coverage(area, on_board, angles, eraser, touching=report.touching)
 print(f"words area {np.round(area, 3)} m: {100 * covered:.1f} % wiped")
 
 # %% results
+# What the script checks
+# ----------------------
+
 patterns = {d.name: d.pattern for d in skill.dimensions}
 assert np.all(capture_rmse < 0.005), capture_rmse  # the capture is within 5 mm RMS of the truth
 assert patterns == {"x": "discrete", "y": "rhythmic"}, patterns

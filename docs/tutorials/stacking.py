@@ -1,9 +1,15 @@
-"""Tutorial: experiment 2 of the paper, stack boxes (Sec. III-B, Table III).
+"""Stack boxes
+===========
 
-Eight demonstrations of moving one box onto another are learned (x, y and z of the box, every
-one of them discrete, z lifting and lowering); then four boxes are stacked in a given order from
-new positions by generalising the skills to new starts and goals, on the UR5 in MuJoCo. Run it
-from the repository root (``DMP_TOOLBOX_SMOKE=1``: four demonstrations, small budgets)::
+The paper's second experiment (Sec. III-B, Table III): a person moves one box onto another eight
+times, from different start and goal positions; the robot learns every demonstration and then
+stacks four boxes in a given order from new positions. Every dimension is point-to-point, so the
+pattern analysis must call all 24 of them discrete, including ``z``, which lifts and lowers and so
+rises and falls like half an oscillation. The script is
+:download:`docs/tutorials/stacking.py <stacking.py>`; the same experiment is
+``dmp-toolbox demo stack -o DIR`` on the command line.
+
+Run it from the repository root (``DMP_TOOLBOX_SMOKE=1``: four demonstrations, small budgets)::
 
     .venv/bin/python docs/tutorials/stacking.py
 
@@ -28,6 +34,9 @@ OUT = Path(os.environ.get("DMP_TOOLBOX_OUT", "out/tutorials")) / "stacking"
 OUT.parent.mkdir(parents=True, exist_ok=True)  # the experiment writes OUT itself
 
 # %% demonstrations
+# A demonstration
+# ---------------
+
 # A demonstration is the box centre's path in the table frame (z up from the table top): lifted,
 # carried and lowered onto another box. Every dimension is point-to-point, even z, which rises and
 # falls: discrete, although it returns near where it started.
@@ -37,18 +46,33 @@ print(f"{demo.names}: {demo.t.size} samples over {demo.duration:.1f} s")
 print(f"from {np.round(start, 3)} to {np.round(goal, 3)} m, lifted {np.ptp(demo.Y[:, 2]):.3f} m")
 
 # %% task
+# The task
+# --------
+
 # The new task: four boxes at new places, stacked bottom-up in this order.
 for box, xy in DEFAULT_POSITIONS.items():
     print(f"{box} at {xy} m")
 print("stack, bottom up:", " < ".join(DEFAULT_ORDER))
 
 # %% run
+# Run the experiment
+# ------------------
+#
+# :func:`toolbox.experiments.run_stacking` learns the demonstrations, picks for each box the skill
+# whose demonstrated move is most like the box's own (``toolbox.experiments.stack_plan``),
+# generalises it to the box's start and its place on the stack, chains the carries into one path
+# for the UR5 with its gripper, and runs it in MuJoCo, where grasping and releasing a box is a weld
+# switched on and off. It writes a report folder with Table III, the plots and the joint trajectory.
+
 # Learn the demonstrations (Table III), then carry each box with the skill whose demonstrated move
 # is most like its own, generalised to the box's start and its place on the stack; grasp and
 # release are a weld switched on and off in MuJoCo.
 result = run_stacking(OUT, seed=0, smoke=SMOKE)
 
 # %% table
+# Table III
+# ---------
+
 for row in result.rows:
     print(
         f"demo {row['demonstration']} {row['dimension']}: {row['pattern']:8s} "
@@ -57,6 +81,9 @@ for row in result.rows:
 print(f"discrete: {result.discrete} of {len(result.rows)} dimensions")
 
 # %% robot
+# On the robot
+# ------------
+
 for move in result.plan.moves:
     print(f"{move.box}: skill of demonstration {move.skill}, {np.round(move.goal, 3)} m")
 for box, (horizontal, vertical) in result.errors.items():
@@ -66,6 +93,20 @@ for box, (horizontal, vertical) in result.errors.items():
 print(result.report.summary() if result.report is not None else result.failure)
 
 # %% results
+# .. figure:: /tutorials/figures/stacking_paths.png
+#    :width: 100%
+#    :alt: top view and heights of the three carried boxes' paths
+#
+#    The carried boxes' paths, from one smoke run of this script (four demonstrations, budget 8,
+#    seed 0): top view with the final boxes and their targets, and the height of each box centre
+#    over its move (the bottom box, ``box_2``, stays where it is).
+#
+# What the script checks
+# ----------------------
+#
+# The bar of the experiment: all dimensions discrete (24 of 24), MuJoCo's verdict a pass with no
+# collision, and every box within 1 cm horizontally and 5 mm vertically of its place in the stack.
+
 assert len(result.rows) == 3 * (4 if SMOKE else 8), len(result.rows)
 assert result.discrete == len(result.rows)  # the paper: 24 of 24 discrete
 assert result.report is not None and result.report.passed, result.failure  # MuJoCo's verdict

@@ -1,8 +1,16 @@
-"""Tutorial: experiment 1 of the paper, clean the whiteboard (Sec. III-A, Table II).
+"""Clean the whiteboard
+====================
 
-Ten demonstrations of wiping a whiteboard in two ways are learned with nothing set by hand; the
-first skill of each way is sent to a new area of words and wiped by the UR5 in MuJoCo. Run it from
-the repository root (``DMP_TOOLBOX_SMOKE=1``: one demonstration per mode, small budgets)::
+The paper's first experiment (Sec. III-A, Table II): a person wipes a whiteboard in two ways,
+five times each, and the robot learns every demonstration with nothing set by hand, then wipes a
+new area of words. The paper's recordings are not public; the project's synthetic set
+(``toolbox.datasets.whiteboard_demo``) behaves like them: 30 Hz, millimetre noise, strokes that
+start from rest, period jitter and amplitude drift of a few percent. The script is
+:download:`docs/tutorials/whiteboard.py <whiteboard.py>`; the same experiment is
+``dmp-toolbox demo whiteboard -o DIR`` on the command line.
+
+Run it from the repository root (``DMP_TOOLBOX_SMOKE=1``: one demonstration per mode, small
+budgets)::
 
     .venv/bin/python docs/tutorials/whiteboard.py
 
@@ -27,6 +35,14 @@ OUT = Path(os.environ.get("DMP_TOOLBOX_OUT", "out/tutorials")) / "whiteboard"
 OUT.parent.mkdir(parents=True, exist_ok=True)  # the experiment writes OUT itself
 
 # %% demonstrations
+# The demonstrations
+# ------------------
+#
+# In mode 1 the eraser moves across the board (``x``, discrete) while wiping up and down (``y``,
+# rhythmic); in mode 2 it wipes left and right (``x``, rhythmic) while moving down (``y``,
+# discrete). Each dimension is analysed on its own, so each demonstration holds one discrete and one
+# rhythmic dimension.
+
 # Mode 1: x moves across the board (discrete) while y wipes up and down (rhythmic). Mode 2: x wipes
 # left and right (rhythmic) while y moves down the board (discrete). Five of each, 30 Hz, with
 # millimetre noise, period jitter and a ramp-in from rest, like a camera recording.
@@ -38,18 +54,36 @@ for mode in (1, 2):
     )
 
 # %% areas
+# The new areas of words
+# ----------------------
+
 # Where the robot must wipe: a new area of words for each mode, elsewhere on the board and of
 # another size than the demonstrations.
 for mode, area in DEFAULT_AREAS.items():
     print(f"mode {mode}: words area {area.rectangle} m")
 
 # %% run
+# Run the experiment
+# ------------------
+#
+# :func:`toolbox.experiments.run_whiteboard` learns every demonstration
+# (:func:`toolbox.learning.learn`), generalises the first skill of each mode to its words area (the
+# discrete dimension's start and goal to the area's edges; the rhythmic dimension's anchor to the
+# area's centre and its amplitude to the area's extent), maps it onto the UR5 with inverse
+# kinematics and runs it in MuJoCo with the eraser pressed on the board; every other learned skill
+# is sent to its mode's words area too (``all_runs``, the report's ``coverage_all`` table). It
+# writes a report folder: ``report.md`` with Table II and the plots, the skills, the joint
+# trajectories (CSV and ROS-style JSON) and ``results.json``.
+
 # Learn every demonstration (pattern, BO of alpha_z and nfs, verification), tabulate Table II,
 # generalise the first skill of each mode to its words area, IK onto the UR5, run in MuJoCo and
 # measure the wiped fraction of the area. The report folder is written only if the run succeeds.
 result = run_whiteboard(OUT, seed=0, smoke=SMOKE)
 
 # %% table
+# Table II
+# --------
+
 # Table II in long form: one row per learned dimension.
 for row in result.rows:
     print(
@@ -60,6 +94,9 @@ for row in result.rows:
 print(f"patterns right: {result.patterns_right} of {result.n_dimensions}")
 
 # %% robot
+# On the robot
+# ------------
+
 for mode, outcome in result.outcomes.items():
     wiped = 100 * outcome.coverage
     print(f"mode {mode}: {wiped:.1f} % of the words area wiped; {outcome.run.verdict()}")
@@ -69,6 +106,20 @@ for run in result.all_runs:
 print("report:", sorted(p.name for p in OUT.iterdir()))
 
 # %% results
+# .. figure:: /tutorials/figures/whiteboard_mode1_board.png
+#    :width: 80%
+#    :alt: the demonstration, the planned path and the eraser's path in MuJoCo on the board
+#
+#    Mode 1 on the board, from one smoke run of this script (one demonstration per mode, budget 8,
+#    seed 0): the demonstration (grey), the words area (dashed; blue where the eraser wiped it) and
+#    the eraser's path in MuJoCo, touching the board, over the planned path.
+#
+# What the script checks
+# ----------------------
+#
+# The bar of the experiment: every dimension's pattern right (20 of 20, as in the paper), MuJoCo's
+# verdict a pass and at least 95 % of each words area wiped.
+
 assert result.n_dimensions == (4 if SMOKE else 20), result.n_dimensions
 assert result.patterns_right == result.n_dimensions  # the paper: 20 of 20
 assert set(result.outcomes) == {1, 2}
