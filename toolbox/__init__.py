@@ -5,6 +5,7 @@ The data flow, one subpackage a stage::
     capture (video)  or  Demonstration.from_csv  ->  Demonstration        toolbox.demonstration
     analyze_pattern: discrete or rhythmic, per dimension                  toolbox.analysis
     DiscreteDMP / RhythmicDMP, epsilon (Eq. 9-12)                         toolbox.dmp
+    DiscreteQuaternionDMP / RhythmicQuaternionDMP (orientation qw..qz)    toolbox.dmp
     optimize: BoTorch search of (alpha_z, nfs)                            toolbox.tuning
     learn -> Skill (verified by virtual generalisation, Eq. 13)           toolbox.learning, .skill
     Skill.generalize -> Cartesian path -> IK -> MuJoCo check -> export    toolbox.robot
@@ -25,13 +26,17 @@ _EXPORTS: dict[str, str] = {
     "Demonstration": "toolbox.demonstration",
     "DiscreteDMP": "toolbox.dmp",
     "RhythmicDMP": "toolbox.dmp",
+    "DiscreteQuaternionDMP": "toolbox.dmp",
+    "RhythmicQuaternionDMP": "toolbox.dmp",
     "epsilon": "toolbox.dmp",
     "analyze_pattern": "toolbox.analysis",
+    "analyze_orientation": "toolbox.analysis",
     "PatternAnalysis": "toolbox.analysis",
-    "recognition": "toolbox.analysis",
+    "weight_similarity": "toolbox.analysis",
     "optimize": "toolbox.tuning",
     "OptimizationResult": "toolbox.tuning",
     "learn": "toolbox.learning",
+    "skill_from_dmps": "toolbox.learning",
     "Skill": "toolbox.skill",
     "DimensionSkill": "toolbox.skill",
     "load_skill": "toolbox.skill",
@@ -52,16 +57,19 @@ __all__ = [
     "Demonstration",
     "DimensionSkill",
     "DiscreteDMP",
+    "DiscreteQuaternionDMP",
     "JointTrajectory",
     "OptimizationResult",
     "PatternAnalysis",
     "RhythmicDMP",
+    "RhythmicQuaternionDMP",
     "Robot",
     "Skill",
     "SkillLibrary",
     "ToolboxError",
     "ToolboxWarning",
     "__version__",
+    "analyze_orientation",
     "analyze_pattern",
     "capture_video",
     "check_trajectory",
@@ -70,17 +78,24 @@ __all__ = [
     "load_camera",
     "load_skill",
     "optimize",
-    "recognition",
+    "skill_from_dmps",
     "solve_ik",
+    "weight_similarity",
 ]
 
 if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
-    from .analysis import PatternAnalysis, analyze_pattern, recognition
+    from .analysis import PatternAnalysis, analyze_orientation, analyze_pattern, weight_similarity
     from .capture import CameraModel, capture_video, load_camera
     from .demonstration import Demonstration
-    from .dmp import DiscreteDMP, RhythmicDMP, epsilon
+    from .dmp import (
+        DiscreteDMP,
+        DiscreteQuaternionDMP,
+        RhythmicDMP,
+        RhythmicQuaternionDMP,
+        epsilon,
+    )
     from .exceptions import ToolboxError, ToolboxWarning
-    from .learning import learn
+    from .learning import learn, skill_from_dmps
     from .library import SkillLibrary
     from .robot import JointTrajectory, Robot, check_trajectory, solve_ik
     from .skill import DimensionSkill, Skill, load_skill

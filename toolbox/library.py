@@ -26,23 +26,24 @@ from __future__ import annotations
 import builtins
 import os
 import re
+import warnings
 from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
 
 from .demonstration import Demonstration
-from .exceptions import InvalidParameterError, SkillFileError, ToolboxError
+from .exceptions import InvalidParameterError, SkillFileError, ToolboxError, ToolboxWarning
 from .skill import Skill, load_skill
 
-__all__ = ["Recognition", "SkillLibrary"]
+__all__ = ["SkillLibrary", "SkillMatch"]
 
 #: Accepted skill names: letters, digits, ``_``, ``-`` and ``.``, not starting with ``.``.
 NAME_PATTERN = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.-]{0,99}$")
 SUFFIX = ".json"
 
 
-class Recognition(NamedTuple):
+class SkillMatch(NamedTuple):
     """One stored skill's match with a demonstration.
 
     Attributes:
@@ -133,7 +134,7 @@ class SkillLibrary:
     def __len__(self) -> int:
         return len(self.list())
 
-    def recognize(self, demo: Demonstration) -> builtins.list[Recognition]:
+    def recognize(self, demo: Demonstration) -> builtins.list[SkillMatch]:
         """Rank the stored skills by their Eq. 13 similarity to ``demo``, best first.
 
         Each stored skill's own preprocessing is applied to ``demo`` first, so weights are compared
@@ -143,11 +144,14 @@ class SkillLibrary:
             demo: the new demonstration; dimensions matched to the skills' by name.
 
         Returns:
-            One :class:`Recognition` per comparable skill, highest similarity first (ties by name).
+            One :class:`SkillMatch` per comparable skill, highest similarity first (ties by name).
 
         Raises:
             InvalidParameterError: ``demo`` is not a Demonstration.
-            SkillFileError: a stored file is damaged.
+
+        Warns:
+            ToolboxWarning: a stored skill that cannot be compared (a damaged file, preprocessing
+                settings the demonstration cannot take) is left out, with the reason.
         """
         if not isinstance(demo, Demonstration):
             raise InvalidParameterError(
@@ -155,16 +159,22 @@ class SkillLibrary:
             )
         out = []
         for name in self.list():
-            skill = self.get(name)
-            if not set(skill.names) <= set(demo.names):
+            try:  # one damaged or extreme stored skill does not stop the ranking
+                skill = self.get(name)
+                if not set(skill.names) <= set(demo.names):
+                    continue
+                sims = _similarities(skill, demo)
+            except ToolboxError as exc:
+                warnings.warn(
+                    f"skill {name!r} left out of the ranking: {exc}", ToolboxWarning, stacklevel=2
+                )
                 continue
-            sims = _similarities(skill, demo)
-            out.append(Recognition(name, float(np.mean(list(sims.values()))), sims))
+            out.append(SkillMatch(name, float(np.mean(list(sims.values()))), sims))
         return sorted(out, key=lambda m: (-m.similarity, m.name))
 
 
 def _similarities(skill: Skill, demo: Demonstration) -> dict[str, float]:
-    from .analysis import analyze_pattern, recognition
+    from .analysis import analyze_pattern, weight_similarity
     from .dmp import DiscreteDMP, RhythmicDMP
     from .learning.preprocessing import Preprocessing, preprocess
 
@@ -183,9 +193,9 @@ def _similarities(skill: Skill, demo: Demonstration) -> dict[str, float]:
             model = DiscreteDMP if d.pattern == "discrete" else RhythmicDMP
             w_b = np.asarray(model(alpha_z=d.alpha_z, nfs=d.nfs).fit(data.t, y).weights_)
             if d.pattern == "rhythmic":  # the phase origin is arbitrary: best cyclic shift
-                r = max(float(recognition(d.weights, np.roll(w_b, k))) for k in range(d.nfs))
+                r = max(float(weight_similarity(d.weights, np.roll(w_b, k))) for k in range(d.nfs))
             else:
-                r = float(recognition(d.weights, w_b))
+                r = float(weight_similarity(d.weights, w_b))
         except ToolboxError:  # e.g. no period in the demonstration for a rhythmic skill
             r = 0.0
         sims[d.name] = r if np.isfinite(r) else 0.0

@@ -27,12 +27,11 @@ import numpy as np
 
 import toolbox as tb
 from toolbox.capture import capture_video
-from toolbox.experiments import capture_robot
+from toolbox.experiments.capture_to_robot.sample import SAMPLES
 from toolbox.robot import Robot, Scene, check_trajectory, coverage, solve_ik, write_joint_csv
 
 SMOKE = os.environ.get("DMP_TOOLBOX_SMOKE") == "1"
 BUDGET = 10 if SMOKE else 40
-SAMPLES = capture_robot.SAMPLES  # the sample video, its camera file and the true path
 OUT = Path(os.environ.get("DMP_TOOLBOX_OUT", "out/tutorials")) / "capture_to_robot"
 OUT.mkdir(parents=True, exist_ok=True)
 

@@ -26,10 +26,19 @@ from pathlib import Path
 
 import numpy as np
 
-from toolbox.experiments import DEFAULT_ORDER, DEFAULT_POSITIONS, run_stacking
-from toolbox.experiments.data import stacking_demonstration
+from toolbox.experiments import (
+    DEFAULT_ORDER,
+    DEFAULT_POSITIONS,
+    ExperimentSettings,
+    run_stacking,
+    stacking_demonstration,
+)
 
 SMOKE = os.environ.get("DMP_TOOLBOX_SMOKE") == "1"
+# the full run: eight demonstrations, budget 40; quick: four, budget 8, no frames
+SETTINGS = (
+    ExperimentSettings(budget=8, demonstrations=4, render=False) if SMOKE else ExperimentSettings()
+)
 OUT = Path(os.environ.get("DMP_TOOLBOX_OUT", "out/tutorials")) / "stacking"
 OUT.parent.mkdir(parents=True, exist_ok=True)  # the experiment writes OUT itself
 
@@ -59,7 +68,7 @@ print("stack, bottom up:", " < ".join(DEFAULT_ORDER))
 # ------------------
 #
 # :func:`toolbox.experiments.run_stacking` learns the demonstrations, picks for each box the skill
-# whose demonstrated move is most like the box's own (``toolbox.experiments.stack_plan``),
+# whose demonstrated move is most like the box's own (``toolbox.experiments.stacking.plan``),
 # generalises it to the box's start and its place on the stack, chains the carries into one path
 # for the UR5 with its gripper, and runs it in MuJoCo, where grasping and releasing a box is a weld
 # switched on and off. It writes a report folder with Table III, the plots and the joint trajectory.
@@ -67,7 +76,7 @@ print("stack, bottom up:", " < ".join(DEFAULT_ORDER))
 # Learn the demonstrations (Table III), then carry each box with the skill whose demonstrated move
 # is most like its own, generalised to the box's start and its place on the stack; grasp and
 # release are a weld switched on and off in MuJoCo.
-result = run_stacking(OUT, seed=0, smoke=SMOKE)
+result = run_stacking(OUT, SETTINGS)
 
 # %% table
 # Table III
@@ -104,8 +113,9 @@ print(result.report.summary() if result.report is not None else result.failure)
 # What the script checks
 # ----------------------
 #
-# The bar of the experiment: all dimensions discrete (24 of 24), MuJoCo's verdict a pass with no
-# collision, and every box within 1 cm horizontally and 5 mm vertically of its place in the stack.
+# The experiment's success criteria: all dimensions discrete (24 of 24), MuJoCo's verdict a pass
+# with no collision, and every box within 1 cm horizontally and 5 mm vertically of its place in the
+# stack.
 
 assert len(result.rows) == 3 * (4 if SMOKE else 8), len(result.rows)
 assert result.discrete == len(result.rows)  # the paper: 24 of 24 discrete

@@ -27,10 +27,20 @@ from pathlib import Path
 
 import numpy as np
 
-from toolbox.experiments import COVERAGE_BAR, DEFAULT_AREAS, MODES, run_whiteboard
-from toolbox.experiments.data import whiteboard_demonstration
+from toolbox.experiments import (
+    DEFAULT_AREAS,
+    MIN_COVERAGE,
+    MODES,
+    ExperimentSettings,
+    run_whiteboard,
+    whiteboard_demonstration,
+)
 
 SMOKE = os.environ.get("DMP_TOOLBOX_SMOKE") == "1"
+# the full run: five demonstrations per mode, budget 40; quick: one per mode, budget 8, no frames
+SETTINGS = (
+    ExperimentSettings(budget=8, demonstrations=1, render=False) if SMOKE else ExperimentSettings()
+)
 OUT = Path(os.environ.get("DMP_TOOLBOX_OUT", "out/tutorials")) / "whiteboard"
 OUT.parent.mkdir(parents=True, exist_ok=True)  # the experiment writes OUT itself
 
@@ -72,13 +82,14 @@ for mode, area in DEFAULT_AREAS.items():
 # area's centre and its amplitude to the area's extent), maps it onto the UR5 with inverse
 # kinematics and runs it in MuJoCo with the eraser pressed on the board; every other learned skill
 # is sent to its mode's words area too (``all_runs``, the report's ``coverage_all`` table). It
-# writes a report folder: ``report.md`` with Table II and the plots, the skills, the joint
-# trajectories (CSV and ROS-style JSON) and ``results.json``.
+# writes a report folder: ``report.html`` (and ``report.md``) with Table II, the plots and the
+# video of each run, the skills, the joint trajectories (CSV and ROS-style JSON) and
+# ``results.json``.
 
 # Learn every demonstration (pattern, BO of alpha_z and nfs, verification), tabulate Table II,
 # generalise the first skill of each mode to its words area, IK onto the UR5, run in MuJoCo and
 # measure the wiped fraction of the area. The report folder is written only if the run succeeds.
-result = run_whiteboard(OUT, seed=0, smoke=SMOKE)
+result = run_whiteboard(OUT, SETTINGS)
 
 # %% table
 # Table II
@@ -117,13 +128,13 @@ print("report:", sorted(p.name for p in OUT.iterdir()))
 # What the script checks
 # ----------------------
 #
-# The bar of the experiment: every dimension's pattern right (20 of 20, as in the paper), MuJoCo's
-# verdict a pass and at least 95 % of each words area wiped.
+# The experiment's success criteria: every dimension's pattern right (20 of 20, as in the paper),
+# MuJoCo's verdict a pass and at least 95 % of each words area wiped.
 
 assert result.n_dimensions == (4 if SMOKE else 20), result.n_dimensions
 assert result.patterns_right == result.n_dimensions  # the paper: 20 of 20
 assert set(result.outcomes) == {1, 2}
 assert all(o.run.passed for o in result.outcomes.values())  # MuJoCo's verdict
-assert all(o.coverage >= COVERAGE_BAR for o in result.outcomes.values()), result.coverages
+assert all(o.coverage >= MIN_COVERAGE for o in result.outcomes.values()), result.coverages
 assert len(result.all_runs) == len(result.skills)  # every skill was sent to the board
 assert (OUT / "report.md").exists()

@@ -53,6 +53,12 @@ def as_time(t: ArrayLike, *, min_samples: int = 2) -> NDArray[np.float64]:
     steps = np.diff(arr)
     if np.any(steps <= 0):
         k = int(np.argmax(steps <= 0))
+        if steps[k] == 0:
+            raise TimeNotIncreasingError(
+                f"time stamps repeat: t[{k}] = t[{k + 1}] = {arr[k]:g} s; each stamp must be "
+                "given once: merge such samples (toolbox.demonstration.merge_repeated_stamps "
+                "averages them; Demonstration.from_csv does it when reading a file)"
+            )
         raise TimeNotIncreasingError(
             f"time must increase strictly; t[{k + 1}] = {arr[k + 1]:g} s follows "
             f"t[{k}] = {arr[k]:g} s"
@@ -86,6 +92,10 @@ def as_signal(y: ArrayLike, n_samples: int, *, what: str = "Y") -> NDArray[np.fl
     return arr
 
 
+#: Longest accepted dimension name [characters].
+MAX_NAME_LENGTH = 200
+
+
 def check_names(names: Sequence[str] | None, n_dims: int) -> tuple[str, ...]:
     """Validate dimension names, or make the defaults ``y0, y1, ...``.
 
@@ -104,6 +114,11 @@ def check_names(names: Sequence[str] | None, n_dims: int) -> tuple[str, ...]:
             raise NamesMismatchError(f"names must be non-empty strings, got {name!r}")
         if name == "t":
             raise NamesMismatchError("'t' is reserved for the time column")
+        if len(name) > MAX_NAME_LENGTH or not name.isprintable():
+            raise NamesMismatchError(
+                f"names must be printable text of at most {MAX_NAME_LENGTH} characters "
+                f"(no control characters or lone surrogates), got {name[:40]!r}"
+            )
     if len(set(out)) != len(out):
         raise NamesMismatchError(f"names must be unique, got {list(out)}")
     return out

@@ -13,14 +13,15 @@ robots that ship with the package (:mod:`toolbox._resources`).
 
 from __future__ import annotations
 
-import json
 import math
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from .._files import loads_json, read_text
 from .._resources import bundled_robots_dir, robot_dirs, scenes_dir
+from .config_checks import check_physical, check_robot_name, check_scene_file
 from .exceptions import RobotConfigError, UnknownNameError
 
 __all__ = [
@@ -38,6 +39,8 @@ __all__ = [
 ROBOTS_DIR = bundled_robots_dir()
 
 SCHEMA_VERSION = 1
+#: Largest configuration file read [bytes].
+MAX_CONFIG_BYTES = 1024**2
 
 
 @dataclass(frozen=True)
@@ -165,33 +168,49 @@ def _model_entry(raw: dict[str, Any], folder: Path, where: str) -> tuple[str, Pa
             f"{where}: missing key 'urdf': a URDF file (relative to the config's folder) "
             "or an example-robot-data name such as 'ur5'"
         )
-    if model.endswith(".urdf") and not (folder / model).expanduser().is_file():
-        raise RobotConfigError(f"{where}: the URDF file {folder / model} does not exist")
+    if model.endswith(".urdf"):
+        _own_file(folder / model, folder, "URDF", where)
     srdf = raw.get("srdf")
     if srdf is None:
         return model, None
-    path = (folder / str(srdf)).expanduser().resolve()
-    if not path.is_file():
-        raise RobotConfigError(f"{where}: the SRDF file {path} does not exist")
-    return model, path
+    return model, _own_file(folder / str(srdf), folder, "SRDF", where)
+
+
+def _own_file(path: Path, folder: Path, what: str, where: str) -> Path:
+    """``path`` resolved, if it is a file inside the robot's folder (as scene files must be)."""
+    real, own = Path(os.path.realpath(path)), Path(os.path.realpath(folder))
+    if own not in real.parents:
+        raise RobotConfigError(
+            f"{where}: the {what} file {path} lies outside the robot's folder {own}; copy the "
+            "robot description into that folder"
+        )
+    if not real.is_file():
+        raise RobotConfigError(f"{where}: the {what} file {path} does not exist")
+    return real
 
 
 def _scene_file(value: Any, folder: Path, where: str) -> Path:
-    """A scene's MJCF file: a path relative to the config's folder, or a bundled scene's name."""
+    """A scene's MJCF file: a path relative to the config's folder, or a bundled scene's name.
+
+    A bundled scene is package data (trusted); a file of the user's must lie in the robot's folder
+    or the ``scenes`` folder beside it (:func:`~toolbox.robot.config_checks.check_scene_file`); a
+    missing one is reported when the scene is built.
+    """
     name = str(value)
-    bundled = scenes_dir() / f"{name}.xml"
     if "/" not in name and not name.endswith(".xml"):
-        if bundled.is_file():
-            return bundled
+        bundled = scenes_dir() / f"{name}.xml"
+        try:
+            found = bundled.is_file()
+        except (OSError, ValueError):  # a name too long for the file system, a NUL
+            found = False
+        if found:
+            return bundled.resolve()
         valid = ", ".join(sorted(p.stem for p in scenes_dir().glob("*.xml")))
         raise RobotConfigError(
             f"{where}: no bundled scene {name!r}; bundled: {valid}, or give an .xml file "
             "relative to the config's folder"
         )
-    path = (folder / name).expanduser().resolve()
-    if not path.is_file():
-        raise RobotConfigError(f"{where}: the scene file {path} does not exist")
-    return path
+    return check_scene_file(folder / name, folder, where).resolve()
 
 
 def _floats(value: Any, n: int | None, where: str) -> tuple[float, ...]:
@@ -289,6 +308,7 @@ def load_config(robot: str | os.PathLike[str]) -> RobotConfig:
     """
     path = Path(robot)
     if path.suffix != ".json":
+        check_robot_name(str(robot), available_robots())
         found = _find_robot(str(robot))
         if found is None:
             valid = ", ".join(available_robots()) or "none found"
@@ -297,15 +317,17 @@ def load_config(robot: str | os.PathLike[str]) -> RobotConfig:
                 "named by DMP_TOOLBOX_ROBOTS, or give the path of its config.json)"
             )
         path = found
-    try:
-        raw = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise RobotConfigError(f"{path}: cannot read the robot configuration ({exc})") from None
+    text = read_text(
+        path, "robot configuration", max_bytes=MAX_CONFIG_BYTES, error=RobotConfigError
+    )
+    raw = loads_json(text, str(path), error=RobotConfigError)
     if not isinstance(raw, dict):
         raise RobotConfigError(f"{path}: the configuration must be a JSON object")
     try:
-        return _parse(raw, path.parent, str(path))
-    except (AttributeError, TypeError, ValueError) as exc:
+        config = _parse(raw, path.parent, str(path))
+    except (AttributeError, TypeError, ValueError, OverflowError, KeyError) as exc:
         if isinstance(exc, RobotConfigError):
             raise
-        raise RobotConfigError(f"{path}: malformed configuration ({exc})") from None
+        raise RobotConfigError(f"{path}: malformed configuration ({exc!r:.200})") from None
+    check_physical(config, str(path))
+    return config

@@ -11,20 +11,17 @@ An objective is anything with the call shape of :class:`toolbox.dmp.FitObjective
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Callable
 from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
-from numpy.typing import ArrayLike
 
-from ..exceptions import InvalidParameterError, ToolboxError
+from ..exceptions import ToolboxError
 from .exceptions import ObjectiveError
 from .result import History
 
-__all__ = ["PATTERNS", "Recorder", "TuningObjective", "make_objective"]
-
-#: the patterns for which :func:`make_objective` builds a :class:`toolbox.dmp.FitObjective`
-PATTERNS = ("discrete", "rhythmic")
+__all__ = ["Recorder", "TuningObjective"]
 
 #: failures of a single evaluation that count as "this parameter pair is unusable" (epsilon = inf)
 _EVALUATION_FAILURES = (ToolboxError, ArithmeticError, np.linalg.LinAlgError)
@@ -37,59 +34,6 @@ class TuningObjective(Protocol):
     def __call__(self, alpha_z: float, nfs: int) -> float:
         """Epsilon of the model with spring gain ``alpha_z`` [1/s] and ``nfs`` basis functions."""
         ...
-
-
-def make_objective(
-    problem: TuningObjective | str,
-    t: ArrayLike | None,
-    y: ArrayLike | None,
-    *,
-    k: tuple[float, float, float],
-    period: float | None,
-    regression: str,
-) -> TuningObjective:
-    """Turn the first arguments of :func:`optimize` into an objective.
-
-    Args:
-        problem: an objective (used as is) or a pattern name, ``"discrete"`` or ``"rhythmic"``.
-        t: time stamps, shape (T,) [s]; only with a pattern name.
-        y: the demonstrated signal of one dimension, shape (T,); only with a pattern name.
-        k: the weights (k1, k2, k3) of Eq. 9.
-        period: the rhythmic period [s], ``None`` to estimate it from the signal.
-        regression: weight learning, ``"lwr"`` (the paper's) or what :mod:`toolbox.dmp` accepts.
-
-    Returns:
-        An object with the :class:`TuningObjective` call shape.
-
-    Raises:
-        InvalidParameterError: an unknown pattern, or ``t``/``y`` missing or given with an
-            objective.
-        ObjectiveError: ``problem`` is neither a pattern name nor callable.
-        DemonstrationError: ``t`` and ``y`` are not a usable signal (raised by toolbox.dmp).
-    """
-    if isinstance(problem, str):
-        if problem not in PATTERNS:
-            raise InvalidParameterError(
-                f"unknown pattern {problem!r}; accepted: {', '.join(map(repr, PATTERNS))}"
-            )
-        if t is None or y is None:
-            raise InvalidParameterError(
-                f"optimize({problem!r}, t, y): the time stamps t and the signal y are required"
-            )
-        from ..dmp import FitObjective  # the DMP layer, imported only when needed
-
-        return FitObjective(problem, t, y, k=k, period=period, regression=regression)
-    if not callable(problem):
-        raise ObjectiveError(
-            "the first argument of optimize must be a pattern name ('discrete' or 'rhythmic') "
-            "or an objective callable as objective(alpha_z, nfs) -> epsilon, "
-            f"got {type(problem).__name__}"
-        )
-    if t is not None or y is not None:
-        raise InvalidParameterError(
-            "t and y are only accepted with a pattern name; an objective already holds its data"
-        )
-    return problem
 
 
 class Recorder:
@@ -105,7 +49,9 @@ class Recorder:
         self._nfs: list[int] = []
         self._eps: list[float] = []
         self._stage: list[str] = []
+        self._seconds: list[float] = []
         self._cache: dict[tuple[float, int], float] = {}
+        self._index: dict[tuple[float, int], int] = {}
 
     def __len__(self) -> int:
         return len(self._eps)
@@ -118,13 +64,14 @@ class Recorder:
         key = (float(alpha_z), int(nfs))
         if key in self._cache:
             return self._cache[key]
+        start = time.perf_counter()
         try:
             raw = self.objective(key[0], key[1])
         except _EVALUATION_FAILURES:
             value = math.inf
         else:
             value = _as_epsilon(raw)
-        self._record(key, value, stage)
+        self._record(key, value, stage, time.perf_counter() - start)
         return value
 
     def value_and_grad(self, alpha_z: float, nfs: int, stage: str) -> tuple[float, float]:
@@ -137,6 +84,7 @@ class Recorder:
         if method is None:
             raise ObjectiveError("the objective has no value_and_grad(alpha_z, nfs)")
         key = (float(alpha_z), int(nfs))
+        start = time.perf_counter()
         try:
             raw_value, raw_grad = method(key[0], key[1])
         except _EVALUATION_FAILURES:
@@ -144,7 +92,9 @@ class Recorder:
         else:
             value, grad = _as_epsilon(raw_value), _as_number(raw_grad, "d epsilon / d alpha_z")
         if key not in self._cache:
-            self._record(key, value, stage)
+            self._record(key, value, stage, time.perf_counter() - start)
+        else:  # the value was known, the gradient was not: charge its time to the first record
+            self._seconds[self._index[key]] += time.perf_counter() - start
         return value, grad
 
     @property
@@ -174,9 +124,12 @@ class Recorder:
             nfs=np.asarray(self._nfs, dtype=np.int64),
             epsilon=np.asarray(self._eps, dtype=np.float64),
             stage=np.asarray(self._stage, dtype=np.str_),
+            seconds=np.asarray(self._seconds, dtype=np.float64),
         )
 
-    def _record(self, key: tuple[float, int], value: float, stage: str) -> None:
+    def _record(self, key: tuple[float, int], value: float, stage: str, seconds: float) -> None:
+        self._index[key] = len(self._eps)
+        self._seconds.append(float(seconds))
         self._cache[key] = value
         self._alpha.append(key[0])
         self._nfs.append(key[1])
