@@ -53,6 +53,19 @@ def add_parser(subparsers: Any) -> None:
         metavar="RAD",
         help="largest accepted TCP orientation residual [rad]; default 0.01",
     )
+    p.add_argument(
+        "--fit-limits",
+        action="store_true",
+        help="slow the path down to the shortest duration that keeps every joint within its "
+        "position, velocity (and, with --max-acceleration, acceleration) limits",
+    )
+    p.add_argument(
+        "--max-acceleration",
+        type=float,
+        default=None,
+        metavar="RAD_S2",
+        help="joint acceleration limit [rad/s^2] for --fit-limits (default: not limited)",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(run=run)
 
@@ -147,15 +160,30 @@ def run(args: argparse.Namespace) -> int:
         rotations = tool_rotations(robot, rotations, args.task_frame)
     try:
         with progress_bar(args.quiet, desc="IK", unit="sample", total=t.size) as progress:
-            result = solve_ik(
-                robot,
-                t,
-                positions,
-                rotations,
-                task_frame=args.task_frame,
-                orientation_tolerance=args.orientation_tolerance,
-                progress=progress,
-            )
+            if args.fit_limits:
+                from ..robot.timing import fit_limits
+
+                timed = fit_limits(
+                    robot, t, positions, rotations, task_frame=args.task_frame,
+                    acceleration_limit=args.max_acceleration,
+                    orientation_tolerance=args.orientation_tolerance, progress=progress,
+                )  # fmt: skip
+                result = timed.ik
+                if timed.limiting_joint is not None:
+                    print(
+                        f"timing: {timed.duration:.3f} s (x{timed.stretch:.3f}), set by the "
+                        f"{timed.limiting_kind} limit of {timed.limiting_joint}"
+                    )
+            else:
+                result = solve_ik(
+                    robot,
+                    t,
+                    positions,
+                    rotations,
+                    task_frame=args.task_frame,
+                    orientation_tolerance=args.orientation_tolerance,
+                    progress=progress,
+                )
     except UnreachableError as exc:
         if args.task_frame is not None:
             raise

@@ -4,7 +4,7 @@ The last stage of the data flow::
 
     Cartesian path (t, x, y, z [, orientation])  --solve_ik-->  JointTrajectory
     JointTrajectory  --check_trajectory (MuJoCo Scene)-->  CheckReport (pass / fail, why)
-    JointTrajectory  --write_joint_csv / write_joint_json-->  CSV / ROS JointTrajectory JSON
+    JointTrajectory  --write_joint_csv / _json / _bag-->  CSV / ROS JointTrajectory JSON / rosbag2
 
 Robots are described by data that ships with the package (the repository's ``robots/`` folder,
 read with :mod:`toolbox._resources`): ``<name>/config.json`` (URDF, tool frame, home, tools, task
@@ -39,6 +39,7 @@ from .ik import IKResult, solve_ik, targets_in_base
 from .model import Robot
 from .render import render_frames
 from .report import CheckReport, Collision, GraspEvent
+from .rosbag import read_joint_bag, write_joint_bag
 from .scene import Scene
 from .trajectory import JointTrajectory
 
@@ -65,6 +66,7 @@ __all__ = [
     "coverage",
     "coverage_mask",
     "load_config",
+    "read_joint_bag",
     "read_joint_csv",
     "read_joint_json",
     "render_frames",
@@ -72,6 +74,7 @@ __all__ = [
     "targets_in_base",
     "to_ros_dict",
     "wiped_fraction",
+    "write_joint_bag",
     "write_joint_csv",
     "write_joint_json",
 ]
