@@ -60,7 +60,8 @@ def test_user_folder_is_searched_first(tmp_path: Path, monkeypatch: pytest.Monke
     assert load_config("ur5").home[0] == pytest.approx(0.1)  # the user's ur5 replaces the bundled
     mine = load_config("my_ur5")
     assert mine.folder == tmp_path / "a" / "my_ur5"
-    assert mine.scene("table").file == _resources.scenes_dir() / "table.xml"  # a bundled scene
+    bundled = (_resources.scenes_dir() / "table.xml").resolve()
+    assert mine.scene("table").file == bundled  # a bundled scene named by its name
     monkeypatch.delenv("DMP_TOOLBOX_ROBOTS")
     with pytest.raises(UnknownNameError, match=r"unknown robot 'my_ur5'.*DMP_TOOLBOX_ROBOTS"):
         load_config("my_ur5")
@@ -74,7 +75,8 @@ def test_user_folder_is_searched_first(tmp_path: Path, monkeypatch: pytest.Monke
         ({"urdf": ""}, "missing key 'urdf'"),
         ({"srdf": "none.srdf"}, r"SRDF file .*none.srdf does not exist"),
         ({"scenes": {"w": {"file": "ceiling", "task_frame": "whiteboard"}}}, "bundled: table, "),
-        ({"scenes": {"w": {"file": "../w.xml", "task_frame": "whiteboard"}}}, "w.xml does not"),
+        ({"scenes": {"w": {"file": "../w.xml", "task_frame": "whiteboard"}}}, "outside the robot"),
+        ({"urdf": "../../arm.urdf"}, "URDF file .*arm.urdf lies outside the robot's folder"),
     ],
 )
 def test_bad_urdf_srdf_or_scene_entries(tmp_path: Path, changes: dict, message: str) -> None:
