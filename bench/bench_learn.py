@@ -7,6 +7,15 @@ interleaved, and prints the median wall times and their ratio.
 
     .venv/bin/python bench/bench_learn.py [--repeats 3] [--budget 40]
 
+With ``--against DIR`` it compares instead this checkout with another one (e.g. the code before
+the search was made faster: ``git worktree add /tmp/base 2e64be6``): each measurement is one
+fresh process (``PYTHONPATH`` set to the checkout) that learns the demonstration once to warm up
+and then times one ``learn`` with ``n_jobs`` as given (``--n-jobs 0``: the default, one worker
+per dimension); the two checkouts alternate, and the medians and their ratio are printed, with
+each checkout's skill.
+
+    .venv/bin/python bench/bench_learn.py --against /tmp/base --repeats 5 [--n-jobs 1]
+
 With ``--study`` it measures instead the virtual generalisation on the 10 whiteboard
 demonstrations (paper Sec. IV-A): each dimension with its right pattern and forced to the wrong
 one, at fixed (alpha_z, nfs) = (10, 50), default preprocessing, the generalisations re-analysed
@@ -80,12 +89,59 @@ def study() -> None:
           f"wrong pattern verified: {counts[False][0]}/{counts[False][1]}")  # fmt: skip
 
 
+def child(n_jobs: int | None, budget: int) -> None:
+    """One timed learn() after a warm-up; prints the wall time and the skill (for --against)."""
+    demo = camera_demo()
+    tb.learn(demo, budget=budget, n_jobs=n_jobs)
+    t0 = time.perf_counter()
+    skill = tb.learn(demo, budget=budget, n_jobs=n_jobs)
+    print(f"{time.perf_counter() - t0:.6f}")
+    print(skill.describe())
+
+
+def against(other: str, repeats: int, n_jobs: int, budget: int) -> None:
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    here = str(Path(__file__).resolve().parent.parent)
+    checkouts = {"this checkout": here, "other": str(Path(other).resolve())}
+    times: dict[str, list[float]] = {k: [] for k in checkouts}
+    skills: dict[str, str] = {}
+    for _ in range(repeats):
+        for label, root in checkouts.items():
+            env = dict(os.environ, PYTHONPATH=root)
+            out = subprocess.run(
+                [sys.executable, __file__, "--child", "--n-jobs", str(n_jobs),
+                 "--budget", str(budget)],
+                env=env, capture_output=True, text=True, check=True, cwd=root,
+            ).stdout.splitlines()  # fmt: skip
+            times[label].append(float(out[0]))
+            skills[label] = "\n".join(out[1:])
+            print(f"{label:14s} {float(out[0]):6.2f} s", flush=True)
+    for label, root in checkouts.items():
+        med = statistics.median(times[label])
+        runs = ", ".join(f"{x:.2f}" for x in times[label])
+        print(f"{label} ({root}): median {med:.2f} s (runs: {runs})\n{skills[label]}")
+    ratio = statistics.median(times["other"]) / statistics.median(times["this checkout"])
+    print(f"speed-up of this checkout over the other: {ratio:.2f}x (n_jobs={n_jobs or None})")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--budget", type=int, default=40)
     parser.add_argument("--study", action="store_true", help="the wrong-pattern study instead")
+    parser.add_argument("--against", default=None, help="compare with the checkout in this dir")
+    parser.add_argument("--n-jobs", type=int, default=0, help="--against: n_jobs (0: default)")
+    parser.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.child:
+        child(args.n_jobs or None, args.budget)
+        return
+    if args.against:
+        against(args.against, args.repeats, args.n_jobs, args.budget)
+        return
     if args.study:
         study()
         return

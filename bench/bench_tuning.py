@@ -12,11 +12,18 @@ epsilon (Eq. 9-12, k = 1) in the paper's bounds:
 Prints one row per demonstration and a summary; ``--quick`` runs 4 demonstrations with a coarse
 grid (a smoke test); ``--camera`` takes raw-recording-like signals instead
 (``toolbox.datasets.pattern_family`` at 30 Hz with 1 mm noise, preprocessed as ``learn`` does).
+``--peers`` instead compares, on the same demonstrations and at the same number of objective
+calls as the toolbox's whole run (search, scans and polish), the toolbox's search with Optuna's TPE
+(``TPESampler(seed=0)``, log alpha_z, integer nfs) and scikit-optimize's ``gp_minimize``
+(log-uniform alpha_z, integer nfs, ``random_state=0``): quality against the dense grid, wall time
+split into time inside the objective and the search's own overhead, the toolbox run first, then
+Optuna, then scikit-optimize, per demonstration (``--grid-from`` reuses the grid optima).
 ``--parsimonious TOL [TOL ...]`` instead compares, on the same demonstrations, the paper's choice
 with ``objective="parsimonious"`` at each tolerance (no grid); ``--speed`` times one call on a
 10 s demonstration at 1 kHz per pattern. Usage::
 
     .venv/bin/python bench/bench_tuning.py [--quick] [--n 20] [--camera] [--out results.json]
+    .venv/bin/python bench/bench_tuning.py --peers --grid-from results.json [--n 20]
     .venv/bin/python bench/bench_tuning.py --parsimonious 0.05 0.5
     .venv/bin/python bench/bench_tuning.py --speed
 """
@@ -122,6 +129,128 @@ def parsimony(n_demo: int, rate_hz: float, tolerances: list[float]) -> None:
         )
 
 
+class TimedObjective:
+    """Counts the calls of an objective and the wall time spent inside it."""
+
+    def __init__(self, obj: FitObjective) -> None:
+        self.obj, self.calls, self.seconds, self.best = obj, 0, 0.0, np.inf
+
+    def __call__(self, alpha_z: float, nfs: int) -> float:
+        t0 = time.perf_counter()
+        value = float(self.obj(float(alpha_z), int(nfs)))
+        self.seconds += time.perf_counter() - t0
+        self.calls += 1
+        self.best = min(self.best, value)
+        return value
+
+
+def run_optuna(obj: FitObjective, n_calls: int, seed: int) -> TimedObjective:
+    import optuna
+
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    timed = TimedObjective(obj)
+    study = optuna.create_study(sampler=optuna.samplers.TPESampler(seed=seed))
+    study.optimize(
+        lambda trial: min(
+            timed(
+                trial.suggest_float("alpha_z", 0.01, 50.0, log=True),
+                trial.suggest_int("nfs", 2, 200),
+            ),
+            1e300,
+        ),
+        n_trials=n_calls,
+    )
+    return timed
+
+
+def run_skopt(obj: FitObjective, n_calls: int, seed: int) -> TimedObjective:
+    import warnings
+
+    from skopt import gp_minimize
+    from skopt.space import Integer, Real
+
+    timed = TimedObjective(obj)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # "The objective has been evaluated at point ... before"
+        gp_minimize(
+            lambda x: min(timed(x[0], x[1]), 1e300),
+            [Real(0.01, 50.0, prior="log-uniform"), Integer(2, 200)],
+            n_calls=n_calls,
+            random_state=seed,
+        )
+    return timed
+
+
+def peers(n_demo: int, grid_from: str | None, coarse: bool, skopt_n: int | None) -> None:
+    cached = {}
+    if grid_from:
+        with open(grid_from, encoding="utf-8") as fh:
+            cached = {r["demo"]: r for r in json.load(fh)}
+    print(
+        f"{'demo':>4} {'pattern':>9} {'calls':>5} {'grid eps':>10} | {'toolbox':>8} {'optuna':>8} "
+        f"{'skopt':>8} (epsilon / grid) | wall s = objective + overhead: "
+        f"{'toolbox':>17} {'optuna':>17} {'skopt':>17}"
+    )
+    rows = []
+    for i, (pattern, t, y) in enumerate(demonstrations(n_demo, 1000.0)):
+        obj = FitObjective(pattern, t, y)
+        w0 = time.perf_counter()
+        r = optimize(obj, budget=40, seed=0)
+        tb_wall = time.perf_counter() - w0
+        assert r.timings is not None
+        tb_obj = r.timings.search.objective_seconds + r.timings.polish.objective_seconds
+        calls = r.n_evaluations
+        walls, objs, bests = [tb_wall], [tb_obj], [r.epsilon]
+        for runner in (run_optuna, run_skopt):
+            if runner is run_skopt and skopt_n is not None and i >= skopt_n:
+                walls.append(np.nan), objs.append(np.nan), bests.append(np.nan)
+                continue
+            w0 = time.perf_counter()
+            timed = runner(obj, calls, 0)
+            walls.append(time.perf_counter() - w0)
+            objs.append(timed.seconds)
+            bests.append(timed.best)
+        old = cached.get(i)
+        if old is not None and old["T"] == len(t) and old["pattern"] == pattern:
+            grid = float(old["grid"])
+        else:
+            grid = grid_optimum(obj, *((12, 8) if coarse else (60, 1)))[0]
+        ratios = [b / grid for b in bests]
+        rows.append({"demo": i, "pattern": pattern, "calls": calls, "grid": grid,
+                     "ratios": ratios, "walls": walls, "objective": objs,
+                     "search": [r.timings.search._asdict(), r.timings.polish._asdict()],
+                     "gp_fits": r.timings.gp_fits})  # fmt: skip
+        pairs = zip(walls, objs, strict=True)
+        cells = " ".join(f"{w:6.2f} = {o:4.2f} + {w - o:4.2f}" for w, o in pairs)
+        print(
+            f"{i:>4} {pattern:>9} {calls:>5} {grid:>10.4g} | "
+            + " ".join(f"{x:>8.4f}" for x in ratios)
+            + f"                  | {cells}",
+            flush=True,
+        )
+    names = ("toolbox", "optuna TPE", "skopt gp_minimize")
+    ratio = np.array([r["ratios"] for r in rows])
+    walls = np.array([r["walls"] for r in rows])
+    objs = np.array([r["objective"] for r in rows])
+    for j, name in enumerate(names):
+        ran = ~np.isnan(ratio[:, j])
+        ratio_j, walls_j, objs_j = ratio[ran, j], walls[ran, j], objs[ran, j]
+        print(
+            f"{name:>18}: within 1% of the grid {int((ratio_j <= 1.01).sum())}/{len(ratio_j)}, "
+            f"median ratio {np.median(ratio_j):.4f}, worst {ratio_j.max():.4f}; wall "
+            f"median {np.median(walls_j):.2f} s (objective {np.median(objs_j):.2f} s, "
+            f"overhead {np.median(walls_j - objs_j):.2f} s)"
+        )
+    for j in (1, 2):
+        ran = ~np.isnan(ratio[:, j])
+        not_worse = int((ratio[ran, 0] <= ratio[ran, j] + 1e-9).sum())
+        print(
+            f"toolbox vs {names[j]}: not worse on {not_worse}/{int(ran.sum())}; wall-time ratio "
+            f"toolbox / peer (median of per-demo ratios) "
+            f"{np.median(walls[ran, 0] / walls[ran, j]):.2f}"
+        )
+
+
 def speed() -> None:
     t = np.linspace(0.0, 10.0, 10001)
     signals = {
@@ -158,6 +287,10 @@ def main() -> None:
         "--camera", action="store_true", help="datasets.pattern_family at 30 Hz, preprocessed"
     )
     parser.add_argument("--speed", action="store_true", help="time optimize on 10 s at 1 kHz")
+    parser.add_argument("--peers", action="store_true", help="against Optuna TPE and skopt")
+    parser.add_argument(
+        "--skopt-n", type=int, default=None, help="--peers: run skopt on the first N demos only"
+    )
     parser.add_argument(
         "--grid-from", default=None, help="reuse the grid optima of an --out file of a former run"
     )
@@ -165,6 +298,9 @@ def main() -> None:
     torch.set_num_threads(1)
     if args.speed:
         speed()
+        return
+    if args.peers:
+        peers(4 if args.quick else args.n, args.grid_from, args.quick, args.skopt_n)
         return
     if args.parsimonious:
         parsimony(args.n, args.rate, args.parsimonious)
