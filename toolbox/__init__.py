@@ -28,10 +28,11 @@ _EXPORTS: dict[str, str] = {
     "epsilon": "toolbox.dmp",
     "analyze_pattern": "toolbox.analysis",
     "PatternAnalysis": "toolbox.analysis",
-    "recognition": "toolbox.analysis",
+    "weight_similarity": "toolbox.analysis",
     "optimize": "toolbox.tuning",
     "OptimizationResult": "toolbox.tuning",
     "learn": "toolbox.learning",
+    "skill_from_dmps": "toolbox.learning",
     "Skill": "toolbox.skill",
     "DimensionSkill": "toolbox.skill",
     "load_skill": "toolbox.skill",
@@ -70,17 +71,18 @@ __all__ = [
     "load_camera",
     "load_skill",
     "optimize",
-    "recognition",
+    "skill_from_dmps",
     "solve_ik",
+    "weight_similarity",
 ]
 
 if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
-    from .analysis import PatternAnalysis, analyze_pattern, recognition
+    from .analysis import PatternAnalysis, analyze_pattern, weight_similarity
     from .capture import CameraModel, capture_video, load_camera
     from .demonstration import Demonstration
     from .dmp import DiscreteDMP, RhythmicDMP, epsilon
     from .exceptions import ToolboxError, ToolboxWarning
-    from .learning import learn
+    from .learning import learn, skill_from_dmps
     from .library import SkillLibrary
     from .robot import JointTrajectory, Robot, check_trajectory, solve_ik
     from .skill import DimensionSkill, Skill, load_skill
