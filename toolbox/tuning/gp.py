@@ -39,6 +39,13 @@ NOISE = 1e-6
 #: L-BFGS-B iterations of a hyperparameter fit (warm-started fits converge in a few)
 FIT_MAXITER = 60
 
+#: L-BFGS-B stopping tolerances of a fit: relative change of the (per-point) marginal likelihood
+#: and projected gradient. scipy's defaults (2.2e-9, 1e-5) polish three hyperparameters (two
+#: lengthscales and the mean) to digits the acquisition never sees; these stop a warm-started fit
+#: after a few iterations (see docs/benchmarks/tuning.rst for what each setting cost and found)
+FIT_FTOL = 1e-6
+FIT_GTOL = 1e-4
+
 
 def gp_target(epsilon: NDArray[np.float64]) -> tuple[NDArray[np.float64], float]:
     """Standardised ``-log(epsilon)``, shape (n,), and the best (largest) standardised value.
@@ -90,7 +97,9 @@ class Surrogate:
                 try:
                     fit_gpytorch_mll(
                         mll,
-                        optimizer_kwargs={"options": {"maxiter": FIT_MAXITER}},
+                        optimizer_kwargs={
+                            "options": {"maxiter": FIT_MAXITER, "ftol": FIT_FTOL, "gtol": FIT_GTOL}
+                        },
                         warning_handler=lambda _w: True,  # an early stop is not a failure
                     )
                 except ModelFittingError:
