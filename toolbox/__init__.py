@@ -32,7 +32,7 @@ _EXPORTS: dict[str, str] = {
     "analyze_pattern": "toolbox.analysis",
     "analyze_orientation": "toolbox.analysis",
     "PatternAnalysis": "toolbox.analysis",
-    "recognition": "toolbox.analysis",
+    "weight_similarity": "toolbox.analysis",
     "optimize": "toolbox.tuning",
     "OptimizationResult": "toolbox.tuning",
     "learn": "toolbox.learning",
@@ -78,13 +78,13 @@ __all__ = [
     "load_camera",
     "load_skill",
     "optimize",
-    "recognition",
     "skill_from_dmps",
     "solve_ik",
+    "weight_similarity",
 ]
 
 if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
-    from .analysis import PatternAnalysis, analyze_orientation, analyze_pattern, recognition
+    from .analysis import PatternAnalysis, analyze_orientation, analyze_pattern, weight_similarity
     from .capture import CameraModel, capture_video, load_camera
     from .demonstration import Demonstration
     from .dmp import (

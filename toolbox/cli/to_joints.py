@@ -10,7 +10,14 @@ import numpy as np
 
 from ._common import check_output, progress_bar
 
-__all__ = ["add_parser", "cartesian_pose", "cartesian_positions", "run", "tool_rotations"]
+__all__ = [
+    "add_parser",
+    "cartesian_pose",
+    "cartesian_positions",
+    "joint_setup",
+    "run",
+    "tool_rotations",
+]
 
 
 def add_parser(subparsers: Any) -> None:
@@ -46,6 +53,19 @@ def add_parser(subparsers: Any) -> None:
         metavar="RAD",
         help="largest accepted TCP orientation residual [rad]; default 0.01",
     )
+    p.add_argument(
+        "--fit-limits",
+        action="store_true",
+        help="slow the path down to the shortest duration that keeps every joint within its "
+        "position, velocity (and, with --max-acceleration, acceleration) limits",
+    )
+    p.add_argument(
+        "--max-acceleration",
+        type=float,
+        default=None,
+        metavar="RAD_S2",
+        help="joint acceleration limit [rad/s^2] for --fit-limits (default: not limited)",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(run=run)
 
@@ -64,6 +84,21 @@ def cartesian_positions(path: Path, task_frame: str | None) -> tuple[np.ndarray,
         )
     z = cols.get("z", np.zeros_like(cols["x"]))
     return demo.t, np.column_stack([cols["x"], cols["y"], z])
+
+
+def joint_setup(robot: Any, task_frame: str | None) -> dict[str, str | None]:
+    """What a joint file records: the robot, its tool frame, the task frame and its scene.
+
+    The scene is the robot's scene whose task frame is ``task_frame`` (``None`` if none is, or
+    several are).
+    """
+    scenes = [s.name for s in robot.config.scenes.values() if s.task_frame == task_frame]
+    return {
+        "robot": robot.config.name,
+        "tool_frame": robot.tcp_frame,
+        "task_frame": task_frame,
+        "scene": scenes[0] if task_frame is not None and len(scenes) == 1 else None,
+    }
 
 
 def cartesian_pose(
@@ -111,6 +146,7 @@ def tool_rotations(robot: Any, rotations: np.ndarray, task_frame: str | None) ->
 
 def run(args: argparse.Namespace) -> int:
     """Run IK and write the output; returns the exit code."""
+    from ..exceptions import UnreachableError
     from ..robot import Robot, solve_ik, write_joint_csv, write_joint_json
     from ..robot.exceptions import TrajectoryFileError
 
@@ -122,18 +158,45 @@ def run(args: argparse.Namespace) -> int:
     robot = Robot.for_task(args.robot, args.task_frame)
     if rotations is not None:
         rotations = tool_rotations(robot, rotations, args.task_frame)
-    with progress_bar(args.quiet, desc="IK", unit="sample", total=t.size) as progress:
-        result = solve_ik(
-            robot,
-            t,
-            positions,
-            rotations,
-            task_frame=args.task_frame,
-            orientation_tolerance=args.orientation_tolerance,
-            progress=progress,
-        )
+    try:
+        with progress_bar(args.quiet, desc="IK", unit="sample", total=t.size) as progress:
+            if args.fit_limits:
+                from ..robot.timing import fit_limits
+
+                timed = fit_limits(
+                    robot, t, positions, rotations, task_frame=args.task_frame,
+                    acceleration_limit=args.max_acceleration,
+                    orientation_tolerance=args.orientation_tolerance, progress=progress,
+                )  # fmt: skip
+                result = timed.ik
+                if timed.limiting_joint is not None:
+                    print(
+                        f"timing: {timed.duration:.3f} s (x{timed.stretch:.3f}), set by the "
+                        f"{timed.limiting_kind} limit of {timed.limiting_joint}"
+                    )
+            else:
+                result = solve_ik(
+                    robot,
+                    t,
+                    positions,
+                    rotations,
+                    task_frame=args.task_frame,
+                    orientation_tolerance=args.orientation_tolerance,
+                    progress=progress,
+                )
+    except UnreachableError as exc:
+        if args.task_frame is not None:
+            raise
+        frames = ", ".join(robot.config.task_frames) or "none"
+        raise UnreachableError(
+            f"{exc}. The positions were read in the robot's base frame because --task-frame "
+            f"was not given; if they are in a task frame, give --task-frame NAME "
+            f"(robot {robot.config.name!r} has: {frames})",
+            samples=exc.samples,
+            distances=exc.distances,
+        ) from None
     if suffix == ".json":
-        write_joint_json(result.trajectory, out)
+        write_joint_json(result.trajectory, out, setup=joint_setup(robot, args.task_frame))
     else:
         write_joint_csv(result.trajectory, out)
     print(

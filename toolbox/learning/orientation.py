@@ -73,12 +73,12 @@ def _weights(pattern: str, dmp: Any, t: NDArray[np.float64], q: NDArray[np.float
 
 
 def _cosine(a: NDArray[np.float64] | None, b: NDArray[np.float64] | None) -> float:
-    from ..analysis import recognition
+    from ..analysis import weight_similarity
 
     if a is None or b is None:
         return 0.0
     try:
-        r = float(recognition(a, b))
+        r = float(weight_similarity(a, b))
     except ToolboxError:
         return 0.0
     return r if np.isfinite(r) else 0.0
@@ -216,7 +216,6 @@ def learn_orientation(
         obj,
         budget=job.budget,
         seed=job.seed,
-        k=job.k,
         objective=job.objective,
         progress=None if progress is None else (lambda *_: progress()),
     )

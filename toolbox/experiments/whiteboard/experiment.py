@@ -28,7 +28,7 @@ from ..shared.demonstrations import whiteboard_demonstration
 from ..shared.parameter_tables import pattern_rows, table_ii_markdown
 from ..shared.progress import ProgressCallback, Stages
 from ..shared.report_folder import Report, check_destination, staged_folder
-from ..shared.skill_figures import plot_convergence
+from ..shared.skill_figures import CONVERGENCE_TITLE, plot_convergence
 from ..shared.wipe_new_area import WipeOutcome, wipe_new_area
 from ..shared.wipe_request import generalize_request, wipe_request
 from .task import DEFAULT_AREAS, MIN_COVERAGE
@@ -73,7 +73,7 @@ class WhiteboardResult:
 
     @property
     def passed(self) -> bool:
-        """The bar: every pattern right, MuJoCo passes and wipes >= 95 % of each words area."""
+        """The success criteria: every pattern right, MuJoCo passes, >= 95 % of each area wiped."""
         return self.patterns_right == self.n_dimensions and all(
             o.run.passed and o.coverage >= MIN_COVERAGE for o in self.outcomes.values()
         )
@@ -137,7 +137,9 @@ def run_whiteboard(
         report.heading("BO convergence")
         report.figure(
             "convergence",
-            plot_convergence({f"M{m}D{d}": s for (m, d), s in skills.items()}, title="BO"),
+            plot_convergence(
+                {f"M{m}D{d}": s for (m, d), s in skills.items()}, title=CONVERGENCE_TITLE
+            ),
             "best epsilon so far over the Bayesian search, every dimension",
         )
         robot = Robot.for_task("ur5", "whiteboard")
@@ -156,7 +158,7 @@ def run_whiteboard(
                 report=report,
                 label=f"mode{mode}",
                 title=f"Mode {mode}, demonstration {first}",
-                n_frames=settings.frames(4),
+                render=settings.render,
                 progress=stages.callback(f"mode {mode} on the robot"),
             )
             o = outcomes[mode]
@@ -172,25 +174,25 @@ def run_whiteboard(
             caption="each learned skill generalised to the new words area and run in MuJoCo",
         )
         result = WhiteboardResult(Path(out_dir), rows, skills, outcomes, tuple(others))
-        report.heading("Bar (issue 6)")
-        bar = [
-            {
-                "measure": "patterns right",
-                "value": f"{result.patterns_right}/{len(rows)}",
-                "bar": f"{len(rows)}/{len(rows)}",
-                "met": result.patterns_right == len(rows),
-            },
-            *[
+        report.criteria(
+            [
                 {
-                    "measure": f"mode {m} coverage",
-                    "value": f"{100 * c:.1f}%",
-                    "bar": f">= {100 * MIN_COVERAGE:.0f}%",
-                    "met": c >= MIN_COVERAGE and outcomes[m].run.passed,
-                }
-                for m, c in result.coverages.items()
-            ],
-        ]
-        report.table("bar", bar, caption="measured against the bar")
+                    "criterion": "dimensions learned with the demonstrated pattern",
+                    "measured": f"{result.patterns_right}/{len(rows)}",
+                    "required": f"{len(rows)}/{len(rows)}",
+                    "met": result.patterns_right == len(rows),
+                },
+                *[
+                    {
+                        "criterion": f"mode {m}: words area wiped in MuJoCo, run passes",
+                        "measured": f"{100 * c:.1f}% ({outcomes[m].run.verdict()[:40]})",
+                        "required": f">= {100 * MIN_COVERAGE:.0f}%, PASS",
+                        "met": c >= MIN_COVERAGE and outcomes[m].run.passed,
+                    }
+                    for m, c in result.coverages.items()
+                ],
+            ]
+        )
         report.json(
             "results",
             {
