@@ -164,3 +164,21 @@ def test_cli_generalize_goal_q(turn_skill, tmp_path, capsys):
     assert main(["generalize", str(tmp_path / "s.json"), "-o", str(bad), "--goal", "q=1,0"]) == 2
     assert "q=W,X,Y,Z, four finite numbers" in capsys.readouterr().err
     assert not bad.exists()
+
+
+def test_executor_steps_the_orientation_like_the_rollout(turn_skill):
+    _, _, skill = turn_skill
+    ref = skill.reproduce()
+    ex = skill.executor()
+    assert ex.names == NAMES
+    dt = float(ref.t[1] - ref.t[0])
+    rows = [ex.step(dt) for _ in range(ref.t.size - 1)]
+    got = np.array(rows)
+    # the rollout integrates 5 ms samples in 3 substeps, the executor in one step: 1e-4 rad
+    assert np.max(angle_between(got[:, 1:], ref.Y[1:, 1:])) <= 1e-4
+    assert np.abs(np.linalg.norm(got[:, 1:], axis=1) - 1.0).max() <= 1e-9
+    g = Rotation.from_euler("z", 150, degrees=True).as_quat(scalar_first=True)
+    ex = skill.executor(goal={"q": tuple(g)})
+    while not ex.done:
+        y = ex.step(0.01)
+    assert math.degrees(float(angle_between(y[1:], g))) <= 0.5

@@ -223,8 +223,8 @@ class Skill:
     def executor(
         self,
         *,
-        goal: Mapping[str, float] | None = None,
-        start: Mapping[str, float] | None = None,
+        goal: Mapping[str, Any] | None = None,
+        start: Mapping[str, Any] | None = None,
         amplitude: Mapping[str, float] | None = None,
         duration: float | None = None,
     ) -> Executor:
@@ -240,19 +240,41 @@ class Skill:
             while not ex.done:
                 y = ex.step(0.001)          # positions (D,), the skill's column order
 
+        With an orientation, its columns qw..qz come last and the key ``"q"`` takes its goal,
+        start or amplitude as in :meth:`generalize`; the quaternion DMP's
+        :class:`~toolbox.dmp.QuaternionStepper` steps it.
+
         Raises:
             NamesMismatchError: a name that is not a dimension of the skill.
             InvalidParameterError: as :meth:`generalize`.
         """
         from ..execution import Executor
 
+        q_goal, goal = self._orientation_value(goal, "goal")
+        q_start, start = self._orientation_value(start, "start")
+        q_amp, amplitude = self._orientation_value(amplitude, "amplitude")
         goals, starts, amps = self._request(goal, start, amplitude, duration)
+        stepper = None
+        if self.orientation is not None:
+            if q_amp is not None and self.orientation.pattern != "rhythmic":
+                raise InvalidParameterError(
+                    "amplitude applies to a rhythmic orientation only; this one is discrete: "
+                    "give it a new goal orientation instead"
+                )
+            stepper = self.orientation.dmp.stepper(
+                goal=q_goal,
+                start=q_start,
+                amplitude=q_amp,
+                duration=None if duration is None else float(duration),
+            )
         return Executor(
             [d.dmp for d in self.dimensions],
             goal=goals,
             start=starts,
             amplitude=amps,
             duration=None if duration is None else float(duration),
+            orientation=stepper,
+            columns=self.names,
         )
 
     def _request(
