@@ -1,13 +1,18 @@
-"""Tutorial: the tool's orientation as one quaternion DMP, from a video to a flat eraser on the UR5.
+"""The tool's orientation: one quaternion DMP, from a video to a flat eraser on the UR5
+======================================================================================
 
-A tool has a pose, not only a position. ``capture --orientation`` writes the tag's orientation as
-a unit quaternion in four columns ``qw, qx, qy, qz`` (scalar first, as MuJoCo); ``learn`` treats
-them as *one* orientation group, learned by one quaternion DMP, never as four scalars. This
-tutorial captures the bundled video of an eraser wiping a whiteboard with its orientation, shows
-why the four columns must not be analysed one by one, learns the skill, turns the eraser to a new
-goal orientation, and wipes a new area on the UR5 in MuJoCo with the learned orientation, checking
-that the eraser stays flat on the board (within 5 degrees of its normal). Run it from the
-repository root (``DMP_TOOLBOX_SMOKE=1`` shrinks the optimisation budget)::
+A tool has a pose, not only a position: the eraser must stay flat on the board while the hand
+turns it a little. ``capture --orientation`` writes the tag's orientation as a unit quaternion in
+four columns ``qw, qx, qy, qz`` (scalar first, as MuJoCo), and ``learn`` treats them as **one
+orientation group**, learned by one quaternion DMP (:class:`toolbox.dmp.DiscreteQuaternionDMP` or
+:class:`toolbox.dmp.RhythmicQuaternionDMP`), never as four scalars. This tutorial captures the
+bundled video of an eraser wiping a whiteboard with its orientation, shows why the four columns
+must not be analysed one by one, learns the skill, turns the eraser to a new anchor orientation,
+and wipes on the UR5 in MuJoCo with the learned orientation, checking that the eraser stays flat
+on the board (within 5 degrees of its normal). The script is
+:download:`docs/tutorials/orientation.py <orientation.py>`.
+
+Run it from the repository root (``DMP_TOOLBOX_SMOKE=1`` shrinks the optimisation budget)::
 
     .venv/bin/python docs/tutorials/orientation.py
 
@@ -40,8 +45,11 @@ OUT = Path(os.environ.get("DMP_TOOLBOX_OUT", "out/tutorials")) / "orientation"
 OUT.mkdir(parents=True, exist_ok=True)
 
 # %% capture
-# As in the capture tutorial, with ``orientation=True`` (the CLI's ``--orientation``): the tag's
-# orientation in the board frame (x right, y up, z out of the board) as qw, qx, qy, qz.
+# Capture
+# -------
+#
+# As in the capture tutorial, with ``orientation=True`` (the CLI's ``--orientation``): the tool
+# tag's orientation in the board frame (x right, y up, z out of the board) as qw, qx, qy, qz.
 captured = capture_video(
     SAMPLES / "wipe_mode1.mp4",
     SAMPLES / "wipe_camera.json",
@@ -57,10 +65,16 @@ q = demo.Y[:, 2:]
 print(f"{demo.n_samples} samples; |q| - 1 within {np.abs(np.linalg.norm(q, axis=1) - 1).max():.1e}")
 
 # %% four scalars or one orientation
-# The hand turns the eraser by about +-4 degrees in the board's plane while wiping. Analysed one
-# column at a time the quaternion tells four different stories; analysed as an orientation (the
-# log map relative to the mean rotation: three angles, turned to their principal directions) it
-# tells one.
+# Four scalars or one orientation
+# -------------------------------
+#
+# The four components of a quaternion are not four motions: a small turn moves ``qw`` by its
+# square, and which of ``qx, qy, qz`` moves depends on the axis. The hand turns the eraser by
+# about +-4 degrees in the board's plane while wiping (0.3 Hz in the sample). Analysed one column
+# at a time the quaternion tells different stories; :func:`toolbox.analyze_orientation` analyses
+# the orientation as a whole, on the log map relative to its mean rotation (three angles, turned
+# to their principal directions), with the paper's repeat test and extremum analysis on each and
+# a noise floor that keeps the camera's poorly observed tilt out of the call.
 with warnings.catch_warnings():
     warnings.simplefilter("ignore", tb.ToolboxWarning)
     per_column = {n: tb.analyze_pattern(demo.t, demo.column(n)).pattern for n in demo.names[2:]}
@@ -70,6 +84,17 @@ print(f"as an orientation: {whole.pattern} (period {whole.period:.2f} s): {whole
 print("principal angles, peak-to-peak [deg]:", np.round(np.degrees(whole.ranges), 1))
 
 # %% learn
+# Learn
+# -----
+#
+# ``learn`` fixes sign flips between samples (q and -q are the same rotation), refuses a tracking
+# flip (a turn of more than 90 degrees between two samples), smooths and resamples, and runs
+# Algorithm 1 on the orientation as on a position: pattern, Bayesian optimisation of
+# (alpha_z, nfs) on epsilon for orientation (angle, angular velocity and angular acceleration
+# errors, weighted like Eq. 9, with its exact CasADi derivative for the polish), and virtual
+# generalisation to new goal orientations (rhythmic: new amplitudes). The result is
+# ``skill.orientation``; ``skill.reproduce()`` returns the quaternion columns after the others,
+# unit norm to rounding (the DMP forms each sample with the exponential map).
 skill = tb.learn(demo, budget=BUDGET, seed=0)
 print(skill.describe())
 o = skill.orientation
@@ -91,6 +116,14 @@ print(
 skill.save(OUT / "wipe_with_orientation.json")
 
 # %% generalize
+# Generalise
+# ----------
+#
+# ``goal={"q": (w, x, y, z)}`` gives the orientation's new goal (for a rhythmic orientation its
+# new anchor: the oscillation goes on about it); ``amplitude={"q": a}`` scales a rhythmic
+# orientation's angular amplitude; on the command line, ``dmp-toolbox generalize --goal
+# q=W,X,Y,Z``.
+
 # A new anchor orientation: the eraser held turned by 20 degrees about the board's normal (the
 # wobble goes on about it). ``goal={"q": (w, x, y, z)}``; the columns come back as unit
 # quaternions.
@@ -105,6 +138,14 @@ print(
 )
 
 # %% robot
+# On the robot
+# ------------
+#
+# ``dmp-toolbox to-joints`` reads the quaternion columns the same way as below
+# (``--orientation-tolerance`` sets the accepted orientation residual of the full-pose IK), and
+# :func:`toolbox.robot.check_trajectory` reports the tool's orientation against the IK target and
+# its tilt from the board's normal.
+
 # On the UR5 the eraser rests flat on the board with the task frame's tool orientation
 # (``tool_rpy`` of the robot config). The quaternion columns are the tool's rotation from that
 # rest orientation, in the board frame (what ``dmp-toolbox to-joints`` reads too):
@@ -130,6 +171,8 @@ report = check_trajectory(
 print(report.summary())
 
 # %% results
+# Results
+# -------
 assert per_column != {n: whole.pattern for n in per_column}  # the columns disagree ...
 assert whole.pattern == "rhythmic" and abs(whole.period - 1 / 0.3) < 0.2  # ... the whole does not
 assert o is not None and o.pattern == "rhythmic", skill.describe()
