@@ -182,3 +182,15 @@ def test_executor_steps_the_orientation_like_the_rollout(turn_skill):
     while not ex.done:
         y = ex.step(0.01)
     assert math.degrees(float(angle_between(y[1:], g))) <= 0.5
+
+
+def test_library_recognizes_the_orientation(turn_skill, tmp_path):
+    t, q, skill = turn_skill
+    lib = tb.SkillLibrary(tmp_path / "lib")
+    lib.add("turn", skill)
+    same = lib.recognize(_demo(t, q))[0]
+    assert same.name == "turn" and set(same.similarities) == {"x", "q"}
+    assert same.similarities["q"] > 0.9
+    _, wq = wrist(seconds=3.0)
+    other = lib.recognize(_demo(t, wq[: t.size]))[0]
+    assert other.similarities["q"] < same.similarities["q"] - 0.3  # a wrist wobble is no turn

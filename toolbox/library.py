@@ -7,7 +7,9 @@ similar weight vectors, compared with Eq. 13, :math:`r = w_a^T w_b / (|w_a| |w_b
 :meth:`SkillLibrary.recognize` applies each stored skill's preprocessing to the new demonstration,
 refits each dimension with the stored pattern and (alpha_z, nfs) (a rhythmic refit estimates the
 demonstration's own period), compares the weights with the stored ones by Eq. 13 and scores the
-skill by the mean :math:`r` over its dimensions, matched by name. Two choices beyond the paper:
+skill by the mean :math:`r` over its dimensions, matched by name (the orientation group qw..qz,
+if the skill has one, counts as one dimension, ``"q"``, its three weight columns flattened).
+Two choices beyond the paper:
 
 - rhythmic weights are compared at the best cyclic shift (the basis functions are evenly spaced
   in phase, so a shift by one is a change of the phase origin by :math:`2\pi / nfs`: where a
@@ -199,4 +201,34 @@ def _similarities(skill: Skill, demo: Demonstration) -> dict[str, float]:
         except ToolboxError:  # e.g. no period in the demonstration for a rhythmic skill
             r = 0.0
         sims[d.name] = r if np.isfinite(r) else 0.0
+    if skill.orientation is not None:
+        sims["q"] = _orientation_similarity(skill, data)
     return sims
+
+
+def _orientation_similarity(skill: Skill, data: Demonstration) -> float:
+    """Eq. 13 between the skill's orientation weights (nfs, 3) and those of the demonstration's."""
+    from .analysis import analyze_orientation, weight_similarity
+    from .dmp import DiscreteQuaternionDMP, RhythmicQuaternionDMP
+    from .dmp.quaternion import quaternion_columns
+
+    o = skill.orientation
+    assert o is not None
+    cols = quaternion_columns(data.names)
+    if cols is None:
+        return 0.0
+    q = data.Y[:, list(cols)]
+    q = q / np.linalg.norm(q, axis=1, keepdims=True)
+    try:
+        if analyze_orientation(data.t, q).pattern != o.pattern:
+            return 0.0
+        model = DiscreteQuaternionDMP if o.pattern == "discrete" else RhythmicQuaternionDMP
+        w_b = np.asarray(model(alpha_z=o.alpha_z, nfs=o.nfs).fit(data.t, q).weights_)
+        shifts = range(o.nfs) if o.pattern == "rhythmic" else (0,)  # arbitrary phase origin
+        r = max(
+            float(weight_similarity(o.weights.ravel(), np.roll(w_b, k, axis=0).ravel()))
+            for k in shifts
+        )
+    except ToolboxError:
+        return 0.0
+    return r if np.isfinite(r) else 0.0
