@@ -1,14 +1,14 @@
 """Online stepping at 1 kHz, nfs = 200, 7 dimensions: dmp-toolbox's Executor vs movement_primitives.
 
-    .venv/bin/python bench/bench_online.py [--steps 2000] [--repeats 7]
+    .venv/bin/python bench/bench_online.py [--repeats 7]
 
 Time per control step (dt = 1 ms) over a whole movement of 1 s, median over repeats, in one run
 so that the ratios are fair on a shared machine. Ours: ``toolbox.execution.Executor`` over seven
-fitted DMPs (the columns x, y, z, qw, qx, qy, qz stepped as seven scalar DMPs: the quaternion DMP
-is not part of the executor yet), nominal steps, steps while a moved goal is being filtered in,
-and steps with phase stopping. Peers: movement_primitives 0.9.1 ``DMP.step`` (7 dimensions,
-RK4 in Cython) and ``CartesianDMP.step`` (position + quaternion), both with 200 weights per
-dimension and an integration step of 1 ms.
+fitted scalar DMPs (the columns x, y, z, qw, qx, qy, qz), nominal steps, steps while a moved goal
+is being filtered in, steps with phase stopping; and over three scalar DMPs (x, y, z) with a
+quaternion DMP for qw..qz (``QuaternionPart``, the position + quaternion skill). Peers:
+movement_primitives 0.9.1 ``DMP.step`` (7 dimensions, RK4 in Cython) and ``CartesianDMP.step``
+(position + quaternion), both with 200 weights per dimension and an integration step of 1 ms.
 """
 
 from __future__ import annotations
@@ -23,8 +23,9 @@ from collections.abc import Callable
 import numpy as np
 from movement_primitives.dmp import DMP, CartesianDMP
 
-from toolbox.dmp import DiscreteDMP
+from toolbox.dmp import DiscreteDMP, DiscreteQuaternionDMP
 from toolbox.execution import Executor
+from toolbox.execution.orientation import QuaternionPart
 
 NFS, DT, DURATION = 200, 1e-3, 1.0
 NAMES = ("x", "y", "z", "qw", "qx", "qy", "qz")
@@ -60,6 +61,14 @@ def main() -> None:
 
     def ours() -> int:
         ex = Executor(models)
+        for _ in range(n_steps):
+            ex.step(DT)
+        return n_steps
+
+    quat = DiscreteQuaternionDMP(25.0, NFS).fit(t, Y[:, 3:])
+
+    def ours_quaternion() -> int:
+        ex = Executor(models[:3], orientation=QuaternionPart(quat))
         for _ in range(n_steps):
             ex.step(DT)
         return n_steps
@@ -100,11 +109,12 @@ def main() -> None:
         return n_steps
 
     # warm-up, then interleave the contenders
-    for run in (ours, peer, peer_cartesian):
+    for run in (ours, ours_quaternion, peer, peer_cartesian):
         run()
     results: dict[str, list[tuple[float, float]]] = {}
     contenders = {
         "toolbox Executor, nominal": ours,
+        "toolbox Executor, x y z + quaternion DMP": ours_quaternion,
         "toolbox Executor, goal moving": ours_goal_moving,
         "toolbox Executor, phase stopping": ours_phase_stopping,
         "movement_primitives DMP.step (7-D)": peer,

@@ -294,3 +294,58 @@ def test_skill_executor_reproduces_generalize(models) -> None:
     assert_close(Y, ref.Y[1:], atol=1e-9, what="positions")
     with pytest.raises(InvalidParameterError, match="rhythmic dimensions only"):
         skill.executor(amplitude={"x": 2.0})
+
+
+def test_a_skill_with_an_orientation_steps_its_quaternion_columns(models) -> None:
+    from scipy.spatial.transform import Rotation
+
+    from toolbox.dmp import DiscreteQuaternionDMP
+    from toolbox.skill import DimensionSkill, Skill, Verification
+    from toolbox.skill.orientation_skill import OrientationSkill
+
+    t = models[0].t_  # 401 samples over 1 s: 2.5 ms, 2 substeps per sample
+    angle = np.radians(60.0) * (t / t[-1]) ** 2 * (3 - 2 * t / t[-1])
+    q = Rotation.from_rotvec(np.outer(angle, [0.0, 0.3, 1.0]) / np.hypot(0.3, 1.0))
+    quat = DiscreteQuaternionDMP(25.0, 30).fit(t, q.as_quat(scalar_first=True))
+
+    def ver(p: str) -> Verification:
+        return Verification((1.0,), (1.0,), 0.01, True, (p,), True, p)
+
+    dims = [DimensionSkill(m.name_, m, cost=0.0, verification=ver(m.pattern)) for m in models]
+    skill = Skill(tuple(dims), t, orientation=OrientationSkill(quat, 0.0, ver("discrete")))
+    assert skill.names == ("x", "y", "z", "qw", "qx", "qy", "qz")
+    g = Rotation.from_euler("z", 40, degrees=True).as_quat(scalar_first=True)
+    ref = skill.generalize(goal={"x": 0.6, "q": tuple(g)})
+    ex = skill.executor(goal={"x": 0.6, "q": tuple(g)})
+    assert ex.names == skill.names
+    Y = np.array([ex.step(0.0025) for _ in range(t.size - 1)])
+    assert_close(Y[:, :3], ref.Y[1:, :3], atol=1e-9, what="positions")
+    assert_close(Y[:, 3:], ref.Y[1:, 3:], atol=1e-9, what="quaternion")
+    assert_close(np.linalg.norm(Y[:, 3:], axis=1), np.ones(t.size - 1), atol=1e-12, what="|q|")
+    with pytest.raises(InvalidParameterError, match="rhythmic orientation only"):
+        skill.executor(amplitude={"q": 2.0})
+
+
+def test_the_lean_quaternion_part_equals_the_models_stepper() -> None:
+    from scipy.spatial.transform import Rotation
+
+    from toolbox.dmp import DiscreteQuaternionDMP
+    from toolbox.execution.orientation import QuaternionPart
+
+    t = np.linspace(0.0, 1.0, 401)
+    angle = np.radians(60.0) * t**2 * (3 - 2 * t)
+    q = Rotation.from_rotvec(np.outer(angle, [0.0, 0.3, 1.0]) / np.hypot(0.3, 1.0))
+    model = DiscreteQuaternionDMP(25.0, 30).fit(t, q.as_quat(scalar_first=True))
+    ref, lean = model.stepper(), QuaternionPart(model)
+    g2 = Rotation.from_euler("z", 150, degrees=True).as_quat(scalar_first=True)
+    for k in range(500):
+        if k == 100:
+            ref.set_goal(g2)
+            lean.set_goal(g2)
+        if k == 300:
+            ref.set_duration(1.5)
+            lean.set_duration(1.5)
+        assert_close(lean.step(0.002), ref.step(0.002), atol=1e-12, what=f"q at step {k}")
+    assert_close(lean.velocity, ref.velocity, atol=1e-10, what="omega")
+    assert_close(lean.acceleration, ref.acceleration, atol=1e-9, what="omega dot")
+    assert lean.done == ref.done

@@ -507,7 +507,9 @@ class Executor:
         if self._orientation is None:
             return self._y.copy()
         factor = rate * self._duration / maps.h  # the phase rate factor, 1 without stopping
-        return self._assemble(self._y, self._orientation.step(h_dt * factor))
+        for _ in range(maps.substeps):  # the same substeps as the scalar part
+            q = self._orientation.step(maps.h * factor)
+        return self._assemble(self._y, q)
 
     def run(self, dt: float, duration: float | None = None) -> NDArray[np.float64]:
         """Step at a fixed ``dt`` until ``duration`` [s] has passed (default: until ``done``).

@@ -223,16 +223,18 @@ class Skill:
     def executor(
         self,
         *,
-        goal: Mapping[str, float] | None = None,
-        start: Mapping[str, float] | None = None,
+        goal: Mapping[str, Any] | None = None,
+        start: Mapping[str, Any] | None = None,
         amplitude: Mapping[str, float] | None = None,
         duration: float | None = None,
     ) -> Executor:
         """An executor that steps the skill in a control loop (:mod:`toolbox.execution`).
 
-        Takes the arguments of :meth:`generalize`; stepping it with nothing changed reproduces
-        the generalised motion. Goal, amplitude and duration may then change at any time
-        (``set_goal``, ``set_amplitude``, ``set_duration``) without a jump.
+        Takes the arguments of :meth:`generalize` (the key ``"q"`` for the orientation);
+        stepping it with nothing changed reproduces the generalised motion. Goal, amplitude and
+        duration may then change at any time (``set_goal``, ``set_amplitude``,
+        ``set_duration``) without a jump. With an orientation, the quaternion DMP is stepped by
+        :class:`~toolbox.execution.orientation.QuaternionPart` into the columns qw, qx, qy, qz.
 
         Example::
 
@@ -242,17 +244,44 @@ class Skill:
 
         Raises:
             NamesMismatchError: a name that is not a dimension of the skill.
-            InvalidParameterError: as :meth:`generalize`.
+            InvalidParameterError: as :meth:`generalize`; a skill with an orientation only (the
+                executor steps at least one position dimension).
         """
         from ..execution import Executor
+        from ..execution.orientation import QuaternionPart
 
+        q_goal, goal = self._orientation_value(goal, "goal")
+        q_start, start = self._orientation_value(start, "start")
+        q_amp, amplitude = self._orientation_value(amplitude, "amplitude")
         goals, starts, amps = self._request(goal, start, amplitude, duration)
+        if not self.dimensions:
+            raise InvalidParameterError(
+                "the executor steps position dimensions with the orientation; this skill has "
+                "only an orientation: use skill.orientation.dmp.stepper() for it alone"
+            )
+        stepper = None
+        if self.orientation is not None:
+            o = self.orientation
+            if q_amp is not None and o.pattern != "rhythmic":
+                raise InvalidParameterError(
+                    "amplitude applies to a rhythmic orientation only; this one is discrete: "
+                    "give it a new goal orientation instead"
+                )
+            stepper = QuaternionPart(
+                o.dmp,
+                goal=q_goal,
+                start=q_start,
+                amplitude=q_amp,
+                duration=None if duration is None else float(duration),
+            )
         return Executor(
             [d.dmp for d in self.dimensions],
             goal=goals,
             start=starts,
             amplitude=amps,
             duration=None if duration is None else float(duration),
+            orientation=stepper,
+            columns=self.names,
         )
 
     def _request(
