@@ -87,3 +87,60 @@ def test_csv_size_and_field_bounds(tmp_path: Path) -> None:
 def test_unprintable_names_are_refused(name: str) -> None:
     with pytest.raises(NamesMismatchError, match="printable"):
         tb.Demonstration(np.arange(5.0), np.arange(5.0), names=(name,))
+
+
+T = np.linspace(0.0, 5.0, 151)
+Y = np.sin(2 * np.pi * T) + 0.1 * T
+
+
+def test_a_time_outlier_is_a_demonstration_error_not_an_index_error() -> None:
+    t = T.copy()
+    t[-1] = 1e6  # one corrupt time stamp
+    start = time.perf_counter()
+    with pytest.raises(tb.exceptions.DemonstrationError, match="outlier or a gap"):
+        tb.analyze_pattern(t, Y)
+    assert time.perf_counter() - start < 2.0
+
+
+@pytest.mark.parametrize("scale", [1e-6, 1e-9])
+def test_microsecond_and_nanosecond_time_bases_are_refused(scale: float) -> None:
+    with pytest.raises(tb.exceptions.TimeNotIncreasingError, match="in seconds"):
+        tb.analyze_pattern(T * scale, Y)
+    with pytest.raises(tb.exceptions.TimeNotIncreasingError, match="in seconds"):
+        tb.DiscreteDMP(alpha_z=25.0, nfs=20).fit(T * scale, Y)
+
+
+@pytest.mark.parametrize(
+    ("params", "words"),
+    [
+        ({"alpha_z": 1e300}, "alpha_z must lie in"),
+        ({"alpha_z": 10**400}, "alpha_z must lie in"),
+        ({"alpha_z": 1e-300}, "alpha_z must lie in"),
+        ({"nfs": 10**18}, "nfs must be an integer in"),
+    ],
+)
+def test_extreme_model_parameters_are_refused(params: dict[str, object], words: str) -> None:
+    kwargs: dict[str, object] = {"alpha_z": 25.0, "nfs": 20, **params}
+    for model in (tb.DiscreteDMP, tb.RhythmicDMP):
+        with pytest.raises(InvalidParameterError, match=words):
+            model(**kwargs).fit(T, Y)
+
+
+@pytest.mark.parametrize("duration", [1e300, 1e-300, 10**400])
+def test_extreme_durations_are_refused(duration: float) -> None:
+    dmp = tb.DiscreteDMP(alpha_z=25.0, nfs=20).fit(T, Y)
+    with pytest.raises(InvalidParameterError, match="duration must (lie in|be finite)"):
+        dmp.rollout(duration=duration)
+
+
+def test_time_stamps_beyond_any_clock_are_refused() -> None:
+    with pytest.raises(tb.exceptions.TimeNotIncreasingError, match="within"):
+        tb.Demonstration([0.0, 1e308, 1.7e308], [0.0, 1.0, 2.0])
+    with pytest.raises(tb.exceptions.TimeNotIncreasingError, match="at least"):
+        tb.Demonstration([0.0, 5e-324, 1e-323], [0.0, 1.0, 2.0])
+
+
+@pytest.mark.parametrize("seed", [2**64, 2**32, -1])
+def test_seeds_torch_cannot_take_are_refused(seed: int) -> None:
+    with pytest.raises(InvalidParameterError, match="seed must be an integer in"):
+        tb.learn(tb.Demonstration(T, Y), budget=5, seed=seed)

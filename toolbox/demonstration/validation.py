@@ -57,7 +57,28 @@ def as_time(t: ArrayLike, *, min_samples: int = 2) -> NDArray[np.float64]:
             f"time must increase strictly; t[{k + 1}] = {arr[k + 1]:g} s follows "
             f"t[{k}] = {arr[k]:g} s"
         )
+    _check_time_range(arr, steps)
     return arr
+
+
+#: Largest accepted time stamp magnitude [s] (Unix time stamps are about 1.8e9 s).
+MAX_TIME_S = 1e10
+#: Shortest accepted time step [s]: 1 MHz sampling, beyond any motion recording.
+MIN_STEP_S = 1e-6
+
+
+def _check_time_range(t: NDArray[np.float64], steps: NDArray[np.float64]) -> None:
+    """Refuse time stamps whose magnitude or steps no derivative can use (1e308 s, 1e-300 s)."""
+    if t.size and float(np.max(np.abs(t))) > MAX_TIME_S:
+        raise TimeNotIncreasingError(
+            f"time stamps must lie within +-{MAX_TIME_S:g} s, got {float(np.max(np.abs(t))):g} s; "
+            "are they in seconds?"
+        )
+    if steps.size and float(steps.min()) < MIN_STEP_S:
+        raise TimeNotIncreasingError(
+            f"time steps must be at least {MIN_STEP_S:g} s (1 MHz sampling), got "
+            f"{float(steps.min()):g} s; are the time stamps in seconds?"
+        )
 
 
 def as_signal(y: ArrayLike, n_samples: int, *, what: str = "Y") -> NDArray[np.float64]:

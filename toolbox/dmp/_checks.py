@@ -33,46 +33,73 @@ __all__ = [
 MIN_SAMPLES = 5
 #: A signal whose peak-to-peak is below this (relative to ``max(1, |y|)``) is constant.
 CONSTANT_RTOL = 1e-12
+#: Accepted spring gains: far beyond the paper's search range [0.01, 50], short of overflow.
+MIN_ALPHA_Z, MAX_ALPHA_Z = 1e-4, 1e4
+#: Most basis functions (the paper's search goes to 200).
+MAX_NFS = 10_000
+#: Accepted durations and periods [s]: a millisecond to 11 days.
+MIN_SECONDS, MAX_SECONDS = 1e-3, 1e6
+#: Largest magnitude of a goal, a start, an anchor or a factor, and of a positive parameter.
+MAX_MAGNITUDE = 1e9
+#: Parameters checked by :func:`check_positive` whose range is narrower, by name.
+POSITIVE_RANGES = {"duration": (MIN_SECONDS, MAX_SECONDS), "period": (MIN_SECONDS, MAX_SECONDS)}
+
+
+def _to_float(value: Any, what: str, kind: str) -> float:
+    if isinstance(value, bool):
+        raise InvalidParameterError(f"{what} must be {kind}, got {value!r}")
+    try:
+        return float(value)
+    except OverflowError:
+        return math.inf
+    except (TypeError, ValueError):
+        raise InvalidParameterError(f"{what} must be {kind}, got {value!r:.60}") from None
 
 
 def check_alpha_z(alpha_z: Any) -> float:
-    """alpha_z as a float; raises InvalidParameterError unless finite and > 0."""
+    """alpha_z as a float; raises InvalidParameterError unless in [MIN_ALPHA_Z, MAX_ALPHA_Z]."""
     if isinstance(alpha_z, bool) or not isinstance(alpha_z, int | float | np.number):
-        raise InvalidParameterError(f"alpha_z must be a positive number, got {alpha_z!r}")
-    value = float(alpha_z)
-    if not math.isfinite(value) or value <= 0:
-        raise InvalidParameterError(f"alpha_z must be finite and > 0, got {alpha_z!r}")
+        raise InvalidParameterError(f"alpha_z must be a positive number, got {alpha_z!r:.60}")
+    value = _to_float(alpha_z, "alpha_z", "a positive number")
+    if not MIN_ALPHA_Z <= value <= MAX_ALPHA_Z:
+        raise InvalidParameterError(
+            f"alpha_z must lie in [{MIN_ALPHA_Z:g}, {MAX_ALPHA_Z:g}], got {alpha_z!r:.60}"
+        )
     return value
 
 
 def check_nfs(nfs: Any) -> int:
-    """Nfs as an int; raises InvalidParameterError unless an integer >= 2."""
+    """Nfs as an int; raises InvalidParameterError unless an integer in [2, MAX_NFS]."""
     if isinstance(nfs, bool) or not isinstance(nfs, int | np.integer):
-        raise InvalidParameterError(f"nfs must be an integer >= 2, got {nfs!r}")
-    if nfs < 2:
-        raise InvalidParameterError(f"nfs must be an integer >= 2, got {nfs}")
+        raise InvalidParameterError(f"nfs must be an integer in [2, {MAX_NFS}], got {nfs!r:.60}")
+    if not 2 <= nfs <= MAX_NFS:
+        raise InvalidParameterError(f"nfs must be an integer in [2, {MAX_NFS}], got {nfs}")
     return int(nfs)
 
 
 def check_positive(value: Any, what: str) -> float:
-    """A finite, strictly positive float (a duration, a period...)."""
-    try:
-        out = float(value)
-    except (TypeError, ValueError):
-        raise InvalidParameterError(f"{what} must be a positive number, got {value!r}") from None
+    """A finite, strictly positive float of at most :data:`MAX_MAGNITUDE` (a ridge, a period...).
+
+    A ``duration`` or a ``period`` must lie in [:data:`MIN_SECONDS`, :data:`MAX_SECONDS`] s.
+    """
+    out = _to_float(value, what, "a positive number")
+    low, high = POSITIVE_RANGES.get(what, (0.0, MAX_MAGNITUDE))
     if not math.isfinite(out) or out <= 0:
-        raise InvalidParameterError(f"{what} must be finite and > 0, got {value!r}")
+        raise InvalidParameterError(f"{what} must be finite and > 0, got {value!r:.60}")
+    if not low <= out <= high:
+        raise InvalidParameterError(f"{what} must lie in [{low:g}, {high:g}], got {value!r:.60}")
     return out
 
 
 def check_factor(value: Any, what: str) -> float:
-    """A finite float (a goal, a start, an amplitude factor)."""
-    try:
-        out = float(value)
-    except (TypeError, ValueError):
-        raise InvalidParameterError(f"{what} must be a finite number, got {value!r}") from None
-    if not math.isfinite(out):
-        raise InvalidParameterError(f"{what} must be finite, got {value!r}")
+    """A finite float of magnitude at most :data:`MAX_MAGNITUDE` (a goal, a start, a factor).
+    """
+    out = _to_float(value, what, "a finite number")
+    if not math.isfinite(out) or abs(out) > MAX_MAGNITUDE:
+        raise InvalidParameterError(
+            f"{what} must be a finite number of magnitude at most {MAX_MAGNITUDE:g}, "
+            f"got {value!r:.60}"
+        )
     return out
 
 

@@ -56,7 +56,12 @@ from numpy.typing import ArrayLike, NDArray
 from scipy import ndimage, signal
 
 from ..demonstration.validation import as_signal, as_time
-from ..exceptions import ConstantSignalError, InvalidParameterError, ShapeMismatchError
+from ..exceptions import (
+    ConstantSignalError,
+    DemonstrationError,
+    InvalidParameterError,
+    ShapeMismatchError,
+)
 from .period_refine import fit_fourier, mean_period
 
 __all__ = ["NoPeriodError", "PeriodEstimate", "estimate_period"]
@@ -135,6 +140,12 @@ def as_series(
     return tt, yy[:, 0]
 
 
+#: Most samples :func:`uniform_grid` makes (a resampled recording, not a time outlier's gap).
+MAX_UNIFORM_SAMPLES = 1_000_000
+#: Most samples :func:`uniform_grid` makes per sample given (dropped frames add a few).
+UNIFORM_GROWTH = 4
+
+
 def uniform_grid(
     t: NDArray[np.float64], y: NDArray[np.float64]
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -146,12 +157,27 @@ def uniform_grid(
 
     Returns:
         ``(t, y)`` on the uniform grid, shapes (T',) [s] and (T',).
+
+    Raises:
+        DemonstrationError: the grid would exceed :data:`MAX_UNIFORM_SAMPLES`, or
+            :data:`UNIFORM_GROWTH` times the samples given (an outlier or a gap in ``t`` many
+            times longer than the median step).
     """
     steps = np.diff(t)
     dt = float(np.median(steps))
     if np.max(np.abs(steps - dt)) <= 1e-3 * dt:
         return t, y
-    n = int(np.floor((t[-1] - t[0]) / dt)) + 1
+    span = float(t[-1] - t[0])
+    limit = min(MAX_UNIFORM_SAMPLES, UNIFORM_GROWTH * t.size)
+    if span / dt >= limit:
+        k = int(np.argmax(steps))
+        raise DemonstrationError(
+            f"the time stamps cannot be put on a uniform grid of their median step {dt:g} s: "
+            f"that takes {span / dt:.3g} samples for {t.size} time stamps (at most {limit}); "
+            f"the step from t[{k}] = {t[k]:g} s to t[{k + 1}] = {t[k + 1]:g} s is "
+            f"{steps[k] / dt:.3g} times the median (an outlier or a gap in t?)"
+        )
+    n = int(np.floor(span / dt)) + 1
     tu = t[0] + dt * np.arange(n)
     return tu, np.interp(tu, t, y)
 

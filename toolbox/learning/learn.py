@@ -52,8 +52,8 @@ def _check_args(
             f"budget must be an integer >= {MIN_BUDGET} (the search's initial design alone takes "
             f"{MIN_BUDGET} evaluations), got {budget!r}"
         )
-    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
-        raise InvalidParameterError(f"seed must be a non-negative integer, got {seed!r}")
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or not 0 <= seed < 2**32:
+        raise InvalidParameterError(f"seed must be an integer in [0, 2**32 - 1], got {seed!r:.40}")
     try:
         kk = tuple(float(v) for v in k)
     except (TypeError, ValueError):
