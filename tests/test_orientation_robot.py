@@ -14,12 +14,17 @@ from toolbox.robot.transforms import quaternion_matrices, rotation_angle
 TOLERANCE = 0.01  # rad, the bar of full-pose IK
 
 
-def turning_tool(robot, t, task_frame, degrees=12.0):
-    """The task frame's tool orientation, tilted +-degrees about x and turning 30 degrees of yaw."""
+def turning_tool(robot, t, task_frame, degrees=12.0, yaw=-30.0):
+    """The task frame's tool orientation, tilted +-degrees about x and turning by ``yaw`` degrees.
+
+    (+30 degrees of yaw runs the Panda's joint 6 into its upper limit at the stroke's end, from its
+    whiteboard home: a reachability limit, not an IK one.)
+    """
     u = t / t[-1]
     tool = Rotation.from_matrix(_rpy(robot.config.task_frame(task_frame)))
     wobble = Rotation.from_euler(
-        "zx", np.column_stack([math.radians(30) * u, math.radians(degrees) * np.sin(2 * np.pi * u)])
+        "zx",
+        np.column_stack([math.radians(yaw) * u, math.radians(degrees) * np.sin(2 * np.pi * u)]),
     )
     return (wobble * tool).as_quat(scalar_first=True)
 
