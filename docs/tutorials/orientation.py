@@ -34,13 +34,14 @@ from scipy.spatial.transform import Rotation
 import toolbox as tb
 from toolbox.capture import capture_video
 from toolbox.dmp.quaternion import angle_between
+from toolbox.experiments.capture_to_robot import sample as capture_to_robot_sample
 from toolbox.learning.preprocessing import Preprocessing, preprocess
 from toolbox.robot import Robot, Scene, check_trajectory, solve_ik
 from toolbox.robot.transforms import matrix_from_rpy, quaternion_matrices
 
 SMOKE = os.environ.get("DMP_TOOLBOX_SMOKE") == "1"
 BUDGET = 8 if SMOKE else 40
-SAMPLES = Path(tb.__file__).resolve().parent.parent / "data" / "samples"
+SAMPLES = capture_to_robot_sample.SAMPLES  # the sample video that ships with the package
 OUT = Path(os.environ.get("DMP_TOOLBOX_OUT", "out/tutorials")) / "orientation"
 OUT.mkdir(parents=True, exist_ok=True)
 
