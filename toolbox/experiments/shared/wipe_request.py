@@ -29,7 +29,9 @@ class WipeRequest:
     """Keyword arguments of :meth:`Skill.generalize` for a words area, and what was left out.
 
     Attributes:
-        start, goal, amplitude: per dimension name, as :meth:`Skill.generalize` takes them.
+        start: per dimension name, as :meth:`Skill.generalize` takes it.
+        goal: per dimension name, as :meth:`Skill.generalize` takes it.
+        amplitude: per dimension name, as :meth:`Skill.generalize` takes it.
         duration: the new duration [s] or ``None``.
         dropped: what the skill could not take (an amplitude for a dimension it learned as
             discrete), as readable notes.
