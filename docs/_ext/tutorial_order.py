@@ -7,7 +7,14 @@ ones listed in :data:`ORDER` first, in that order, and any other script after th
 from __future__ import annotations
 
 #: tutorial scripts in reading order
-ORDER = ("from_csv.py", "whiteboard.py", "stacking.py", "wrong_patterns.py", "capture_to_robot.py")
+ORDER = (
+    "from_csv.py",
+    "whiteboard.py",
+    "stacking.py",
+    "wrong_patterns.py",
+    "capture_to_robot.py",
+    "orientation.py",
+)
 
 
 class TutorialOrder:
