@@ -21,6 +21,7 @@ __all__ = [
     "NonFiniteError",
     "NotFittedError",
     "PatternAmbiguityWarning",
+    "PatternVoteError",
     "RobotError",
     "ShapeMismatchError",
     "SkillFileError",
@@ -65,6 +66,10 @@ class ConstantSignalError(DemonstrationError):
     """The signal is constant where a model needs it to move."""
 
 
+class PatternVoteError(DemonstrationError):
+    """Several recordings of one skill disagree evenly on a dimension's pattern."""
+
+
 # --- models ---------------------------------------------------------------------------------------
 class InvalidParameterError(ToolboxError, ValueError):
     """A model or algorithm parameter is out of its accepted range."""
@@ -98,12 +103,24 @@ class UnreachableError(RobotError):
     Attributes:
         samples: indices of the unreachable samples.
         distances: for each of them, the remaining position error of the best IK solution [m].
+        configurations: for each of them, that solution's joint positions [rad] (or empty).
+        velocity_limited: for each of them, whether the joint velocity limits clipped the step.
     """
 
-    def __init__(self, message: str, samples: Sequence[int], distances: Sequence[float]) -> None:
+    def __init__(
+        self,
+        message: str,
+        samples: Sequence[int],
+        distances: Sequence[float],
+        *,
+        configurations: Sequence[Sequence[float]] = (),
+        velocity_limited: Sequence[bool] = (),
+    ) -> None:
         super().__init__(message)
         self.samples = list(samples)
         self.distances = list(distances)
+        self.configurations = [list(q) for q in configurations]
+        self.velocity_limited = list(velocity_limited)
 
 
 # --- warnings -------------------------------------------------------------------------------------

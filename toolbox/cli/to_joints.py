@@ -10,23 +10,35 @@ import numpy as np
 
 from ._common import check_output, progress_bar
 
-__all__ = ["add_parser", "cartesian_positions", "joint_setup", "run"]
+__all__ = [
+    "add_parser",
+    "cartesian_pose",
+    "cartesian_positions",
+    "joint_setup",
+    "run",
+    "tool_rotations",
+]
 
 
 def add_parser(subparsers: Any) -> None:
     """Register the sub-command."""
     p = subparsers.add_parser(
         "to-joints",
-        help="map a Cartesian trajectory (t,x,y,z) to joints by inverse kinematics",
+        help="map a Cartesian trajectory (t,x,y,z[,qw,qx,qy,qz]) to joints by inverse kinematics",
         description=(
             "Read a Cartesian TCP trajectory (CSV with columns t,x,y,z in metres; base frame, "
             "or the task frame named by --task-frame, where a missing z column means z = 0, on "
             "the surface) and write the joint trajectory: CSV (t,<joint names>, radians) or, "
-            "for a .json output, a ROS JointTrajectory message. The tool keeps the task frame's "
-            "orientation."
+            "for a .json output, a ROS JointTrajectory message. With the columns qw,qx,qy,qz "
+            "(a unit quaternion, scalar first: the tool's rotation from its rest orientation, "
+            "expressed in the same frame; 1,0,0,0 is the rest orientation, the task frame's tool "
+            "orientation or, without --task-frame, the home TCP orientation) the IK follows the "
+            "full pose; without them the tool keeps its rest orientation."
         ),
     )
-    p.add_argument("trajectory", type=Path, help="Cartesian trajectory CSV (t,x,y,z)")
+    p.add_argument(
+        "trajectory", type=Path, help="Cartesian trajectory CSV (t,x,y,z and optionally qw..qz)"
+    )
     p.add_argument(
         "--robot", default="ur5", help="robot name (robots/<name>/config.json); default ur5"
     )
@@ -34,6 +46,26 @@ def add_parser(subparsers: Any) -> None:
         "--task-frame", default=None, help="task frame of the robot config (whiteboard, table)"
     )
     p.add_argument("-o", "--output", type=Path, required=True, help="output file, .csv or .json")
+    p.add_argument(
+        "--orientation-tolerance",
+        type=float,
+        default=0.01,
+        metavar="RAD",
+        help="largest accepted TCP orientation residual [rad]; default 0.01",
+    )
+    p.add_argument(
+        "--fit-limits",
+        action="store_true",
+        help="slow the path down to the shortest duration that keeps every joint within its "
+        "position, velocity (and, with --max-acceleration, acceleration) limits",
+    )
+    p.add_argument(
+        "--max-acceleration",
+        type=float,
+        default=None,
+        metavar="RAD_S2",
+        help="joint acceleration limit [rad/s^2] for --fit-limits (default: not limited)",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(run=run)
 
@@ -69,6 +101,49 @@ def joint_setup(robot: Any, task_frame: str | None) -> dict[str, str | None]:
     }
 
 
+def cartesian_pose(
+    path: Path, task_frame: str | None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    """Times (T,) [s], positions (T, 3) [m] and TCP rotations (T, 3, 3) or None of a CSV.
+
+    The rotations come from the columns qw, qx, qy, qz (all four or none; sign flips between
+    samples are fixed, norms a little off 1 normalised with a warning).
+
+    Raises:
+        TrajectoryFileError: missing position columns. QuaternionError: only some of qw..qz,
+            NaN, norms far from 1, or a tracking flip between samples.
+    """
+    from ..demonstration import Demonstration
+    from ..dmp.quaternion import as_quaternions, continuous, quaternion_columns
+    from ..robot.transforms import quaternion_matrices
+
+    t, positions = cartesian_positions(path, task_frame)
+    demo = Demonstration.from_csv(path)
+    cols = quaternion_columns(demo.names)
+    if cols is None:
+        return t, positions, None
+    q = continuous(as_quaternions(demo.Y[:, list(cols)]))
+    return t, positions, quaternion_matrices(q)
+
+
+def tool_rotations(robot: Any, rotations: np.ndarray, task_frame: str | None) -> np.ndarray:
+    """TCP orientations (T, 3, 3) in the task (or base) frame from the quaternion columns.
+
+    The columns are the tool's rotation from its rest orientation, in the task frame (or the base
+    frame): ``R_tcp = R(q) R_rest`` with ``R_rest`` the task frame's tool orientation
+    (``tool_rpy``), or the home TCP orientation without a task frame. So a captured tag lying
+    flat on the board (q near 1, 0, 0, 0 in the board frame) keeps the tool at rest, and the
+    tag's turns about the board's axes turn the tool about them.
+    """
+    from ..robot.transforms import matrix_from_rpy
+
+    if task_frame is None:
+        rest = robot.tool_rotation(None)
+    else:
+        rest = matrix_from_rpy(robot.config.task_frame(task_frame).tool_rpy)
+    return np.asarray(rotations @ rest)
+
+
 def run(args: argparse.Namespace) -> int:
     """Run IK and write the output; returns the exit code."""
     from ..exceptions import UnreachableError
@@ -79,11 +154,36 @@ def run(args: argparse.Namespace) -> int:
     if suffix not in (".csv", ".json"):
         raise TrajectoryFileError(f"output {args.output} must end in .csv or .json")
     out = check_output(args.output, "the joint trajectory", inputs=(args.trajectory,))
-    t, positions = cartesian_positions(args.trajectory, args.task_frame)
+    t, positions, rotations = cartesian_pose(args.trajectory, args.task_frame)
     robot = Robot.for_task(args.robot, args.task_frame)
+    if rotations is not None:
+        rotations = tool_rotations(robot, rotations, args.task_frame)
     try:
         with progress_bar(args.quiet, desc="IK", unit="sample", total=t.size) as progress:
-            result = solve_ik(robot, t, positions, task_frame=args.task_frame, progress=progress)
+            if args.fit_limits:
+                from ..robot.timing import fit_limits
+
+                timed = fit_limits(
+                    robot, t, positions, rotations, task_frame=args.task_frame,
+                    acceleration_limit=args.max_acceleration,
+                    orientation_tolerance=args.orientation_tolerance, progress=progress,
+                )  # fmt: skip
+                result = timed.ik
+                if timed.limiting_joint is not None:
+                    print(
+                        f"timing: {timed.duration:.3f} s (x{timed.stretch:.3f}), set by the "
+                        f"{timed.limiting_kind} limit of {timed.limiting_joint}"
+                    )
+            else:
+                result = solve_ik(
+                    robot,
+                    t,
+                    positions,
+                    rotations,
+                    task_frame=args.task_frame,
+                    orientation_tolerance=args.orientation_tolerance,
+                    progress=progress,
+                )
     except UnreachableError as exc:
         if args.task_frame is not None:
             raise
@@ -101,8 +201,10 @@ def run(args: argparse.Namespace) -> int:
         write_joint_csv(result.trajectory, out)
     print(
         f"{args.output}: {t.size} samples, {robot.nq} joints "
-        f"({robot.config.name}, TCP {robot.tcp_frame}); "
-        f"residual max {result.position_error.max() * 1e3:.3f} mm, "
-        f"{np.degrees(result.orientation_error.max()):.3f} deg"
+        f"({robot.config.name}, TCP {robot.tcp_frame}, "
+        f"{'full pose' if rotations is not None else 'position, fixed tool orientation'}); "
+        f"residual max {result.position_error.max() * 1e3:.3f} mm position, "
+        f"{result.orientation_error.max():.4f} rad "
+        f"({np.degrees(result.orientation_error.max()):.3f} deg) orientation"
     )
     return 0

@@ -12,6 +12,15 @@ Per dimension (the paper: "the algorithm will be performed in each dimension"):
 
 Dimensions are independent, so with several of them they run in parallel worker processes (torch
 limited to one thread per worker); all share the preprocessed demonstration's time base.
+
+**Orientation.** Columns named ``qw, qx, qy, qz`` (a unit quaternion, scalar first, as MuJoCo) are
+one orientation group, learned by one quaternion DMP (:mod:`toolbox.learning.orientation`), never
+as four scalars. Before anything else their samples are checked (all four columns, finite, norms
+near 1: normalised with a warning when a little off, refused when far) and made continuous: sign
+flips between samples (q and -q are the same rotation) are fixed, a turn of more than 90 degrees
+between two samples (a tracking flip, not a sign flip) is refused. After the preprocessing
+(smoothing and resampling treat the four continuous components as signals) they are normalised
+again. ``patterns={"q": ...}`` forces the orientation's pattern.
 """
 
 from __future__ import annotations
@@ -20,10 +29,13 @@ import os
 from collections.abc import Mapping, Sequence
 from typing import Any
 
+import numpy as np
+
 from ..demonstration import Demonstration
 from ..exceptions import InvalidParameterError, NamesMismatchError
 from ..progress import Progress, check_progress, stderr_progress
-from ..skill import Skill
+from ..skill import DimensionSkill, Skill
+from ..skill.orientation_skill import ORIENTATION_KEY, OrientationSkill
 from ..validation import (
     check_budget,
     check_count,
@@ -34,11 +46,14 @@ from ..validation import (
     check_pattern,
     check_seed,
 )
-from .dimension import Job
+from ._dimension import Job
+from ._workers import run_jobs
+from .alignment import align_demonstrations, check_demonstrations
+from .orientation import OrientationJob
 from .preprocessing import Preprocessing
 from .preprocessing import preprocess as preprocess_demo
+from .several import learn_dimensions_jointly, vote_patterns
 from .verification import DEFAULT_THRESHOLD
-from .workers import run_jobs
 
 __all__ = ["learn"]
 
@@ -46,8 +61,6 @@ __all__ = ["learn"]
 def _check_args(
     demo: Demonstration, budget: int, seed: int, k: Sequence[float], patterns: Any, objective: str
 ) -> tuple[tuple[float, float, float], dict[str, str]]:
-    if not isinstance(demo, Demonstration):
-        raise InvalidParameterError(f"learn() takes a Demonstration, got {type(demo).__name__}")
     check_budget(budget)
     check_seed(seed)
     kk = check_k(k)
@@ -66,7 +79,7 @@ def _check_args(
 
 
 def learn(
-    demo: Demonstration,
+    demo: Demonstration | Sequence[Demonstration],
     *,
     budget: int = 40,
     seed: int = 0,
@@ -75,14 +88,23 @@ def learn(
     preprocess: bool | Preprocessing = True,
     objective: str = "paper",
     threshold: float = DEFAULT_THRESHOLD,
+    alpha_bounds: tuple[float, float] = (0.01, 50.0),
+    nfs_bounds: tuple[int, int] = (2, 200),
     n_jobs: int | None = None,
     progress: Progress | None = None,
     verbose: bool = False,
 ) -> Skill:
-    r"""Learn a skill from one demonstration (paper Alg. 1 on every dimension).
+    r"""Learn a skill from one demonstration, or from several of one task (Alg. 1 per dimension).
+
+    With a list of recordings (same column names, durations within a factor of 2), the pattern
+    of each dimension is the majority call over the recordings, the recordings are aligned
+    (time normalisation if discrete, phase alignment if rhythmic), the DMP is their joint fit
+    with (alpha_z, nfs) searched on epsilon summed over them, and the skill keeps one member DMP
+    per recording as its spread (:meth:`~toolbox.skill.Skill.band`,
+    :meth:`~toolbox.skill.Skill.sample`); see :mod:`toolbox.learning.several`.
 
     Args:
-        demo: the recording, shape (T, D).
+        demo: the recording, shape (T, D), or a list of recordings of the same task.
         budget: objective evaluations of the Bayesian search per dimension (at least 5).
         seed: seed of the search (the same for every dimension); same seed, same skill.
         k: weights (k1, k2, k3) of position, velocity and acceleration errors in epsilon (Eq. 9).
@@ -94,6 +116,10 @@ def learn(
         objective: ``"paper"`` (least epsilon) or ``"parsimonious"`` (see
             :func:`toolbox.tuning.optimize`).
         threshold: :math:`\text{threshold}_4` of the Eq. 13 test.
+        alpha_bounds: the search box's ``(lo, hi)`` of alpha_z, ``0 < lo < hi``; default the
+            paper's ``(0.01, 50)``.
+        nfs_bounds: the search box's ``(lo, hi)`` of nfs, integers ``2 <= lo <= hi``; default the
+            paper's ``(2, 200)``.
         n_jobs: worker processes over dimensions; ``None`` is one per dimension up to the number of
             CPUs, 1 runs in this process.
         progress: called as ``progress(done, total)`` with evaluations made over all dimensions
@@ -106,10 +132,42 @@ def learn(
 
     Raises:
         InvalidParameterError: a bad budget, seed, k, pattern, objective, threshold or n_jobs.
-        NamesMismatchError: ``patterns`` names an unknown dimension.
+        NamesMismatchError: ``patterns`` names an unknown dimension, or recordings with other
+            column names.
+        PatternVoteError: recordings that disagree evenly on a dimension's pattern (a minority
+            that disagrees is learned by the majority, with a PatternAmbiguityWarning).
         DemonstrationError: the (preprocessed) demonstration cannot be learned (too short...).
     """
+    from ..dmp.quaternion import as_quaternions, continuous, quaternion_columns
+
+    demos = check_demonstrations(demo)
+    if len(demos) > 1 and quaternion_columns(demos[0].names) is not None:
+        raise InvalidParameterError(
+            "learning an orientation (qw, qx, qy, qz) from several recordings is not supported "
+            "yet; learn the position columns from several, or the orientation from one recording"
+        )
+    demo = demos[0]
+
+    q_cols = quaternion_columns(demo.names) if isinstance(demo, Demonstration) else None
+    q_forced: str | None = None
+    if q_cols is not None and isinstance(patterns, Mapping) and ORIENTATION_KEY in patterns:
+        q_forced = check_pattern(
+            patterns[ORIENTATION_KEY], f"pattern of the orientation {ORIENTATION_KEY!r}"
+        ).value
+        patterns = {n: p for n, p in patterns.items() if n != ORIENTATION_KEY}
     kk, forced = _check_args(demo, budget, seed, k, patterns, objective)
+    for name in forced:
+        if q_cols is not None and demo.index(name) in q_cols:
+            raise InvalidParameterError(
+                f"{name!r} is part of the orientation (qw, qx, qy, qz), learned as one group: "
+                f"force its pattern with patterns={{{ORIENTATION_KEY!r}: ...}}"
+            )
+    raw_q = None
+    if q_cols is not None:
+        raw_q = continuous(as_quaternions(demo.Y[:, list(q_cols)]))
+        Y = demo.Y.copy()
+        Y[:, list(q_cols)] = raw_q
+        demo = Demonstration(demo.t, Y, demo.names)
     check_number(threshold, "threshold", lo=0.0, hi=1.0, open_lo=True, open_hi=True)
     if n_jobs is not None:
         check_count(n_jobs, "n_jobs (None or)", minimum=1)
@@ -120,8 +178,45 @@ def learn(
         settings = preprocess
     else:
         settings = Preprocessing() if preprocess else Preprocessing.off()
+    from ..tuning.space import SearchSpace
+
+    box = SearchSpace(alpha_bounds=alpha_bounds, nfs_bounds=nfs_bounds)  # checked at the door
+    record = {
+        "budget": int(budget),
+        "seed": int(seed),
+        "k": list(kk),
+        "objective": objective,
+        "threshold": float(threshold),
+        "patterns": dict(forced),
+        "alpha_bounds": list(box.alpha_bounds),
+        "nfs_bounds": list(box.nfs_bounds),
+    }
+    if len(demos) > 1:
+        prepared = [preprocess_demo(d, settings) for d in demos]
+        votes = vote_patterns(demos, forced)
+        aligned = align_demonstrations(
+            [p[0] for p in prepared], {name: v[0] for name, v in votes.items()}
+        )
+        joint = learn_dimensions_jointly(
+            aligned,
+            votes,
+            budget=int(budget),
+            seed=int(seed),
+            k=kk,
+            objective=objective,
+            threshold=float(threshold),
+            forced=forced,
+            progress=report,
+        )
+        return Skill(
+            dimensions=tuple(joint),
+            t=aligned.t,
+            preprocessing=prepared[0][1].to_dict(),
+            settings={**record, "demonstrations": len(demos)},
+        )
     data, used = preprocess_demo(demo, settings)
-    jobs = [
+    scalar = [i for i in range(len(data.names)) if q_cols is None or i not in q_cols]
+    jobs: list[Job | OrientationJob] = [
         Job(
             name,
             data.t,
@@ -134,21 +229,37 @@ def learn(
             float(threshold),
             demo.t,
             demo.Y[:, i].copy(),
+            alpha_bounds=box.alpha_bounds,
+            nfs_bounds=box.nfs_bounds,
         )
-        for i, name in enumerate(data.names)
+        for i, name in ((i, data.names[i]) for i in scalar)
     ]
+    if q_cols is not None:
+        q = data.Y[:, list(q_cols)]
+        jobs.append(
+            OrientationJob(
+                data.t,
+                q / np.linalg.norm(q, axis=1, keepdims=True),
+                q_forced,
+                int(budget),
+                int(seed),
+                kk,
+                objective,
+                float(threshold),
+                demo.t,
+                raw_q,
+            )
+        )
     workers = min(len(jobs), os.cpu_count() or 1) if n_jobs is None else min(n_jobs, len(jobs))
-    dims = run_jobs(jobs, workers, report)
+    learned = run_jobs(jobs, workers, report)
+    dims = [d for d in learned if isinstance(d, DimensionSkill)]
+    orientation = next((o for o in learned if isinstance(o, OrientationSkill)), None)
+    if q_forced is not None:
+        forced[ORIENTATION_KEY] = q_forced
     return Skill(
+        orientation=orientation,
         dimensions=tuple(dims),
         t=data.t,
         preprocessing=used.to_dict(),
-        settings={
-            "budget": int(budget),
-            "seed": int(seed),
-            "k": list(kk),
-            "objective": objective,
-            "threshold": float(threshold),
-            "patterns": dict(forced),
-        },
+        settings={**record, "patterns": dict(forced)},
     )

@@ -8,12 +8,21 @@ A skill file is one JSON object::
      "dimensions": [{"name": "x", "cost": 0.42, "polished": false,
                      "dmp": {"pattern": "discrete", "alpha_z": 3.2, "nfs": 138, "substeps": null,
                              "weights": [...], "start": 0.1, "goal": 0.7, ...},
-                     "verification": {...}, "history": {...}}]}
+                     "members": [{...}, ...], "votes": ["discrete", ...],
+                     "verification": {...}, "history": {...}}],
+     "orientation": null}                # or the orientation group qw..qz, see below
+
+``"orientation"`` (schema 3) is ``null`` or ``{"dmp": ..., "cost", "polished", "history",
+"verification", "analysis"}``: the quaternion DMP's own
+:meth:`~toolbox.dmp.DiscreteQuaternionDMP.state` (fields and bounds in
+:mod:`toolbox.dmp.orientation_state`) beside the same evidence as a dimension's.
 
 The ``"dmp"`` object is the DMP's own :meth:`~toolbox.dmp.DiscreteDMP.state` (its fields and
 bounds are declared once, in :mod:`toolbox.dmp.state`), validated by the same
-:func:`~toolbox.dmp.state.check_state` that ``set_state`` uses. Schema 1 files (the fitted numbers
-side by side with the evidence) are still read.
+:func:`~toolbox.dmp.state.check_state` that ``set_state`` uses; so are the ``"members"`` (schema
+4: one DMP per recording, for a skill learned from several; empty otherwise). Schema 1 files (the
+fitted numbers side by side with the evidence), schema 2 files (no orientation) and schema 3 files
+(no members) are still read.
 
 Loading never unpickles and never evaluates anything: the file is parsed by :func:`json.loads`
 (``NaN``/``Infinity`` and duplicate keys rejected), then every field is checked for its type, range
@@ -37,7 +46,8 @@ from ..dmp.state import FIELDS, MAX_DURATION, MAX_NFS, MAX_SAMPLES, check_time, 
 from ..exceptions import SkillFileError, ToolboxError
 from ..validation import check_count, check_number
 from ._validation import MAX_NAME, Checker
-from .dimension_skill import DimensionSkill, Verification
+from .dimension_skill import DMP, DimensionSkill, Verification
+from .orientation_skill import OrientationSkill
 from .skill import Skill
 
 __all__ = [
@@ -51,18 +61,23 @@ __all__ = [
 ]
 
 FORMAT = "dmp-toolbox skill"
-#: The schema written. 2: each dimension stores its DMP's state (``"dmp"``, the dict of
+#: The schema written. 4: as 3, plus, per dimension of a skill learned from several recordings,
+#: one member DMP per recording (``"members"``, its spread) and each recording's pattern call
+#: (``"votes"``). 3: as 2, plus ``"orientation"`` (the qw..qz group, or null).
+#: 2: each dimension stores its DMP's state (``"dmp"``, the dict of
 #: :meth:`toolbox.dmp.DiscreteDMP.state` without ``t`` and ``name``) beside the evidence.
 #: 1: the fitted numbers beside the evidence (still read).
-SCHEMA_VERSION = 2
+SCHEMA_VERSION = 4
 #: Schemas read.
-READABLE_SCHEMAS = (1, 2)
+READABLE_SCHEMAS = (1, 2, 3, 4)
 #: Largest skill file read [bytes].
 MAX_FILE_BYTES = 64 * 2**20
 #: Limits that keep a hostile file from allocating without bound.
 MAX_DIMENSIONS = 64
 MAX_HISTORY = 10_000
 MAX_SETTINGS = 32
+#: Most member DMPs (recordings) per dimension.
+MAX_MEMBERS = 1000
 #: Stored preprocessing: bounds of its rates [Hz] and filter order.
 MAX_RATE_HZ = 1e5
 MAX_FILTER_ORDER = 10
@@ -90,20 +105,45 @@ def _verification_to_dict(v: Verification) -> dict[str, Any]:
     }
 
 
-def _dimension_to_dict(d: DimensionSkill) -> dict[str, Any]:
-    state = d.dmp.state()
+def _history_to_dict(history: np.ndarray) -> dict[str, Any]:
+    return {
+        "alpha_z": [float(v) for v in history[:, 0]],
+        "nfs": [int(v) for v in history[:, 1]],
+        "epsilon": [float(v) if math.isfinite(v) else None for v in history[:, 2]],
+    }
+
+
+def _state_to_dict(dmp: DMP) -> dict[str, Any]:
+    state = dmp.state()
     del state["t"], state["name"]  # the skill stores the time base once, the name beside
+    return state
+
+
+def _dimension_to_dict(d: DimensionSkill) -> dict[str, Any]:
     return {
         "name": d.name,
-        "dmp": state,
+        "dmp": _state_to_dict(d.dmp),
+        "members": [_state_to_dict(m) for m in d.members],
+        "votes": list(d.votes),
         "cost": float(d.cost),
         "polished": bool(d.polished),
-        "history": {
-            "alpha_z": [float(v) for v in d.history[:, 0]],
-            "nfs": [int(v) for v in d.history[:, 1]],
-            "epsilon": [float(v) if math.isfinite(v) else None for v in d.history[:, 2]],
-        },
+        "history": _history_to_dict(d.history),
         "verification": _verification_to_dict(d.verification),
+    }
+
+
+def _orientation_to_dict(o: OrientationSkill | None) -> dict[str, Any] | None:
+    if o is None:
+        return None
+    state = o.dmp.state()
+    del state["t"]  # the skill stores the time base once
+    return {
+        "dmp": state,
+        "cost": float(o.cost),
+        "polished": bool(o.polished),
+        "history": _history_to_dict(o.history),
+        "verification": _verification_to_dict(o.verification),
+        "analysis": o.analysis,
     }
 
 
@@ -117,6 +157,7 @@ def skill_to_dict(skill: Skill) -> dict[str, Any]:
         "preprocessing": dict(skill.preprocessing),
         "settings": dict(skill.settings),
         "dimensions": [_dimension_to_dict(d) for d in skill.dimensions],
+        "orientation": _orientation_to_dict(skill.orientation),
     }
 
 
@@ -233,7 +274,7 @@ def _v1_dimension(obj: Any, where: str) -> dict[str, Any]:
         raise SkillFileError(f"{where}: a rhythmic dimension has null scaling and range")
     if pattern == "discrete" and (obj["period"], obj["anchor"], obj["amplitude"]) != (None,) * 3:
         raise SkillFileError(f"{where}: a discrete dimension has null period, anchor and amplitude")
-    state = {f.name: obj[f.name] for f in FIELDS[pattern]}
+    state = {f.name: obj[f.name] for f in FIELDS[pattern] if f.name in obj}  # later ones default
     state.update(pattern=pattern, alpha_z=obj["alpha_z"], nfs=obj["nfs"], weights=obj["weights"])
     evidence = ("name", "cost", "polished", "history", "verification")
     return {"dmp": state, **{k: obj[k] for k in evidence}}
@@ -243,35 +284,92 @@ def _dimension_from(obj: Any, i: int, t: np.ndarray, schema: int) -> DimensionSk
     where = f"dimensions[{i}]"
     if schema == 1:
         obj = _v1_dimension(obj, where)
-    c = Checker(obj, where, {"name", "dmp", "cost", "polished", "history", "verification"})
+    keys = {"name", "dmp", "cost", "polished", "history", "verification"}
+    c = Checker(obj, where, keys, {"members", "votes"} if schema >= 4 else set())
     name = c.string("name")
-    dmp_state = obj["dmp"]
-    Checker(
-        dmp_state, f"{where}.dmp", set(), set(dmp_state) if isinstance(dmp_state, dict) else set()
+    dmp = _dmp_from(obj["dmp"], f"{where}.dmp", name, t)
+    members_raw = obj.get("members", [])
+    votes = obj.get("votes", [])
+    if not isinstance(members_raw, list) or len(members_raw) > MAX_MEMBERS:
+        raise SkillFileError(f"{where}.members must be a list of at most {MAX_MEMBERS} DMP states")
+    members = tuple(
+        _dmp_from(m, f"{where}.members[{k}]", name, t) for k, m in enumerate(members_raw)
     )
-    if isinstance(dmp_state.get("weights"), list) and len(dmp_state["weights"]) > MAX_NFS:
-        raise SkillFileError(f"{where}.dmp.weights has more than {MAX_NFS} entries")
-    if "t" in dmp_state or "name" in dmp_state:
-        raise SkillFileError(f"{where}.dmp holds no 't' nor 'name' (the skill stores them)")
+    if any(m.pattern != dmp.pattern or m.nfs != dmp.nfs for m in members):
+        raise SkillFileError(f"{where}.members must be {dmp.pattern} DMPs with nfs {dmp.nfs}")
+    if (
+        not isinstance(votes, list)
+        or len(votes) > MAX_MEMBERS
+        or not all(v in ("discrete", "rhythmic") for v in votes)
+    ):
+        raise SkillFileError(f"{where}.votes must list 'discrete' or 'rhythmic' per recording")
+    return DimensionSkill(
+        name=name,
+        dmp=dmp,
+        cost=c.real("cost"),
+        polished=c.boolean("polished"),
+        history=_history_from(obj["history"], f"{where}.history"),
+        verification=_verification_from(obj["verification"], f"{where}.verification", dmp.pattern),
+        members=members,
+        votes=tuple(votes),
+    )
+
+
+def _dmp_from(state: Any, where: str, name: str, t: np.ndarray) -> DMP:
+    """A DMP state of the file (no ``t``, no ``name``), through the one validator."""
+    if not isinstance(state, dict):
+        raise SkillFileError(f"{where} must be a JSON object (a DMP state)")
+    if isinstance(state.get("weights"), list) and len(state["weights"]) > MAX_NFS:
+        raise SkillFileError(f"{where}.weights has more than {MAX_NFS} entries")
+    if "t" in state or "name" in state:
+        raise SkillFileError(f"{where} holds no 't' nor 'name' (the skill stores them)")
     try:
-        dmp = dmp_from_state({**dmp_state, "name": name}, t)
+        dmp: DMP = dmp_from_state({**state, "name": name}, t)
     except ToolboxError as exc:
-        raise SkillFileError(f"{where}.dmp: {exc}") from exc
-    h = Checker(obj["history"], f"{where}.history", {"alpha_z", "nfs", "epsilon"})
+        raise SkillFileError(f"{where}: {exc}") from exc
+    return dmp
+
+
+def _history_from(obj: Any, where: str) -> np.ndarray:
+    h = Checker(obj, where, {"alpha_z", "nfs", "epsilon"})
     cols = [
         h.array("alpha_z", MAX_HISTORY),
         h.array("nfs", MAX_HISTORY, integer=True),
         h.array("epsilon", MAX_HISTORY, nullable_items=True),
     ]
     if len({col.size for col in cols}) != 1:
-        raise SkillFileError(f"{where}.history columns must have equal lengths")
-    return DimensionSkill(
-        name=name,
-        dmp=dmp,
+        raise SkillFileError(f"{where} columns must have equal lengths")
+    return np.column_stack(cols) if cols[0].size else np.zeros((0, 3))
+
+
+def _orientation_from(obj: Any, t: np.ndarray) -> OrientationSkill | None:
+    """The orientation group of a schema-3 file (or None)."""
+    from ..dmp.orientation_state import quaternion_dmp_from_state
+
+    if obj is None:
+        return None
+    where = "orientation"
+    keys = {"dmp", "cost", "polished", "history", "verification", "analysis"}
+    c = Checker(obj, where, keys)
+    state = obj["dmp"]
+    if not isinstance(state, dict):
+        raise SkillFileError(f"{where}.dmp must be a JSON object")
+    weights = state.get("weights")
+    if isinstance(weights, list) and len(weights) > MAX_NFS:
+        raise SkillFileError(f"{where}.dmp.weights has more than {MAX_NFS} rows")
+    if "t" in state:
+        raise SkillFileError(f"{where}.dmp holds no 't' (the skill stores it)")
+    try:
+        dmp = quaternion_dmp_from_state(state, t)
+    except ToolboxError as exc:
+        raise SkillFileError(f"{where}.dmp: {exc}") from exc
+    return OrientationSkill(
+        dmp,
         cost=c.real("cost"),
         polished=c.boolean("polished"),
-        history=np.column_stack(cols) if cols[0].size else np.zeros((0, 3)),
+        history=_history_from(obj["history"], f"{where}.history"),
         verification=_verification_from(obj["verification"], f"{where}.verification", dmp.pattern),
+        analysis=c.string("analysis"),
     )
 
 
@@ -306,7 +404,8 @@ def skill_from_dict(data: Any) -> Skill:
     """
     top = {"format", "schema_version", "toolbox_version", "time", "preprocessing", "settings",
            "dimensions"}  # fmt: skip
-    c = Checker(data, "skill", top)
+    schema = data.get("schema_version") if isinstance(data, dict) else None
+    c = Checker(data, "skill", top | ({"orientation"} if schema in (3, 4) else set()))
     if data["format"] != FORMAT:
         raise SkillFileError(
             f"not a skill file: format is {data['format']!r:.60}, expected {FORMAT!r}"
@@ -319,11 +418,15 @@ def skill_from_dict(data: Any) -> Skill:
         )
     version = c.string("toolbox_version")
     dims = data["dimensions"]
-    if not isinstance(dims, list) or not 1 <= len(dims) <= MAX_DIMENSIONS:
-        raise SkillFileError(f"skill.dimensions must be a list of 1 to {MAX_DIMENSIONS} objects")
+    least = 0 if schema in (3, 4) and data["orientation"] is not None else 1
+    if not isinstance(dims, list) or not least <= len(dims) <= MAX_DIMENSIONS:
+        raise SkillFileError(
+            f"skill.dimensions must be a list of {least} to {MAX_DIMENSIONS} objects"
+        )
     t = _time_from(data["time"])
     try:
         return Skill(
+            orientation=_orientation_from(data["orientation"], t) if schema in (3, 4) else None,
             dimensions=tuple(_dimension_from(d, i, t, int(schema)) for i, d in enumerate(dims)),
             t=t,
             preprocessing=_preprocessing_from(data["preprocessing"]),

@@ -13,6 +13,7 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..._resources import data_file
 from ...demonstration import Demonstration
 from ...learning import learn
 from ...robot import Robot, Scene
@@ -26,7 +27,7 @@ from ..shared.report_folder import Report, check_destination, staged_folder
 from ..shared.skill_figures import CONVERGENCE_TITLE, plot_convergence
 from ..shared.wipe_new_area import WipeOutcome, wipe_new_area
 from ..whiteboard.task import DEFAULT_AREAS, MIN_COVERAGE
-from .sample import SAMPLE_SETTINGS, SAMPLES, capture_error
+from .sample import SAMPLE_SETTINGS, capture_error
 
 __all__ = ["CaptureRunResult", "run_capture"]
 
@@ -100,8 +101,8 @@ def run_capture(
     check_destination(out_dir)
     stages = Stages([("capture", 12.0), ("learn", 12.0), ("robot", 6.0)], progress)
     captured = capture_video(
-        SAMPLES / "wipe_mode1.mp4",
-        SAMPLES / "wipe_camera.json",
+        data_file("samples", "wipe_mode1.mp4"),
+        data_file("samples", "wipe_camera.json"),
         progress=stages.callback("capture"),
         **SAMPLE_SETTINGS,  # type: ignore[arg-type]
     )
@@ -114,7 +115,7 @@ def run_capture(
     with staged_folder(out_dir) as folder:
         report = Report(folder, "Experiment 1 from the bundled video: capture to robot")
         report.text(
-            f"Video `data/samples/wipe_mode1.mp4`: {captured.n_frames} frames, tool tag missing "
+            f"The bundled video `wipe_mode1.mp4`: {captured.n_frames} frames, tool tag missing "
             f"in {len(captured.missing_frames)}. The captured path (x, y in the board frame) is "
             f"learned with budget {budget}, seed {seed}; its patterns are mode {mode}'s."
         )

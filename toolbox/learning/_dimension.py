@@ -35,6 +35,8 @@ class Job:
     threshold: float
     raw_t: NDArray[np.float64] | None = None
     raw_y: NDArray[np.float64] | None = None
+    alpha_bounds: tuple[float, float] = (0.01, 50.0)
+    nfs_bounds: tuple[int, int] = (2, 200)
 
 
 def _objective(
@@ -87,6 +89,8 @@ def learn_dimension(job: Job, progress: Callable[[], None] | None = None) -> Dim
         budget=job.budget,
         seed=job.seed,
         objective=job.objective,
+        alpha_bounds=job.alpha_bounds,
+        nfs_bounds=job.nfs_bounds,
         progress=None if progress is None else (lambda _done, _total: progress()),
     )
     dmp = res.dmp
