@@ -27,6 +27,9 @@ __all__ = ["CameraModel", "load_camera"]
 #: Numbers of distortion coefficients OpenCV accepts.
 DIST_LENGTHS = (0, 4, 5, 8, 12, 14)
 
+#: Largest focal length, principal point or image size accepted [px].
+MAX_PIXELS = 1e6
+
 #: Camera files larger than this are refused [bytes].
 MAX_CAMERA_FILE_BYTES = 1024**2
 
@@ -64,15 +67,18 @@ class CameraModel:
             if (
                 isinstance(value, bool)
                 or not isinstance(value, int | float)
-                or not math.isfinite(value)
+                or not abs(value) <= MAX_PIXELS  # NaN, inf and 10**400 too
             ):
-                raise CameraFileError(f"camera {name} must be a finite number, got {value!r}")
+                raise CameraFileError(
+                    f"camera {name} must be a finite number of at most {MAX_PIXELS:g} px, "
+                    f"got {value!r:.60}"
+                )
             object.__setattr__(self, name, float(value))
         if self.fx <= 0 or self.fy <= 0:
             raise CameraFileError(f"focal lengths must be positive, got fx={self.fx}, fy={self.fy}")
         try:
             dist = tuple(float(d) for d in self.dist)
-        except (TypeError, ValueError):
+        except (TypeError, ValueError, OverflowError):
             raise CameraFileError(f"dist must be a list of numbers, got {self.dist!r}") from None
         if len(dist) not in DIST_LENGTHS or not all(math.isfinite(d) for d in dist):
             raise CameraFileError(
@@ -82,8 +88,13 @@ class CameraModel:
         object.__setattr__(self, "dist", dist)
         for name in ("width", "height"):
             value = getattr(self, name)
-            if value is not None and (not isinstance(value, int) or value <= 0):
-                raise CameraFileError(f"camera {name} must be a positive integer, got {value!r}")
+            if value is not None and (
+                isinstance(value, bool) or not isinstance(value, int) or not 0 < value <= MAX_PIXELS
+            ):
+                raise CameraFileError(
+                    f"camera {name} must be a positive integer of at most {MAX_PIXELS:g} px, "
+                    f"got {value!r:.60}"
+                )
 
     @property
     def matrix(self) -> NDArray[np.float64]:

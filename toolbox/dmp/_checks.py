@@ -92,8 +92,7 @@ def check_positive(value: Any, what: str) -> float:
 
 
 def check_factor(value: Any, what: str) -> float:
-    """A finite float of magnitude at most :data:`MAX_MAGNITUDE` (a goal, a start, a factor).
-    """
+    """A finite float of magnitude at most :data:`MAX_MAGNITUDE` (a goal, a start, a factor)."""
     out = _to_float(value, what, "a finite number")
     if not math.isfinite(out) or abs(out) > MAX_MAGNITUDE:
         raise InvalidParameterError(

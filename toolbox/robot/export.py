@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from .._files import atomic_write
+from .._files import atomic_write, loads_json, read_text
 from ..demonstration import Demonstration
 from ..demonstration.files import write_csv
 from .exceptions import TrajectoryFileError
@@ -23,6 +23,10 @@ __all__ = [
     "write_joint_csv",
     "write_joint_json",
 ]
+
+
+#: Largest joint trajectory JSON read [bytes].
+MAX_JOINT_FILE_BYTES = 256 * 1024**2
 
 
 def write_joint_csv(trajectory: JointTrajectory, path: str | os.PathLike[str]) -> None:
@@ -84,8 +88,11 @@ def read_joint_json(path: str | os.PathLike[str]) -> JointTrajectory:
         TrajectoryFileError: the file is not a JointTrajectory JSON.
     """
     p = Path(path)
+    text = read_text(
+        p, "joint trajectory", max_bytes=MAX_JOINT_FILE_BYTES, error=TrajectoryFileError
+    )
+    raw = loads_json(text, str(p), error=TrajectoryFileError)
     try:
-        raw = json.loads(p.read_text(encoding="utf-8"))
         names = [str(n) for n in raw["joint_names"]]
         t = np.array(
             [
