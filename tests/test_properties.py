@@ -21,12 +21,13 @@ from hypothesis import strategies as st
 import toolbox as tb
 from toolbox.exceptions import ToolboxError
 
-#: The suite's budget per property; bench/fuzz.py raises it (DMP_TOOLBOX_FUZZ_EXAMPLES).
+#: The suite's budget per property; bench/fuzz.py raises it (DMP_TOOLBOX_FUZZ_EXAMPLES) and draws
+#: from a given seed (``--hypothesis-seed``, DMP_TOOLBOX_FUZZ_RANDOM=1) instead of the fixed one.
 EXAMPLES = int(os.environ.get("DMP_TOOLBOX_FUZZ_EXAMPLES", "25"))
 FAST = settings(
     max_examples=EXAMPLES,
     deadline=None,
-    derandomize=True,
+    derandomize=os.environ.get("DMP_TOOLBOX_FUZZ_RANDOM") != "1",
     suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow],
 )
 

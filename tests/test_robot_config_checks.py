@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import json
+import os
 import shutil
 import warnings
 from pathlib import Path
 from typing import Any
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
 from toolbox.exceptions import ToolboxError
@@ -129,9 +130,9 @@ _PLACES = [
 
 
 @settings(
-    max_examples=60,
+    max_examples=int(os.environ.get("DMP_TOOLBOX_FUZZ_EXAMPLES", "40")),  # bench/fuzz.py: more
     deadline=None,
-    derandomize=True,
+    derandomize=os.environ.get("DMP_TOOLBOX_FUZZ_RANDOM") != "1",
     suppress_health_check=[HealthCheck.function_scoped_fixture],
 )
 @given(place=st.sampled_from(_PLACES), value=_VALUES)
@@ -145,8 +146,10 @@ def test_mutated_configs_load_or_raise_a_toolbox_error(
     node[place[-1]] = value
     try:
         config = load_config(_robot_copy(tmp_path, json.dumps(raw)))
-    except ToolboxError:
+    except ToolboxError as exc:
+        event(f"refused: {type(exc).__name__}")
         return
+    event("accepted")
     for tool in config.tools.values():  # what loads is physical
         assert tool.mass > 0 and tool.travel > 0 and all(s > 0 for s in tool.size)
         assert tool.stiffness is None or 0 < tool.stiffness <= 1e6
