@@ -113,10 +113,10 @@ def test_microsecond_and_nanosecond_time_bases_are_refused(scale: float) -> None
 @pytest.mark.parametrize(
     ("params", "words"),
     [
-        ({"alpha_z": 1e300}, "alpha_z must lie in"),
-        ({"alpha_z": 10**400}, "alpha_z must lie in"),
-        ({"alpha_z": 1e-300}, "alpha_z must lie in"),
-        ({"nfs": 10**18}, "nfs must be an integer in"),
+        ({"alpha_z": 1e300}, "alpha_z must be a finite number in"),
+        ({"alpha_z": 10**400}, "alpha_z must be a finite number in"),
+        ({"alpha_z": 1e-300}, "alpha_z must be a finite number in"),
+        ({"nfs": 10**18}, "nfs must be an integer"),
     ],
 )
 def test_extreme_model_parameters_are_refused(params: dict[str, object], words: str) -> None:
@@ -129,7 +129,7 @@ def test_extreme_model_parameters_are_refused(params: dict[str, object], words: 
 @pytest.mark.parametrize("duration", [1e300, 1e-300, 10**400])
 def test_extreme_durations_are_refused(duration: float) -> None:
     dmp = tb.DiscreteDMP(alpha_z=25.0, nfs=20).fit(T, Y)
-    with pytest.raises(InvalidParameterError, match=r"duration must (lie in|be finite)"):
+    with pytest.raises(InvalidParameterError, match=r"duration must (lie in|be (a )?finite)"):
         dmp.rollout(duration=duration)
 
 
@@ -142,5 +142,5 @@ def test_time_stamps_beyond_any_clock_are_refused() -> None:
 
 @pytest.mark.parametrize("seed", [2**64, 2**32, -1])
 def test_seeds_torch_cannot_take_are_refused(seed: int) -> None:
-    with pytest.raises(InvalidParameterError, match="seed must be an integer in"):
+    with pytest.raises(InvalidParameterError, match="seed must be an integer"):
         tb.learn(tb.Demonstration(T, Y), budget=5, seed=seed)

@@ -7,7 +7,9 @@ similar weight vectors, compared with Eq. 13, :math:`r = w_a^T w_b / (|w_a| |w_b
 :meth:`SkillLibrary.recognize` applies each stored skill's preprocessing to the new demonstration,
 refits each dimension with the stored pattern and (alpha_z, nfs) (a rhythmic refit estimates the
 demonstration's own period), compares the weights with the stored ones by Eq. 13 and scores the
-skill by the mean :math:`r` over its dimensions, matched by name. Two choices beyond the paper:
+skill by the mean :math:`r` over its dimensions, matched by name (the orientation group qw..qz,
+if the skill has one, counts as one dimension, ``"q"``, its three weight columns flattened).
+Two choices beyond the paper:
 
 - rhythmic weights are compared at the best cyclic shift (the basis functions are evenly spaced
   in phase, so a shift by one is a change of the phase origin by :math:`2\pi / nfs`: where a
@@ -36,14 +38,14 @@ from .demonstration import Demonstration
 from .exceptions import InvalidParameterError, SkillFileError, ToolboxError, ToolboxWarning
 from .skill import Skill, load_skill
 
-__all__ = ["Recognition", "SkillLibrary"]
+__all__ = ["SkillLibrary", "SkillMatch"]
 
 #: Accepted skill names: letters, digits, ``_``, ``-`` and ``.``, not starting with ``.``.
 NAME_PATTERN = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.-]{0,99}$")
 SUFFIX = ".json"
 
 
-class Recognition(NamedTuple):
+class SkillMatch(NamedTuple):
     """One stored skill's match with a demonstration.
 
     Attributes:
@@ -134,7 +136,7 @@ class SkillLibrary:
     def __len__(self) -> int:
         return len(self.list())
 
-    def recognize(self, demo: Demonstration) -> builtins.list[Recognition]:
+    def recognize(self, demo: Demonstration) -> builtins.list[SkillMatch]:
         """Rank the stored skills by their Eq. 13 similarity to ``demo``, best first.
 
         Each stored skill's own preprocessing is applied to ``demo`` first, so weights are compared
@@ -144,7 +146,7 @@ class SkillLibrary:
             demo: the new demonstration; dimensions matched to the skills' by name.
 
         Returns:
-            One :class:`Recognition` per comparable skill, highest similarity first (ties by name).
+            One :class:`SkillMatch` per comparable skill, highest similarity first (ties by name).
 
         Raises:
             InvalidParameterError: ``demo`` is not a Demonstration.
@@ -169,12 +171,12 @@ class SkillLibrary:
                     f"skill {name!r} left out of the ranking: {exc}", ToolboxWarning, stacklevel=2
                 )
                 continue
-            out.append(Recognition(name, float(np.mean(list(sims.values()))), sims))
+            out.append(SkillMatch(name, float(np.mean(list(sims.values()))), sims))
         return sorted(out, key=lambda m: (-m.similarity, m.name))
 
 
 def _similarities(skill: Skill, demo: Demonstration) -> dict[str, float]:
-    from .analysis import analyze_pattern, recognition
+    from .analysis import analyze_pattern, weight_similarity
     from .dmp import DiscreteDMP, RhythmicDMP
     from .learning.preprocessing import Preprocessing, preprocess
 
@@ -193,10 +195,40 @@ def _similarities(skill: Skill, demo: Demonstration) -> dict[str, float]:
             model = DiscreteDMP if d.pattern == "discrete" else RhythmicDMP
             w_b = np.asarray(model(alpha_z=d.alpha_z, nfs=d.nfs).fit(data.t, y).weights_)
             if d.pattern == "rhythmic":  # the phase origin is arbitrary: best cyclic shift
-                r = max(float(recognition(d.weights, np.roll(w_b, k))) for k in range(d.nfs))
+                r = max(float(weight_similarity(d.weights, np.roll(w_b, k))) for k in range(d.nfs))
             else:
-                r = float(recognition(d.weights, w_b))
+                r = float(weight_similarity(d.weights, w_b))
         except ToolboxError:  # e.g. no period in the demonstration for a rhythmic skill
             r = 0.0
         sims[d.name] = r if np.isfinite(r) else 0.0
+    if skill.orientation is not None:
+        sims["q"] = _orientation_similarity(skill, data)
     return sims
+
+
+def _orientation_similarity(skill: Skill, data: Demonstration) -> float:
+    """Eq. 13 between the skill's orientation weights (nfs, 3) and those of the demonstration's."""
+    from .analysis import analyze_orientation, weight_similarity
+    from .dmp import DiscreteQuaternionDMP, RhythmicQuaternionDMP
+    from .dmp.quaternion import quaternion_columns
+
+    o = skill.orientation
+    assert o is not None
+    cols = quaternion_columns(data.names)
+    if cols is None:
+        return 0.0
+    q = data.Y[:, list(cols)]
+    q = q / np.linalg.norm(q, axis=1, keepdims=True)
+    try:
+        if analyze_orientation(data.t, q).pattern != o.pattern:
+            return 0.0
+        model = DiscreteQuaternionDMP if o.pattern == "discrete" else RhythmicQuaternionDMP
+        w_b = np.asarray(model(alpha_z=o.alpha_z, nfs=o.nfs).fit(data.t, q).weights_)
+        shifts = range(o.nfs) if o.pattern == "rhythmic" else (0,)  # arbitrary phase origin
+        r = max(
+            float(weight_similarity(o.weights.ravel(), np.roll(w_b, k, axis=0).ravel()))
+            for k in shifts
+        )
+    except ToolboxError:
+        return 0.0
+    return r if np.isfinite(r) else 0.0

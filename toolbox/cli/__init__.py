@@ -13,7 +13,8 @@ import argparse
 import importlib
 import os
 import sys
-from collections.abc import Sequence
+import warnings
+from collections.abc import Callable, Sequence
 
 from .. import __version__
 from ..exceptions import ToolboxError
@@ -40,14 +41,21 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in COMMANDS:
-        try:
-            module = importlib.import_module(f"{__name__}.{name}")
-        except ModuleNotFoundError as exc:
-            if exc.name == f"{__name__}.{name}":
-                continue
-            raise
+        # every listed sub-command must import: a broken one fails here, loudly, instead of
+        # disappearing from the help
+        module = importlib.import_module(f"{__name__}.{name}")
         module.add_parser(sub)
     return parser
+
+
+def _warning_printer(command: str) -> Callable[..., None]:
+    """A ``warnings.showwarning`` that prints one line, ``dmp-toolbox CMD: warning: ...``."""
+
+    def show(message: Warning | str, *_: object, **__: object) -> None:
+        text = " ".join(str(message).split())
+        print(f"dmp-toolbox {command}: warning: {text}", file=sys.stderr)
+
+    return show
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -59,9 +67,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0
     token = FOLLOW_SYMLINKS.set(bool(args.follow_symlinks))
     try:
-        return int(args.run(args))
+        with warnings.catch_warnings():
+            warnings.showwarning = _warning_printer(args.command)
+            return int(args.run(args))
     except ToolboxError as exc:
-        _error(args.command, str(exc))
+        # an error that says it in the command's own flags (cli_message) prints that
+        _error(args.command, str(getattr(exc, "cli_message", None) or exc))
         return 2
     except KeyboardInterrupt:
         print("dmp-toolbox: interrupted", file=sys.stderr)

@@ -8,7 +8,7 @@ import sys
 import time
 from typing import Any
 
-__all__ = ["EXPERIMENTS", "add_parser", "run"]
+__all__ = ["EXPERIMENTS", "QUICK_DEMONSTRATIONS", "add_parser", "quick_settings", "run"]
 
 #: experiment name -> (function in toolbox.experiments, one-line description)
 EXPERIMENTS: dict[str, tuple[str, str]] = {
@@ -38,13 +38,14 @@ def add_parser(subparsers: Any) -> None:
         help="run one of the paper's experiments end to end and write its report folder",
         description=(
             "Run one of the paper's experiments end to end (learning, generalisation, inverse "
-            "kinematics onto the UR5, MuJoCo) and write its report folder DIR: report.md with "
-            "the tables and plots, CSV, JSON and PNG files and the joint trajectories. "
+            "kinematics onto the UR5, MuJoCo) and write its report folder DIR: report.html "
+            "(one page with the tables, plots and the video of the run, readable offline) and "
+            "report.md, CSV, JSON and PNG files and the joint trajectories. "
             + " ".join(f"{name}: {text}." for name, (_, text) in EXPERIMENTS.items())
         ),
         epilog=(
-            "Exit code 0 if the experiment met its bar (see the report's 'Bar' table), 1 if it "
-            "ran but fell short, 2 on bad input (nothing written)."
+            "Exit code 0 if the experiment met its success criteria (the report's 'Success "
+            "criteria' table), 1 if it ran but fell short, 2 on bad input (nothing written)."
         ),
     )
     p.add_argument("experiment", choices=list(EXPERIMENTS), help="which experiment")
@@ -54,24 +55,30 @@ def add_parser(subparsers: Any) -> None:
     )
     p.add_argument("--seed", type=int, default=0, help="seed of the searches (default 0)")
     p.add_argument(
-        "--smoke",
+        "--quick",
         action="store_true",
-        help="a quick run with tiny budgets (also when DMP_TOOLBOX_SMOKE=1)",
+        help=(
+            "a quick run: budget at most 8, fewer demonstrations, no rendering "
+            "(also when DMP_TOOLBOX_SMOKE=1)"
+        ),
     )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run the experiment; exit 0 if it met its bar, 1 if it ran but fell short."""
+    """Run the experiment; exit 0 if it met its success criteria, 1 if it ran but fell short."""
     from .. import experiments
-    from ..exceptions import InvalidParameterError
+    from ..validation import check_budget, check_seed
 
-    if args.budget < 2:
-        raise InvalidParameterError(f"--budget must be an integer >= 2, got {args.budget}")
-    if args.seed < 0:
-        raise InvalidParameterError(f"--seed must be a non-negative integer, got {args.seed}")
-    smoke = bool(args.smoke) or os.environ.get("DMP_TOOLBOX_SMOKE") == "1"
+    check_budget(args.budget, "--budget")  # the same bounds as learn(budget=, seed=)
+    check_seed(args.seed, "--seed")
+    quick = bool(args.quick) or os.environ.get("DMP_TOOLBOX_SMOKE") == "1"
+    settings = (
+        quick_settings(args.experiment, args.budget, args.seed)
+        if quick
+        else experiments.ExperimentSettings(budget=args.budget, seed=args.seed)
+    )
     function = getattr(experiments, EXPERIMENTS[args.experiment][0])
     bar = None
     if not args.quiet:
@@ -98,28 +105,48 @@ def run(args: argparse.Namespace) -> int:
 
     start = time.perf_counter()
     try:
-        result = function(
-            args.output, budget=args.budget, seed=args.seed, smoke=smoke, progress=progress
-        )
+        result = function(args.output, settings, progress=progress)
     finally:
         if bar is not None:
             bar.close()
     elapsed = time.perf_counter() - start
     print(_summary(args.experiment, result))
-    print(f"report: {os.path.join(args.output, 'report.md')} ({elapsed:.0f} s)")
-    print("bar met" if result.passed else "bar NOT met")
+    page = os.path.join(args.output, "report.html")
+    print(f"report: {page} (also report.md; {elapsed:.0f} s)")
+    print("success criteria met" if result.passed else "success criteria NOT met (see the report)")
     return 0 if result.passed else 1
 
 
+#: demonstrations learned per set in a quick run (per wiping mode for the whiteboard)
+QUICK_DEMONSTRATIONS = {"whiteboard": 1, "stack": 4}
+
+
+def quick_settings(experiment: str, budget: int, seed: int) -> Any:
+    """The settings of ``demo EXPERIMENT --quick``: budget <= 8, fewer demonstrations, no frames.
+
+    Returns:
+        An :class:`toolbox.experiments.ExperimentSettings`.
+    """
+    from ..experiments import ExperimentSettings
+
+    return ExperimentSettings(
+        budget=min(budget, 8),
+        seed=seed,
+        demonstrations=QUICK_DEMONSTRATIONS.get(experiment),
+        render=False,
+    )
+
+
 def _summary(name: str, result: Any) -> str:
-    from ..experiments.tables import table_ii_markdown, table_iii_markdown
+    from ..experiments.shared.parameter_tables import table_ii_markdown, table_iii_markdown
 
     if name == "whiteboard":
         cov = ", ".join(f"mode {m} {100 * c:.1f}%" for m, c in result.coverages.items())
         return (
             "Table II: Pattern (alpha_z, nfs)\n"
             + table_ii_markdown(result.rows)
-            + f"\npatterns right: {result.patterns_right}/{result.n_dimensions}; coverage: {cov}"
+            + f"\npatterns right: {result.patterns_right}/{result.n_dimensions}; words area wiped "
+            f"in MuJoCo: {cov}"
         )
     if name == "stack":
         verdict = (
@@ -135,12 +162,15 @@ def _summary(name: str, result: Any) -> str:
         )
     if name == "wrong-pattern":
         return "; ".join(
-            f"mode {m}: coverage right {100 * c.right.coverage:.1f}% wrong "
-            f"{100 * c.wrong.coverage:.1f}%"
+            f"mode {m}: words area wiped with the right patterns {100 * c.right.coverage:.1f}%, "
+            f"with the wrong ones {100 * c.wrong.coverage:.1f}%"
             for m, c in result.cases.items()
         )
-    o = result.outcome
-    return (
-        f"mode {result.mode}; {result.skill.describe()}\n"
-        f"coverage {100 * o.coverage:.1f}%; MuJoCo: {o.run.verdict()}"
-    )
+    from .learn import dimension_line
+
+    o, skill = result.outcome, result.skill
+    width = max(len(d.name) for d in skill.dimensions)
+    lines = [f"captured wiping mode {result.mode}; learned:"]
+    lines += ["  " + dimension_line(d, skill.t.size, width) for d in skill.dimensions]
+    lines.append(f"words area wiped in MuJoCo: {100 * o.coverage:.1f}%; MuJoCo: {o.run.verdict()}")
+    return "\n".join(lines)

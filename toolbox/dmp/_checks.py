@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
@@ -15,6 +14,7 @@ from ..exceptions import (
     NotFittedError,
     ShapeMismatchError,
 )
+from ..validation import check_count, check_number
 
 __all__ = [
     "MIN_SAMPLES",
@@ -45,36 +45,14 @@ MAX_MAGNITUDE = 1e9
 POSITIVE_RANGES = {"duration": (MIN_SECONDS, MAX_SECONDS), "period": (MIN_SECONDS, MAX_SECONDS)}
 
 
-def _to_float(value: Any, what: str, kind: str) -> float:
-    if isinstance(value, bool):
-        raise InvalidParameterError(f"{what} must be {kind}, got {value!r}")
-    try:
-        return float(value)
-    except OverflowError:
-        return math.inf
-    except (TypeError, ValueError):
-        raise InvalidParameterError(f"{what} must be {kind}, got {value!r:.60}") from None
-
-
 def check_alpha_z(alpha_z: Any) -> float:
     """alpha_z as a float; raises InvalidParameterError unless in [MIN_ALPHA_Z, MAX_ALPHA_Z]."""
-    if isinstance(alpha_z, bool) or not isinstance(alpha_z, int | float | np.number):
-        raise InvalidParameterError(f"alpha_z must be a positive number, got {alpha_z!r:.60}")
-    value = _to_float(alpha_z, "alpha_z", "a positive number")
-    if not MIN_ALPHA_Z <= value <= MAX_ALPHA_Z:
-        raise InvalidParameterError(
-            f"alpha_z must lie in [{MIN_ALPHA_Z:g}, {MAX_ALPHA_Z:g}], got {alpha_z!r:.60}"
-        )
-    return value
+    return check_number(alpha_z, "alpha_z", lo=MIN_ALPHA_Z, hi=MAX_ALPHA_Z)
 
 
 def check_nfs(nfs: Any) -> int:
     """Nfs as an int; raises InvalidParameterError unless an integer in [2, MAX_NFS]."""
-    if isinstance(nfs, bool) or not isinstance(nfs, int | np.integer):
-        raise InvalidParameterError(f"nfs must be an integer in [2, {MAX_NFS}], got {nfs!r:.60}")
-    if not 2 <= nfs <= MAX_NFS:
-        raise InvalidParameterError(f"nfs must be an integer in [2, {MAX_NFS}], got {nfs}")
-    return int(nfs)
+    return check_count(nfs, "nfs", minimum=2, maximum=MAX_NFS)
 
 
 def check_positive(value: Any, what: str) -> float:
@@ -82,33 +60,18 @@ def check_positive(value: Any, what: str) -> float:
 
     A ``duration`` or a ``period`` must lie in [:data:`MIN_SECONDS`, :data:`MAX_SECONDS`] s.
     """
-    out = _to_float(value, what, "a positive number")
     low, high = POSITIVE_RANGES.get(what, (0.0, MAX_MAGNITUDE))
-    if not math.isfinite(out) or out <= 0:
-        raise InvalidParameterError(f"{what} must be finite and > 0, got {value!r:.60}")
-    if not low <= out <= high:
-        raise InvalidParameterError(f"{what} must lie in [{low:g}, {high:g}], got {value!r:.60}")
-    return out
+    return check_number(value, what, lo=low, hi=high, open_lo=low == 0.0)
 
 
 def check_factor(value: Any, what: str) -> float:
     """A finite float of magnitude at most :data:`MAX_MAGNITUDE` (a goal, a start, a factor)."""
-    out = _to_float(value, what, "a finite number")
-    if not math.isfinite(out) or abs(out) > MAX_MAGNITUDE:
-        raise InvalidParameterError(
-            f"{what} must be a finite number of magnitude at most {MAX_MAGNITUDE:g}, "
-            f"got {value!r:.60}"
-        )
-    return out
+    return check_number(value, what, lo=-MAX_MAGNITUDE, hi=MAX_MAGNITUDE)
 
 
 def check_substeps(substeps: Any) -> int | None:
     """None (automatic) or an integer >= 1."""
-    if substeps is None:
-        return None
-    if isinstance(substeps, bool) or not isinstance(substeps, int | np.integer) or substeps < 1:
-        raise InvalidParameterError(f"substeps must be None or an integer >= 1, got {substeps!r}")
-    return int(substeps)
+    return None if substeps is None else check_count(substeps, "substeps (None or)", minimum=1)
 
 
 #: Most points of an integration grid (samples times substeps): 8 MB per array, 33 min at 2 ms.

@@ -11,8 +11,10 @@ ramp-in from rest, a slowly drifting anchor, a few percent of period jitter) in 
 
    (sums over the overlap) is searched for its peaks at lags up to 2/3 of the duration. The first
    peak within 85 % of the highest one is the coarse period (this avoids both the sub-harmonic at
-   twice the period and the spurious peaks of higher harmonics). A highest peak below
-   ``min_correlation`` means there is no repetition (noise, a discrete motion).
+   twice the period and the spurious peaks of higher harmonics); peaks are ranked by
+   :math:`\rho(k)\,(1 - k/T)`, so that a long lag, whose normalised correlation rests on a short
+   overlap, cannot win over the period (a pause that shifts the phase makes such lags high). A
+   highest peak below ``min_correlation`` means there is no repetition (noise, a discrete motion).
 2. **Active span.** The moving RMS over one coarse period marks where the signal really
    oscillates; samples before the ramp-in (rest) and after a ramp-out are left out.
 3. **Refinement.** On the active span a linear trend plus a Fourier series of ``harmonics`` terms
@@ -204,7 +206,8 @@ def block_mean(
     return t[:n].reshape(-1, q).mean(axis=1), y[:n].reshape(-1, q).mean(axis=1)
 
 
-def _detrend(t: NDArray[np.float64], y: NDArray[np.float64]) -> NDArray[np.float64]:
+def detrend(t: NDArray[np.float64], y: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``y`` minus its least-squares quadratic trend over ``t``, shape (T,)."""
     s = (t - t.mean()) / max(float(np.ptp(t)), 1e-12)
     coeffs = np.polynomial.polynomial.polyfit(s, y, 2)
     return y - np.polynomial.polynomial.polyval(s, coeffs)
@@ -224,8 +227,16 @@ def _normalized_autocorrelation(x: NDArray[np.float64], max_lag: int) -> NDArray
     return np.asarray(acf / denom, dtype=float)
 
 
-def _coarse_lag(rho: NDArray[np.float64], min_lag: int) -> tuple[float, float]:
-    """The period as a (fractional) lag in samples, and the correlation there."""
+def _coarse_lag(
+    rho: NDArray[np.float64], min_lag: int, n: int | None = None
+) -> tuple[float, float]:
+    """The period as a (fractional) lag in samples, and the correlation there.
+
+    The peaks are ranked by ``rho(k) (1 - k / n)`` (the weight of the biased autocorrelation,
+    ``n`` the signal's length; none without ``n``): the normalised ``rho`` of a long lag rests on
+    a short overlap and can exceed that of the period itself (a pause in the oscillation shifts
+    the phase of the part after it), so it must not win over the fundamental.
+    """
     negative = np.flatnonzero(rho[min_lag:] < 0.0)
     first = min_lag + int(negative[0]) if negative.size else rho.size
     peaks, _ = signal.find_peaks(rho)
@@ -236,8 +247,8 @@ def _coarse_lag(rho: NDArray[np.float64], min_lag: int) -> tuple[float, float]:
             "no repetition found in the signal (its autocorrelation has no positive peak within "
             "2/3 of the duration); a period needs at least 1.5 cycles of an oscillation"
         )
-    best = float(np.max(rho[peaks]))
-    k = int(peaks[np.argmax(rho[peaks] >= PEAK_FRACTION * best)])
+    score = rho[peaks] * (1.0 - peaks / n if n else 1.0)
+    k = int(peaks[np.argmax(score >= PEAK_FRACTION * float(np.max(score)))])
     lag = float(k)
     if 0 < k < rho.size - 1:  # parabolic interpolation of the peak
         a, b, c = rho[k - 1], rho[k], rho[k + 1]
@@ -247,7 +258,23 @@ def _coarse_lag(rho: NDArray[np.float64], min_lag: int) -> tuple[float, float]:
     return lag, float(rho[k])
 
 
-def _active_span(x: NDArray[np.float64], window: int) -> tuple[int, int]:
+def coarse_period_lag(x: NDArray[np.float64]) -> tuple[float, float]:
+    """Step 1 on a detrended uniform signal: the period as a (fractional) lag and its correlation.
+
+    Args:
+        x: detrended values on a uniform grid, shape (T,).
+
+    Returns:
+        ``(lag, correlation)``: the lag in samples and the normalised autocorrelation there.
+
+    Raises:
+        NoPeriodError: the autocorrelation has no positive peak within 2/3 of the duration.
+    """
+    max_lag = int(np.floor(MAX_LAG_FRACTION * (x.size - 1)))
+    return _coarse_lag(_normalized_autocorrelation(x, max_lag), min_lag=2, n=x.size)
+
+
+def active_span(x: NDArray[np.float64], window: int) -> tuple[int, int]:
     """First and last index (inclusive) where the moving RMS shows real oscillation."""
     rms = np.sqrt(ndimage.uniform_filter1d(x * x, size=max(window, 1), mode="nearest"))
     ref = float(np.percentile(rms, 90))
@@ -307,10 +334,8 @@ def estimate_period(
     n = tu.size
 
     # 1. coarse estimate from the normalised autocorrelation of the detrended signal
-    x = _detrend(tu, yu)
-    max_lag = int(np.floor(MAX_LAG_FRACTION * (n - 1)))
-    rho = _normalized_autocorrelation(x, max_lag)
-    lag, corr = _coarse_lag(rho, min_lag=2)
+    x = detrend(tu, yu)
+    lag, corr = coarse_period_lag(x)
     coarse = lag * dt
     if corr < min_correlation:
         raise NoPeriodError(
@@ -319,7 +344,7 @@ def estimate_period(
         )
 
     # 2. active span: leave out rest before the ramp-in and after the ramp-out
-    i0, i1 = _active_span(x, round(lag))
+    i0, i1 = active_span(x, round(lag))
     if (i1 - i0) * dt < min_periods * coarse:
         i0, i1 = 0, n - 1
 
