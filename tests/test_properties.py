@@ -210,13 +210,12 @@ def _skill_text() -> str:
     t = np.linspace(0.0, 2.0, 61)
     x = tb.DiscreteDMP(alpha_z=10.0, nfs=8).fit(t, 0.3 * t**2)
     y = tb.RhythmicDMP(alpha_z=10.0, nfs=8).fit(t, 0.1 * np.sin(2 * np.pi * t))
-    from toolbox.skill import Skill, Verification
-    from toolbox.skill.model import dimension_from_dmp
+    from toolbox.skill import DimensionSkill, Skill, Verification
 
     dims = []
     for name, dmp, pattern in (("x", x, "discrete"), ("y", y, "rhythmic")):
         ver = Verification((1.0,), (1.0,), 0.01, True, (pattern,), True, pattern)
-        dims.append(dimension_from_dmp(name, dmp, cost=0.0, verification=ver))
+        dims.append(DimensionSkill(name, dmp, cost=0.0, verification=ver))
     return json.dumps(Skill(tuple(dims), t).to_dict())
 
 
@@ -346,11 +345,6 @@ def test_outputs_that_would_destroy_something_are_refused(
 
 
 # --- cases in code another part of the toolbox owns (skill loading) ---
-@pytest.mark.xfail(
-    strict=True,
-    reason="skill loading (toolbox/skill) does not yet check the verified flag against the "
-    "stored similarities; owned by the skill-file refactoring",
-)
 def test_a_verified_flag_that_contradicts_its_evidence_is_refused(tmp_path: Path) -> None:
     raw = json.loads(SKILL_TEXT)
     ver = raw["dimensions"][0]["verification"]
