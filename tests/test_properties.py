@@ -377,3 +377,18 @@ def test_load_skill_refuses_a_fifo_before_reading(tmp_path: Path) -> None:
     with pytest.raises(ToolboxError, match="FIFO"):
         tb.load_skill(fifo)
     assert time.perf_counter() - start < 0.5
+
+
+@pytest.mark.xfail(
+    strict=True,
+    raises=TypeError,
+    reason="found by bench/fuzz.py: a list as a stored DMP's pattern reaches a dict lookup in "
+    "toolbox/dmp/state.py (TypeError: unhashable type); owned by the skill-file refactoring",
+)
+def test_a_list_as_the_stored_pattern_is_a_skill_file_error(tmp_path: Path) -> None:
+    raw = json.loads(SKILL_TEXT)
+    raw["dimensions"][1]["dmp"]["pattern"] = []
+    path = tmp_path / "skill.json"
+    path.write_text(json.dumps(raw))
+    with pytest.raises(ToolboxError):
+        tb.load_skill(path)
