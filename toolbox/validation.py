@@ -57,6 +57,8 @@ OBJECTIVES: tuple[str, ...] = tuple(o.value for o in Objective)
 #: The smallest budget of a search: the initial design of :func:`toolbox.tuning.optimize` is at
 #: least this many evaluations.
 MIN_BUDGET = 5
+#: Largest seed: torch and numpy seed generators from 32-bit integers.
+MAX_SEED = 2**32 - 1
 
 
 def _is_integer(value: Any) -> bool:
@@ -94,12 +96,12 @@ def check_count(
 
 
 def check_seed(value: Any, what: str = "seed") -> int:
-    """A seed: a non-negative integer.
+    """A seed: an integer in [0, :data:`MAX_SEED`] (what torch's and numpy's generators take).
 
     Raises:
         InvalidParameterError: anything else.
     """
-    return check_count(value, what, minimum=0)
+    return check_count(value, what, minimum=0, maximum=MAX_SEED)
 
 
 def check_budget(

@@ -33,26 +33,40 @@ __all__ = [
 MIN_SAMPLES = 5
 #: A signal whose peak-to-peak is below this (relative to ``max(1, |y|)``) is constant.
 CONSTANT_RTOL = 1e-12
+#: Accepted spring gains: far beyond the paper's search range [0.01, 50], short of overflow.
+MIN_ALPHA_Z, MAX_ALPHA_Z = 1e-4, 1e4
+#: Most basis functions (the paper's search goes to 200).
+MAX_NFS = 10_000
+#: Accepted durations and periods [s]: a millisecond to 11 days.
+MIN_SECONDS, MAX_SECONDS = 1e-3, 1e6
+#: Largest magnitude of a goal, a start, an anchor or a factor, and of a positive parameter.
+MAX_MAGNITUDE = 1e9
+#: Parameters checked by :func:`check_positive` whose range is narrower, by name.
+POSITIVE_RANGES = {"duration": (MIN_SECONDS, MAX_SECONDS), "period": (MIN_SECONDS, MAX_SECONDS)}
 
 
 def check_alpha_z(alpha_z: Any) -> float:
-    """alpha_z as a float; raises InvalidParameterError unless finite and > 0."""
-    return check_number(alpha_z, "alpha_z", lo=0.0, open_lo=True)
+    """alpha_z as a float; raises InvalidParameterError unless in [MIN_ALPHA_Z, MAX_ALPHA_Z]."""
+    return check_number(alpha_z, "alpha_z", lo=MIN_ALPHA_Z, hi=MAX_ALPHA_Z)
 
 
 def check_nfs(nfs: Any) -> int:
-    """Nfs as an int; raises InvalidParameterError unless an integer >= 2."""
-    return check_count(nfs, "nfs", minimum=2)
+    """Nfs as an int; raises InvalidParameterError unless an integer in [2, MAX_NFS]."""
+    return check_count(nfs, "nfs", minimum=2, maximum=MAX_NFS)
 
 
 def check_positive(value: Any, what: str) -> float:
-    """A finite, strictly positive float (a duration, a period...)."""
-    return check_number(value, what, lo=0.0, open_lo=True)
+    """A finite, strictly positive float of at most :data:`MAX_MAGNITUDE` (a ridge, a period...).
+
+    A ``duration`` or a ``period`` must lie in [:data:`MIN_SECONDS`, :data:`MAX_SECONDS`] s.
+    """
+    low, high = POSITIVE_RANGES.get(what, (0.0, MAX_MAGNITUDE))
+    return check_number(value, what, lo=low, hi=high, open_lo=low == 0.0)
 
 
 def check_factor(value: Any, what: str) -> float:
-    """A finite float (a goal, a start, an amplitude factor)."""
-    return check_number(value, what)
+    """A finite float of magnitude at most :data:`MAX_MAGNITUDE` (a goal, a start, a factor)."""
+    return check_number(value, what, lo=-MAX_MAGNITUDE, hi=MAX_MAGNITUDE)
 
 
 def check_substeps(substeps: Any) -> int | None:
