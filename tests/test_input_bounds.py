@@ -129,7 +129,7 @@ def test_extreme_model_parameters_are_refused(params: dict[str, object], words: 
 @pytest.mark.parametrize("duration", [1e300, 1e-300, 10**400])
 def test_extreme_durations_are_refused(duration: float) -> None:
     dmp = tb.DiscreteDMP(alpha_z=25.0, nfs=20).fit(T, Y)
-    with pytest.raises(InvalidParameterError, match="duration must (lie in|be finite|be a finite number in)"):
+    with pytest.raises(InvalidParameterError, match=r"duration must (lie in|be (a )?finite)"):
         dmp.rollout(duration=duration)
 
 
