@@ -75,9 +75,12 @@ class DiscreteQuaternionDMP(OrientationPrimitive):
 
     Attributes:
         weights_: learned weights, shape (nfs, 3).
-        start_: q0 of the demonstration, (4,). goal_: its g, (4,).
-        duration_: its duration [s]. range_: the largest peak-to-peak of a component of e [rad].
-        scaling_: ``"goal"`` or ``"range"``. scale_: :math:`|d|` or the range [rad].
+        start_: q0 of the demonstration, (4,).
+        goal_: its g, (4,).
+        duration_: its duration [s].
+        range_: the largest peak-to-peak of a component of e [rad].
+        scaling_: ``"goal"`` or ``"range"``.
+        scale_: :math:`|d|` or the range [rad].
         z0_: the initial ``tau de/dt`` (3,) [rad].
     """
 

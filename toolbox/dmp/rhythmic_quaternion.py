@@ -67,8 +67,12 @@ class RhythmicQuaternionDMP(OrientationPrimitive):
 
     Attributes:
         weights_: learned weights, shape (nfs, 3).
-        period_: the period [s]. anchor_: the anchor g (4,) (also ``goal_``).
-        amplitude_: r [rad]. start_: q0 (4,). duration_: the duration [s]. tau_: P / 2 pi [s].
+        period_: the period [s].
+        anchor_: the anchor g (4,) (also ``goal_``).
+        amplitude_: r [rad].
+        start_: q0 (4,).
+        duration_: the duration [s].
+        tau_: P / 2 pi [s].
         axis_: the principal direction of the oscillation (3,).
     """
 

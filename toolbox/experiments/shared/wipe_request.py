@@ -29,7 +29,9 @@ class WipeRequest:
     """Keyword arguments of :meth:`Skill.generalize` for a words area, and what was left out.
 
     Attributes:
-        start, goal, amplitude: per dimension name, as :meth:`Skill.generalize` takes them.
+        start: new starts per dimension name, as :meth:`Skill.generalize` takes them.
+        goal: new goals (or anchors) per dimension name.
+        amplitude: amplitude factors per dimension name.
         duration: the new duration [s] or ``None``.
         dropped: what the skill could not take (an amplitude for a dimension it learned as
             discrete), as readable notes.
