@@ -69,7 +69,7 @@ class RhythmicQuaternionDMP(OrientationPrimitive):
         weights_: learned weights, shape (nfs, 3).
         period_: the period [s].
         anchor_: the anchor g (4,) (also ``goal_``).
-        amplitude_: r [rad].
+        amplitude_: the angular amplitude r [rad].
         start_: q0 (4,).
         duration_: the duration [s].
         tau_: P / 2 pi [s].

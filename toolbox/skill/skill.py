@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import os
 import sys
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -14,7 +14,7 @@ from numpy.typing import NDArray
 from ..demonstration import Demonstration
 from ..dmp.state import MAX_DURATION
 from ..exceptions import InvalidParameterError, NamesMismatchError, ToolboxError
-from ..validation import check_number
+from ..validation import check_count, check_number, check_seed
 from .dimension_skill import DimensionSkill
 from .orientation_skill import ORIENTATION_KEY, OrientationSkill
 
@@ -181,6 +181,120 @@ class Skill:
                 duration that is not positive. NotARotationError: a ``"q"`` that is not a unit
                 quaternion.
         """
+        models = [d.dmp for d in self.dimensions]
+        return self._generalize_with(models, goal, start, amplitude, duration)
+
+    def band(
+        self,
+        *,
+        goal: Mapping[str, float] | None = None,
+        start: Mapping[str, float] | None = None,
+        amplitude: Mapping[str, float] | None = None,
+        duration: float | None = None,
+        width: float = 2.0,
+    ) -> tuple[Demonstration, Demonstration]:
+        """The spread of a skill learned from several recordings, in a (new) situation.
+
+        Every member (one DMP per recording, :attr:`DimensionSkill.members`) is generalised as
+        :meth:`generalize` would; the band is their mean minus and plus ``width`` standard
+        deviations, sample by sample. A dimension without members has a band of zero width
+        around :meth:`generalize`.
+
+        Args:
+            goal: as :meth:`generalize`.
+            start: as :meth:`generalize`.
+            amplitude: as :meth:`generalize`.
+            duration: as :meth:`generalize` [s].
+            width: the band's half-width in standard deviations, finite and >= 0.
+
+        Returns:
+            ``(lower, upper)``, Demonstrations of the shape of :meth:`generalize`'s.
+
+        Raises:
+            InvalidParameterError: as :meth:`generalize`, or a bad ``width``.
+        """
+        k = check_number(width, "width", lo=0.0)
+        runs = self._member_rollouts(goal, start, amplitude, duration)
+        Y = np.stack([r.Y for r in runs])
+        mid, sd = Y.mean(axis=0), (Y.std(axis=0, ddof=1) if len(runs) > 1 else 0.0 * Y[0])
+        t = runs[0].t
+        return Demonstration(t, mid - k * sd, self.names), Demonstration(
+            t, mid + k * sd, self.names
+        )
+
+    def sample(
+        self,
+        n: int,
+        *,
+        seed: int = 0,
+        goal: Mapping[str, float] | None = None,
+        start: Mapping[str, float] | None = None,
+        amplitude: Mapping[str, float] | None = None,
+        duration: float | None = None,
+    ) -> list[Demonstration]:
+        """Draw ``n`` motions from the skill's weight distribution (several recordings).
+
+        Per dimension, weight vectors are drawn from the normal distribution of the members'
+        weights (their mean and covariance, as a ProMP keeps them) and rolled out with the skill's
+        fitted start, goal, scale and period, generalised as :meth:`generalize` says. Same seed,
+        same samples. A dimension without members always rolls out its mean model.
+
+        Args:
+            n: number of samples, >= 1.
+            seed: the seed of the draw, a non-negative integer.
+            goal: as :meth:`generalize`.
+            start: as :meth:`generalize`.
+            amplitude: as :meth:`generalize`.
+            duration: as :meth:`generalize` [s].
+
+        Raises:
+            InvalidParameterError: a bad ``n`` or ``seed``, or as :meth:`generalize`.
+        """
+        count = check_count(n, "n", minimum=1)
+        rng = np.random.default_rng(check_seed(seed))
+        draws: list[list[Any]] = []
+        for d in self.dimensions:
+            if not d.members:
+                draws.append([d.dmp] * count)
+                continue
+            W = np.stack([np.asarray(m.weights_) for m in d.members])  # (N, nfs)
+            mean = W.mean(axis=0)
+            # N(mean, sample covariance) drawn through its square root (W - mean) / sqrt(N - 1)
+            root = (W - mean) / np.sqrt(max(len(W) - 1, 1))
+            ws = mean + rng.standard_normal((count, len(W))) @ root
+            state = d.dmp.state()
+            draws.append([type(d.dmp).from_state({**state, "weights": w}) for w in ws])
+        return [
+            self._generalize_with([col[i] for col in draws], goal, start, amplitude, duration)
+            for i in range(count)
+        ]
+
+    # --- rollouts ---------------------------------------------------------------------------------
+    def _member_rollouts(
+        self,
+        goal: Mapping[str, Any] | None,
+        start: Mapping[str, Any] | None,
+        amplitude: Mapping[str, float] | None,
+        duration: float | None,
+    ) -> list[Demonstration]:
+        n = max((len(d.members) for d in self.dimensions), default=0)
+        if n == 0:
+            return [self.generalize(goal=goal, start=start, amplitude=amplitude, duration=duration)]
+        pick = [list(d.members) if d.members else [d.dmp] * n for d in self.dimensions]
+        return [
+            self._generalize_with([col[i] for col in pick], goal, start, amplitude, duration)
+            for i in range(n)
+        ]
+
+    def _generalize_with(
+        self,
+        models: Sequence[Any],
+        goal: Mapping[str, Any] | None,
+        start: Mapping[str, Any] | None,
+        amplitude: Mapping[str, float] | None,
+        duration: float | None,
+    ) -> Demonstration:
+        """:meth:`generalize` with ``models[i]`` rolled out for dimension ``i``."""
         q_goal, goal = self._orientation_value(goal, "goal")
         q_start, start = self._orientation_value(start, "start")
         q_amp, amplitude = self._orientation_value(amplitude, "amplitude")
@@ -188,14 +302,14 @@ class Skill:
         outs = [
             _guarded(
                 d.name,
-                lambda d=d: d.dmp.rollout(  # type: ignore[misc]
+                lambda d=d, m=m: m.rollout(  # type: ignore[misc]
                     goal=goals.get(d.name),
                     start=starts.get(d.name),
                     amplitude=amps.get(d.name),
                     duration=None if duration is None else float(duration),
                 ),
             )
-            for d in self.dimensions
+            for d, m in zip(self.dimensions, models, strict=True)
         ]
         cols = [(o.Y, o.Yd, o.Ydd) for o in outs]
         if self.orientation is not None:
@@ -223,16 +337,18 @@ class Skill:
     def executor(
         self,
         *,
-        goal: Mapping[str, float] | None = None,
-        start: Mapping[str, float] | None = None,
+        goal: Mapping[str, Any] | None = None,
+        start: Mapping[str, Any] | None = None,
         amplitude: Mapping[str, float] | None = None,
         duration: float | None = None,
     ) -> Executor:
         """An executor that steps the skill in a control loop (:mod:`toolbox.execution`).
 
-        Takes the arguments of :meth:`generalize`; stepping it with nothing changed reproduces
-        the generalised motion. Goal, amplitude and duration may then change at any time
-        (``set_goal``, ``set_amplitude``, ``set_duration``) without a jump.
+        Takes the arguments of :meth:`generalize` (the key ``"q"`` for the orientation);
+        stepping it with nothing changed reproduces the generalised motion. Goal, amplitude and
+        duration may then change at any time (``set_goal``, ``set_amplitude``,
+        ``set_duration``) without a jump. With an orientation, the quaternion DMP is stepped by
+        :class:`~toolbox.execution.orientation.QuaternionPart` into the columns qw, qx, qy, qz.
 
         Example::
 
@@ -240,19 +356,50 @@ class Skill:
             while not ex.done:
                 y = ex.step(0.001)          # positions (D,), the skill's column order
 
+        With an orientation, its columns qw..qz come last and the key ``"q"`` takes its goal,
+        start or amplitude as in :meth:`generalize`; the quaternion DMP's
+        :class:`~toolbox.dmp.QuaternionStepper` steps it.
+
         Raises:
             NamesMismatchError: a name that is not a dimension of the skill.
-            InvalidParameterError: as :meth:`generalize`.
+            InvalidParameterError: as :meth:`generalize`; a skill with an orientation only (the
+                executor steps at least one position dimension).
         """
         from ..execution import Executor
+        from ..execution.orientation import QuaternionPart
 
+        q_goal, goal = self._orientation_value(goal, "goal")
+        q_start, start = self._orientation_value(start, "start")
+        q_amp, amplitude = self._orientation_value(amplitude, "amplitude")
         goals, starts, amps = self._request(goal, start, amplitude, duration)
+        if not self.dimensions:
+            raise InvalidParameterError(
+                "the executor steps position dimensions with the orientation; this skill has "
+                "only an orientation: use skill.orientation.dmp.stepper() for it alone"
+            )
+        stepper = None
+        if self.orientation is not None:
+            o = self.orientation
+            if q_amp is not None and o.pattern != "rhythmic":
+                raise InvalidParameterError(
+                    "amplitude applies to a rhythmic orientation only; this one is discrete: "
+                    "give it a new goal orientation instead"
+                )
+            stepper = QuaternionPart(
+                o.dmp,
+                goal=q_goal,
+                start=q_start,
+                amplitude=q_amp,
+                duration=None if duration is None else float(duration),
+            )
         return Executor(
             [d.dmp for d in self.dimensions],
             goal=goals,
             start=starts,
             amplitude=amps,
             duration=None if duration is None else float(duration),
+            orientation=stepper,
+            columns=self.names,
         )
 
     def _request(
