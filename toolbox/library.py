@@ -28,12 +28,13 @@ import os
 import re
 import warnings
 from pathlib import Path
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
 from .demonstration import Demonstration
 from .exceptions import InvalidParameterError, SkillFileError, ToolboxError, ToolboxWarning
+from .progress import Progress
 from .skill import Skill, load_skill
 
 __all__ = ["SkillLibrary", "SkillMatch"]
@@ -133,6 +134,53 @@ class SkillLibrary:
 
     def __len__(self) -> int:
         return len(self.list())
+
+    @classmethod
+    def learn(
+        cls,
+        demos: Any,
+        folder: str | os.PathLike[str],
+        *,
+        client: Any = None,
+        workers: int | None = None,
+        resume: bool = False,
+        budget: int = 40,
+        seed: int = 0,
+        progress: Progress | None = None,
+    ) -> SkillLibrary:
+        """Learn one skill per demonstration into ``folder``, on Dask (a LocalCluster by default).
+
+        ``SkillLibrary.learn({"wipe": d1, "stack": d2}, "lib/")`` learns each recording with
+        :func:`toolbox.learn` (same ``budget`` and ``seed`` everywhere: the skills do not depend on
+        where they were learned) and writes each skill atomically as soon as it is learned; see
+        :func:`toolbox.library_batch.learn_library` for the arguments. Recordings that fail are
+        reported with a :class:`~toolbox.exceptions.ToolboxWarning` naming each and why; the
+        others are learned.
+
+        Returns:
+            The library (``recognize`` works on it at once).
+        """
+        from .library_batch import learn_library
+
+        result = learn_library(
+            demos,
+            folder,
+            client=client,
+            workers=workers,
+            resume=resume,
+            budget=budget,
+            seed=seed,
+            progress=progress,
+        )
+        if result.failed:
+            lines = "; ".join(f"{n}: {why}" for n, why in result.failed.items())
+            warnings.warn(
+                f"{len(result.failed)} of {len(result.failed) + len(result.learned)} recordings "
+                f"could not be learned ({lines})",
+                ToolboxWarning,
+                stacklevel=2,
+            )
+        return result.library
 
     def recognize(self, demo: Demonstration) -> builtins.list[SkillMatch]:
         """Rank the stored skills by their Eq. 13 similarity to ``demo``, best first.

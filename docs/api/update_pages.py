@@ -45,7 +45,7 @@ PAGES: dict[str, tuple[str, str, tuple[str, ...]]] = {
     "library": (
         "Skill library",
         "A folder of skills, and recognition of a new demonstration among them (Eq. 13).",
-        ("toolbox.library",),
+        ("toolbox.library", "toolbox.library_batch"),
     ),
     "skill": (
         "Skills",

@@ -23,7 +23,7 @@ from ._common import FOLLOW_SYMLINKS
 __all__ = ["main"]
 
 #: sub-command modules, in the order of the data flow
-COMMANDS = ("capture", "learn", "generalize", "to_joints", "check", "demo")
+COMMANDS = ("capture", "learn", "generalize", "to_joints", "check", "demo", "library")
 
 
 def build_parser() -> argparse.ArgumentParser:
