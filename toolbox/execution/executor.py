@@ -248,8 +248,11 @@ class Executor:
         self.names = order
         self._scalar_pos = np.array([order.index(n) for n in self.scalar_names], dtype=np.intp)
         self._quat_pos = np.array([order.index(n) for n in quat], dtype=np.intp)
+        self._natural_order = order == default
 
     def _assemble(self, scalar: NDArray[np.float64], quat: ArrayLike) -> NDArray[np.float64]:
+        if self._natural_order:  # scalars first, then qw..qz: one concatenation
+            return np.concatenate((scalar, quat))
         out = np.empty(len(self.names))
         out[self._scalar_pos] = scalar
         out[self._quat_pos] = quat
@@ -506,9 +509,9 @@ class Executor:
         self._t += h_dt
         if self._orientation is None:
             return self._y.copy()
-        factor = rate * self._duration / maps.h  # the phase rate factor, 1 without stopping
+        h = maps.h if not stopping else rate * self._duration  # slowed with the phase
         for _ in range(maps.substeps):  # the same substeps as the scalar part
-            q = self._orientation.step(maps.h * factor)
+            q = self._orientation.step(h)
         return self._assemble(self._y, q)
 
     def run(self, dt: float, duration: float | None = None) -> NDArray[np.float64]:

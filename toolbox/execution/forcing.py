@@ -20,21 +20,45 @@ a rhythmic one): the executor multiplies it by the scale, which may move while i
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Protocol
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..dmp.basis import discrete_centers, discrete_layout, rhythmic_centers
 from ..dmp.canonical import alpha_s_of
-from ..dmp.primitive import Primitive
 
-__all__ = ["BandedForcing", "window_width"]
+__all__ = ["BandedForcing", "BasisModel", "window_width"]
 
 #: Centre of the padding entries: far from every point of the unit circle, so their value is 0.
 _FAR = 1e6
 
 
-def window_width(model: Primitive) -> int:
+class BasisModel(Protocol):
+    """What the forcing terms are built from: a fitted DMP (or one axis of a quaternion DMP)."""
+
+    @property
+    def pattern(self) -> str:
+        """``"discrete"`` or ``"rhythmic"``."""
+        ...
+
+    @property
+    def nfs(self) -> int:
+        """The number of basis functions."""
+        ...
+
+    @property
+    def alpha_z(self) -> float:
+        """The spring gain (sets the discrete phase's decay)."""
+        ...
+
+    @property
+    def weights_(self) -> NDArray[np.float64] | None:
+        """The weights (nfs,)."""
+        ...
+
+
+def window_width(model: BasisModel) -> int:
     """Basis functions a sample of ``model`` sees: its band in :mod:`toolbox.dmp.basis`."""
     n = model.nfs
     if model.pattern == "discrete":
@@ -52,14 +76,15 @@ class BandedForcing:
     """The unscaled forcing terms of D fitted DMPs at phases u, shape (B, D).
 
     Args:
-        models: fitted :class:`~toolbox.dmp.DiscreteDMP` / :class:`~toolbox.dmp.RhythmicDMP`.
+        models: fitted :class:`~toolbox.dmp.DiscreteDMP` / :class:`~toolbox.dmp.RhythmicDMP`
+            (or anything with their ``pattern``, ``nfs``, ``alpha_z`` and ``weights_``).
 
     Attributes:
         rhythmic: per-model flag (D,).
         width: the common window W.
     """
 
-    def __init__(self, models: Sequence[Primitive]) -> None:
+    def __init__(self, models: Sequence[BasisModel]) -> None:
         self.width = w = max(window_width(m) for m in models)
         self.rhythmic = np.array([m.pattern == "rhythmic" for m in models])
         cx: list[NDArray[np.float64]] = []

@@ -21,7 +21,7 @@ has no phase of its own to slow, so its whole motion (not only its phase) waits.
 from __future__ import annotations
 
 import math
-from typing import Any, Protocol, runtime_checkable
+from typing import Any, NamedTuple, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -107,7 +107,8 @@ class QuaternionPart:
     The same update as the model's ``stepper()`` (:mod:`toolbox.dmp.quaternion_stepper`): the
     log error e and ``z = tau de/dt`` advanced by the exact one-step maps, the orientation
     ``Exp(-e) g``. What makes it lean: the forcing terms are computed ahead for a block of steps
-    (the model's own ``forcing``), the per-step arithmetic is on plain floats, and the angular
+    (:class:`~toolbox.execution.forcing.BandedForcing` on the model's weights, as its
+    ``forcing``), the per-step arithmetic is on plain floats, and the angular
     velocity and acceleration are computed only when read. Goal and duration changes go through
     the model's stepper rules (Koutras and Doulgeri 2020: orientation and angular velocity do
     not jump).
@@ -127,8 +128,13 @@ class QuaternionPart:
         duration: float | None = None,
     ) -> None:
         from ..dmp.orientation_primitive import from_log_error
+        from .forcing import BandedForcing
 
         self._model = model
+        w = np.asarray(model.weights_, dtype=float)
+        self._banded = BandedForcing(
+            [_Axis(model.pattern, model.nfs, model.alpha_z, w[:, i]) for i in range(3)]
+        )
         self._problem = model.problem(goal, start, amplitude, duration)
         self._start = from_log_error(self._problem.goal, self._problem.e0[None, :])[0]
         self._goal: NDArray[np.float64] | None = None if goal is None else self._problem.goal
@@ -139,15 +145,16 @@ class QuaternionPart:
         self._z = [float(v) for v in self._problem.z0]
         self._f = [float(v) for v in self._forcing(np.zeros(1))[0]]
         self._maps: dict[float, tuple[float, ...]] = {}
-        self._block = np.zeros((0, 3))
+        self._g_cache: tuple[Any, tuple[float, float, float, float]] = (None, (1.0, 0.0, 0.0, 0.0))
+        self._block: list[list[float]] = []
         self._block_h, self._row = -1.0, 0
         self.t = 0.0
         self._update_q()
 
     def _forcing(self, u: NDArray[np.float64]) -> NDArray[np.float64]:
-        """The forcing term (N, 3) at phase times ``u`` = t / tau."""
-        p = self._problem
-        return np.asarray(self._model.forcing(u * p.tau, p), dtype=float)
+        """The forcing term (N, 3) at phase times ``u`` = t / tau (the model's ``forcing``)."""
+        shape = self._banded.shape_at(np.repeat(u[:, None], 3, axis=1))
+        return np.asarray(shape @ self._problem.mix.T, dtype=float)
 
     def _update_q(self) -> None:
         e0, e1, e2 = self._e
@@ -155,20 +162,22 @@ class QuaternionPart:
         c = math.cos(0.5 * angle)
         s = -0.5 * _sinc_half(angle)  # Exp(-e): (cos(|e|/2), -sin(|e|/2) e / |e|)
         aw, ax, ay, az = c, s * e0, s * e1, s * e2
-        gw, gx, gy, gz = self._goal_tuple
+        gw, gx, gy, gz = self._g
         self.q = np.array(
-            [
+            (
                 aw * gw - ax * gx - ay * gy - az * gz,
                 aw * gx + ax * gw + ay * gz - az * gy,
                 aw * gy - ax * gz + ay * gw + az * gx,
                 aw * gz + ax * gy - ay * gx + az * gw,
-            ]
+            )
         )
 
     @property
-    def _goal_tuple(self) -> tuple[float, float, float, float]:
-        g = self._problem.goal
-        return float(g[0]), float(g[1]), float(g[2]), float(g[3])
+    def _g(self) -> tuple[float, float, float, float]:
+        if self._g_cache[0] is not self._problem:
+            g = self._problem.goal
+            self._g_cache = (self._problem, (float(g[0]), float(g[1]), float(g[2]), float(g[3])))
+        return self._g_cache[1]
 
     def _motion(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         from ..dmp.angular import NUMPY, angular_motion
@@ -205,16 +214,25 @@ class QuaternionPart:
 
             maps = tuple(float(m) for m in step_maps(self._model.alpha_z, tau, dt))
             self._maps[dt] = maps
-        if dt != self._block_h or self._row >= self._block.shape[0]:
+        if dt != self._block_h or self._row >= len(self._block):
             du = dt / tau
-            self._block = self._forcing(self._u + du * np.arange(1, 65))
+            self._block = self._forcing(self._u + du * np.arange(1, 65)).tolist()
             self._block_h, self._row, self._block_u0 = dt, 0, self._u
-        f1 = self._block[self._row].tolist()
+        f1 = self._block[self._row]
         self._row += 1
         e11, e12, e21, e22, g0y, g0v, g1y, g1v = maps
-        e, z, f0 = self._e, self._z, self._f
-        self._e = [e11 * e[i] + e12 * z[i] + g0y * f0[i] + g1y * f1[i] for i in range(3)]
-        self._z = [e21 * e[i] + e22 * z[i] + g0v * f0[i] + g1v * f1[i] for i in range(3)]
+        (a0, a1, a2), (z0, z1, z2), (f0, f1_, f2) = self._e, self._z, self._f
+        h0, h1, h2 = f1
+        self._e = [
+            e11 * a0 + e12 * z0 + g0y * f0 + g1y * h0,
+            e11 * a1 + e12 * z1 + g0y * f1_ + g1y * h1,
+            e11 * a2 + e12 * z2 + g0y * f2 + g1y * h2,
+        ]
+        self._z = [
+            e21 * a0 + e22 * z0 + g0v * f0 + g1v * h0,
+            e21 * a1 + e22 * z1 + g0v * f1_ + g1v * h1,
+            e21 * a2 + e22 * z2 + g0v * f2 + g1v * h2,
+        ]
         self._f = f1
         self._u = self._block_u0 + (dt / tau) * self._row
         self.t += dt
@@ -253,7 +271,17 @@ class QuaternionPart:
         self._f = [float(v) for v in self._forcing(np.array([self._u]))[0]]
         self._maps.clear()
         self._block_h = -1.0
+        self._block = []
         self._update_q()
+
+
+class _Axis(NamedTuple):
+    """One axis of a quaternion DMP's forcing term, as :class:`BandedForcing` reads a model."""
+
+    pattern: str
+    nfs: int
+    alpha_z: float
+    weights_: NDArray[np.float64]
 
 
 def _sinc_half(angle: float) -> float:
