@@ -168,33 +168,49 @@ def _model_entry(raw: dict[str, Any], folder: Path, where: str) -> tuple[str, Pa
             f"{where}: missing key 'urdf': a URDF file (relative to the config's folder) "
             "or an example-robot-data name such as 'ur5'"
         )
-    if model.endswith(".urdf") and not (folder / model).expanduser().is_file():
-        raise RobotConfigError(f"{where}: the URDF file {folder / model} does not exist")
+    if model.endswith(".urdf"):
+        _own_file(folder / model, folder, "URDF", where)
     srdf = raw.get("srdf")
     if srdf is None:
         return model, None
-    path = (folder / str(srdf)).expanduser().resolve()
-    if not path.is_file():
-        raise RobotConfigError(f"{where}: the SRDF file {path} does not exist")
-    return model, path
+    return model, _own_file(folder / str(srdf), folder, "SRDF", where)
+
+
+def _own_file(path: Path, folder: Path, what: str, where: str) -> Path:
+    """``path`` resolved, if it is a file inside the robot's folder (as scene files must be)."""
+    real, own = Path(os.path.realpath(path)), Path(os.path.realpath(folder))
+    if own not in real.parents:
+        raise RobotConfigError(
+            f"{where}: the {what} file {path} lies outside the robot's folder {own}; copy the "
+            "robot description into that folder"
+        )
+    if not real.is_file():
+        raise RobotConfigError(f"{where}: the {what} file {path} does not exist")
+    return real
 
 
 def _scene_file(value: Any, folder: Path, where: str) -> Path:
-    """A scene's MJCF file: a path relative to the config's folder, or a bundled scene's name."""
+    """A scene's MJCF file: a path relative to the config's folder, or a bundled scene's name.
+
+    A bundled scene is package data (trusted); a file of the user's must lie in the robot's folder
+    or the ``scenes`` folder beside it (:func:`~toolbox.robot.config_checks.check_scene_file`); a
+    missing one is reported when the scene is built.
+    """
     name = str(value)
-    bundled = scenes_dir() / f"{name}.xml"
     if "/" not in name and not name.endswith(".xml"):
-        if bundled.is_file():
-            return bundled
+        bundled = scenes_dir() / f"{name}.xml"
+        try:
+            found = bundled.is_file()
+        except (OSError, ValueError):  # a name too long for the file system, a NUL
+            found = False
+        if found:
+            return bundled.resolve()
         valid = ", ".join(sorted(p.stem for p in scenes_dir().glob("*.xml")))
         raise RobotConfigError(
             f"{where}: no bundled scene {name!r}; bundled: {valid}, or give an .xml file "
             "relative to the config's folder"
         )
-    path = (folder / name).expanduser().resolve()
-    if not path.is_file():
-        raise RobotConfigError(f"{where}: the scene file {path} does not exist")
-    return path
+    return check_scene_file(folder / name, folder, where).resolve()
 
 
 def _floats(value: Any, n: int | None, where: str) -> tuple[float, ...]:
@@ -260,9 +276,7 @@ def _parse(raw: dict[str, Any], folder: Path, where: str) -> RobotConfig:
                 f"{where}: scene {k!r} names unknown task frame {v.get('task_frame')!r}"
             )
         pairs = tuple((str(a), str(b)) for a, b in v.get("allowed_contacts", []))
-        path = _scene_file(v["file"], folder, f"{where}: scenes.{k}.file")
-        bundled = path.parent == scenes_dir().resolve()
-        file = path if bundled else check_scene_file(path, folder, where).resolve()
+        file = _scene_file(v["file"], folder, f"{where}: scenes.{k}.file")
         scenes[k] = SceneConfig(k, file, v["task_frame"], pairs)
     vlim = raw.get("velocity_limits")
     return RobotConfig(
