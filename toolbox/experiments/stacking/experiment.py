@@ -1,12 +1,14 @@
 """Experiment 2, stack boxes (paper Sec. III-B, Table III, Fig. 9).
 
 Learn the eight demonstrations of moving one box onto another (x, y, z of the box, all discrete),
-tabulate (alpha_z, nfs) per dimension as the paper's Table III, then stack four boxes in a given
+tabulate (alpha_z, nfs) per dimension as the paper's Table III, learn one stacking skill from all
+eight carries together (:mod:`toolbox.experiments.shared.several`), then stack four boxes in a given
 order from new positions: each box is carried by the skill whose demonstration is most like its
 move (:mod:`toolbox.experiments.stacking.plan`), generalised to the new start and goal, mapped onto
 the UR5 with its gripper and run in MuJoCo, where grasp and release are a weld switched on and off.
 Success: every box ends within tolerance of its place in the stack and MuJoCo reports no collision,
-no limit violated.
+no limit violated; and the one skill from all carries is closer to the mean recording than the
+recordings are to each other (RMS, per dimension).
 """
 
 from __future__ import annotations
@@ -37,6 +39,13 @@ from ..shared.parameter_tables import pattern_rows, table_iii_markdown
 from ..shared.progress import ProgressCallback, Stages
 from ..shared.report_folder import Report, check_destination, staged_folder
 from ..shared.run_media import write_run_media
+from ..shared.several import (
+    SeveralOutcome,
+    learn_several,
+    several_criterion,
+    several_markdown,
+    several_note,
+)
 from ..shared.skill_figures import CONVERGENCE_TITLE, plot_convergence, plot_learning
 from .execution import execute_stack
 from .figure import plot_stack
@@ -60,6 +69,8 @@ class StackingResult:
         errors: box -> distance of its final centre from its target, (horizontal, vertical) [m].
         clearances: box -> how close its planned carry comes to the other boxes
             (:func:`toolbox.experiments.stacking.plan.clearances`).
+        several: the one stacking skill learned from all the demonstrations together (``None``
+            with a single demonstration).
     """
 
     out_dir: Path
@@ -70,6 +81,7 @@ class StackingResult:
     failure: str
     errors: dict[str, tuple[float, float]]
     clearances: dict[str, Clearance] = field(default_factory=dict)
+    several: SeveralOutcome | None = None
 
     @property
     def discrete(self) -> int:
@@ -90,13 +102,18 @@ class StackingResult:
 
     @property
     def passed(self) -> bool:
-        """The success criteria: all dimensions discrete, the stack built, no collision."""
+        """The success criteria: all discrete, the stack built, no collision, one skill close.
+
+        The last: the skill from all carries is closer to the mean recording than the recordings
+        are to each other.
+        """
         return (
             self.discrete == len(self.rows)
             and self.stacked
             and self.clear
             and self.report is not None
             and self.report.passed
+            and (self.several is None or self.several.closer)
         )
 
 
@@ -142,19 +159,33 @@ def run_stacking(
         raise InvalidParameterError(
             f"unknown boxes {unknown}; the table scene has {sorted(DEFAULT_POSITIONS)}"
         )
-    stages = Stages([("learn", 10.0 * len(demos)), ("ik", 3.0), ("mujoco", 6.0)], progress)
+    joint = len(demos) >= 2
+    stages = Stages(
+        [
+            ("learn", 10.0 * len(demos)),
+            ("one skill from all", 15.0 if joint else 0.0),
+            ("ik", 3.0),
+            ("mujoco", 6.0),
+        ],
+        progress,
+    )
     skills: dict[int, Skill] = {}
     for i, key in enumerate(sorted(demos)):
         stages.update("learn", i, len(demos), f"demonstration {key}")
         skills[key] = learn(demos[key], budget=budget, seed=seed, n_jobs=1)
     rows = tuple(pattern_rows({(0, k): s for k, s in skills.items()}, {0: _all_discrete()}))
+    several = None
+    if joint:
+        stages.update("one skill from all", 0, 1, f"{len(demos)} recordings")
+        several = learn_several(0, demos, budget=budget, seed=seed, expected=_all_discrete())
+        stages.update("one skill from all", 1, 1)
     plan = plan_stack(skills, where, order)
     stages.update("ik", 0, 1)
     keep = video_frame_count(float(plan.t[-1] - plan.t[0])) if settings.render else 0
     run = execute_stack(plan, where, n_frames=keep, stages=stages)
     gaps = clearances(plan, where)
     result = StackingResult(
-        Path(out_dir), rows, skills, plan, run.report, run.failure, run.errors, gaps
+        Path(out_dir), rows, skills, plan, run.report, run.failure, run.errors, gaps, several
     )
     with staged_folder(out_dir) as folder:
         _write(folder, result, demos, run.scene, run.ik, settings)
@@ -196,6 +227,7 @@ def _write(
         plot_convergence({f"D{k}": s for k, s in result.skills.items()}, title=CONVERGENCE_TITLE),
         "best epsilon so far over the Bayesian search, every dimension",
     )
+    _write_several(report, result.several)
     move0 = result.plan.moves[0]
     report.figure(
         "learning",
@@ -279,6 +311,7 @@ def _write(
                 "required": "PASS, every box in place, clear on the way",
                 "met": result.stacked and result.clear and verdict == "PASS",
             },
+            *([several_criterion(result.several, "stacking")] if result.several else []),
         ]
     )
     report.json(
@@ -296,7 +329,57 @@ def _write(
             "stacked": result.stacked,
             "clear": result.clear,
             "tolerance_m": {"xy": TOLERANCE_XY, "z": TOLERANCE_Z},
+            "several": None
+            if result.several is None
+            else {
+                "demonstrations": list(result.several.numbers),
+                "rows": list(result.several.rows),
+                "closer": result.several.closer,
+                "outvoted": list(result.several.warnings),
+                "refused": result.several.refused,
+            },
             "passed": result.passed,
         },
     )
     report.write()
+
+
+def _write_several(report: Report, several: SeveralOutcome | None) -> None:
+    """The section of the one stacking skill learned from all the carries."""
+    from ...plotting import plot_skill
+
+    report.heading("One stacking skill from all the demonstrations")
+    if several is None:
+        report.text(
+            "Learning one skill from several demonstrations needs at least two; this run has one."
+        )
+        return
+    report.text(
+        f"The {len(several.numbers)} carries learned together as one skill: the pattern of each "
+        "dimension by majority vote (votes: how many recordings called it so), the recordings "
+        "time-normalised to their mean duration, one DMP fitted to them jointly with "
+        "(alpha_z, nfs) searched on epsilon summed over them, one member DMP per recording kept "
+        "as the spread. Success: per dimension, the reproduction's RMS distance to the mean "
+        "recording is below the mean RMS distance between two recordings. (The carries start "
+        "and end at different places, so the spread between them is large; the stack above "
+        "uses the per-demonstration skills.)"
+    )
+    report.text(several_markdown([several], "Skill"))
+    note = several_note([several])
+    if note:
+        report.text(note)
+    report.table("several", list(several.rows), show=False)
+    report.link("several.csv", "the table above, every number (CSV)")
+    report.text("")
+    for w in several.warnings:
+        report.text(w)
+    if several.skill is None:
+        return
+    several.skill.save(report.folder / "skill_several.json")
+    report.figure(
+        "several",
+        plot_skill(several.skill, several.mean_recording),
+        "the skill learned from all carries: the mean aligned recording (grey), the "
+        "reproduction, its band (mean plus or minus two standard deviations of the members) "
+        "and a generalisation",
+    )

@@ -1,10 +1,13 @@
 """Experiment 1, clean the whiteboard (paper Sec. III-A, Table II, Fig. 5-6).
 
 Learn the five demonstrations of each wiping mode, tabulate the pattern and (alpha_z, nfs) of every
-dimension as the paper's Table II, then send the first demonstration's skill of each mode to a new
-area of words (another place and size on the board), map it onto the UR5 and wipe in MuJoCo with the
-eraser. Measured: how many of the 20 dimensions got the right pattern, and the fraction of each
-words area the eraser wiped, with MuJoCo's verdict.
+dimension as the paper's Table II, learn one skill per mode from all its demonstrations together
+(:mod:`toolbox.experiments.shared.several`: pattern by vote, joint fit, the spread kept), then
+send the first demonstration's skill of each mode to a new area of words (another place and size
+on the board), map it onto the UR5 and wipe in MuJoCo with the eraser. Measured: how many of
+the 20 dimensions got the right pattern, the fraction of each words area the eraser wiped, with
+MuJoCo's verdict, and per mode the RMS distance of the skill from all its demonstrations to the
+mean recording against the mean RMS distance between the recordings.
 """
 
 from __future__ import annotations
@@ -12,13 +15,14 @@ from __future__ import annotations
 import dataclasses
 import os
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from ...demonstration import Demonstration
 from ...exceptions import InvalidParameterError
 from ...learning import learn
+from ...plotting import plot_skill
 from ...robot import Robot, Scene
 from ...skill import Skill
 from ..settings import ExperimentSettings
@@ -28,6 +32,13 @@ from ..shared.demonstrations import whiteboard_demonstration
 from ..shared.parameter_tables import pattern_rows, table_ii_markdown
 from ..shared.progress import ProgressCallback, Stages
 from ..shared.report_folder import Report, check_destination, staged_folder
+from ..shared.several import (
+    SeveralOutcome,
+    learn_several,
+    several_criterion,
+    several_markdown,
+    several_note,
+)
 from ..shared.skill_figures import CONVERGENCE_TITLE, plot_convergence
 from ..shared.wipe_new_area import WipeOutcome, wipe_new_area
 from ..shared.wipe_request import generalize_request, wipe_request
@@ -48,6 +59,8 @@ class WhiteboardResult:
         outcomes: mode -> the new words area wiped by that mode's first skill.
         all_runs: every skill sent to its mode's words area (mode, demonstration, coverage,
             MuJoCo verdict), the first ones included.
+        several: mode -> the one skill learned from all its demonstrations (modes with at
+            least two demonstrations), with its table rows.
     """
 
     out_dir: Path
@@ -55,6 +68,7 @@ class WhiteboardResult:
     skills: dict[tuple[int, int], Skill]
     outcomes: dict[int, WipeOutcome]
     all_runs: tuple[dict[str, Any], ...] = ()
+    several: dict[int, SeveralOutcome] = field(default_factory=dict)
 
     @property
     def patterns_right(self) -> int:
@@ -73,9 +87,16 @@ class WhiteboardResult:
 
     @property
     def passed(self) -> bool:
-        """The success criteria: every pattern right, MuJoCo passes, >= 95 % of each area wiped."""
-        return self.patterns_right == self.n_dimensions and all(
-            o.run.passed and o.coverage >= MIN_COVERAGE for o in self.outcomes.values()
+        """The success criteria: patterns right, MuJoCo passes, areas wiped, one skill close.
+
+        That is: every pattern right, MuJoCo passes, >= 95 % of each area wiped, and each mode's
+        skill from all its demonstrations closer to the mean recording than the recordings are
+        to each other.
+        """
+        return (
+            self.patterns_right == self.n_dimensions
+            and all(o.run.passed and o.coverage >= MIN_COVERAGE for o in self.outcomes.values())
+            and all(o.closer for o in self.several.values())
         )
 
 
@@ -110,8 +131,15 @@ def run_whiteboard(
     for m in modes:
         if m not in areas:
             raise InvalidParameterError(f"no words area for mode {m}; give areas={{{m}: ...}}")
+    groups = {m: {d: demos[(mm, d)] for mm, d in demos if mm == m} for m in modes}
+    joint = [m for m in modes if len(groups[m]) >= 2]
     stages = Stages(
-        [("learn", 10.0 * len(demos)), *[(f"mode {m} on the robot", 8.0) for m in modes]], progress
+        [
+            ("learn", 10.0 * len(demos)),
+            ("one skill per mode", 12.0 * len(joint)),
+            *[(f"mode {m} on the robot", 8.0) for m in modes],
+        ],
+        progress,
     )
     skills: dict[tuple[int, int], Skill] = {}
     for i, key in enumerate(sorted(demos)):
@@ -119,6 +147,11 @@ def run_whiteboard(
         skills[key] = learn(demos[key], budget=budget, seed=seed, n_jobs=1)
     stages.update("learn", 1, 1)
     rows = tuple(pattern_rows(skills, MODES))
+    several: dict[int, SeveralOutcome] = {}
+    for i, m in enumerate(joint):
+        stages.update("one skill per mode", i, len(joint), f"mode {m}, {len(groups[m])} recordings")
+        several[m] = learn_several(m, groups[m], budget=budget, seed=seed, expected=MODES[m])
+    stages.update("one skill per mode", 1, 1)
     with staged_folder(out_dir) as folder:
         report = Report(folder, "Experiment 1: clean the whiteboard (paper Sec. III-A)")
         report.text(
@@ -134,6 +167,7 @@ def run_whiteboard(
         _write_table_files(report, rows)
         for key, skill in skills.items():
             skill.save(folder / f"skill_mode{key[0]}_demo{key[1]}.json")
+        _write_several(report, several)
         report.heading("BO convergence")
         report.figure(
             "convergence",
@@ -173,7 +207,9 @@ def run_whiteboard(
             others,
             caption="each learned skill generalised to the new words area and run in MuJoCo",
         )
-        result = WhiteboardResult(Path(out_dir), rows, skills, outcomes, tuple(others))
+        result = WhiteboardResult(
+            Path(out_dir), rows, skills, outcomes, tuple(others), several=several
+        )
         report.criteria(
             [
                 {
@@ -191,6 +227,7 @@ def run_whiteboard(
                     }
                     for m, c in result.coverages.items()
                 ],
+                *[several_criterion(o, f"mode {m}") for m, o in several.items()],
             ]
         )
         report.json(
@@ -205,6 +242,16 @@ def run_whiteboard(
                 "table_ii": list(rows),
                 "outcomes": {str(m): o.summary() for m, o in outcomes.items()},
                 "all_runs": others,
+                "several": {
+                    str(m): {
+                        "demonstrations": list(o.numbers),
+                        "rows": list(o.rows),
+                        "closer": o.closer,
+                        "outvoted": list(o.warnings),
+                        "refused": o.refused,
+                    }
+                    for m, o in several.items()
+                },
                 "passed": result.passed,
             },
         )
@@ -271,3 +318,49 @@ def _write_table_files(report: Report, rows: tuple[dict[str, Any], ...]) -> None
     report.link("table_ii.csv", "every learned dimension (CSV)")
     report.link("results.json", "all numbers of this report (JSON)")
     report.text("")
+
+
+def _write_several(report: Report, several: Mapping[int, SeveralOutcome]) -> None:
+    """The section of the skills learned from all the demonstrations of a mode."""
+    report.heading("One skill per mode from all its demonstrations")
+    if not several:
+        report.text(
+            "Learning one skill from several demonstrations needs at least two per mode; this "
+            "run has one."
+        )
+        return
+    report.text(
+        "Each mode's demonstrations learned together as one skill: the pattern of each "
+        "dimension by majority vote over the recordings (votes: how many called it so), the "
+        "recordings aligned (time normalisation if discrete, phase alignment if rhythmic), one "
+        "DMP fitted to them jointly with (alpha_z, nfs) searched on epsilon summed over them, "
+        "and one member DMP per recording kept as the spread. Success: per dimension, the "
+        "reproduction's RMS distance to the mean recording is below the mean RMS distance "
+        "between two recordings."
+    )
+    report.text(several_markdown(list(several.values()), "Mode"))
+    note = several_note(list(several.values()))
+    if note:
+        report.text(note)
+    report.table(
+        "several",
+        [r for o in several.values() for r in o.rows],
+        caption="one skill per mode from its demonstrations",
+        show=False,
+    )
+    report.link("several.csv", "the table above, every number (CSV)")
+    report.text("")
+    for m, o in several.items():
+        for w in o.warnings:
+            report.text(f"Mode {m}: {w}")
+        if o.skill is None:
+            continue
+        o.skill.save(report.folder / f"skill_mode{m}_several.json")
+        report.figure(
+            f"mode{m}_several",
+            plot_skill(o.skill, o.mean_recording),
+            f"mode {m}: the skill learned from demonstrations "
+            f"{', '.join(str(n) for n in o.numbers)}: the mean aligned recording (grey), the "
+            "reproduction, its band (mean plus or minus two standard deviations of the "
+            "members) and a generalisation",
+        )
