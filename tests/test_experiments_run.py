@@ -46,6 +46,15 @@ def test_whiteboard_report_for_one_demonstration(tmp_path: Path) -> None:
     assert result.all_runs[0]["coverage [%]"] == pytest.approx(100 * outcome.coverage)
     assert result.all_runs[1]["coverage [%]"] >= 95.0, result.all_runs[1]
     tb.load_skill(out / "skill_mode1_demo1.json")  # the saved skill loads
+    # one skill from the two mode-1 demonstrations, beside Table II
+    joint = result.several[1]
+    assert joint.numbers == (1, 2) and joint.closer, joint.rows
+    assert [r["pattern"] for r in data["several"]["1"]["rows"]] == ["discrete", "rhythmic"]
+    assert "Discrete (2/2)" in (out / "report.md").read_text()
+    for name in ("several.csv", "mode1_several.png", "skill_mode1_several.json"):
+        assert name in names, name
+    back = tb.load_skill(out / "skill_mode1_several.json")
+    assert all(len(d.members) == 2 for d in back.dimensions)  # the spread is stored
 
 
 def test_wrong_patterns_reproduce_but_fail_the_task(tmp_path: Path) -> None:

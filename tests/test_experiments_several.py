@@ -5,10 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from toolbox.experiments.exceptions import ExperimentError
 from toolbox.experiments.shared.board_geometry import MODES
 from toolbox.experiments.shared.demonstrations import whiteboard_demonstration
 from toolbox.experiments.shared.several import (
     learn_several,
+    plot_several,
     several_criterion,
     several_markdown,
 )
@@ -43,6 +45,9 @@ def test_whiteboard_mode1_skill_from_five_is_closer_to_the_mean_than_the_recordi
     table = several_markdown([o])
     assert "| 1 | x | Discrete (5/5) |" in table and "| 1 | y | Rhythmic (5/5) |" in table
     assert several_criterion(o, "mode 1")["met"] is True
+    fig = plot_several(o)  # one panel per dimension, the band shaded
+    assert len(fig.axes) == 2 and all(ax.collections for ax in fig.axes)
+    assert "mean of the 5 aligned recordings" in [ln.get_label() for ln in fig.axes[0].get_lines()]
     low, high = o.skill.band()  # the spread is kept: the band has a width of centimetres
     assert np.all(high.Y >= low.Y) and np.all((high.Y - low.Y).mean(axis=0) > 0.01)
 
@@ -56,3 +61,5 @@ def test_an_even_pattern_vote_is_reported_not_learned() -> None:
     assert "refused: " in several_markdown([o])
     row = several_criterion(o, "mode 1")
     assert row["met"] is False and row["measured"].startswith("refused")
+    with pytest.raises(ExperimentError, match="refused"):
+        plot_several(o)

@@ -29,10 +29,12 @@ from ...learning import learn
 from ...learning.alignment import Aligned, align_demonstrations
 from ...learning.preprocessing import Preprocessing, preprocess
 from ...skill import Skill
+from ..exceptions import ExperimentError
 
 __all__ = [
     "SeveralOutcome",
     "learn_several",
+    "plot_several",
     "several_criterion",
     "several_markdown",
     "several_note",
@@ -235,3 +237,25 @@ def several_note(outcomes: Sequence[SeveralOutcome]) -> str:
         else ""
     )
     return "**Criterion missed by** " + "; ".join(parts) + "." + why
+
+
+def plot_several(outcome: SeveralOutcome) -> Any:
+    """The skill from several demonstrations (:func:`toolbox.plotting.plot_skill`, with its band).
+
+    Drawn against the mean of the aligned recordings (grey, so labelled), the reproduction, the
+    band (mean plus or minus two standard deviations of the members) and a generalisation.
+
+    Raises:
+        ExperimentError: the outcome has no skill (its recordings were refused).
+    """
+    from ...plotting import plot_skill
+
+    if outcome.skill is None:
+        raise ExperimentError(f"no skill to draw, the recordings were refused: {outcome.refused}")
+    fig = plot_skill(outcome.skill, outcome.mean_recording)
+    for ax in fig.axes:
+        for line in ax.get_lines():
+            if line.get_label() == "demonstration":
+                line.set_label(f"mean of the {len(outcome.numbers)} aligned recordings")
+        ax.legend(loc="best", fontsize=8)
+    return fig

@@ -42,6 +42,7 @@ from ..shared.run_media import write_run_media
 from ..shared.several import (
     SeveralOutcome,
     learn_several,
+    plot_several,
     several_criterion,
     several_markdown,
     several_note,
@@ -346,8 +347,6 @@ def _write(
 
 def _write_several(report: Report, several: SeveralOutcome | None) -> None:
     """The section of the one stacking skill learned from all the carries."""
-    from ...plotting import plot_skill
-
     report.heading("One stacking skill from all the demonstrations")
     if several is None:
         report.text(
@@ -378,7 +377,7 @@ def _write_several(report: Report, several: SeveralOutcome | None) -> None:
     several.skill.save(report.folder / "skill_several.json")
     report.figure(
         "several",
-        plot_skill(several.skill, several.mean_recording),
+        plot_several(several),
         "the skill learned from all carries: the mean aligned recording (grey), the "
         "reproduction, its band (mean plus or minus two standard deviations of the members) "
         "and a generalisation",

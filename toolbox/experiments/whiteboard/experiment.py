@@ -22,7 +22,6 @@ from typing import Any
 from ...demonstration import Demonstration
 from ...exceptions import InvalidParameterError
 from ...learning import learn
-from ...plotting import plot_skill
 from ...robot import Robot, Scene
 from ...skill import Skill
 from ..settings import ExperimentSettings
@@ -35,6 +34,7 @@ from ..shared.report_folder import Report, check_destination, staged_folder
 from ..shared.several import (
     SeveralOutcome,
     learn_several,
+    plot_several,
     several_criterion,
     several_markdown,
     several_note,
@@ -358,7 +358,7 @@ def _write_several(report: Report, several: Mapping[int, SeveralOutcome]) -> Non
         o.skill.save(report.folder / f"skill_mode{m}_several.json")
         report.figure(
             f"mode{m}_several",
-            plot_skill(o.skill, o.mean_recording),
+            plot_several(o),
             f"mode {m}: the skill learned from demonstrations "
             f"{', '.join(str(n) for n in o.numbers)}: the mean aligned recording (grey), the "
             "reproduction, its band (mean plus or minus two standard deviations of the "
