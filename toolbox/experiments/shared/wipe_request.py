@@ -29,7 +29,9 @@ class WipeRequest:
     """Keyword arguments of :meth:`Skill.generalize` for a words area, and what was left out.
 
     Attributes:
-        start, goal, amplitude: per dimension name, as :meth:`Skill.generalize` takes them.
+        start: new start per dimension name [m], as :meth:`Skill.generalize` takes it.
+        goal: new goal (a rhythmic dimension: its anchor) per dimension name [m].
+        amplitude: amplitude factor per rhythmic dimension name [-].
         duration: the new duration [s] or ``None``.
         dropped: what the skill could not take (an amplitude for a dimension it learned as
             discrete), as readable notes.
