@@ -5,7 +5,8 @@ The paper's second experiment (Sec. III-B, Table III): a person moves one box on
 times, from different start and goal positions; the robot learns every demonstration and then
 stacks four boxes in a given order from new positions. Every dimension is point-to-point, so the
 pattern analysis must call all 24 of them discrete, including ``z``, which lifts and lowers and so
-rises and falls like half an oscillation. The script is
+rises and falls like half an oscillation. Beside the paper's Table III, one stacking skill is
+learned from all the carries together, with their spread. The script is
 :download:`docs/tutorials/stacking.py <stacking.py>`; the same experiment is
 ``dmp-toolbox demo stack -o DIR`` on the command line.
 
@@ -71,7 +72,9 @@ print("stack, bottom up:", " < ".join(DEFAULT_ORDER))
 # whose demonstrated move is most like the box's own (``toolbox.experiments.stacking.plan``),
 # generalises it to the box's start and its place on the stack, chains the carries into one path
 # for the UR5 with its gripper, and runs it in MuJoCo, where grasping and releasing a box is a weld
-# switched on and off. It writes a report folder with Table III, the plots and the joint trajectory.
+# switched on and off. It also learns one stacking skill from all the carries together
+# (``tb.learn([...])``). It writes a report folder with Table III, the table of that skill, the
+# plots and the joint trajectory.
 
 # Learn the demonstrations (Table III), then carry each box with the skill whose demonstrated move
 # is most like its own, generalised to the box's start and its place on the stack; grasp and
@@ -88,6 +91,26 @@ for row in result.rows:
         f"alpha_z={row['alpha_z']:7.3f} nfs={row['nfs']:3d} verified={row['verified']}"
     )
 print(f"discrete: {result.discrete} of {len(result.rows)} dimensions")
+
+# %% several
+# One stacking skill from all the carries
+# ---------------------------------------
+#
+# The report's table beside Table III: per dimension, the pattern voted by the recordings (and how
+# many voted for it), alpha_z, nfs, epsilon summed over the recordings, whether the skill is
+# verified, and the success criterion: the reproduction's RMS distance to the mean recording (the
+# carries time-normalised to their mean duration) is smaller than the mean RMS distance between
+# two recordings. The carries start and end at different places, so they are far apart; the
+# skill's band (``several.png`` in the report) shows that spread. The stack itself is built with
+# the per-demonstration skills.
+
+assert result.several is not None
+for row in result.several.rows:
+    print(
+        f"{row['dimension']}: {row['pattern']} (votes {row['votes']}), alpha_z="
+        f"{row['alpha_z']:.3f} nfs={row['nfs']}, RMS to the mean recording "
+        f"{row['rms to mean [mm]']:.1f} mm, between recordings {row['rms between [mm]']:.1f} mm"
+    )
 
 # %% robot
 # On the robot
@@ -115,11 +138,12 @@ print(result.report.summary() if result.report is not None else result.failure)
 #
 # The experiment's success criteria: all dimensions discrete (24 of 24), MuJoCo's verdict a pass
 # with no collision, and every box within 1 cm horizontally and 5 mm vertically of its place in the
-# stack.
+# stack; and the one skill from all carries closer to their mean than they are to each other.
 
 assert len(result.rows) == 3 * (4 if SMOKE else 8), len(result.rows)
 assert result.discrete == len(result.rows)  # the paper: 24 of 24 discrete
 assert result.report is not None and result.report.passed, result.failure  # MuJoCo's verdict
 assert not result.report.collisions
 assert result.stacked, result.errors  # every box within 1 cm / 5 mm of its place
+assert result.several.closer, result.several.rows  # nearer the mean recording than each other
 assert (OUT / "report.md").exists() and (OUT / "report.html").exists()

@@ -3,13 +3,14 @@
 
 The paper's first experiment (Sec. III-A, Table II): a person wipes a whiteboard in two ways,
 five times each, and the robot learns every demonstration with nothing set by hand, then wipes a
-new area of words. The paper's recordings are not public; the project's synthetic set
-(``toolbox.datasets.whiteboard_demo``) behaves like them: 30 Hz, millimetre noise, strokes that
-start from rest, period jitter and amplitude drift of a few percent. The script is
+new area of words. Beside the paper's Table II, one skill per mode is learned from all its
+demonstrations together, with their spread. The paper's recordings are not public; the project's
+synthetic set (``toolbox.datasets.whiteboard_demo``) behaves like them: 30 Hz, millimetre noise,
+strokes that start from rest, period jitter and amplitude drift of a few percent. The script is
 :download:`docs/tutorials/whiteboard.py <whiteboard.py>`; the same experiment is
 ``dmp-toolbox demo whiteboard -o DIR`` on the command line.
 
-Run it from the repository root (``DMP_TOOLBOX_SMOKE=1``: one demonstration per mode, small
+Run it from the repository root (``DMP_TOOLBOX_SMOKE=1``: two demonstrations per mode, small
 budgets)::
 
     .venv/bin/python docs/tutorials/whiteboard.py
@@ -37,9 +38,10 @@ from toolbox.experiments import (
 )
 
 SMOKE = os.environ.get("DMP_TOOLBOX_SMOKE") == "1"
-# the full run: five demonstrations per mode, budget 40; quick: one per mode, budget 8, no frames
+# the full run: five demonstrations per mode, budget 40; quick: two per mode (the fewest one skill
+# from several can be learned from), budget 8, no frames
 SETTINGS = (
-    ExperimentSettings(budget=8, demonstrations=1, render=False) if SMOKE else ExperimentSettings()
+    ExperimentSettings(budget=8, demonstrations=2, render=False) if SMOKE else ExperimentSettings()
 )
 OUT = Path(os.environ.get("DMP_TOOLBOX_OUT", "out/tutorials")) / "whiteboard"
 OUT.parent.mkdir(parents=True, exist_ok=True)  # the experiment writes OUT itself
@@ -82,9 +84,10 @@ for mode, area in DEFAULT_AREAS.items():
 # area's centre and its amplitude to the area's extent), maps it onto the UR5 with inverse
 # kinematics and runs it in MuJoCo with the eraser pressed on the board; every other learned skill
 # is sent to its mode's words area too (``all_runs``, the report's ``coverage_all`` table). It
-# writes a report folder: ``report.html`` (and ``report.md``) with Table II, the plots and the
-# video of each run, the skills, the joint trajectories (CSV and ROS-style JSON) and
-# ``results.json``.
+# also learns one skill per mode from all that mode's demonstrations (``tb.learn([...])``, the
+# ``several`` table). It writes a report folder: ``report.html`` (and ``report.md``) with Table II,
+# the table of the skills from several demonstrations, the plots and the video of each run, the
+# skills, the joint trajectories (CSV and ROS-style JSON) and ``results.json``.
 
 # Learn every demonstration (pattern, BO of alpha_z and nfs, verification), tabulate Table II,
 # generalise the first skill of each mode to its words area, IK onto the UR5, run in MuJoCo and
@@ -103,6 +106,28 @@ for row in result.rows:
         f"alpha_z={row['alpha_z']:7.3f} nfs={row['nfs']:3d} verified={row['verified']}"
     )
 print(f"patterns right: {result.patterns_right} of {result.n_dimensions}")
+
+# %% several
+# One skill per mode from all its demonstrations
+# ----------------------------------------------
+#
+# The report's table beside Table II: each mode's demonstrations learned together as one skill.
+# Per dimension it gives the pattern voted by the recordings (and how many voted for it),
+# alpha_z, nfs, epsilon summed over the recordings, whether the skill is verified, and the
+# success criterion: the reproduction's RMS distance to the mean (aligned) recording is smaller
+# than the mean RMS distance between two recordings. The last column leaves out the first period
+# of a rhythmic dimension: a rhythmic DMP oscillates with one amplitude from the start, while the
+# recordings ramp in from rest. The report's ``modeN_several.png`` draws each skill with its band
+# (mean plus or minus two standard deviations of the member DMPs, one per recording).
+
+for mode, joint in result.several.items():
+    for row in joint.rows:
+        print(
+            f"mode {mode} {row['dimension']}: {row['pattern']} (votes {row['votes']}), "
+            f"alpha_z={row['alpha_z']:.3f} nfs={row['nfs']}, "
+            f"RMS to the mean recording {row['rms to mean [mm]']:.1f} mm, "
+            f"between recordings {row['rms between [mm]']:.1f} mm, closer: {row['closer']}"
+        )
 
 # %% robot
 # On the robot
@@ -129,12 +154,15 @@ print("report:", sorted(p.name for p in OUT.iterdir()))
 # ----------------------
 #
 # The experiment's success criteria: every dimension's pattern right (20 of 20, as in the paper),
-# MuJoCo's verdict a pass and at least 95 % of each words area wiped.
+# MuJoCo's verdict a pass and at least 95 % of each words area wiped; and the mode-1 skill from
+# all its demonstrations closer to their mean than they are to each other.
 
-assert result.n_dimensions == (4 if SMOKE else 20), result.n_dimensions
+assert result.n_dimensions == (8 if SMOKE else 20), result.n_dimensions
 assert result.patterns_right == result.n_dimensions  # the paper: 20 of 20
 assert set(result.outcomes) == {1, 2}
 assert all(o.run.passed for o in result.outcomes.values())  # MuJoCo's verdict
 assert all(o.coverage >= MIN_COVERAGE for o in result.outcomes.values()), result.coverages
 assert len(result.all_runs) == len(result.skills)  # every skill was sent to the board
+assert [r["pattern"] for r in result.several[1].rows] == ["discrete", "rhythmic"]
+assert result.several[1].closer, result.several[1].rows  # nearer their mean than each other
 assert (OUT / "report.md").exists() and (OUT / "report.html").exists()

@@ -12,6 +12,7 @@ The reports and the rest (used by every experiment):
 
 - :mod:`.report_folder`: the report folder (staged, then moved into place) and its page;
 - :mod:`.parameter_tables`: the paper's tables of patterns and (alpha_z, nfs);
+- :mod:`.several`: one skill from all the demonstrations of a task, its table and figure;
 - :mod:`.skill_figures`: demonstration / reproduction / generalisation and the search's progress;
 - :mod:`.demonstrations`: the experiments' demonstration sets;
 - :mod:`.progress`: weighted stages reported as one overall fraction.
