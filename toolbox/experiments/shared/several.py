@@ -30,6 +30,7 @@ from ...learning.alignment import Aligned, align_demonstrations
 from ...learning.preprocessing import Preprocessing, preprocess
 from ...skill import Skill
 from ..exceptions import ExperimentError
+from .report_folder import Report
 
 __all__ = [
     "SeveralOutcome",
@@ -166,12 +167,17 @@ def _mm(value: float | None) -> str:
     return "-" if value is None else f"{value:.2f}"
 
 
-def several_markdown(outcomes: Sequence[SeveralOutcome], group_title: str = "Mode") -> str:
+def several_markdown(
+    outcomes: Sequence[SeveralOutcome],
+    group_title: str = "Mode",
+    labels: Mapping[int, str] | None = None,
+) -> str:
     """The several-demonstration table: per group and dimension, the voted pattern and the fit.
 
     Args:
         outcomes: one per group (mode, or the one stacking skill).
         group_title: the first column's title (``"Mode"``, ``"Skill"``).
+        labels: group -> what the first column says; default the group's number.
 
     Returns:
         A Markdown table; a group whose recordings were refused gets one line saying why.
@@ -183,13 +189,14 @@ def several_markdown(outcomes: Sequence[SeveralOutcome], group_title: str = "Mod
         "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for o in outcomes:
+        label = (labels or {}).get(o.group, str(o.group))
         if o.skill is None:
-            lines.append(f"| {o.group} | - | refused: {o.refused} | | | | | | | | |")
+            lines.append(f"| {label} | - | refused: {o.refused} | | | | | | | | |")
             continue
         for r in o.rows:
             wrong = "" if not r["expected"] or r["pattern"] == r["expected"] else " **(wrong)**"
             lines.append(
-                f"| {o.group} | {r['dimension']} | {r['pattern'].capitalize()}{wrong} "
+                f"| {label} | {r['dimension']} | {r['pattern'].capitalize()}{wrong} "
                 f"({_votes_cell(r)}) | {r['alpha_z']:.2f} | {r['nfs']} | {r['epsilon']:.4g} | "
                 f"{'yes' if r['verified'] else 'no'} | {r['rms to mean [mm]']:.2f} | "
                 f"{r['rms between [mm]']:.2f} | {'yes' if r['closer'] else '**no**'} | "
@@ -259,3 +266,31 @@ def plot_several(outcome: SeveralOutcome) -> Any:
                 line.set_label(f"mean of the {len(outcome.numbers)} aligned recordings")
         ax.legend(loc="best", fontsize=8)
     return fig
+
+
+def write_several_criteria(report: Report, rows: Sequence[Mapping[str, Any]]) -> bool:
+    """The criterion of the skills from several demonstrations: a table and a verdict line.
+
+    Kept apart from the experiment's success criteria (the paper's), which it does not change.
+
+    Args:
+        report: the report page.
+        rows: :func:`several_criterion` rows.
+
+    Returns:
+        Whether every row's criterion is met.
+    """
+    met = bool(rows) and all(bool(r["met"]) for r in rows)
+    report.table(
+        "several_criteria",
+        [{k: r[k] for k in ("criterion", "measured", "required", "met")} for r in rows],
+        caption="the criterion of the skills from several demonstrations",
+    )
+    report.text(
+        "**Every skill from several demonstrations is closer to its mean recording than the "
+        "recordings are to each other.**"
+        if met
+        else "**Not every skill from several demonstrations is closer to its mean recording "
+        "than the recordings are to each other** (see the table)."
+    )
+    return met

@@ -7,8 +7,9 @@ order from new positions: each box is carried by the skill whose demonstration i
 move (:mod:`toolbox.experiments.stacking.plan`), generalised to the new start and goal, mapped onto
 the UR5 with its gripper and run in MuJoCo, where grasp and release are a weld switched on and off.
 Success: every box ends within tolerance of its place in the stack and MuJoCo reports no collision,
-no limit violated; and the one skill from all carries is closer to the mean recording than the
-recordings are to each other (RMS, per dimension).
+no limit violated. The one skill from all carries has a criterion of its own, reported beside
+(:attr:`StackingResult.several_passed`): closer to the mean recording than the recordings are to
+each other (RMS, per dimension).
 """
 
 from __future__ import annotations
@@ -46,6 +47,7 @@ from ..shared.several import (
     several_criterion,
     several_markdown,
     several_note,
+    write_several_criteria,
 )
 from ..shared.skill_figures import CONVERGENCE_TITLE, plot_convergence, plot_learning
 from .execution import execute_stack
@@ -103,19 +105,22 @@ class StackingResult:
 
     @property
     def passed(self) -> bool:
-        """The success criteria: all discrete, the stack built, no collision, one skill close.
-
-        The last: the skill from all carries is closer to the mean recording than the recordings
-        are to each other.
-        """
+        """The success criteria: all dimensions discrete, the stack built, no collision."""
         return (
             self.discrete == len(self.rows)
             and self.stacked
             and self.clear
             and self.report is not None
             and self.report.passed
-            and (self.several is None or self.several.closer)
         )
+
+    @property
+    def several_passed(self) -> bool:
+        """The skill from all carries nearer their mean than they are to each other.
+
+        RMS, every dimension; ``False`` with a single demonstration.
+        """
+        return self.several is not None and self.several.closer
 
 
 def run_stacking(
@@ -312,7 +317,6 @@ def _write(
                 "required": "PASS, every box in place, clear on the way",
                 "met": result.stacked and result.clear and verdict == "PASS",
             },
-            *([several_criterion(result.several, "stacking")] if result.several else []),
         ]
     )
     report.json(
@@ -340,6 +344,7 @@ def _write(
                 "refused": result.several.refused,
             },
             "passed": result.passed,
+            "several_passed": result.several_passed,
         },
     )
     report.write()
@@ -370,6 +375,7 @@ def _write_several(report: Report, several: SeveralOutcome | None) -> None:
     report.table("several", list(several.rows), show=False)
     report.link("several.csv", "the table above, every number (CSV)")
     report.text("")
+    write_several_criteria(report, [several_criterion(several, "stacking")])
     for w in several.warnings:
         report.text(w)
     if several.skill is None:

@@ -6,8 +6,9 @@ dimension as the paper's Table II, learn one skill per mode from all its demonst
 send the first demonstration's skill of each mode to a new area of words (another place and size
 on the board), map it onto the UR5 and wipe in MuJoCo with the eraser. Measured: how many of
 the 20 dimensions got the right pattern, the fraction of each words area the eraser wiped, with
-MuJoCo's verdict, and per mode the RMS distance of the skill from all its demonstrations to the
-mean recording against the mean RMS distance between the recordings.
+MuJoCo's verdict (the paper's success criteria), and per mode the RMS distance of the skill from
+all its demonstrations to the mean recording against the mean RMS distance between the recordings
+(a criterion of its own, :attr:`WhiteboardResult.several_passed`).
 """
 
 from __future__ import annotations
@@ -38,6 +39,7 @@ from ..shared.several import (
     several_criterion,
     several_markdown,
     several_note,
+    write_several_criteria,
 )
 from ..shared.skill_figures import CONVERGENCE_TITLE, plot_convergence
 from ..shared.wipe_new_area import WipeOutcome, wipe_new_area
@@ -87,17 +89,18 @@ class WhiteboardResult:
 
     @property
     def passed(self) -> bool:
-        """The success criteria: patterns right, MuJoCo passes, areas wiped, one skill close.
-
-        That is: every pattern right, MuJoCo passes, >= 95 % of each area wiped, and each mode's
-        skill from all its demonstrations closer to the mean recording than the recordings are
-        to each other.
-        """
-        return (
-            self.patterns_right == self.n_dimensions
-            and all(o.run.passed and o.coverage >= MIN_COVERAGE for o in self.outcomes.values())
-            and all(o.closer for o in self.several.values())
+        """The success criteria: every pattern right, MuJoCo passes, >= 95 % of each area wiped."""
+        return self.patterns_right == self.n_dimensions and all(
+            o.run.passed and o.coverage >= MIN_COVERAGE for o in self.outcomes.values()
         )
+
+    @property
+    def several_passed(self) -> bool:
+        """Each mode's skill from all its demonstrations nearer their mean than they each other.
+
+        RMS, every dimension; ``False`` when no mode had two demonstrations.
+        """
+        return bool(self.several) and all(o.closer for o in self.several.values())
 
 
 def run_whiteboard(
@@ -227,7 +230,6 @@ def run_whiteboard(
                     }
                     for m, c in result.coverages.items()
                 ],
-                *[several_criterion(o, f"mode {m}") for m, o in several.items()],
             ]
         )
         report.json(
@@ -253,6 +255,7 @@ def run_whiteboard(
                     for m, o in several.items()
                 },
                 "passed": result.passed,
+                "several_passed": result.several_passed,
             },
         )
         report.write()
@@ -350,6 +353,7 @@ def _write_several(report: Report, several: Mapping[int, SeveralOutcome]) -> Non
     )
     report.link("several.csv", "the table above, every number (CSV)")
     report.text("")
+    write_several_criteria(report, [several_criterion(o, f"mode {m}") for m, o in several.items()])
     for m, o in several.items():
         for w in o.warnings:
             report.text(f"Mode {m}: {w}")
