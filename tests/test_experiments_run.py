@@ -49,6 +49,8 @@ def test_whiteboard_report_for_one_demonstration(tmp_path: Path) -> None:
     # one skill from the two mode-1 demonstrations, beside Table II
     joint = result.several[1]
     assert joint.numbers == (1, 2) and joint.closer, joint.rows
+    assert result.several_passed and data["several_passed"] is True
+    assert result.passed == data["passed"]  # the paper's criteria, unchanged by the extra table
     assert [r["pattern"] for r in data["several"]["1"]["rows"]] == ["discrete", "rhythmic"]
     assert "Discrete (2/2)" in (out / "report.md").read_text()
     for name in ("several.csv", "mode1_several.png", "skill_mode1_several.json"):

@@ -365,10 +365,10 @@ def _write_several(report: Report, several: SeveralOutcome | None) -> None:
         "(alpha_z, nfs) searched on epsilon summed over them, one member DMP per recording kept "
         "as the spread. Success: per dimension, the reproduction's RMS distance to the mean "
         "recording is below the mean RMS distance between two recordings. (The carries start "
-        "and end at different places, so the spread between them is large; the stack above "
-        "uses the per-demonstration skills.)"
+        "and end at different places, so the spread between them is large; the stack below "
+        "is built with the per-demonstration skills.)"
     )
-    report.text(several_markdown([several], "Skill"))
+    report.text(several_markdown([several], "Skill", {0: f"{len(several.numbers)} carries"}))
     note = several_note([several])
     if note:
         report.text(note)
