@@ -63,3 +63,18 @@ def test_no_backend_skips_the_frames_with_one_warning(
         paths = render_frames(scene, [np.asarray(scene.data.qpos).copy()], tmp_path)
     assert paths == [] and list(tmp_path.iterdir()) == []
     assert len(caught) == 1
+
+
+def test_the_video_takes_the_same_backend_path(monkeypatch: pytest.MonkeyPatch) -> None:
+    """write_video opened mujoco.Renderer itself (GLFW without a display aborts the process)."""
+    from toolbox.robot import video
+    from toolbox.robot.exceptions import SceneError
+
+    monkeypatch.setattr(gl_backend, "candidate_backends", lambda: ("no_such_backend",))
+    scene = Scene(Robot.for_task("ur5", "whiteboard"), "whiteboard")
+    with (
+        pytest.warns(RenderingUnavailableWarning),
+        pytest.raises(SceneError, match="no OpenGL context"),
+        video._renderer(scene, 64, 48),
+    ):
+        pass

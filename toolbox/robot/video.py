@@ -28,6 +28,7 @@ from numpy.typing import NDArray
 
 from ..exceptions import InvalidParameterError
 from .exceptions import SceneError
+from .gl_backend import open_renderer
 from .scene import Scene
 
 __all__ = ["VIDEO_FPS", "video_frame_count", "write_video"]
@@ -155,14 +156,12 @@ def _renderer(
     quality = scene.model.vis.quality
     samples = int(quality.offsamples)
     quality.offsamples = min(samples, _SAMPLES)
-    try:
-        renderer = mujoco.Renderer(scene.model, height=height, width=width)
-    except Exception as exc:  # GL back-ends raise assorted errors
-        raise SceneError(
-            f"cannot open an OpenGL context for the video (try MUJOCO_GL=egl): {exc}"
-        ) from None
+    try:  # EGL, then OSMesa on a headless machine: never GLFW without a display (it aborts)
+        renderer, reasons = open_renderer(scene.model, height, width)
     finally:
         quality.offsamples = samples
+    if renderer is None:
+        raise SceneError(f"no OpenGL context for the video ({reasons})")
 
     def draw(data: mujoco.MjData, cam: mujoco.MjvCamera) -> NDArray[np.uint8]:
         renderer.update_scene(data, camera=cam)
