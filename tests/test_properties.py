@@ -355,11 +355,6 @@ def test_a_verified_flag_that_contradicts_its_evidence_is_refused(tmp_path: Path
         tb.load_skill(path)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="load_skill (toolbox/skill) opens a FIFO for reading (it blocks until a writer comes); "
-    "toolbox._files.read_bytes refuses it before reading; owned by the skill-file refactoring",
-)
 def test_load_skill_refuses_a_fifo_before_reading(tmp_path: Path) -> None:
     import threading
     import time
@@ -379,12 +374,6 @@ def test_load_skill_refuses_a_fifo_before_reading(tmp_path: Path) -> None:
     assert time.perf_counter() - start < 0.5
 
 
-@pytest.mark.xfail(
-    strict=True,
-    raises=TypeError,
-    reason="found by bench/fuzz.py: a list as a stored DMP's pattern reaches a dict lookup in "
-    "toolbox/dmp/state.py (TypeError: unhashable type); owned by the skill-file refactoring",
-)
 def test_a_list_as_the_stored_pattern_is_a_skill_file_error(tmp_path: Path) -> None:
     raw = json.loads(SKILL_TEXT)
     raw["dimensions"][1]["dmp"]["pattern"] = []

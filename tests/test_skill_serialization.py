@@ -269,7 +269,7 @@ def test_binary_and_missing_files_rejected(tmp_path: Path) -> None:
     (tmp_path / "b.json").write_bytes(b"\x80\x81\xfe\xff" * 10)
     with pytest.raises(SkillFileError, match="UTF-8"):
         load_skill(tmp_path / "b.json")
-    with pytest.raises(SkillFileError, match="cannot read"):
+    with pytest.raises(SkillFileError, match="no such file"):
         load_skill(tmp_path / "missing.json")
     with pytest.raises(SkillFileError):
         load_skill(tmp_path)  # a folder

@@ -245,7 +245,8 @@ def dmp_from_state(state: Any, t: Any = None) -> Any:
     if not isinstance(state, dict):
         raise InvalidParameterError(f"DMP state must be a dict, got {type(state).__name__}")
     classes = {"discrete": DiscreteDMP, "rhythmic": RhythmicDMP}
-    cls = classes.get(state.get("pattern"))  # type: ignore[arg-type]
+    pattern = state.get("pattern")
+    cls = classes.get(pattern) if isinstance(pattern, str) else None
     if cls is None:
         raise InvalidParameterError(
             f"DMP state: 'pattern' must be one of {sorted(classes)}, "

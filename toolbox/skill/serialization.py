@@ -466,16 +466,11 @@ def load_skill(path: str | os.PathLike[str]) -> Skill:
             malformed, of another schema version, or holding a field that fails validation (wrong
             type, NaN, extra key, huge array...).
     """
+    from .._files import read_bytes
+
     p = Path(path)
-    try:
-        size = p.stat().st_size
-        if size > MAX_FILE_BYTES:
-            raise SkillFileError(
-                f"{p} is {size} bytes; skill files of at most {MAX_FILE_BYTES} are read"
-            )
-        raw = p.read_bytes()
-    except OSError as exc:
-        raise SkillFileError(f"cannot read skill file {p}: {exc.strerror or exc}") from exc
+    # a regular file only (a FIFO or a device is refused before it is opened for reading)
+    raw = read_bytes(p, "skill file", max_bytes=MAX_FILE_BYTES, error=SkillFileError)
     try:
         text = raw.decode("utf-8")
         data = json.loads(text, parse_constant=_reject_constant, object_pairs_hook=_no_duplicates)
