@@ -44,8 +44,11 @@ def test_log_ei_matches_botorch_on_a_grid(model_and_best) -> None:
     with torch.no_grad():
         theirs = acq(grid.reshape(-1, 1, 2)).reshape(25, 25)
     assert ours.shape == (25, 25)
-    # relative: log EI reaches -1e6 far from the data, where 1e-9 relative is the float64 limit
-    torch.testing.assert_close(ours, theirs, rtol=1e-8, atol=1e-9)
+    # relative: log EI reaches -2e6 far from the data, where the two summation orders differ by
+    # about 1e-8 relative (0.02 absolute); near the maximum, where candidates are chosen, 1e-9
+    torch.testing.assert_close(ours, theirs, rtol=1e-7, atol=1e-9)
+    top = theirs > theirs.max() - 10.0
+    torch.testing.assert_close(ours[top], theirs[top], rtol=0, atol=1e-9)
 
 
 def test_a_model_with_a_transform_is_refused() -> None:
