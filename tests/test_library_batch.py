@@ -119,7 +119,8 @@ def test_an_unanswering_scheduler_fails_fast_with_its_address(tmp_path, batch) -
     [
         ([], "empty"),
         ({"a b": None}, "not accepted"),
-        ({"g": [None, None]}, "group of 2"),
+        ({"g": [None, None]}, "expected a Demonstration"),
+        ({"g": []}, "empty group"),
         ({"x": 3}, "Demonstration or the path"),
         ("demo.csv", "list of demonstrations"),
     ],
@@ -177,3 +178,13 @@ def test_cli_library_learn_and_recognize(tmp_path, batch, serial, capsys) -> Non
     assert main(["library", "learn", str(rec), "-o", str(tmp_path / "new"), "--scheduler",
                  "tcp://127.0.0.1:9", "--quiet"]) == 2  # fmt: skip
     assert "tcp://127.0.0.1:9" in capsys.readouterr().err
+
+
+def test_a_group_is_learned_as_one_skill_from_all_its_demonstrations(tmp_path) -> None:
+    """A list under one name gives one skill with a member per demonstration (serial run)."""
+    group = [_demo("sweep", 10), _demo("sweep", 11), _demo("sweep", 12)]
+    result = learn_library({"sweep": group}, tmp_path, workers=0, budget=BUDGET)
+    assert not result.failed
+    skill = tb.load_skill(tmp_path / "sweep.json")
+    (dim,) = skill.dimensions
+    assert dim.pattern == "discrete" and len(dim.members) == 3

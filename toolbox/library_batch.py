@@ -55,7 +55,7 @@ RECORDING_SUFFIXES = (".csv", ".npz")
 #: seconds to wait for a scheduler given by address before giving up
 CONNECT_TIMEOUT_S = 5.0
 
-Recording = Demonstration | str
+Recording = Demonstration | str | tuple[Demonstration | str, ...]
 
 
 class SchedulerUnreachableError(ToolboxError, ConnectionError):
@@ -140,26 +140,34 @@ def _named(demos: object) -> dict[str, Recording]:
                 f"skill name {name!r:.60} is not accepted: use 1 to 100 letters, digits, '_', "
                 "'-' or '.', not starting with '.'"
             )
-        if isinstance(value, list | tuple):
-            if len(value) != 1:
-                raise InvalidParameterError(
-                    f"{name!r}: a group of {len(value)} demonstrations for one skill is not "
-                    "supported yet (learn() takes one demonstration); give one demonstration per "
-                    "skill"
-                )
-            value = value[0]
-        if isinstance(value, os.PathLike):
-            value = os.fspath(value)
-        if not isinstance(value, Demonstration | str):
+        members = list(value) if isinstance(value, list | tuple) else [value]
+        if not members:
             raise InvalidParameterError(
-                f"{name!r}: expected a Demonstration or the path of a CSV/NPZ recording, got "
-                f"{type(value).__name__}"
+                f"{name!r}: an empty group; give at least one demonstration"
             )
+        checked: list[Demonstration | str] = []
+        for member in members:
+            if isinstance(member, os.PathLike):
+                member = os.fspath(member)
+            if not isinstance(member, Demonstration | str):
+                raise InvalidParameterError(
+                    f"{name!r}: expected a Demonstration or the path of a CSV/NPZ recording, got "
+                    f"{type(member).__name__}"
+                )
+            checked.append(member)
+        # a group (several demonstrations of one skill) is learned as one skill from all of them
+        value = checked[0] if len(checked) == 1 else tuple(checked)
         out[name] = value
     return out
 
 
-def _read(recording: Recording) -> Demonstration:
+def _read(recording: Recording) -> Demonstration | list[Demonstration]:
+    if isinstance(recording, tuple):
+        return [_read_one(r) for r in recording]
+    return _read_one(recording)
+
+
+def _read_one(recording: Demonstration | str) -> Demonstration:
     if isinstance(recording, Demonstration):
         return recording
     if recording.lower().endswith(".npz"):
@@ -226,9 +234,9 @@ def learn_library(
 
     Args:
         demos: a list of recordings (named ``demo0000``, ``demo0001``...) or a dict name ->
-            recording; a recording is a Demonstration or the path of a CSV/NPZ file. A list of
-            several recordings for one name (a group) is refused until learning from several
-            demonstrations is available.
+            recording; a recording is a Demonstration or the path of a CSV/NPZ file, or a list of
+            them (a group: one skill learned from several demonstrations, as
+            ``toolbox.learn([...])``).
         folder: the library folder (created if missing).
         client: ``None`` (a LocalCluster of ``workers`` processes), a ``distributed.Client``, or
             a scheduler address such as ``"tcp://10.0.0.5:8786"``.
