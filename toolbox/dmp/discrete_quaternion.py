@@ -153,11 +153,8 @@ class DiscreteQuaternionDMP(OrientationPrimitive):
         turn = float(np.linalg.norm(log_error(self.goal_, self.start_[None, :])[0]))
         self.scale_ = turn if self.scaling_ == "goal" and turn > 0.0 else self.range_
 
-    def _fitted_problem(
-        self, e0: NDArray[np.float64], ed0: NDArray[np.float64]
-    ) -> OrientationProblem:
-        tau = self.duration_
-        return OrientationProblem(tau, self.goal_, e0, tau * ed0, self.scale_ * np.eye(3))
+    def _fitted_scale(self) -> float:
+        return self.scale_
 
     def _fitted_tau(self) -> float:
         return self.duration_

@@ -195,6 +195,12 @@ class OrientationPrimitive:
     def _fitted_problem(
         self, e0: NDArray[np.float64], ed0: NDArray[np.float64]
     ) -> OrientationProblem:
+        """The demonstration's own problem: M = ``_fitted_scale()`` I, z0 = tau ed0."""
+        tau = self._fitted_tau()
+        return OrientationProblem(tau, self.goal_, e0, tau * ed0, self._fitted_scale() * np.eye(3))
+
+    def _fitted_scale(self) -> float:
+        """The scale of the fitted M [rad] (the subclass's)."""
         raise NotImplementedError
 
     # --- rollout ------------------------------------------------------------------------------

@@ -155,11 +155,8 @@ class RhythmicQuaternionDMP(OrientationPrimitive):
         """The time constant tau = P / 2 pi [s]."""
         self.tau_ = tau_of_period(self.period_)
 
-    def _fitted_problem(
-        self, e0: NDArray[np.float64], ed0: NDArray[np.float64]
-    ) -> OrientationProblem:
-        tau = self.tau_
-        return OrientationProblem(tau, self.goal_, e0, tau * ed0, self.amplitude_ * np.eye(3))
+    def _fitted_scale(self) -> float:
+        return self.amplitude_
 
     def _fitted_tau(self) -> float:
         return self.tau_
