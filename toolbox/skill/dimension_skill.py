@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import copy
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Literal, TypeAlias
+from typing import TYPE_CHECKING, Any, Literal, Protocol, TypeAlias, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -20,6 +20,40 @@ __all__ = ["DimensionSkill", "Pattern", "Verification"]
 Pattern = Literal["discrete", "rhythmic"]
 #: A fitted DMP of either pattern.
 DMP: TypeAlias = "DiscreteDMP | RhythmicDMP"
+
+
+class _Fitted(Protocol):
+    weights_: NDArray[np.float64] | None
+    t_: NDArray[np.float64] | None
+
+
+_M = TypeVar("_M", bound=_Fitted)
+
+
+def own_copy(dmp: _M) -> _M:
+    """The skill's own copy of a fitted model: refitting the given model changes nothing.
+
+    Raises:
+        NotFittedError: ``dmp`` is not fitted.
+    """
+    require_fitted(dmp)
+    own = copy.copy(dmp)
+    own.weights_ = np.array(dmp.weights_, dtype=np.float64)
+    own.t_ = np.array(dmp.t_, dtype=np.float64)
+    return own
+
+
+def read_only_history(history: Any) -> NDArray[np.float64]:
+    """A BO history as a read-only array of shape (n, 3): ``alpha_z, nfs, epsilon`` rows."""
+    h = np.array(history, dtype=np.float64).reshape(-1, 3)
+    h.flags.writeable = False
+    return h
+
+
+def fitted_value(dmp: object, key: str) -> float | None:
+    """The model's fitted ``<key>_`` as a float, or ``None`` if the model has none."""
+    value = getattr(dmp, f"{key}_", None)
+    return None if value is None else float(value)
 
 
 @dataclass(frozen=True, eq=False)
@@ -111,12 +145,10 @@ class DimensionSkill:
                 f"a DimensionSkill holds a fitted DiscreteDMP or RhythmicDMP, got "
                 f"{type(self.dmp).__name__}"
             )
-        require_fitted(self.dmp)
-        own = copy.copy(self.dmp)  # the skill's own copy: refitting the given model changes nothing
-        own.weights_ = np.array(self.dmp.weights_, dtype=np.float64)
-        own.t_ = np.array(self.dmp.t_, dtype=np.float64)
+        own = own_copy(self.dmp)
         own.name_ = self.name
         object.__setattr__(self, "dmp", own)
+        assert own.t_ is not None  # own_copy made it an array
         members = tuple(self.members)
         for m in members:
             same_grid = m.t_ is not None and np.array_equal(m.t_, own.t_)
@@ -127,9 +159,7 @@ class DimensionSkill:
                 )
         object.__setattr__(self, "members", members)
         object.__setattr__(self, "votes", tuple(str(v) for v in self.votes))
-        h = np.array(self.history, dtype=np.float64).reshape(-1, 3)
-        h.flags.writeable = False
-        object.__setattr__(self, "history", h)
+        object.__setattr__(self, "history", read_only_history(self.history))
 
     # --- the fitted numbers, read from the DMP ----------------------------------------------------
     @property
@@ -162,7 +192,7 @@ class DimensionSkill:
     @property
     def goal(self) -> float:
         """Discrete: the goal g [m]; rhythmic: the anchor (the same as ``anchor``)."""
-        value = self._fitted("anchor" if self.pattern == "rhythmic" else "goal")
+        value = fitted_value(self.dmp, "anchor" if self.pattern == "rhythmic" else "goal")
         assert value is not None  # a fitted model has both
         return value
 
@@ -174,17 +204,17 @@ class DimensionSkill:
     @property
     def period(self) -> float | None:
         """Rhythmic: the oscillation period [s]; ``None`` if discrete."""
-        return self._fitted("period")
+        return fitted_value(self.dmp, "period")
 
     @property
     def anchor(self) -> float | None:
         """Rhythmic: the anchor g of the oscillation [m]; ``None`` if discrete."""
-        return self._fitted("anchor")
+        return fitted_value(self.dmp, "anchor")
 
     @property
     def amplitude(self) -> float | None:
         """Rhythmic: the amplitude r of the demonstration [m]; ``None`` if discrete."""
-        return self._fitted("amplitude")
+        return fitted_value(self.dmp, "amplitude")
 
     @property
     def v0(self) -> float:
@@ -200,11 +230,7 @@ class DimensionSkill:
     @property
     def range(self) -> float | None:
         """Discrete: the demonstrated peak-to-peak range [m]; ``None`` if rhythmic."""
-        return self._fitted("range")
-
-    def _fitted(self, key: str) -> float | None:
-        value = getattr(self.dmp, f"{key}_", None)
-        return None if value is None else float(value)
+        return fitted_value(self.dmp, "range")
 
     # --- evidence ---------------------------------------------------------------------------------
     @property

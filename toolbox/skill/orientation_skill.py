@@ -2,16 +2,14 @@
 
 from __future__ import annotations
 
-import copy
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Literal, TypeAlias
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ..dmp._checks import require_fitted
 from ..exceptions import InvalidParameterError
-from .dimension_skill import Verification
+from .dimension_skill import Verification, fitted_value, own_copy, read_only_history
 
 if TYPE_CHECKING:
     from ..dmp import DiscreteQuaternionDMP, RhythmicQuaternionDMP
@@ -59,14 +57,8 @@ class OrientationSkill:
                 "an OrientationSkill holds a fitted DiscreteQuaternionDMP or "
                 f"RhythmicQuaternionDMP, got {type(self.dmp).__name__}"
             )
-        require_fitted(self.dmp)
-        own = copy.copy(self.dmp)
-        own.weights_ = np.array(self.dmp.weights_, dtype=np.float64)
-        own.t_ = np.array(self.dmp.t_, dtype=np.float64)
-        object.__setattr__(self, "dmp", own)
-        h = np.array(self.history, dtype=np.float64).reshape(-1, 3)
-        h.flags.writeable = False
-        object.__setattr__(self, "history", h)
+        object.__setattr__(self, "dmp", own_copy(self.dmp))
+        object.__setattr__(self, "history", read_only_history(self.history))
 
     @property
     def names(self) -> tuple[str, str, str, str]:
@@ -108,14 +100,12 @@ class OrientationSkill:
     @property
     def period(self) -> float | None:
         """Rhythmic: the period [s]; ``None`` if discrete."""
-        value = getattr(self.dmp, "period_", None)
-        return None if value is None else float(value)
+        return fitted_value(self.dmp, "period")
 
     @property
     def amplitude(self) -> float | None:
         """Rhythmic: the angular amplitude r [rad]; ``None`` if discrete."""
-        value = getattr(self.dmp, "amplitude_", None)
-        return None if value is None else float(value)
+        return fitted_value(self.dmp, "amplitude")
 
     @property
     def verified(self) -> bool:
