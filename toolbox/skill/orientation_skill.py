@@ -9,7 +9,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..exceptions import InvalidParameterError
-from .dimension_skill import Verification, fitted_value, own_copy, read_only_history
+from ._fitted import fitted_value, own_copy, read_only_history
+from .dimension_skill import Verification
 
 if TYPE_CHECKING:
     from ..dmp import DiscreteQuaternionDMP, RhythmicQuaternionDMP
