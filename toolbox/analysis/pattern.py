@@ -64,7 +64,14 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..dmp.period import NoPeriodError, as_series, block_mean, estimate_period, uniform_grid
+from ..dmp.period import (
+    MAX_RATE_HZ,
+    NoPeriodError,
+    as_series,
+    block_mean,
+    estimate_period,
+    uniform_grid,
+)
 from ..exceptions import InvalidParameterError, PatternAmbiguityWarning
 from .criteria import compared, extrema, repeat_ratio
 from .cycles import cycles
@@ -72,8 +79,6 @@ from .noise import noise_sigma, smooth
 
 __all__ = ["PatternAnalysis", "analyze_pattern"]
 
-#: Dense uniform signals are block-averaged down to at most this rate first [Hz].
-MAX_RATE_HZ = 120.0
 #: Relative margin to a threshold below which a call is doubtful.
 DOUBT = 0.2
 #: Margin of the repeat ratio to ``threshold_1`` below which a call is doubtful.
