@@ -30,16 +30,13 @@ from ..demonstration.validation import as_time
 from . import integration
 from ._checks import (
     MIN_SAMPLES,
-    check_alpha_z,
-    check_nfs,
-    check_positive,
-    check_substeps,
     require_fitted,
 )
+from ._parameters import ModelParameters
 from .angular import NUMPY, angular_motion
 from .basis import BandedBasis, normalized_forcing
 from .quaternion import QUATERNION_NAMES, as_quaternions, continuous, exp_map, log_map, multiply
-from .regression import RIDGE, check_regression, fit_weights
+from .regression import RIDGE, fit_weights
 
 __all__ = ["QUATERNION_NAMES", "OrientationMotion", "OrientationPrimitive", "OrientationProblem"]
 
@@ -118,11 +115,8 @@ def motion_of(
     )
 
 
-class OrientationPrimitive:
+class OrientationPrimitive(ModelParameters):
     """Base of :class:`DiscreteQuaternionDMP` and :class:`RhythmicQuaternionDMP` (not public)."""
-
-    #: "discrete" or "rhythmic"
-    pattern: str = ""
 
     def __init__(
         self,
@@ -133,13 +127,7 @@ class OrientationPrimitive:
         ridge: float = RIDGE,
         substeps: int | None = None,
     ) -> None:
-        self.alpha_z = check_alpha_z(alpha_z)
-        self.nfs = check_nfs(nfs)
-        self.regression = check_regression(regression)
-        self.ridge = check_positive(ridge, "ridge")
-        self.substeps = check_substeps(substeps)
-        self.weights_: NDArray[np.float64] | None = None
-        self.t_: NDArray[np.float64] | None = None
+        super().__init__(alpha_z, nfs, regression=regression, ridge=ridge, substeps=substeps)
         self.goal_: NDArray[np.float64] = np.array([1.0, 0.0, 0.0, 0.0])
         self.start_: NDArray[np.float64] = np.array([1.0, 0.0, 0.0, 0.0])
         self.z0_: NDArray[np.float64] = np.zeros(3)
@@ -171,8 +159,7 @@ class OrientationPrimitive:
         """Checked time base (T,) and continuous unit quaternions (T, 4)."""
         tt = as_time(t, min_samples=MIN_SAMPLES)
         qq = continuous(as_quaternions(q, tt.size))
-        self.t_ = tt
-        self.substeps_ = self.substeps or integration.default_substeps(tt)
+        self._set_time_base(tt)
         return tt, qq
 
     def _fit_tangent(self, tt: NDArray[np.float64], e: NDArray[np.float64]) -> None:
@@ -226,14 +213,8 @@ class OrientationPrimitive:
         """The rollout with its angular velocity and acceleration (arguments of ``rollout``)."""
         require_fitted(self)
         problem = self.problem(goal, start, amplitude, duration)
-        assert self.t_ is not None
-        if t is None:
-            stretch = problem.tau / self._fitted_tau()
-            t_out = self.t_[0] + (self.t_ - self.t_[0]) * stretch
-            m = self.substeps_
-        else:
-            t_out = as_time(t, min_samples=2)
-            m = self.substeps or integration.default_substeps(t_out)
+        t_out = self._times(t, problem.tau / self._fitted_tau())
+        m = self.substeps_for(None if t is None else t_out)
         fine = integration.fine_grid(t_out, m)
         f = self.forcing(fine - fine[0], problem)
         uniform = integration.is_uniform(fine)
@@ -293,12 +274,7 @@ class OrientationPrimitive:
 
         require_fitted(self)
         assert self.t_ is not None and self.weights_ is not None
-        out: dict[str, Any] = {
-            "pattern": self.pattern,
-            "alpha_z": self.alpha_z,
-            "nfs": self.nfs,
-            "substeps": self.substeps,
-        }
+        out = self._state_header()
         for f in ORIENTATION_FIELDS[self.pattern]:
             value = getattr(self, f"{f.name}_")
             out[f.name] = str(value) if f.choices is not None else float(value)
@@ -323,7 +299,7 @@ class OrientationPrimitive:
             setattr(self, key, value)
         assert self.t_ is not None
         self._derive()
-        self.substeps_ = self.substeps or integration.default_substeps(self.t_)
+        self._set_time_base(self.t_)
         return self
 
     def _derive(self) -> None:

@@ -8,19 +8,16 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..demonstration import Demonstration
-from ..demonstration.validation import as_time
 from . import integration
 from ._checks import (
-    check_alpha_z,
     check_factor,
     check_fit_data,
-    check_nfs,
     check_positive,
-    check_substeps,
     require_fitted,
 )
+from ._parameters import ModelParameters
 from .basis import BandedBasis, normalized_forcing
-from .regression import RIDGE, check_regression, fit_weights
+from .regression import RIDGE, fit_weights
 
 __all__ = ["Primitive", "Problem"]
 
@@ -39,11 +36,8 @@ class Problem:
         self.tau, self.goal, self.x0, self.scale = tau, goal, x0, scale
 
 
-class Primitive:
+class Primitive(ModelParameters):
     """Base of :class:`DiscreteDMP` and :class:`RhythmicDMP` (not public)."""
-
-    #: "discrete" or "rhythmic"
-    pattern: str = ""
 
     def __init__(
         self,
@@ -54,13 +48,7 @@ class Primitive:
         ridge: float = RIDGE,
         substeps: int | None = None,
     ) -> None:
-        self.alpha_z = check_alpha_z(alpha_z)
-        self.nfs = check_nfs(nfs)
-        self.regression = check_regression(regression)
-        self.ridge = check_positive(ridge, "ridge")
-        self.substeps = check_substeps(substeps)
-        self.weights_: NDArray[np.float64] | None = None
-        self.t_: NDArray[np.float64] | None = None
+        super().__init__(alpha_z, nfs, regression=regression, ridge=ridge, substeps=substeps)
         self.name_: str = "y"
         self._basis_cache: tuple[tuple[float, ...], NDArray[np.float64], BandedBasis] | None = None
 
@@ -121,8 +109,7 @@ class Primitive:
         tt, yy = check_fit_data(t, y)
         demo = Demonstration(tt, yy, None if name is None else (name,))
         self.name_ = demo.names[0]
-        self.t_ = tt
-        self.substeps_ = self.substeps or integration.default_substeps(tt)
+        self._set_time_base(tt)
         return tt, yy, demo.Yd[:, 0], demo.Ydd[:, 0]
 
     @staticmethod
@@ -171,12 +158,7 @@ class Primitive:
 
         require_fitted(self)
         assert self.t_ is not None and self.weights_ is not None
-        out: dict[str, Any] = {
-            "pattern": self.pattern,
-            "alpha_z": self.alpha_z,
-            "nfs": self.nfs,
-            "substeps": self.substeps,
-        }
+        out = self._state_header()
         for f in FIELDS[self.pattern]:
             value = getattr(self, f"{f.name}_")
             out[f.name] = str(value) if f.choices is not None else float(value)
@@ -203,7 +185,7 @@ class Primitive:
             setattr(self, key, value)
         self._derive()
         assert self.t_ is not None
-        self.substeps_ = self.substeps or integration.default_substeps(self.t_)
+        self._set_time_base(self.t_)
         self._basis_cache = None
         return self
 
@@ -227,18 +209,6 @@ class Primitive:
         return cls(**params).set_state(state)
 
     # --- rollout ------------------------------------------------------------------------------
-    def _times(self, t: ArrayLike | None, stretch: float) -> NDArray[np.float64]:
-        assert self.t_ is not None  # set by fit; callers check require_fitted
-        if t is None:
-            return self.t_[0] + (self.t_ - self.t_[0]) * stretch
-        return as_time(t, min_samples=2)
-
-    def substeps_for(self, t: ArrayLike | None) -> int:
-        """Substeps of a rollout: as fitted on the (stretched) demo grid, else for grid ``t``."""
-        if t is None:
-            return self.substeps_
-        return self.substeps or integration.default_substeps(np.asarray(t, dtype=float))
-
     def _simulate(self, t: ArrayLike | None, problem: Problem, fitted_tau: float) -> Demonstration:
         """The rollout of ``problem`` on ``t`` (None: the fitted grid, stretched as tau is).
 
