@@ -31,7 +31,12 @@ from scipy.spatial.transform import Rotation, Slerp
 from ..exceptions import PatternAmbiguityWarning, ToolboxError
 from ..skill.dimension_skill import Verification
 from ..skill.orientation_skill import OrientationSkill
-from .verification import DEFAULT_AMPLITUDE_FACTORS, DEFAULT_GOAL_OFFSETS, DEFAULT_THRESHOLD
+from .verification import (  # _cosine: Eq. 13 with the same zero rules as for positions
+    DEFAULT_AMPLITUDE_FACTORS,
+    DEFAULT_GOAL_OFFSETS,
+    DEFAULT_THRESHOLD,
+    _cosine,
+)
 
 __all__ = ["OrientationJob", "learn_orientation", "new_goals", "orientation_verification"]
 
@@ -70,18 +75,6 @@ def _weights(pattern: str, dmp: Any, t: NDArray[np.float64], q: NDArray[np.float
         return np.asarray(_refit(pattern, dmp, t, q).weights_, dtype=np.float64).ravel()
     except ToolboxError:
         return None
-
-
-def _cosine(a: NDArray[np.float64] | None, b: NDArray[np.float64] | None) -> float:
-    from ..analysis import weight_similarity
-
-    if a is None or b is None:
-        return 0.0
-    try:
-        r = float(weight_similarity(a, b))
-    except ToolboxError:
-        return 0.0
-    return r if np.isfinite(r) else 0.0
 
 
 def _analysed(t: NDArray[np.float64], q: NDArray[np.float64]) -> str:
