@@ -79,7 +79,7 @@ MAX_SETTINGS = 32
 #: Most member DMPs (recordings) per dimension.
 MAX_MEMBERS = 1000
 #: Stored preprocessing: bounds of its rates [Hz] and filter order.
-MAX_RATE_HZ = 1e5
+MAX_STORED_RATE_HZ = 1e5
 MAX_FILTER_ORDER = 10
 
 
@@ -201,7 +201,9 @@ def _preprocessing_from(obj: Any) -> dict[str, Any]:
     for key in ("cutoff_hz", "rate_hz", "applied_cutoff_hz"):
         if out.get(key) is not None:
             what = f"skill.preprocessing.{key} [Hz] (null or)"
-            check_number(out[key], what, lo=0.0, hi=MAX_RATE_HZ, open_lo=True, error=SkillFileError)
+            check_number(
+                out[key], what, lo=0.0, hi=MAX_STORED_RATE_HZ, open_lo=True, error=SkillFileError
+            )
     order = out.get("order", 2)
     what = "skill.preprocessing.order"
     check_count(order, what, minimum=1, maximum=MAX_FILTER_ORDER, error=SkillFileError)
