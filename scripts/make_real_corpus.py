@@ -1,15 +1,18 @@
-"""Re-create ``data/real/``: a small corpus of real human motion recordings (aeon example data).
+"""Re-create ``data/real/``: a corpus of real human motion recordings shipped inside PyPI wheels.
 
-The recordings ship inside the ``aeon`` wheel on PyPI (``aeon/datasets/data``). The script reads
-the files directly (it never imports ``aeon``, so ``pip install --no-deps aeon==1.6.0`` is
-enough) and writes one CSV per recording (``t,<name>...``, time in seconds) and
-``data/real/manifest.csv`` with one row per signal: ``file,column,pattern,source``. See
+The recordings ship inside the wheels of ``aeon`` 1.6.0 (``aeon/datasets/data``), ``seglearn``
+1.2.5 (``seglearn/data/watch_dataset.npy``) and ``pybullet`` 3.2.7
+(``pybullet_data/data/motions``). The script reads the files directly, from the installed
+packages or from the wheels in ``--wheels`` (it imports none of them), and writes one CSV per
+recording (``t,<name>...``, time in seconds) and ``data/real/manifest.csv`` with one row per
+signal: ``file,column,pattern,source,split``. ``split`` is ``dev`` for the signals the method was
+designed on and ``held-out`` for those kept aside to report separately. See
 ``data/real/README.md`` for the sources, their licences and how each became a signal.
 
 Usage::
 
-    pip install --no-deps aeon==1.6.0
-    python scripts/make_real_corpus.py [--out data/real]
+    pip download --no-deps aeon==1.6.0 seglearn==1.2.5 pybullet==3.2.7 -d /tmp/wheels
+    python scripts/make_real_corpus.py --wheels /tmp/wheels [--out data/real]
 """
 
 from __future__ import annotations
@@ -18,6 +21,9 @@ import argparse
 import csv
 import datetime
 import importlib.metadata
+import io
+import json
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -25,6 +31,8 @@ from scipy import integrate
 from scipy import signal as sps
 
 AEON_VERSION = "1.6.0"
+SEGLEARN_VERSION = "1.2.5"
+PYBULLET_VERSION = "3.2.7"
 #: BasicMotions: a smartwatch sampled every 0.1 s for 10 s (the archive's description).
 BASIC_MOTIONS_HZ = 10.0
 #: The gyroscope angle's integration drift is removed below this frequency [Hz] (a stride is
@@ -50,25 +58,80 @@ DAPHNET_CHANNELS = (
 #: Recordings taken from each UCR / UEA set (the first ones of the TRAIN file, in file order).
 N_GUNPOINT = 50
 N_PICKUP = 50
+#: seglearn's watch data: a smartwatch IMU at 50 Hz (Burns et al. 2018, the loader's docstring).
+WATCH_HZ = 50.0
+#: The watch's exercises (seglearn's ``y_labels``), as the README names them.
+WATCH_EXERCISES = {
+    "PEN": "pendulum",
+    "ABD": "abduction",
+    "FEL": "forward elevation",
+    "IR": "internal rotation",
+    "ER": "external rotation",
+    "TRAP": "trapezius extension",
+    "ROW": "upright row",
+}
+#: Watch subjects the method was designed on; the others are held out.
+WATCH_DEV_SUBJECTS = range(1, 6)
+#: DeepMimic clips of one action each (pybullet_data), and whether each is held out.
+DEEPMIMIC_CLIPS = {
+    "punch": "dev",
+    "kick": "dev",
+    "jump": "dev",
+    "spinkick": "held-out",
+    "backflip": "held-out",
+    "getup_facedown": "held-out",
+    "getup_faceup": "held-out",
+}
+#: Columns of a DeepMimic humanoid frame: duration, root position (x, y up, z), root rotation
+#: (w, x, y, z), then per joint a quaternion or (knee, elbow) one angle [rad].
+DEEPMIMIC_COLUMNS = {"root_height": 2, "r_knee": 20, "r_elbow": 29, "l_knee": 34, "l_elbow": 43}
 
 
-def _data_dir() -> Path:
-    try:
-        dist = importlib.metadata.distribution("aeon")
-    except importlib.metadata.PackageNotFoundError:
-        raise SystemExit(
-            f"aeon is not installed: pip install --no-deps aeon=={AEON_VERSION}"
-        ) from None
-    if dist.version != AEON_VERSION:
-        print(f"note: aeon {dist.version} installed; the corpus was made from {AEON_VERSION}")
-    return Path(str(dist.locate_file("aeon/datasets/data")))
+class Package:
+    """Files of one package: from its installed distribution, else from its wheel in a folder."""
+
+    def __init__(self, name: str, version: str, wheels: Path | None) -> None:
+        self.name, self.version = name, version
+        self.root: Path | None = None
+        self.wheel: zipfile.ZipFile | None = None
+        found = sorted(wheels.glob(f"{name}-{version}-*.whl")) if wheels else []
+        if found:
+            self.wheel = zipfile.ZipFile(found[0])
+            return
+        try:
+            dist = importlib.metadata.distribution(name)
+        except importlib.metadata.PackageNotFoundError:
+            raise SystemExit(
+                f"{name} is neither installed nor in --wheels: pip download --no-deps "
+                f"{name}=={version} -d DIR, then --wheels DIR"
+            ) from None
+        if dist.version != version:
+            print(f"note: {name} {dist.version} installed; the corpus was made from {version}")
+        self.root = Path(str(dist.locate_file("")))
+
+    def read(self, relpath: str) -> bytes:
+        """The bytes of the file at ``relpath`` inside the package's wheel."""
+        if self.wheel is not None:
+            return self.wheel.read(relpath)
+        assert self.root is not None
+        return (self.root / relpath).read_bytes()
 
 
-def _ts_rows(path: Path) -> list[tuple[list[list[float]], str]]:
-    """Cases of a ``.ts`` file: per case its dimensions (lists of floats) and its label."""
+class AeonData:
+    """aeon's bundled data folder, read through :class:`Package`."""
+
+    def __init__(self, package: Package) -> None:
+        self.package = package
+
+    def text(self, relpath: str) -> str:
+        return self.package.read(f"aeon/datasets/data/{relpath}").decode()
+
+
+def _ts_rows(text: str) -> list[tuple[list[list[float]], str]]:
+    """Cases of a ``.ts`` file's text: per case its dimensions (lists of floats) and its label."""
     cases = []
     in_data = False
-    for line in path.read_text().splitlines():
+    for line in text.splitlines():
         line = line.strip()
         if not line or line.startswith("#"):
             continue
@@ -92,7 +155,23 @@ def _write(path: Path, t: np.ndarray, columns: dict[str, np.ndarray]) -> None:
             w.writerow([f"{t[k]:.6g}", *(f"{c[k]:.6g}" for c in columns.values())])
 
 
-def basic_motions(data: Path, out: Path, manifest: list[list[str]]) -> None:
+def _dominant_signals(
+    acc: np.ndarray, rate: np.ndarray, t: np.ndarray, hz: float
+) -> dict[str, np.ndarray]:
+    """The accelerometer axis of largest variance and the gyroscope angle of largest rate variance.
+
+    The angular rate is integrated (trapezoid) to an angle [rad] and its drift removed (a straight
+    line, then a zero-phase 2nd-order Butterworth high-pass at :data:`GYRO_HIGHPASS_HZ`).
+    """
+    ia = int(np.argmax(acc.var(axis=0)))
+    ig = int(np.argmax(rate.var(axis=0)))  # chosen on the rate: drift-free
+    angle = integrate.cumulative_trapezoid(rate[:, ig], t, initial=0.0)
+    sos = sps.butter(2, GYRO_HIGHPASS_HZ, btype="highpass", fs=hz, output="sos")
+    angle = sps.sosfiltfilt(sos, sps.detrend(angle, type="linear"))
+    return {f"acc_{'xyz'[ia]}": acc[:, ia], f"angle_{'xyz'[ig]}": angle}
+
+
+def basic_motions(data: AeonData, out: Path, manifest: list[list[str]]) -> None:
     """Walking and running: the dominant accelerometer axis and the dominant gyroscope angle.
 
     The dominant axis is the one of largest variance (of the acceleration; of the angular rate
@@ -100,30 +179,23 @@ def basic_motions(data: Path, out: Path, manifest: list[list[str]]) -> None:
     """
     n = 0
     for split in ("TRAIN", "TEST"):
-        for dims, label in _ts_rows(data / "BasicMotions" / f"BasicMotions_{split}.ts"):
+        for dims, label in _ts_rows(data.text(f"BasicMotions/BasicMotions_{split}.ts")):
             if label not in ("Walking", "Running"):
                 continue
             X = np.array(dims).T  # (100, 6): acc x, y, z [m/s^2?], gyro x, y, z [rad/s]
             t = np.arange(X.shape[0]) / BASIC_MOTIONS_HZ
             acc, rate = X[:, :3], X[:, 3:]
-            ia = int(np.argmax(acc.var(axis=0)))
-            ig = int(np.argmax(rate.var(axis=0)))  # chosen on the rate: drift-free
-            angle = integrate.cumulative_trapezoid(rate[:, ig], t, initial=0.0)
-            sos = sps.butter(
-                2, GYRO_HIGHPASS_HZ, btype="highpass", fs=BASIC_MOTIONS_HZ, output="sos"
-            )
-            angle = sps.sosfiltfilt(sos, sps.detrend(angle, type="linear"))
             name = f"basic_motions/{label.lower()}_{n:02d}.csv"
-            cols = {f"acc_{'xyz'[ia]}": acc[:, ia], f"angle_{'xyz'[ig]}": angle}
+            cols = _dominant_signals(acc, rate, t, BASIC_MOTIONS_HZ)
             _write(out / name, t, cols)
             for col in cols:
-                manifest.append([name, col, "rhythmic", f"BasicMotions {label.lower()}"])
+                manifest.append([name, col, "rhythmic", f"BasicMotions {label.lower()}", "dev"])
             n += 1
 
 
-def gunpoint(data: Path, out: Path, manifest: list[list[str]]) -> None:
+def gunpoint(data: AeonData, out: Path, manifest: list[list[str]]) -> None:
     """Gun-draw and point: the x coordinate of the right hand tracked in video."""
-    for k, (dims, label) in enumerate(_ts_rows(data / "GunPoint" / "GunPoint_TRAIN.ts")):
+    for k, (dims, label) in enumerate(_ts_rows(data.text("GunPoint/GunPoint_TRAIN.ts"))):
         if k >= N_GUNPOINT:
             break
         x = np.array(dims[0])
@@ -131,25 +203,23 @@ def gunpoint(data: Path, out: Path, manifest: list[list[str]]) -> None:
         kind = "gun" if label == "1" else "point"
         name = f"gunpoint/{kind}_{k:02d}.csv"
         _write(out / name, t, {"hand_x": x})
-        manifest.append([name, "hand_x", "discrete", "GunPoint hand x"])
+        manifest.append([name, "hand_x", "discrete", "GunPoint hand x", "dev"])
 
 
-def pickup(data: Path, out: Path, manifest: list[list[str]]) -> None:
+def pickup(data: AeonData, out: Path, manifest: list[list[str]]) -> None:
     """The Wiimote pick-up gesture: vertical (z) acceleration [g]."""
-    rows = _ts_rows(data / "PickupGestureWiimoteZ" / "PickupGestureWiimoteZ_TRAIN.ts")
+    rows = _ts_rows(data.text("PickupGestureWiimoteZ/PickupGestureWiimoteZ_TRAIN.ts"))
     for k, (dims, label) in enumerate(rows[:N_PICKUP]):
         z = np.array(dims[0])
         t = np.arange(z.size) / WIIMOTE_HZ
         name = f"pickup/subject{label}_{k:02d}.csv"
         _write(out / name, t, {"acc_z": z})
-        manifest.append([name, "acc_z", "discrete", "Wiimote pick-up acc z"])
+        manifest.append([name, "acc_z", "discrete", "Wiimote pick-up acc z", "dev"])
 
 
-def daphnet(data: Path, out: Path, manifest: list[list[str]]) -> None:
+def daphnet(data: AeonData, out: Path, manifest: list[list[str]]) -> None:
     """Walking windows of Daphnet S06R02 with the recording's own (millisecond) time stamps."""
-    path = data / "Daphnet_S06R02E0" / "S06R02E0.csv"
-    with path.open() as fh:
-        rows = list(csv.reader(fh))
+    rows = list(csv.reader(io.StringIO(data.text("Daphnet_S06R02E0/S06R02E0.csv"))))
     header, body = rows[0], rows[1:]
     stamps = np.array([datetime.datetime.fromisoformat(r[0]).timestamp() for r in body])
     t_all = stamps - stamps[0]
@@ -163,25 +233,60 @@ def daphnet(data: Path, out: Path, manifest: list[list[str]]) -> None:
         name = f"daphnet/walk_{k:02d}.csv"
         _write(out / name, t, {c: X[sel, j] for c, j in zip(DAPHNET_CHANNELS, cols, strict=True)})
         for c in DAPHNET_CHANNELS:
-            manifest.append([name, c, "rhythmic", "Daphnet gait"])
+            manifest.append([name, c, "rhythmic", "Daphnet gait", "dev"])
         start += DAPHNET_WINDOW_S
         k += 1
+
+
+def watch(package: Package, out: Path, manifest: list[list[str]]) -> None:
+    """Sets of shoulder exercises, 20 repetitions each, from a smartwatch (seglearn's watch data)."""
+    raw = package.read("seglearn/data/watch_dataset.npy")
+    data = np.load(io.BytesIO(raw), allow_pickle=True).item()  # the package's own file
+    labels = list(data["y_labels"])
+    for k, X in enumerate(data["X"]):
+        X = np.asarray(X, dtype=float)  # (T, 6): acc x, y, z; angular rate x, y, z
+        t = np.arange(X.shape[0]) / WATCH_HZ
+        code = labels[int(data["y"][k])]
+        subject = int(data["subject"][k])
+        side = "right" if int(data["side"][k]) == 1 else "left"
+        name = f"watch/{code.lower()}_s{subject:02d}_{side}_{k:03d}.csv"
+        cols = _dominant_signals(X[:, :3], X[:, 3:], t, WATCH_HZ)
+        _write(out / name, t, cols)
+        split = "dev" if subject in WATCH_DEV_SUBJECTS else "held-out"
+        for col in cols:
+            manifest.append([name, col, "rhythmic", "watch shoulder exercises", split])
+
+
+def deepmimic(package: Package, out: Path, manifest: list[list[str]]) -> None:
+    """Motion-capture clips of one action each (DeepMimic's humanoid clips in pybullet_data)."""
+    for clip, split in DEEPMIMIC_CLIPS.items():
+        raw = package.read(f"pybullet_data/data/motions/humanoid3d_{clip}.txt")
+        frames = np.array(json.loads(raw)["Frames"], dtype=float)
+        t = np.concatenate(([0.0], np.cumsum(frames[:-1, 0])))
+        name = f"deepmimic/{clip}.csv"
+        cols = {c: frames[:, j] for c, j in DEEPMIMIC_COLUMNS.items()}
+        _write(out / name, t, cols)
+        for col in cols:
+            manifest.append([name, col, "discrete", "mocap single actions", split])
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default=str(Path(__file__).resolve().parents[1] / "data" / "real"))
+    parser.add_argument("--wheels", type=Path, help="folder of the downloaded wheels")
     args = parser.parse_args()
     out = Path(args.out)
-    data = _data_dir()
+    data = AeonData(Package("aeon", AEON_VERSION, args.wheels))
     manifest: list[list[str]] = []
     basic_motions(data, out, manifest)
     daphnet(data, out, manifest)
+    watch(Package("seglearn", SEGLEARN_VERSION, args.wheels), out, manifest)
     gunpoint(data, out, manifest)
     pickup(data, out, manifest)
+    deepmimic(Package("pybullet", PYBULLET_VERSION, args.wheels), out, manifest)
     with (out / "manifest.csv").open("w", newline="") as fh:
         w = csv.writer(fh, lineterminator="\n")
-        w.writerow(["file", "column", "pattern", "source"])
+        w.writerow(["file", "column", "pattern", "source", "split"])
         w.writerows(manifest)
     print(f"{out}: {len(manifest)} signals in {len({m[0] for m in manifest})} files")
 

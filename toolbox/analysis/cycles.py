@@ -6,8 +6,11 @@ irregular cycle (the ramp-in, a larger last swing, a pause) or the secondary pea
 multi-peaked cycle (the heel strike of a gait accelerometer) then exceed the threshold although
 every cycle is plainly alike. Here:
 
-1. **Period evidence.** The coarse period :math:`P` is the autocorrelation peak of the smoothed,
-   detrended signal (the coarse stage of :func:`toolbox.dmp.period.estimate_period`).
+1. **Period evidence.** The coarse period is the autocorrelation peak of the smoothed,
+   detrended signal (the coarse stage of :func:`toolbox.dmp.period.estimate_period`). That peak
+   can be a part of the cycle (one of two alternating steps of a gait, one peak of a
+   multi-peaked repetition): the cycle :math:`P` is the multiple of it, up to 4, whose
+   autocorrelation is clearly higher (by 0.05) and which the signal holds at least 4 times.
 2. **Drift.** The moving mean over one period (which cancels the periodic part) is subtracted:
    a slow drift of the anchor does not move the per-cycle extrema.
 3. **Cycles.** The part of the signal that really oscillates (moving RMS over one period at
@@ -30,6 +33,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 from scipy import ndimage
+from scipy import signal as sps
 
 from ..dmp.period import NoPeriodError, active_span, coarse_period_lag, detrend
 
@@ -39,6 +43,13 @@ DROP_EDGES_FROM = 5
 SPREAD_QUANTILES = (25.0, 75.0)
 #: ... of at least this many compared cycles; fewer are compared by their max - min.
 ROBUST_FROM = 3
+#: Multiples m P of the autocorrelation's period P tried as the cycle, m = 2 .. this ...
+MAX_MULTIPLE = 4
+#: ... one wins when its autocorrelation exceeds that at P by at least this much: P was a part
+#: of the cycle (one of two alternating steps, one peak of a multi-peaked repetition).
+MULTIPLE_GAIN = 0.05
+#: ... and when the oscillating part holds at least this many of it.
+MIN_CYCLES_AT_MULTIPLE = 4
 
 
 class Cycles(NamedTuple):
@@ -46,6 +57,7 @@ class Cycles(NamedTuple):
 
     Attributes:
         period: the coarse period P [s].
+        lag: the same in samples of the analysed grid (fractional).
         correlation: the autocorrelation at P, in [-1, 1].
         n_cycles: whole cycles in the oscillating part (before the edge ones are left out).
         maxima: sample index of the highest value of each compared cycle, shape (n',).
@@ -56,6 +68,7 @@ class Cycles(NamedTuple):
     """
 
     period: float
+    lag: float
     correlation: float
     n_cycles: int
     maxima: NDArray[np.intp]
@@ -70,6 +83,49 @@ def _spread(values: NDArray[np.float64], scale: float) -> float:
         return float(np.ptp(values)) / scale
     lo, hi = np.percentile(values, SPREAD_QUANTILES)
     return float(hi - lo) / scale
+
+
+def _autocorrelation(x: NDArray[np.float64], max_lag: int) -> NDArray[np.float64]:
+    """rho(k), k = 0..max_lag, normalised by the energies of the two overlapping parts."""
+    n = x.size
+    acf = sps.correlate(x, x, mode="full", method="fft")[n - 1 : n + max_lag]
+    energy = np.concatenate(([0.0], np.cumsum(x * x)))
+    lags = np.arange(max_lag + 1)
+    denom = np.sqrt(np.maximum(energy[n - lags] * (energy[n] - energy[lags]), 1e-300))
+    return np.asarray(acf / denom, dtype=float)
+
+
+def cycle_lag(x: NDArray[np.float64], lag: float, corr: float, span: int) -> tuple[float, float]:
+    """The whole cycle: the multiple of the autocorrelation's period that repeats best.
+
+    The first autocorrelation peak can be a part of the cycle: one of two alternating steps of a
+    gait, one of the peaks of a multi-peaked repetition. Cut there, neighbouring windows hold
+    unlike parts and their extrema differ. A multiple ``m * lag`` (``m <= MAX_MULTIPLE``, at least
+    :data:`MIN_CYCLES_AT_MULTIPLE` of it in ``span`` samples) whose autocorrelation peak exceeds ``corr`` by
+    :data:`MULTIPLE_GAIN` is the cycle instead; the best of them wins.
+
+    Args:
+        x: detrended uniform signal, shape (T,).
+        lag: the autocorrelation's period [samples].
+        corr: the autocorrelation there.
+        span: samples of the oscillating part.
+
+    Returns:
+        ``(lag, correlation)`` of the whole cycle.
+    """
+    top = min(int(MAX_MULTIPLE * lag + lag / 4) + 1, x.size - 1, span // 2 + int(lag / 4))
+    if top < 2 * lag:
+        return lag, corr
+    rho = _autocorrelation(x, top)
+    best = (lag, corr)
+    for m in range(2, MAX_MULTIPLE + 1):
+        lo, hi = int(np.ceil((m - 0.25) * lag)), int(np.floor((m + 0.25) * lag))
+        if hi > top or MIN_CYCLES_AT_MULTIPLE * m * lag > span:
+            break
+        k = lo + int(np.argmax(rho[lo : hi + 1]))
+        if rho[k] >= corr + MULTIPLE_GAIN and rho[k] > best[1]:
+            best = (float(k), float(rho[k]))
+    return best
 
 
 def cycles(t: NDArray[np.float64], y: NDArray[np.float64]) -> Cycles | None:
@@ -90,6 +146,9 @@ def cycles(t: NDArray[np.float64], y: NDArray[np.float64]) -> Cycles | None:
     except NoPeriodError:
         return None
     window = max(round(lag), 2)
+    i0, i1 = active_span(y - ndimage.uniform_filter1d(y, size=window, mode="nearest"), window)
+    lag, corr = cycle_lag(x, lag, corr, i1 - i0 + 1)
+    window = max(round(lag), 2)
     midline = ndimage.uniform_filter1d(y, size=window, mode="nearest")
     z = y - midline
     i0, i1 = active_span(z, window)
@@ -109,6 +168,7 @@ def cycles(t: NDArray[np.float64], y: NDArray[np.float64]) -> Cycles | None:
         return None
     return Cycles(
         period=float(lag * dt),
+        lag=float(lag),
         correlation=float(corr),
         n_cycles=n,
         maxima=hi_i,

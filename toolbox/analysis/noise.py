@@ -41,6 +41,29 @@ def noise_sigma(y: NDArray[np.float64], dt: float) -> float:
     return 1.4826 * mad / float(np.sqrt(max(1.0 - centre, 1e-6)))
 
 
+def unrepeated_noise(y: NDArray[np.float64], dt: float, lag: float) -> float:
+    """Noise standard deviation of the part of a uniform signal that does not repeat after ``lag``.
+
+    A sensor signal (an accelerometer's heel strikes, a gyroscope's jerks) carries fast content
+    that :func:`noise_sigma` counts as noise. What repeats from one cycle to the next is motion:
+    the noise of the difference ``y(t + lag) - y(t)`` (two independent noise samples, hence the
+    division by the square root of 2) keeps the noise and the cycle-to-cycle variation, and drops
+    the fast content that every cycle shares. For white noise it equals :func:`noise_sigma`.
+
+    Args:
+        y: uniform raw (unsmoothed) values, shape (T,).
+        dt: the sample spacing [s].
+        lag: one cycle [samples] (fractional: rounded).
+
+    Returns:
+        The standard deviation [units of y]; inf when the signal is shorter than two lags.
+    """
+    k = max(round(lag), 1)
+    if y.size < 2 * k:
+        return float("inf")
+    return noise_sigma(y[k:] - y[:-k], dt) / float(np.sqrt(2.0))
+
+
 def estimate_noise(t: ArrayLike, y: ArrayLike) -> float:
     """Estimate the measurement noise of a raw (unsmoothed) recording.
 

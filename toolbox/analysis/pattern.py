@@ -35,6 +35,9 @@ outcome is part of the returned evidence:
   noise; a signal with at least 5 whole cycles, an autocorrelation of at least 0.5 at its period
   and a typical cycle peak-to-peak of at least 5 sigma repeats, so it is no noise: the floor is
   waived for it (the smoothing treats the high-frequency content as the paper's filter does).
+  The sigma of that waiver is the noise of what does not repeat: the smaller of sigma and the
+  noise of ``y(t + P) - y(t)`` over the square root of 2 (P the cycle), which keeps the
+  measurement noise and drops the fast content that every cycle shares (a heel strike).
 - **"Reached again, away from its neighbourhood."** The value :math:`y_i` is reached at :math:`j`
   when the signal comes within ``tolerance`` :math:`\cdot R` of it (or crosses it between two
   samples); :math:`j` is away from :math:`i`'s neighbourhood when the signal has moved at least
@@ -75,7 +78,7 @@ from ..dmp.period import (
 from ..exceptions import InvalidParameterError, PatternAmbiguityWarning
 from .criteria import compared, extrema, repeat_ratio
 from .cycles import cycles
-from .noise import noise_sigma, smooth
+from .noise import noise_sigma, smooth, unrepeated_noise
 
 __all__ = ["PatternAnalysis", "analyze_pattern"]
 
@@ -270,12 +273,17 @@ def analyze_pattern(
                 min_spread = float(np.ptp(mi)) / value_range
                 extremum_ok = max_spread < th2 and min_spread < th3
         ev_max, ev_min = idx[is_max], idx[~is_max]
-    # a periodic signal over many whole cycles is no noise, whatever its high-frequency content
+    # a periodic signal over many whole cycles is no noise, whatever its high-frequency content:
+    # the noise it is compared with is what does not repeat from one cycle to the next (measured
+    # on y, so only when the noise is not given)
+    cycle_sigma = sigma
+    if cyc is not None and noise is None:
+        cycle_sigma = min(sigma, unrepeated_noise(yu, dt, cyc.lag))
     many_cycles = (
         cyc is not None
         and cyc.n_cycles >= WAIVE_FLOOR_CYCLES
         and cyc.correlation >= WAIVE_FLOOR_RHO
-        and cyc.amplitude >= WAIVE_FLOOR_SNR * sigma
+        and cyc.amplitude >= WAIVE_FLOOR_SNR * cycle_sigma
     )
     above = value_range > 0.0 and (value_range >= floor * sigma or many_cycles)
 
