@@ -115,18 +115,19 @@ def test_real_rhythm_evidence_is_per_cycle(subset: dict) -> None:
 
 
 def test_alternating_steps_are_cut_per_stride() -> None:
-    # a gait-like signal: two unlike steps per stride of 1.2 s, the autocorrelation's first
-    # peak is the step; cut per step the maxima alternate (1.0, 0.4), cut per stride they agree
+    # a gait-like signal: two unlike steps (swing 1.0 and 0.6) per stride of 1.2 s; the
+    # autocorrelation's first peak is the step. Cut per step the maxima alternate (spreads 0.18
+    # and 0.20 of the peak-to-peak); cut per stride every window holds both steps and they agree
     rng = np.random.default_rng(3)
     t = np.arange(0.0, 14.0, 1.0 / 50.0)
     phase = 2 * np.pi * t / 1.2
-    y = np.sin(2 * phase) * np.where(np.sin(phase) > 0, 1.0, 0.4) + 0.01 * rng.normal(size=t.size)
+    y = np.sin(2 * phase) * np.where(np.sin(phase) > 0, 1.0, 0.6) + 0.01 * rng.normal(size=t.size)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", PatternAmbiguityWarning)
         pa = analyze_pattern(t, y)
     assert pa.cycle_period == pytest.approx(1.2, rel=0.03)
     assert pa.pattern == "rhythmic", pa.reason
-    assert pa.max_spread < 0.1
+    assert pa.max_spread < 0.05 and pa.min_spread < 0.05
 
 
 def test_shared_fast_content_is_no_noise() -> None:
