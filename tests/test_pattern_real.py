@@ -150,3 +150,20 @@ def test_method_is_checked() -> None:
     t = np.linspace(0.0, 4.0, 120)
     with pytest.raises(ValueError, match="method must be one of 'cycles', 'paper'"):
         analyze_pattern(t, np.sin(t), method="all")
+
+
+def test_slow_change_of_the_swing_is_not_unlike_cycles() -> None:
+    # 16 cycles of 1 s whose swing falls from 1.0 to 0.35 and rises again (a walk that slows
+    # and speeds up): the per-cycle maxima spread over 0.25 of the typical peak-to-peak (discrete), their
+    # running median over 5 cycles follows the change and leaves them alike
+    rng = np.random.default_rng(11)
+    t = np.arange(0.0, 16.0, 1.0 / 30.0)
+    swing = 1.0 - 0.65 * np.sin(np.pi * t / 16.0) ** 2
+    y = swing * np.sin(2 * np.pi * t) + 0.005 * rng.normal(size=t.size)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", PatternAmbiguityWarning)
+        pa = analyze_pattern(t, y)
+    assert pa.pattern == "rhythmic", pa.reason
+    assert pa.max_spread < 0.15 and pa.min_spread < 0.15
+    # the values returned are those of the signal: the maxima do differ by the swing
+    assert max(pa.maxima) - min(pa.maxima) > 0.4

@@ -19,10 +19,13 @@ every cycle is plainly alike. Here:
    maximum is that cycle's highest peak and its minimum its lowest trough, whatever the phase
    of the cut and however many secondary peaks the cycle has. With :math:`n \geq 5` the first
    and last window (ramp-in, ramp-out) are left out.
-4. **Robust spread.** The spread of the per-cycle maxima is their 10 %-90 % inter-quantile
-   range, as a fraction of the typical cycle's peak-to-peak (median maximum minus median
-   minimum); likewise for the minima. One odd cycle among ten moves it little; an amplitude drift
-   of 30 % moves it by about 0.15.
+4. **Amplitude drift.** With at least 5 compared cycles, each cycle's maximum and minimum are
+   divided by the running median of the cycles' peak-to-peak over 5 cycles (relative to its
+   median): a swing that grows or shrinks over the recording is removed as the drifting anchor
+   is, while one odd cycle, which does not move a median over five, stays odd.
+5. **Robust spread.** The spread of the per-cycle maxima is their inter-quartile range, as a
+   fraction of the typical cycle's peak-to-peak (median maximum minus median minimum); likewise
+   for the minima. One odd cycle among ten moves it little.
 """
 
 from __future__ import annotations
@@ -43,6 +46,8 @@ DROP_EDGES_FROM = 5
 SPREAD_QUANTILES = (25.0, 75.0)
 #: ... of at least this many compared cycles; fewer are compared by their max - min.
 ROBUST_FROM = 3
+#: The cycles' size (peak-to-peak) is followed by its running median over this many cycles.
+ENVELOPE_CYCLES = 5
 #: Multiples m P of the autocorrelation's period P tried as the cycle, m = 2 .. this ...
 MAX_MULTIPLE = 4
 #: ... one wins when its autocorrelation exceeds that at P by at least this much: P was a part
@@ -83,6 +88,27 @@ def _spread(values: NDArray[np.float64], scale: float) -> float:
         return float(np.ptp(values)) / scale
     lo, hi = np.percentile(values, SPREAD_QUANTILES)
     return float(hi - lo) / scale
+
+
+def _without_amplitude_drift(
+    ma: NDArray[np.float64], mi: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Per-cycle maxima and minima with the slow change of the cycles' size divided out.
+
+    The envelope is the running median of the cycles' peak-to-peak over
+    :data:`ENVELOPE_CYCLES` cycles (the nearest one repeated at the ends), relative to its
+    median; with fewer compared cycles nothing is changed. One odd cycle does not move a
+    median over five, so it stays odd; a swing that grows or shrinks over the recording does
+    not count against the cycles' alikeness, as a drifting anchor does not.
+    """
+    if ma.size < ENVELOPE_CYCLES:
+        return ma, mi
+    ptp = ma - mi
+    envelope = ndimage.median_filter(ptp, size=ENVELOPE_CYCLES, mode="nearest")
+    if np.any(envelope <= 0.0):
+        return ma, mi
+    scale = envelope / float(np.median(envelope))
+    return ma / scale, mi / scale
 
 
 def _autocorrelation(x: NDArray[np.float64], max_lag: int) -> NDArray[np.float64]:
@@ -166,6 +192,7 @@ def cycles(t: NDArray[np.float64], y: NDArray[np.float64]) -> Cycles | None:
     amplitude = float(np.median(ma) - np.median(mi))
     if amplitude <= 0.0:
         return None
+    ma, mi = _without_amplitude_drift(ma, mi)
     return Cycles(
         period=float(lag * dt),
         lag=float(lag),
@@ -173,7 +200,7 @@ def cycles(t: NDArray[np.float64], y: NDArray[np.float64]) -> Cycles | None:
         n_cycles=n,
         maxima=hi_i,
         minima=lo_i,
-        max_spread=_spread(ma, amplitude),
-        min_spread=_spread(mi, amplitude),
+        max_spread=_spread(ma, float(np.median(ma) - np.median(mi))),
+        min_spread=_spread(mi, float(np.median(ma) - np.median(mi))),
         amplitude=amplitude,
     )

@@ -11,11 +11,13 @@ The paper's two requirements for a periodic movement are the core of :func:`anal
 
 The extremum analysis is read **per cycle** by default (``method="cycles"``,
 :mod:`toolbox.analysis.cycles`): the period evidence (the autocorrelation peak) cuts the signal
-into whole cycles, one maximum and one minimum per cycle are compared, the ramp-in and ramp-out
-cycles are left out and the spread is the inter-quartile range (max - min with fewer than three
-cycles), as a fraction of the typical cycle's peak-to-peak, after the moving mean over one
-period (the drift) is removed. An amplitude drift of 20-30 %, a pause or a multi-peaked cycle
-then no longer flips the call. A signal that shows fewer than two whole cycles is compared by its
+into whole cycles (the multiple of the first autocorrelation peak that repeats clearly better,
+when that peak is only a part of the cycle: one of two alternating steps), one maximum and one
+minimum per cycle are compared, the ramp-in and ramp-out cycles are left out and the spread is
+the inter-quartile range (max - min with fewer than three cycles), as a fraction of the typical
+cycle's peak-to-peak, after the moving mean over one period (the drift) is removed and, over at
+least 5 cycles, the slow change of the cycles' size (a running median over 5 cycles). An
+amplitude drift, a pause or a multi-peaked cycle then no longer flips the call. A signal that shows fewer than two whole cycles is compared by its
 prominent extrema as below, and needs two maxima and two minima. ``method="paper"`` keeps the
 paper's literal test: the max - min of *all* prominent maxima (minima), as a fraction of the
 range :math:`R`, for the ablation.
