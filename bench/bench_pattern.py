@@ -14,9 +14,11 @@ the detrended signal (zero-padded 16x, parabolic interpolation) and the first au
 peak (the coarse stage alone).
 
 Real recordings (``data/real``, see its README; or any folder with the same ``manifest.csv``
-given by ``--real``): accuracy per source of ``analyze_pattern`` (cycles, the default), of the
-paper's literal extremum test (``method="paper"``) and of the naive Algorithm 1. And the
-whiteboard (both modes) and stacking demonstrations of the paper's experiments.
+given by ``--real``): the share called right per source and split (``dev``: the method was
+designed on it; ``held-out``: kept aside) by ``analyze_pattern`` (cycles, the default), by the
+paper's literal extremum test (``method="paper"``) and by the naive Algorithm 1, side by side.
+Single strokes whose path wiggles (sine-, snake- and W-shaped, discrete). And the whiteboard
+(both modes) and stacking demonstrations of the paper's experiments.
 
 Prints per-case accuracy, period error statistics and time per call (CPU time). Usage::
 
@@ -155,35 +157,102 @@ REAL = Path(__file__).resolve().parents[1] / "data" / "real"
 
 
 def bench_real(folder: Path) -> None:
+    """Share right per source and split: the default (cycles), the paper's test, naive Alg. 1."""
     with (folder / "manifest.csv").open() as fh:
         rows = list(csv.DictReader(fh))
-    demos: dict[str, Demonstration] = {}
     settings = {
-        "analyze_pattern": lambda t, y: analyze_pattern(t, y).pattern,
-        "method='paper'": lambda t, y: analyze_pattern(t, y, method="paper").pattern,
-        "naive Alg. 1": lambda t, y: naive_pattern(y),
+        "cycles": lambda t, y: analyze_pattern(t, y).pattern,
+        "paper": lambda t, y: analyze_pattern(t, y, method="paper").pattern,
+        "naive": lambda t, y: naive_pattern(y),
     }
     print(f"== real recordings: {len(rows)} signals from {folder}")
-    sources = sorted({r["source"] for r in rows})
-    for name, fn in settings.items():
-        hits: dict[str, list[bool]] = collections.defaultdict(list)
-        cpu = 0.0
-        for r in rows:
-            if r["file"] not in demos:
-                demos[r["file"]] = Demonstration.from_csv(folder / r["file"])
-            demo = demos[r["file"]]
-            y = demo.column(r["column"])
+    hits: dict[tuple[str, str, str], list[bool]] = collections.defaultdict(list)
+    cpu: dict[str, float] = collections.defaultdict(float)
+    demos: dict[str, Demonstration] = {}
+    for r in rows:
+        if r["file"] not in demos:
+            demos[r["file"]] = Demonstration.from_csv(folder / r["file"])
+        demo = demos[r["file"]]
+        y = demo.column(r["column"])
+        for name, fn in settings.items():
             start = time.process_time()
             call = fn(demo.t, y)
-            cpu += time.process_time() - start
-            hits[r["source"]].append(call == r["pattern"])
-        per = "  ".join(
-            f"{src} ({rows_of[0]}) {sum(hits[src])}/{len(hits[src])} = "
-            f"{np.mean(hits[src]) * 100:5.1f} %"
-            for src in sources
-            for rows_of in [[r["pattern"] for r in rows if r["source"] == src]]
+            cpu[name] += time.process_time() - start
+            hits[(r["source"], r.get("split", "dev"), name)].append(call == r["pattern"])
+    truth = {r["source"]: r["pattern"] for r in rows}
+    groups = sorted(
+        {(r["source"], r.get("split", "dev")) for r in rows}, key=lambda g: (truth[g[0]], g)
+    )
+    print(
+        f"{'source':28s} {'split':9s} {'pattern':9s} {'n':>4s}   "
+        + "  ".join(f"{k:>14s}" for k in settings)
+    )
+
+    def cell(v: list[bool]) -> str:
+        return f"{sum(v):4d}/{len(v):<4d}{np.mean(v) * 100:5.1f}%"
+
+    for source, split in groups:
+        n = len(hits[(source, split, "cycles")])
+        cells = "  ".join(cell(hits[(source, split, k)]) for k in settings)
+        print(f"{source:28s} {split:9s} {truth[source]:9s} {n:4d}   {cells}")
+    for pattern in ("rhythmic", "discrete"):
+        for split in ("dev", "held-out"):
+            keys = [g for g in groups if truth[g[0]] == pattern and g[1] == split]
+            if not keys:
+                continue
+            tot = {k: [h for g in keys for h in hits[(*g, k)]] for k in settings}
+            n = len(tot["cycles"])
+            cells = "  ".join(cell(tot[k]) for k in settings)
+            print(f"{'all ' + pattern:28s} {split:9s} {pattern:9s} {n:4d}   {cells}")
+    per_call = "  ".join(f"{k} {cpu[k] / len(rows) * 1e3:.1f}" for k in settings)
+    print(f"CPU ms per call: {per_call}")
+
+
+def wiggly_strokes(n: int, seed: int = 7) -> list[tuple[str, np.ndarray, np.ndarray]]:
+    """Single strokes whose path wiggles: a reach plus a sine, snake- or W-shaped; 30 Hz, 1 mm.
+
+    Each is one discrete movement of 2-5 s: a smooth reach with 1 to 2.5 sine wiggles of 5-40 %
+    of it on top ("sine"), the same under a bell envelope ("snake"), or a bell-enveloped cosine
+    alone ("W": dips and peaks, no net reach).
+    """
+    rng = np.random.default_rng(seed)
+    out = []
+    for i in range(n):
+        t = np.arange(0.0, rng.uniform(2.0, 5.0), 1 / 30)
+        u = t / t[-1]
+        reach = u * u * (3 - 2 * u)
+        k, a = rng.choice([1.0, 1.5, 2.0, 2.5]), rng.uniform(0.05, 0.4)
+        kind = ("sine", "snake", "W")[i % 3]
+        bell = np.sqrt(np.sin(np.pi * u))
+        if kind == "sine":
+            y = 0.2 * (reach + a * np.sin(2 * np.pi * k * u))
+        elif kind == "snake":
+            y = 0.2 * (reach + a * np.sin(2 * np.pi * k * u) * bell)
+        else:
+            y = 0.1 * rng.uniform(0.5, 1.5) * np.cos(2 * np.pi * k * u) * bell
+        out.append((kind, t, y + rng.normal(0, 0.001, t.size)))
+    return out
+
+
+def bench_wiggly(n: int) -> None:
+    print(f"== single wiggly strokes (discrete): {n} signals, 30 Hz, 1 mm noise")
+    strokes = wiggly_strokes(n)
+    for method in ("cycles", "paper"):
+        right: dict[str, list[bool]] = collections.defaultdict(list)
+        doubtful = 0
+        for kind, t, y in strokes:
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always", PatternAmbiguityWarning)
+                pa = analyze_pattern(t, y, method=method)
+            right[kind].append(pa.pattern == "discrete")
+            doubtful += pa.pattern == "rhythmic" and bool(caught)
+        total = sum(sum(v) for v in right.values())
+        per = "  ".join(f"{k} {np.mean(v) * 100:5.1f} %" for k, v in right.items())
+        wrong = n - total
+        print(
+            f"method={method!r:9s} {total}/{n} = {total / n * 100:5.1f} % discrete   {per}"
+            f"   ({doubtful} of the {wrong} rhythmic calls warn as doubtful)"
         )
-        print(f"{name:16s} {per}   {cpu / len(rows) * 1e3:5.1f} ms/call")
 
 
 def bench_experiments() -> None:
@@ -210,6 +279,7 @@ def main() -> None:
     n = 60 if args.quick else args.n
     warnings.simplefilter("ignore", PatternAmbiguityWarning)
     bench_real(args.real)
+    bench_wiggly(240)
     bench_experiments()
     bench_pattern(n)
     bench_period(max(n // 2, 30))
