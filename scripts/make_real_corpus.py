@@ -239,7 +239,7 @@ def daphnet(data: AeonData, out: Path, manifest: list[list[str]]) -> None:
 
 
 def watch(package: Package, out: Path, manifest: list[list[str]]) -> None:
-    """Sets of shoulder exercises, 20 repetitions each, from a smartwatch (seglearn's watch data)."""
+    """Sets of 20 repetitions of a shoulder exercise, from a smartwatch (seglearn's watch data)."""
     raw = package.read("seglearn/data/watch_dataset.npy")
     data = np.load(io.BytesIO(raw), allow_pickle=True).item()  # the package's own file
     labels = list(data["y_labels"])

@@ -154,8 +154,8 @@ def test_method_is_checked() -> None:
 
 def test_slow_change_of_the_swing_is_not_unlike_cycles() -> None:
     # 16 cycles of 1 s whose swing falls from 1.0 to 0.35 and rises again (a walk that slows
-    # and speeds up): the per-cycle maxima spread over 0.25 of the typical peak-to-peak (discrete), their
-    # running median over 5 cycles follows the change and leaves them alike
+    # and speeds up): the per-cycle maxima spread over 0.25 of the typical peak-to-peak (a
+    # discrete call); their running median over 5 cycles follows the change, leaving them alike
     rng = np.random.default_rng(11)
     t = np.arange(0.0, 16.0, 1.0 / 30.0)
     swing = 1.0 - 0.65 * np.sin(np.pi * t / 16.0) ** 2

@@ -126,9 +126,9 @@ def cycle_lag(x: NDArray[np.float64], lag: float, corr: float, span: int) -> tup
 
     The first autocorrelation peak can be a part of the cycle: one of two alternating steps of a
     gait, one of the peaks of a multi-peaked repetition. Cut there, neighbouring windows hold
-    unlike parts and their extrema differ. A multiple ``m * lag`` (``m <= MAX_MULTIPLE``, at least
-    :data:`MIN_CYCLES_AT_MULTIPLE` of it in ``span`` samples) whose autocorrelation peak exceeds ``corr`` by
-    :data:`MULTIPLE_GAIN` is the cycle instead; the best of them wins.
+    unlike parts and their extrema differ. A multiple ``m * lag`` (``m <= MAX_MULTIPLE``, at
+    least :data:`MIN_CYCLES_AT_MULTIPLE` of it in ``span`` samples) whose autocorrelation peak
+    exceeds ``corr`` by :data:`MULTIPLE_GAIN` is the cycle instead; the best of them wins.
 
     Args:
         x: detrended uniform signal, shape (T,).

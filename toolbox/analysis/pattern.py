@@ -17,8 +17,9 @@ minimum per cycle are compared, the ramp-in and ramp-out cycles are left out and
 the inter-quartile range (max - min with fewer than three cycles), as a fraction of the typical
 cycle's peak-to-peak, after the moving mean over one period (the drift) is removed and, over at
 least 5 cycles, the slow change of the cycles' size (a running median over 5 cycles). An
-amplitude drift, a pause or a multi-peaked cycle then no longer flips the call. A signal that shows fewer than two whole cycles is compared by its
-prominent extrema as below, and needs two maxima and two minima. ``method="paper"`` keeps the
+amplitude drift, a pause or a multi-peaked cycle then no longer flips the call. A signal that
+shows fewer than two whole cycles is compared by its prominent extrema as below, and needs two
+maxima and two minima. ``method="paper"`` keeps the
 paper's literal test: the max - min of *all* prominent maxima (minima), as a fraction of the
 range :math:`R`, for the ablation.
 
