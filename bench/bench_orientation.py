@@ -60,7 +60,7 @@ def wrist() -> tuple[np.ndarray, np.ndarray]:
 
 def ours(t: np.ndarray, q: np.ndarray) -> tuple[DiscreteQuaternionDMP, np.ndarray]:
     dmp = DiscreteQuaternionDMP(ALPHA, NFS).fit(t, q)
-    return dmp, dmp.rollout().Y
+    return dmp, dmp.rollout().y
 
 
 def theirs(t: np.ndarray, q: np.ndarray) -> tuple[CartesianDMP, np.ndarray]:
@@ -122,12 +122,12 @@ def main() -> None:
     mp_dmp, mp_q = theirs(t, q)
     report("toolbox", q, ours_q)
     report("movement_primitives", q, mp_q)
-    report("toolbox, alpha_z = 10", q, DiscreteQuaternionDMP(10.0, NFS).fit(t, q).rollout().Y)
+    report("toolbox, alpha_z = 10", q, DiscreteQuaternionDMP(10.0, NFS).fit(t, q).rollout().y)
 
     print("new goal orientations, angle of the last sample to the goal [deg]:")
     for label, rot in GOALS.items():
         g = rot.as_quat(scalar_first=True)
-        end_ours = ours_dmp.rollout(goal=g).Y[-1]
+        end_ours = ours_dmp.rollout(goal=g).y[-1]
         mp_dmp.configure(start_y=np.r_[0, 0, 0, q[0]], goal_y=np.r_[0, 0, 0, g])
         end_mp = mp_dmp.open_loop()[1][-1, 3:]
         print(
@@ -138,7 +138,7 @@ def main() -> None:
     tr, qr = wrist()
     start = time.perf_counter()
     rdmp = RhythmicQuaternionDMP(ALPHA, NFS).fit(tr, qr)
-    out = rdmp.rollout().Y
+    out = rdmp.rollout().y
     elapsed = 1e3 * (time.perf_counter() - start)
     print(
         f"rhythmic +-20 degree wrist oscillation, T = {tr.size} (movement_primitives: none): "

@@ -20,6 +20,7 @@ import numpy as np
 
 import toolbox as tb
 from toolbox._files import atomic_write
+from toolbox.dmp import Rollout
 
 
 def demonstrations() -> tuple[tb.Demonstration, tb.Demonstration]:
@@ -49,14 +50,12 @@ def main(out_dir: str) -> int:
         (axes[1], wipe, rhythmic, rhythmic.rollout(amplitude=1.5), "amplitude x 1.5"),
     ):
         again = dmp.rollout()
-        rmse = float(np.sqrt(np.mean((again.Y - demo.Y) ** 2)) / np.ptp(demo.Y))
+        rmse = float(np.sqrt(np.mean((again.y - demo.Y[:, 0]) ** 2)) / np.ptp(demo.Y))
         errors.append(rmse)
         eps = tb.epsilon(dmp, demo.t, demo.Y[:, 0])
         ax.plot(demo.t, demo.Y[:, 0], "k", lw=3, alpha=0.3, label="demonstration")
-        ax.plot(
-            again.t, again.Y[:, 0], "C0", label=f"reproduction (RMSE {100 * rmse:.2f} % of range)"
-        )
-        ax.plot(new.t, new.Y[:, 0], "C1--", label=label)
+        ax.plot(again.t, again.y, "C0", label=f"reproduction (RMSE {100 * rmse:.2f} % of range)")
+        ax.plot(new.t, new.y, "C1--", label=label)
         ax.set_title(
             f"{type(dmp).__name__}(alpha_z={dmp.alpha_z:g}, nfs={dmp.nfs}), epsilon = {eps:.3g}"
         )
@@ -77,7 +76,7 @@ def main(out_dir: str) -> int:
     return 0
 
 
-def dmp_new_goal(dmp: tb.DiscreteDMP) -> tb.Demonstration:
+def dmp_new_goal(dmp: tb.DiscreteDMP) -> Rollout:
     """The discrete model sent to a new goal."""
     return dmp.rollout(goal=0.7)
 

@@ -14,7 +14,7 @@ def test_epsilon_is_eq_9_to_12(discrete):
     out, demo = dmp.rollout(), Demonstration(t, y)
     parts = [
         np.abs(a[:, 0] - b[:, 0]).sum()
-        for a, b in ((out.Y, demo.Y), (out.Yd, demo.Yd), (out.Ydd, demo.Ydd))
+        for a, b in zip(out.columns, (demo.Y, demo.Yd, demo.Ydd), strict=True)
     ]
     assert epsilon(dmp, t, y) == pytest.approx(sum(parts), rel=1e-12)
     assert epsilon(dmp, t, y, k=(2.0, 0.0, 0.5)) == pytest.approx(

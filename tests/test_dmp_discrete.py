@@ -3,8 +3,13 @@ import pytest
 from utils import assert_close, discrete_demo, rel_rmse
 
 import toolbox as tb
-from toolbox.dmp import DiscreteDMP
-from toolbox.exceptions import ConstantSignalError, InvalidParameterError, NotFittedError
+from toolbox.dmp import DiscreteDMP, Rollout
+from toolbox.exceptions import (
+    ConstantSignalError,
+    InvalidParameterError,
+    NotFittedError,
+    ToolboxError,
+)
 
 
 @pytest.mark.parametrize("regression", ["lwr", "ridge"])
@@ -13,7 +18,7 @@ def test_reproduction_within_one_percent(discrete, regression, nfs):
     t, y = discrete
     dmp = DiscreteDMP(25.0, nfs, regression=regression).fit(t, y)
     out = dmp.rollout()
-    assert rel_rmse(out.Y[:, 0], y) <= 0.01
+    assert rel_rmse(out.y, y) <= 0.01
     assert_close(out.t, t, atol=1e-12, what="time base")
     assert dmp.weights_.shape == (nfs,)
     assert dmp.scaling_ == "goal"
@@ -22,7 +27,20 @@ def test_reproduction_within_one_percent(discrete, regression, nfs):
 def test_public_api_names():
     assert tb.DiscreteDMP is DiscreteDMP
     out = tb.DiscreteDMP().fit(*discrete_demo()).rollout()
-    assert isinstance(out, tb.Demonstration) and out.names == ("y",)
+    assert isinstance(out, Rollout) and out.names == ("y",)
+    assert out.y.shape == out.yd.shape == out.ydd.shape == out.t.shape
+
+
+def test_rollout_converts_to_a_demonstration(discrete):
+    """to_demonstration keeps the exact derivatives (not central differences) and the name."""
+    out = DiscreteDMP().fit(*discrete, name="x").rollout(goal=0.9)
+    demo = out.to_demonstration()
+    assert isinstance(demo, tb.Demonstration) and demo.names == ("x",)
+    assert np.array_equal(demo.t, out.t) and np.array_equal(demo.Y[:, 0], out.y)
+    assert np.array_equal(demo.Yd[:, 0], out.yd) and np.array_equal(demo.Ydd[:, 0], out.ydd)
+    assert out.to_demonstration(["z"]).names == ("z",)
+    with pytest.raises(ToolboxError):
+        out.to_demonstration(["a", "b"])  # one column, two names
 
 
 def test_name_is_kept(discrete):
@@ -35,11 +53,11 @@ def test_new_goal_is_reached(discrete):
     dmp = DiscreteDMP(25.0, 50).fit(t, y)
     for goal in (0.9, -0.2):
         out = dmp.rollout(goal=goal)
-        assert abs(out.Y[-1, 0] - goal) <= 0.01 * abs(goal - y[0])
-        assert abs(out.Y[0, 0] - y[0]) < 1e-12
+        assert abs(out.y[-1] - goal) <= 0.01 * abs(goal - y[0])
+        assert abs(out.y[0] - y[0]) < 1e-12
     # a longer time base: converged (position, velocity) to the goal
     out = dmp.rollout(goal=0.9, t=np.linspace(0.0, 2.0, 2001))
-    assert abs(out.Y[-1, 0] - 0.9) < 1e-4 and abs(out.Yd[-1, 0]) < 1e-3
+    assert abs(out.y[-1] - 0.9) < 1e-4 and abs(out.yd[-1]) < 1e-3
 
 
 def test_goal_scaling_shape_is_affine(discrete):
@@ -47,7 +65,7 @@ def test_goal_scaling_shape_is_affine(discrete):
     t, y = discrete
     dmp = DiscreteDMP(25.0, 50).fit(t, y)
     base, moved = dmp.rollout(), dmp.rollout(goal=y[0] + 2 * (y[-1] - y[0]))
-    assert_close(moved.Y[:, 0] - y[0], 2 * (base.Y[:, 0] - y[0]), atol=1e-12, what="scaled shape")
+    assert_close(moved.y - y[0], 2 * (base.y - y[0]), atol=1e-12, what="scaled shape")
 
 
 def test_temporal_scaling(discrete, rng):
@@ -57,9 +75,9 @@ def test_temporal_scaling(discrete, rng):
     for factor in rng.uniform(0.5, 3.0, size=3):
         out = dmp.rollout(duration=factor * dmp.duration_)
         assert_close(out.t, factor * t, rtol=1e-12, atol=1e-12, what="stretched time")
-        assert_close(out.Y[:, 0], base.Y[:, 0], atol=1e-9, what="same path")
-        assert_close(out.Yd[:, 0], base.Yd[:, 0] / factor, atol=1e-8, what="velocity / factor")
-        assert_close(out.Ydd[:, 0], base.Ydd[:, 0] / factor**2, atol=1e-7, what="acc / factor^2")
+        assert_close(out.y, base.y, atol=1e-9, what="same path")
+        assert_close(out.yd, base.yd / factor, atol=1e-8, what="velocity / factor")
+        assert_close(out.ydd, base.ydd / factor**2, atol=1e-7, what="acc / factor^2")
 
 
 def test_amplitude_scales_forcing(discrete):
@@ -67,7 +85,7 @@ def test_amplitude_scales_forcing(discrete):
     dmp = DiscreteDMP(25.0, 50).fit(t, y)
     spring_only = dmp.rollout(amplitude=0.0)
     base, double = dmp.rollout(), dmp.rollout(amplitude=2.0)
-    assert_close(double.Y - spring_only.Y, 2 * (base.Y - spring_only.Y), atol=1e-12, what="amp")
+    assert_close(double.y - spring_only.y, 2 * (base.y - spring_only.y), atol=1e-12, what="amp")
 
 
 def test_start_equal_to_goal_uses_range_scaling(wipe):
@@ -78,11 +96,11 @@ def test_start_equal_to_goal_uses_range_scaling(wipe):
     # goal scaling would divide by g - y0 = 0 (pydmps 0.2 nudges g by 1e-4: weights 7e5 here)
     assert np.max(np.abs(dmp.weights_)) < 1e5
     out = dmp.rollout()
-    assert rel_rmse(out.Y[:, 0], y) <= 0.01
+    assert rel_rmse(out.y, y) <= 0.01
     # a new start and goal move the end points; the stroke keeps its size (range scaling)
     moved = dmp.rollout(start=0.5, goal=0.5)
-    assert abs(moved.Y[-1, 0] - 0.5) < 0.01 * np.ptp(y)
-    assert np.ptp(moved.Y[:, 0]) == pytest.approx(np.ptp(out.Y[:, 0]), rel=0.02)
+    assert abs(moved.y[-1] - 0.5) < 0.01 * np.ptp(y)
+    assert np.ptp(moved.y) == pytest.approx(np.ptp(out.y), rel=0.02)
 
 
 def test_almost_equal_start_and_goal(wipe):
@@ -90,13 +108,13 @@ def test_almost_equal_start_and_goal(wipe):
     y = y + 1e-9 * t  # tiny displacement: goal scaling would blow the weights up by 1e9
     dmp = DiscreteDMP(25.0, 50).fit(t, y)
     assert dmp.scaling_ == "range"
-    assert rel_rmse(dmp.rollout().Y[:, 0], y) <= 0.01
+    assert rel_rmse(dmp.rollout().y, y) <= 0.01
 
 
 @pytest.mark.parametrize("alpha_z", [0.01, 1.0, 50.0])
 def test_extreme_gains_are_finite(discrete, alpha_z):
     out = DiscreteDMP(alpha_z, 30).fit(*discrete).rollout()
-    assert np.all(np.isfinite(out.Y)) and np.all(np.isfinite(out.Ydd))
+    assert np.all(np.isfinite(out.y)) and np.all(np.isfinite(out.ydd))
 
 
 def test_coarse_camera_rate():
@@ -107,12 +125,12 @@ def test_coarse_camera_rate():
         dmp = DiscreteDMP(alpha_z, 30).fit(t, y)
         assert dmp.substeps_ == 17  # steps of at most 2 ms
         out = dmp.rollout()
-        assert np.all(np.isfinite(out.Y))
-        error = rel_rmse(out.Y[:, 0], y)
-        reference = rel_rmse(DiscreteDMP(alpha_z, 30).fit(t_k, y_k).rollout().Y[:, 0], y_k)
+        assert np.all(np.isfinite(out.y))
+        error = rel_rmse(out.y, y)
+        reference = rel_rmse(DiscreteDMP(alpha_z, 30).fit(t_k, y_k).rollout().y, y_k)
         assert error <= 0.05 and error <= reference + 0.025  # 30 Hz derivatives are coarse
         fine = dmp.rollout(t=np.linspace(0, 1, 1001))  # 1 kHz grid, 1 ms steps
-        assert_close(fine.Y[::100, 0], out.Y[::3, 0], atol=1e-5, what="same trajectory")
+        assert_close(fine.y[::100], out.y[::3], atol=1e-5, what="same trajectory")
 
 
 def test_non_uniform_grid(discrete, rng):
@@ -121,7 +139,7 @@ def test_non_uniform_grid(discrete, rng):
     yj = np.interp(tj, t, y)
     dmp = DiscreteDMP(25.0, 30).fit(tj, yj)
     out = dmp.rollout()
-    assert rel_rmse(out.Y[:, 0], yj) <= 0.02
+    assert rel_rmse(out.y, yj) <= 0.02
 
 
 def test_bad_parameters():
@@ -195,7 +213,7 @@ def test_state_round_trip_through_json(pattern, discrete, rhythmic):
         make = lambda: RhythmicDMP(20.0, 30)  # noqa: E731
     back = make().set_state(json.loads(json.dumps(dmp.state())))
     a, b = dmp.rollout(goal=0.7, duration=3.0), back.rollout(goal=0.7, duration=3.0)
-    assert np.array_equal(a.Y, b.Y) and np.array_equal(a.t, b.t) and b.names == ("x",)
+    assert np.array_equal(a.y, b.y) and np.array_equal(a.t, b.t) and b.names == ("x",)
 
 
 def test_bad_state(discrete):
@@ -220,7 +238,7 @@ def test_from_state_rebuilds_an_independent_model(discrete):
     state = {**dmp.state(), "weights": dmp.weights_, "t": dmp.t_}  # arrays, not lists
     back = DiscreteDMP.from_state(state, alpha_z=20.0, nfs=30)
     assert back.alpha_z == 20.0 and back.nfs == 30 and back.scaling_ == dmp.scaling_
-    assert np.array_equal(back.rollout(start=0.1).Y, dmp.rollout(start=0.1).Y)
+    assert np.array_equal(back.rollout(start=0.1).y, dmp.rollout(start=0.1).y)
     back.weights_[0] += 1.0  # the rebuilt model owns its arrays
     assert back.weights_[0] == dmp.weights_[0] + 1.0
     with pytest.raises(InvalidParameterError, match="weights"):

@@ -57,8 +57,8 @@ def test_discrete_reproduces_within_one_degree_and_unit_norm():
     t, q = turn_demo()
     out = DiscreteQuaternionDMP(25.0, 50).fit(t, q).rollout()
     assert out.names == ("qw", "qx", "qy", "qz")
-    assert rms_degrees(out.Y, q) <= 1.0
-    assert np.max(np.abs(np.linalg.norm(out.Y, axis=1) - 1.0)) <= 1e-9
+    assert rms_degrees(out.y, q) <= 1.0
+    assert np.max(np.abs(np.linalg.norm(out.y, axis=1) - 1.0)) <= 1e-9
 
 
 def test_discrete_reaches_new_goals_within_half_a_degree():
@@ -71,9 +71,9 @@ def test_discrete_reaches_new_goals_within_half_a_degree():
     ):
         g = goal.as_quat(scalar_first=True)
         out = dmp.rollout(goal=g)
-        assert math.degrees(float(quat.angle_between(out.Y[-1], g))) <= 0.5
-        assert math.degrees(float(quat.angle_between(out.Y[0], q[0]))) <= 1e-9
-        assert np.max(np.abs(np.linalg.norm(out.Y, axis=1) - 1.0)) <= 1e-9
+        assert math.degrees(float(quat.angle_between(out.y[-1], g))) <= 0.5
+        assert math.degrees(float(quat.angle_between(out.y[0], q[0]))) <= 1e-9
+        assert np.max(np.abs(np.linalg.norm(out.y, axis=1) - 1.0)) <= 1e-9
 
 
 def test_spatial_scaling_rotates_the_whole_turn():
@@ -95,8 +95,8 @@ def test_rhythmic_reproduces_period_and_anchor():
     anchor = Rotation.from_euler("z", 30, degrees=True).as_quat(scalar_first=True)
     assert math.degrees(float(quat.angle_between(dmp.anchor_, anchor))) <= 1.0
     out = dmp.rollout()
-    assert rms_degrees(out.Y, q) <= 1.0
-    assert np.max(np.abs(np.linalg.norm(out.Y, axis=1) - 1.0)) <= 1e-9
+    assert rms_degrees(out.y, q) <= 1.0
+    assert np.max(np.abs(np.linalg.norm(out.y, axis=1) - 1.0)) <= 1e-9
     # a new anchor keeps the oscillation: the rotation to the anchor is the same
     g2 = Rotation.from_euler("x", 50, degrees=True).as_quat(scalar_first=True)
     moved = dmp.motion(goal=g2)
@@ -106,7 +106,7 @@ def test_rhythmic_reproduces_period_and_anchor():
 def test_quaternion_derivatives_match_finite_differences():
     t, q = turn_demo(n=3001)
     out = DiscreteQuaternionDMP(25.0, 40).fit(t, q).rollout()
-    assert_close(out.Yd[5:-5], np.gradient(out.Y, t, axis=0)[5:-5], atol=2e-5, what="dq/dt")
+    assert_close(out.yd[5:-5], np.gradient(out.y, t, axis=0)[5:-5], atol=2e-5, what="dq/dt")
     mo = DiscreteQuaternionDMP(25.0, 40).fit(t, q).motion()
     fd = np.gradient(mo.omega, t, axis=0)
     assert_close(mo.omega_dot[5:-5], fd[5:-5], atol=2e-3, what="d omega / dt")
@@ -143,7 +143,7 @@ def test_state_round_trip_gives_the_same_rollout():
     for dmp in (discrete, rhythmic):
         state = json.loads(json.dumps(dmp.state()))
         back = type(dmp).from_state(state, alpha_z=20.0, nfs=25)
-        assert_close(back.rollout().Y, dmp.rollout().Y, atol=1e-15, what="restored rollout")
+        assert_close(back.rollout().y, dmp.rollout().y, atol=1e-15, what="restored rollout")
     state = discrete.state()
     with pytest.raises(ToolboxError, match="'goal' must be a unit quaternion"):
         DiscreteQuaternionDMP(20.0, 25).set_state({**state, "goal": [2.0, 0, 0, 0]})
@@ -160,13 +160,13 @@ def test_state_round_trip_gives_the_same_rollout():
     with pytest.raises(ToolboxError, match="'duration' must be a finite number in"):
         DiscreteQuaternionDMP(20.0, 25).set_state({**state, "duration": 1e9})
     back = quaternion_dmp_from_state(json.loads(json.dumps(rhythmic.state())))
-    assert_close(back.rollout().Y, rhythmic.rollout().Y, atol=1e-15, what="from the state alone")
+    assert_close(back.rollout().y, rhythmic.rollout().y, atol=1e-15, what="from the state alone")
 
 
 def test_stepper_reproduces_the_rollout_and_switches_goal_smoothly():
     t, q = turn_demo(n=301)
     dmp = DiscreteQuaternionDMP(25.0, 30, substeps=1).fit(t, q)
-    ref = dmp.rollout().Y
+    ref = dmp.rollout().y
     st = dmp.stepper()
     steps = np.array([st.q] + [st.step(t[1] - t[0]) for _ in range(t.size - 1)])
     assert_close(steps, ref, atol=1e-12, what="stepper vs rollout")
@@ -233,8 +233,8 @@ def test_sign_flips_are_fixed_and_tracking_flips_refused():
     flipped = q.copy()
     flipped[100:180] *= -1.0
     flipped[0] *= -1.0
-    a = DiscreteQuaternionDMP(20.0, 20).fit(t, q).rollout().Y
-    b = DiscreteQuaternionDMP(20.0, 20).fit(t, flipped).rollout().Y
+    a = DiscreteQuaternionDMP(20.0, 20).fit(t, q).rollout().y
+    b = DiscreteQuaternionDMP(20.0, 20).fit(t, flipped).rollout().y
     assert np.max(quat.angle_between(a, b)) <= 1e-9
     bad = q.copy()
     bad[150:] = quat.multiply(np.array([0.0, 1.0, 0.0, 0.0]), q[150:])  # a 180-degree flip

@@ -11,7 +11,7 @@ from toolbox.exceptions import ConstantSignalError, InvalidParameterError, NotFi
 def test_reproduction_with_given_period(rhythmic, regression):
     t, y = rhythmic
     dmp = RhythmicDMP(25.0, 50, period=0.5, regression=regression).fit(t, y)
-    assert rel_rmse(dmp.rollout().Y[:, 0], y) <= 0.01
+    assert rel_rmse(dmp.rollout().y, y) <= 0.01
     assert dmp.period_ == 0.5
     assert dmp.anchor_ == pytest.approx(0.3, abs=1e-3)
     assert dmp.weights_.shape == (50,)
@@ -22,7 +22,7 @@ def test_period_is_estimated(rhythmic):
     dmp = RhythmicDMP(25.0, 50).fit(t, y)
     assert dmp.period_ == pytest.approx(0.5, rel=0.01)
     assert dmp.anchor_ == pytest.approx(0.3, abs=0.01)
-    assert rel_rmse(dmp.rollout().Y[:, 0], y) <= 0.01
+    assert rel_rmse(dmp.rollout().y, y) <= 0.01
 
 
 def test_period_is_kept_and_amplitude_scales(rhythmic):
@@ -32,8 +32,8 @@ def test_period_is_kept_and_amplitude_scales(rhythmic):
     base = dmp.rollout()
     big = dmp.rollout(amplitude=1.7)
     g = dmp.anchor_
-    assert_close(big.Y[:, 0] - g, 1.7 * (base.Y[:, 0] - g), atol=1e-12, what="amplitude")
-    x = big.Y[1000:, 0] - big.Y[1000:, 0].mean()  # the second half, steady
+    assert_close(big.y - g, 1.7 * (base.y - g), atol=1e-12, what="amplitude")
+    x = big.y[1000:] - big.y[1000:].mean()  # the second half, steady
     ac = np.correlate(x, x, "full")[x.size - 1 :]
     lag = np.argmax(ac[300:700]) + 300  # search between 0.3 s and 0.7 s
     assert abs(t[lag] - 0.5) <= 0.002
@@ -43,7 +43,7 @@ def test_new_anchor(rhythmic):
     t, y = rhythmic
     dmp = RhythmicDMP(25.0, 50, period=0.5).fit(t, y)
     moved = dmp.rollout(goal=1.3)
-    assert_close(moved.Y[:, 0] - 1.3, dmp.rollout().Y[:, 0] - dmp.anchor_, atol=1e-12, what="shift")
+    assert_close(moved.y - 1.3, dmp.rollout().y - dmp.anchor_, atol=1e-12, what="shift")
 
 
 def test_temporal_scaling_stretches_the_period(rhythmic):
@@ -51,7 +51,7 @@ def test_temporal_scaling_stretches_the_period(rhythmic):
     dmp = RhythmicDMP(25.0, 50, period=0.5).fit(t, y)
     slow = dmp.rollout(duration=2 * dmp.duration_)
     assert_close(slow.t, 2 * t, atol=1e-12, what="time")
-    assert_close(slow.Y, dmp.rollout().Y, atol=1e-9, what="same path")
+    assert_close(slow.y, dmp.rollout().y, atol=1e-9, what="same path")
 
 
 def test_start_from_rest_ramp():
@@ -61,7 +61,7 @@ def test_start_from_rest_ramp():
     y = 0.1 + ramp * 0.2 * np.sin(2 * np.pi * t / 0.6)
     dmp = RhythmicDMP(25.0, 60, period=0.6).fit(t, y)
     # the phase-only forcing term cannot grow; the ramp biases the weights by ~ its share of time
-    assert rel_rmse(dmp.rollout().Y[1000:, 0], y[1000:]) <= 0.05
+    assert rel_rmse(dmp.rollout().y[1000:], y[1000:]) <= 0.05
     assert np.all(np.isfinite(dmp.weights_))
 
 

@@ -39,9 +39,8 @@ def test_casadi_rollout_equals_numeric(case):
     fn = ca.Function("rollout", [a, w], list(expr))
     out = dmp.rollout()
     for sym, num, name in zip(
-        fn(dmp.alpha_z, dmp.weights_), (out.Y, out.Yd, out.Ydd), ("y", "yd", "ydd"), strict=True
+        fn(dmp.alpha_z, dmp.weights_), (out.y, out.yd, out.ydd), ("y", "yd", "ydd"), strict=True
     ):
-        num = num[:, 0]
         assert_close(np.asarray(sym).ravel(), num, atol=1e-9 * np.abs(num).max(), what=name)
 
 

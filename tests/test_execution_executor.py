@@ -61,10 +61,10 @@ def test_stepping_reproduces_the_rollout(models, overrides) -> None:
     ]
     ex = Executor(models, **overrides)
     Y = np.array([ex.step(dt) for _ in range(t.size - 1)])
-    R = np.column_stack([r.Y[1:, 0] for r in refs])
+    R = np.column_stack([r.y[1:] for r in refs])
     assert_close(Y, R, atol=1e-9, what="positions")
-    assert_close(ex.velocity, [r.Yd[-1, 0] for r in refs], atol=1e-9, rtol=1e-9, what="velocity")
-    acc = [r.Ydd[-1, 0] for r in refs]
+    assert_close(ex.velocity, [r.yd[-1] for r in refs], atol=1e-9, rtol=1e-9, what="velocity")
+    acc = [r.ydd[-1] for r in refs]
     assert_close(ex.acceleration, acc, atol=1e-8, rtol=1e-9, what="acceleration")
     assert ex.done and ex.t == pytest.approx(duration)
 
@@ -76,7 +76,7 @@ def test_coarse_steps_are_substepped_as_the_rollout(models, duration) -> None:
     refs = [m.rollout(duration=duration) for m in models]
     dt = float(refs[0].t[1] - refs[0].t[0])
     Y = np.array([ex.step(dt) for _ in range(refs[0].t.size - 1)])
-    R = np.column_stack([r.Y[1:, 0] for r in refs])
+    R = np.column_stack([r.y[1:] for r in refs])
     assert_close(Y, R, atol=1e-9, what="positions")
 
 

@@ -27,7 +27,7 @@ def test_millisecond_time_stamps_get_a_message_that_says_so() -> None:
     dmp = tb.DiscreteDMP(alpha_z=25.0, nfs=20).fit(t / 1000.0, y)  # in seconds: fine
     start = time.perf_counter()
     out = dmp.rollout(duration=1e5)  # stretched: the fitted grid and substeps, bounded work
-    assert out.n_samples == t.size and np.isfinite(out.Y).all()
+    assert len(out) == t.size and np.isfinite(out.y).all()
     assert time.perf_counter() - start < 2.0
     with pytest.raises(InvalidParameterError, match="integration points"):
         tb.DiscreteDMP(alpha_z=25.0, nfs=20).fit(np.linspace(0.0, 1e5, 50), np.linspace(0, 1, 50))

@@ -134,7 +134,7 @@ def test_dmp_fit_rollout_epsilon_finish_or_raise_a_toolbox_error(
         event(f"refused: {type(exc).__name__}")
         return
     event("accepted")
-    assert np.isfinite(out.Y).all() and out.Y.shape[1] == 1
+    assert np.isfinite(out.y).all() and out.y.shape == out.t.shape
     assert math.isfinite(eps) and eps >= 0
 
 
@@ -172,7 +172,7 @@ def test_dmp_on_valid_inputs_gives_finite_rollouts_and_costs(
     out = _quiet(dmp.rollout, duration=duration)
     eps = _quiet(tb.epsilon, dmp, t, y)
     event("accepted")
-    assert np.isfinite(out.Y).all() and np.isfinite(out.Yd).all() and out.n_samples == n
+    assert np.isfinite(out.y).all() and np.isfinite(out.yd).all() and len(out) == n
     assert math.isfinite(eps) and eps >= 0
     if duration is not None:
         assert out.duration == pytest.approx(duration, rel=1e-9)

@@ -44,8 +44,8 @@ def test_rebuilt_dmp_rolls_out_exactly(fitted: dict[str, object], skill: Skill) 
     for d in skill.dimensions:
         a = fitted[d.name].rollout(goal=None)  # type: ignore[attr-defined]
         b = dmp_from_state(json.loads(json.dumps(d.dmp.state()))).rollout()
-        np.testing.assert_array_equal(a.Y, b.Y)
-        np.testing.assert_array_equal(a.Yd, b.Yd)
+        np.testing.assert_array_equal(a.y, b.y)
+        np.testing.assert_array_equal(a.yd, b.yd)
     assert skill["w"].scaling == "range" and skill["x"].scaling == "goal"
 
 

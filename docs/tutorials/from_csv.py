@@ -96,7 +96,8 @@ for i, name in enumerate(smooth.names):
 #
 # The models follow scikit-learn: parameters in the constructor, ``fit(t, y)`` returns the model and
 # sets ``weights_``; ``rollout`` integrates it, optionally towards a new goal, start, amplitude or
-# duration. ``epsilon`` is the paper's cost (:doc:`../notation`).
+# duration, and returns a ``Rollout`` (``t``, ``y``, ``yd``, ``ydd``; ``to_demonstration()`` makes
+# it a recording). ``epsilon`` is the paper's cost (:doc:`../notation`).
 
 # One DMP by hand: a discrete DMP of x with the textbook alpha_z = 25 and 50 basis functions, and
 # its cost epsilon (Eq. 9-12). ``learn`` chooses alpha_z and nfs for you.
@@ -104,7 +105,7 @@ x1k = smooth.Y[:, 0]
 dmp = tb.DiscreteDMP(alpha_z=25.0, nfs=50).fit(smooth.t, x1k)
 rep = dmp.rollout()
 eps = tb.epsilon(dmp, smooth.t, x1k)
-rmse_hand = float(np.sqrt(np.mean((rep.Y[:, 0] - x1k) ** 2)))
+rmse_hand = float(np.sqrt(np.mean((rep.y - x1k) ** 2)))
 print(f"hand-set DMP of x: epsilon {float(eps):.4g}, RMSE {1000 * rmse_hand:.2f} mm")
 
 # %% learn

@@ -23,7 +23,8 @@ optimises with ``nfs``, the number of basis functions. Beware of the names elsew
 Basis functions are evenly distributed in time (:mod:`toolbox.dmp.basis`); weights are learned in
 closed form (:mod:`toolbox.dmp.regression`); rollouts are exact discretisations of the linear
 system (:mod:`toolbox.dmp.integration`), numerically (SciPy) or symbolically (CasADi,
-:mod:`toolbox.dmp.symbolic`). The cost :func:`epsilon` is Eq. 9-12 (:mod:`toolbox.dmp.cost`).
+:mod:`toolbox.dmp.symbolic`); ``rollout()`` returns a :class:`Rollout` (t, y, yd, ydd in the
+DMP's units), not a recording. The cost :func:`epsilon` is Eq. 9-12 (:mod:`toolbox.dmp.cost`).
 
 Orientation (a unit quaternion (w, x, y, z), scalar first as MuJoCo) is one group, never four
 scalars: :class:`DiscreteQuaternionDMP` (Ude et al. 2014) and :class:`RhythmicQuaternionDMP`
@@ -46,6 +47,7 @@ from .orientation_cost import (
 from .quaternion_stepper import QuaternionStepper
 from .rhythmic import RhythmicDMP
 from .rhythmic_quaternion import RhythmicQuaternionDMP
+from .rollout import Rollout
 
 __all__ = [
     "DiscreteDMP",
@@ -56,6 +58,7 @@ __all__ = [
     "QuaternionStepper",
     "RhythmicDMP",
     "RhythmicQuaternionDMP",
+    "Rollout",
     "epsilon",
     "epsilon_gradient",
     "orientation_epsilon",

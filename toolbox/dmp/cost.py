@@ -122,7 +122,7 @@ def epsilon(dmp: Any, t: ArrayLike, y: ArrayLike, k: Any = (1.0, 1.0, 1.0)) -> f
     kk = check_k(k)
     tt, demo = demo_states(t, y)
     out = dmp.rollout(t=tt)
-    return epsilon_of((out.Y[:, 0], out.Yd[:, 0], out.Ydd[:, 0]), demo, kk)
+    return epsilon_of((out.y, out.yd, out.ydd), demo, kk)
 
 
 def epsilon_gradient(

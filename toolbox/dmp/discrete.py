@@ -5,12 +5,12 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..demonstration import Demonstration
 from ._checks import check_factor
 from .basis import BandedBasis, discrete_basis
 from .canonical import discrete_phase
 from .primitive import Primitive, Problem
 from .regression import RIDGE
+from .rollout import Rollout
 
 __all__ = ["GOAL_TOLERANCE", "DiscreteDMP"]
 
@@ -144,7 +144,7 @@ class DiscreteDMP(Primitive):
         duration: float | None = None,
         *,
         t: ArrayLike | None = None,
-    ) -> Demonstration:
+    ) -> Rollout:
         """Integrate the DMP, by default on the demonstration's time base.
 
         Args:
@@ -157,8 +157,9 @@ class DiscreteDMP(Primitive):
             t: explicit time stamps, shape (T,) [s]; the movement starts at ``t[0]``.
 
         Returns:
-            A one-dimensional :class:`~toolbox.demonstration.Demonstration` whose ``Yd`` and ``Ydd``
-            are the integrator's exact velocity and acceleration.
+            A :class:`~toolbox.dmp.rollout.Rollout`: ``t`` (T,) [s], ``y`` (T,) in the
+            demonstration's units, and the integrator's exact velocity ``yd`` and acceleration
+            ``ydd``; :meth:`~toolbox.dmp.rollout.Rollout.to_demonstration` makes it a recording.
 
         Raises:
             NotFittedError: before :meth:`fit`. InvalidParameterError: non-finite overrides or a

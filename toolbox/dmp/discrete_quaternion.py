@@ -11,7 +11,6 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial.transform import Rotation
 
-from ..demonstration import Demonstration
 from ..exceptions import InvalidParameterError
 from ._checks import check_factor, check_positive
 from .basis import BandedBasis, discrete_basis
@@ -20,6 +19,7 @@ from .discrete import GOAL_TOLERANCE
 from .orientation_primitive import OrientationPrimitive, OrientationProblem, log_error
 from .quaternion import as_rotation
 from .regression import RIDGE
+from .rollout import Rollout
 
 __all__ = ["DiscreteQuaternionDMP", "spatial_scaling"]
 
@@ -193,7 +193,7 @@ class DiscreteQuaternionDMP(OrientationPrimitive):
         duration: float | None = None,
         *,
         t: ArrayLike | None = None,
-    ) -> Demonstration:
+    ) -> Rollout:
         """Integrate the DMP, by default on the demonstration's time base.
 
         Args:
@@ -204,8 +204,9 @@ class DiscreteQuaternionDMP(OrientationPrimitive):
             t: explicit time stamps, shape (T,) [s]; the movement starts at ``t[0]``.
 
         Returns:
-            A :class:`~toolbox.demonstration.Demonstration` with columns qw, qx, qy, qz, of unit
-            norm to rounding, and the exact quaternion derivatives as ``Yd`` and ``Ydd``.
+            A :class:`~toolbox.dmp.rollout.Rollout`: ``t`` (T,) [s], ``y`` (T, 4) the unit
+            quaternions (w, x, y, z) (norm 1 to rounding), ``yd`` and ``ydd`` their exact
+            derivatives; ``names`` are qw, qx, qy, qz.
 
         Raises:
             NotFittedError: before :meth:`fit`. NotARotationError: a bad goal or start.

@@ -37,6 +37,7 @@ from .angular import NUMPY, angular_motion
 from .basis import BandedBasis, normalized_forcing
 from .quaternion import QUATERNION_NAMES, as_quaternions, continuous, exp_map, log_map, multiply
 from .regression import RIDGE, fit_weights
+from .rollout import Rollout
 
 __all__ = ["QUATERNION_NAMES", "OrientationMotion", "OrientationPrimitive", "OrientationProblem"]
 
@@ -242,10 +243,10 @@ class OrientationPrimitive(ModelParameters):
         duration: float | None = None,
         *,
         t: ArrayLike | None = None,
-    ) -> Demonstration:
-        r"""Integrate the DMP; a Demonstration with columns qw, qx, qy, qz (see the subclass).
+    ) -> Rollout:
+        r"""Integrate the DMP: a :class:`~toolbox.dmp.rollout.Rollout` with ``y`` of shape (T, 4).
 
-        ``Yd`` and ``Ydd`` are the exact quaternion derivatives
+        ``yd`` and ``ydd`` are the exact quaternion derivatives
         :math:`\dot q = \frac12 \omega q` and :math:`\ddot q = \frac12 (\dot\omega q +
         \omega \dot q)`; :meth:`motion` gives the angular velocity itself.
         """
@@ -256,7 +257,7 @@ class OrientationPrimitive(ModelParameters):
         pure_dot = np.zeros_like(pure)
         pure_dot[:, 1:] = mo.omega_dot
         qdd = 0.5 * (multiply(pure_dot, mo.q) + multiply(pure, qd))
-        return Demonstration(mo.t, mo.q, QUATERNION_NAMES, Yd=qd, Ydd=qdd)
+        return Rollout(mo.t, mo.q, qd, qdd, QUATERNION_NAMES)
 
     def _fitted_tau(self) -> float:
         raise NotImplementedError

@@ -18,6 +18,7 @@ from ._checks import (
 from ._parameters import ModelParameters
 from .basis import BandedBasis, normalized_forcing
 from .regression import RIDGE, fit_weights
+from .rollout import Rollout
 
 __all__ = ["Primitive", "Problem"]
 
@@ -209,7 +210,7 @@ class Primitive(ModelParameters):
         return cls(**params).set_state(state)
 
     # --- rollout ------------------------------------------------------------------------------
-    def _simulate(self, t: ArrayLike | None, problem: Problem, fitted_tau: float) -> Demonstration:
+    def _simulate(self, t: ArrayLike | None, problem: Problem, fitted_tau: float) -> Rollout:
         """The rollout of ``problem`` on ``t`` (None: the fitted grid, stretched as tau is).
 
         Args:
@@ -230,4 +231,4 @@ class Primitive(ModelParameters):
             states = integration.rollout_numeric(t_fine=fine, **args)  # type: ignore[arg-type]
         else:
             states = integration.rollout_loop(t_fine=fine, **args)  # type: ignore[arg-type]
-        return Demonstration(t_out, states.y, (self.name_,), Yd=states.yd, Ydd=states.ydd)
+        return Rollout(t_out, states.y, states.yd, states.ydd, (self.name_,))

@@ -5,13 +5,13 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..demonstration import Demonstration
 from ..exceptions import ConstantSignalError
 from ._checks import check_factor, check_positive
 from .basis import BandedBasis, rhythmic_basis
 from .canonical import rhythmic_phase, tau_of_period
 from .primitive import Primitive, Problem
 from .regression import RIDGE
+from .rollout import Rollout
 
 __all__ = ["RhythmicDMP", "anchor_and_amplitude"]
 
@@ -152,7 +152,7 @@ class RhythmicDMP(Primitive):
         duration: float | None = None,
         *,
         t: ArrayLike | None = None,
-    ) -> Demonstration:
+    ) -> Rollout:
         """Integrate the DMP, by default on the demonstration's time base.
 
         Args:
@@ -164,7 +164,8 @@ class RhythmicDMP(Primitive):
             t: explicit time stamps, shape (T,) [s]; the movement starts at ``t[0]``.
 
         Returns:
-            A one-dimensional :class:`~toolbox.demonstration.Demonstration` with the integrator's
-            exact velocity and acceleration.
+            A :class:`~toolbox.dmp.rollout.Rollout`: ``t`` (T,) [s], ``y`` (T,) in the
+            demonstration's units, and the integrator's exact velocity ``yd`` and acceleration
+            ``ydd``; :meth:`~toolbox.dmp.rollout.Rollout.to_demonstration` makes it a recording.
         """
         return self._simulate(t, self.problem(goal, start, amplitude, duration), self.tau_)

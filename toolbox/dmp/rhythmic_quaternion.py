@@ -11,7 +11,6 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..demonstration import Demonstration
 from ..exceptions import ConstantSignalError
 from ._checks import check_factor, check_positive
 from .basis import BandedBasis, rhythmic_basis
@@ -20,6 +19,7 @@ from .orientation_primitive import OrientationPrimitive, OrientationProblem, log
 from .quaternion import as_rotation, mean_rotation
 from .regression import RIDGE
 from .rhythmic import anchor_and_amplitude
+from .rollout import Rollout
 
 __all__ = ["RhythmicQuaternionDMP", "principal_angle"]
 
@@ -192,7 +192,7 @@ class RhythmicQuaternionDMP(OrientationPrimitive):
         duration: float | None = None,
         *,
         t: ArrayLike | None = None,
-    ) -> Demonstration:
+    ) -> Rollout:
         """Integrate the DMP, by default on the demonstration's time base.
 
         Args:
@@ -204,7 +204,8 @@ class RhythmicQuaternionDMP(OrientationPrimitive):
             t: explicit time stamps, shape (T,) [s]; the movement starts at ``t[0]``.
 
         Returns:
-            A :class:`~toolbox.demonstration.Demonstration` with columns qw, qx, qy, qz, of unit
-            norm to rounding, and the exact quaternion derivatives as ``Yd`` and ``Ydd``.
+            A :class:`~toolbox.dmp.rollout.Rollout`: ``t`` (T,) [s], ``y`` (T, 4) the unit
+            quaternions (w, x, y, z) (norm 1 to rounding), ``yd`` and ``ydd`` their exact
+            derivatives; ``names`` are qw, qx, qy, qz.
         """
         return super().rollout(goal, start, amplitude, duration, t=t)

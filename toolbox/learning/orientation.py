@@ -141,7 +141,7 @@ def orientation_verification(
         runs = [dmp.rollout(amplitude=a) for a in settings]
     w_a = np.asarray(dmp.weights_, dtype=np.float64).ravel()
     rep = dmp.rollout()
-    w_o = _weights(pattern, dmp, rep.t, rep.Y)
+    w_o = _weights(pattern, dmp, rep.t, rep.y)
     noise = None
     if recording is not None:
         t_raw, q_raw = recording
@@ -152,11 +152,11 @@ def orientation_verification(
     sims, learned, pats = [], [], []
     for run in runs:
         if recording is None or noise is None:
-            pats.append(_analysed(run.t, run.Y))
+            pats.append(_analysed(run.t, run.y))
         else:
-            seen = (_at(run.t, run.Y, recording[0]) * noise).as_quat(scalar_first=True)
+            seen = (_at(run.t, run.y, recording[0]) * noise).as_quat(scalar_first=True)
             pats.append(_analysed(recording[0], seen))
-        w_g = _weights(pattern, dmp, run.t, run.Y)
+        w_g = _weights(pattern, dmp, run.t, run.y)
         sims.append(_cosine(w_o, w_g))
         learned.append(_cosine(w_a, w_g))
     if demo_pattern is None:

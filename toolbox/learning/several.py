@@ -78,7 +78,7 @@ class SummedObjective:
     def __call__(self, alpha_z: float, nfs: int) -> float:
         """Epsilon of the joint model summed over the recordings."""
         run = self.fitted(alpha_z, nfs).rollout()
-        states = (run.Y[:, 0], run.Yd[:, 0], run.Ydd[:, 0])
+        states = (run.y, run.yd, run.ydd)
         return float(sum(epsilon_of(states, demo, self.k) for demo in self._demos))
 
 

@@ -178,7 +178,7 @@ def virtual_generalization(
         raise InvalidParameterError("virtual generalisation needs at least one new situation")
     w_a = np.asarray(dmp.weights_, dtype=np.float64)
     rep = dmp.rollout()
-    w_o = _weights(pattern, dmp, rep.t, rep.Y[:, 0])
+    w_o = _weights(pattern, dmp, rep.t, rep.y)
     sims: list[float] = []
     learned: list[float] = []
     pats: list[str] = []
@@ -187,7 +187,7 @@ def virtual_generalization(
         residual = np.asarray(recording[1], dtype=np.float64).reshape(-1)
         residual = residual - np.interp(t_raw, t, y)  # what the preprocessing removed
     for run in runs:
-        tg, yg = run.t, run.Y[:, 0]
+        tg, yg = run.t, run.y
         if recording is None:
             pats.append(_analysed(tg, yg))
         else:

@@ -19,12 +19,13 @@ from .dimension_skill import DimensionSkill
 from .orientation_skill import ORIENTATION_KEY, OrientationSkill
 
 if TYPE_CHECKING:
+    from ..dmp.rollout import Rollout
     from ..execution import Executor
 
 __all__ = ["Skill"]
 
 
-def _guarded(name: str, rollout: Callable[[], Demonstration]) -> Demonstration:
+def _guarded(name: str, rollout: Callable[[], Rollout]) -> Rollout:
     """``rollout()``, its overflow reported as a bad input of dimension ``name``."""
     try:
         with np.errstate(all="ignore"):
@@ -311,7 +312,7 @@ class Skill:
             )
             for d, m in zip(self.dimensions, models, strict=True)
         ]
-        cols = [(o.Y, o.Yd, o.Ydd) for o in outs]
+        cols = [o.columns for o in outs]
         if self.orientation is not None:
             o = self.orientation
             if q_amp is not None and o.pattern != "rhythmic":
@@ -329,7 +330,7 @@ class Skill:
                 ),
             )
             outs.append(rot)
-            cols.append((rot.Y, rot.Yd, rot.Ydd))
+            cols.append(rot.columns)
         t = outs[0].t
         Y, Yd, Ydd = (np.hstack([c[i] for c in cols]) for i in range(3))
         return Demonstration(t, Y, self.names, Yd=Yd, Ydd=Ydd)
