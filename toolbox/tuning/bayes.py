@@ -3,22 +3,19 @@
 from __future__ import annotations
 
 import contextlib
-import math
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 
 import numpy as np
 import torch
 from botorch.utils.sampling import manual_seed
 
+from ..progress import Progress
 from .acquisition import maximize_acquisition
 from .gp import Surrogate, gp_target
 from .objective import Recorder
 from .space import SearchSpace
 
-__all__ = ["ProgressCallback", "bayes_search", "initial_design", "single_thread"]
-
-#: progress(iteration, budget, best epsilon so far), called after each evaluation of the search
-ProgressCallback = Callable[[int, int, float], None]
+__all__ = ["bayes_search", "initial_design", "single_thread"]
 
 #: refit the GP hyperparameters when this many points were added since the last fit
 REFIT_EVERY = 4
@@ -64,7 +61,7 @@ def bayes_search(
     budget: int,
     n_initial: int,
     seed: int,
-    progress: ProgressCallback | None = None,
+    progress: Progress | None = None,
 ) -> int:
     """Evaluate ``budget`` points: ``n_initial`` from a Sobol design, the rest by GP-BO (log EI).
 
@@ -74,18 +71,17 @@ def bayes_search(
         budget: the number of evaluations of the search, ``>= n_initial``.
         n_initial: the size of the space-filling initial design, ``>= 1``.
         seed: seeds the Sobol scrambling and the GP fits; the search is deterministic given it.
-        progress: called as ``progress(i, budget, best_epsilon)`` after evaluation ``i``.
+        progress: called as ``progress(i, budget)`` after evaluation ``i``
+            (:class:`toolbox.progress.Progress`).
 
     Returns:
         The number of GP hyperparameter fits made.
     """
-    best = math.inf
 
     def step(alpha_z: float, nfs: int, stage: str) -> None:
-        nonlocal best
-        best = min(best, recorder(alpha_z, nfs, stage))
+        recorder(alpha_z, nfs, stage)
         if progress is not None:
-            progress(len(recorder), budget, best)
+            progress(len(recorder), budget)
 
     surrogate = Surrogate(refit_every=REFIT_EVERY, seed=seed)
     with single_thread(), manual_seed(seed):

@@ -155,10 +155,9 @@ def optimize(
     space = SearchSpace(alpha_bounds=alpha_bounds, nfs_bounds=nfs_bounds)
 
     recorder = Recorder(target)
-    tick = None if report_to is None else (lambda i, n, _best: report_to(i, n))
     start = time.perf_counter()
     fits = bayes_search(
-        recorder, space, budget=budget, n_initial=n_initial, seed=seed, progress=tick
+        recorder, space, budget=budget, n_initial=n_initial, seed=seed, progress=report_to
     )
     searched = time.perf_counter()
     alpha, nfs, eps = recorder.best()
