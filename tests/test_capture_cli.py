@@ -38,6 +38,12 @@ def test_writes_the_demonstration(files):
     assert np.sqrt(np.mean((demo.Y[:, :3] - path) ** 2)) < 3e-3
     assert capture(folder, "--columns", "x", "y", out="xy.csv") == 0
     assert Demonstration.from_csv(folder / "xy.csv").names == ("x", "y")
+    assert capture(folder, "--columns", "x", "y", "--orientation", out="xyq.csv") == 0
+    xyq = Demonstration.from_csv(folder / "xyq.csv")
+    assert xyq.names == ("x", "y", "qw", "qx", "qy", "qz")  # the orientation keeps its quaternion
+    assert np.allclose(xyq.Y, demo.Y[:, [0, 1, 3, 4, 5, 6]], atol=1e-12)
+    assert capture(folder, "--columns", "qx", "y", "--orientation", out="part.csv") == 0
+    assert Demonstration.from_csv(folder / "part.csv").names == ("y", "qw", "qx", "qy", "qz")
     assert capture(folder, out="demo.npz") == 0
     assert Demonstration.from_npz(folder / "demo.npz").n_samples == N
 

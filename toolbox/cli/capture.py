@@ -11,7 +11,7 @@ from ..capture.options import DEFAULT_MAX_GAP_S
 from ..exceptions import FileFormatError, InvalidParameterError
 from ._common import check_output, progress_bar
 
-__all__ = ["add_parser", "run"]
+__all__ = ["add_parser", "run", "selected_columns"]
 
 
 def add_parser(subparsers: Any) -> None:
@@ -70,8 +70,9 @@ def add_parser(subparsers: Any) -> None:
         nargs="+",
         metavar="NAME",
         default=None,
-        help="write only these columns, e.g. '--columns x y' for a path on the board "
-        "(from x y z, and qw qx qy qz with --orientation)",
+        help="write only these of x y z, e.g. '--columns x y' for a path on the board; "
+        "with --orientation the quaternion qw qx qy qz is always written too (a rotation "
+        "needs all four)",
     )
     p.add_argument("-o", "--output", metavar="DEMO.csv", required=True, help="file to write")
     p.add_argument("--quiet", action="store_true", help="no progress bar, no summary")
@@ -101,18 +102,42 @@ def write_filled(path: Path, t: Any, filled: Any) -> None:
             fh.write(f"{float(tk)!r},{int(fk)}\n")
 
 
+def selected_columns(columns: list[str] | None, *, orientation: bool) -> tuple[str, ...] | None:
+    """The columns ``capture`` writes for ``--columns`` (``None``: all of them).
+
+    With ``--orientation`` the quaternion qw, qx, qy, qz is written whether or not it is listed:
+    the orientation is one rotation, and a part of the quaternion is not one.
+
+    Args:
+        columns: the names given to ``--columns``, or ``None``.
+        orientation: ``--orientation`` was given.
+
+    Returns:
+        The listed position columns in the order given, then qw, qx, qy, qz with ``orientation``;
+        ``None`` when ``columns`` is ``None``.
+
+    Raises:
+        InvalidParameterError: a name that is not x, y, z (or qw..qz with ``orientation``), or a
+            name listed twice.
+    """
+    if not columns:
+        return None
+    quaternion = ("qw", "qx", "qy", "qz") if orientation else ()
+    valid = ("x", "y", "z", *quaternion)
+    wrong = [c for c in columns if c not in valid]
+    if wrong or len(set(columns)) != len(columns):
+        raise InvalidParameterError(
+            f"--columns {' '.join(columns)}: give distinct names from {' '.join(valid)}"
+        )
+    return (*(c for c in columns if c not in quaternion), *quaternion)
+
+
 def run(args: argparse.Namespace) -> int:
     """Capture, then write the demonstration only if everything succeeded."""
     from ..capture import capture_video, load_camera
 
     out = _check_output(args.output, (args.video, args.camera))
-    if args.columns:
-        valid = ("x", "y", "z", *(("qw", "qx", "qy", "qz") if args.orientation else ()))
-        wrong = [c for c in args.columns if c not in valid]
-        if wrong or len(set(args.columns)) != len(args.columns):
-            raise InvalidParameterError(
-                f"--columns {' '.join(args.columns)}: give distinct names from {' '.join(valid)}"
-            )
+    columns = selected_columns(args.columns, orientation=args.orientation)
     camera = load_camera(args.camera)
     with progress_bar(args.quiet, desc="capture", unit="frame") as progress:
         result = capture_video(
@@ -130,8 +155,8 @@ def run(args: argparse.Namespace) -> int:
             progress=progress,
         )
     demo = result.demonstration
-    if args.columns:
-        demo = demo.select(args.columns)
+    if columns is not None:
+        demo = demo.select(columns)
     side = filled_path(out)
     if out.suffix.lower() == ".npz":
         demo.to_npz(out)
