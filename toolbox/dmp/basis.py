@@ -131,20 +131,32 @@ def rhythmic_basis(theta: NDArray[np.float64], nfs: int) -> BandedBasis:
         cols = np.broadcast_to(np.arange(nfs), (theta.size, nfs))
         values = np.exp(h * (np.cos(theta[:, None] - step * cols) - 1.0))
         return BandedBasis(cols, values, nfs)
-    # unwrapped centre index j (any integer) -> column j mod nfs, by table lookup
-    j = np.floor(theta / step + 0.5).astype(np.intp)[:, None] + np.arange(-half, half + 1)
-    arg = np.cos(theta[:, None] - step * j)
-    arg -= 1.0
-    arg *= h
+    # nearest centre j0 (any integer, unwrapped) and the offset delta in [-step/2, step/2] from
+    # it; h (cos(x) - 1) = -2 h sin(x / 2)^2 with x = delta - step m, and
+    # sin(x / 2) = sin(delta / 2) cos(step m / 2) - cos(delta / 2) sin(step m / 2), so only
+    # T + W sines and cosines are taken instead of T * W cosines (and the argument of exp keeps
+    # its relative precision near the centres)
+    nearest = np.floor(theta / step + 0.5)
+    half_delta = 0.5 * (theta - step * nearest)
+    half_offsets = 0.5 * step * np.arange(-half, half + 1)
+    arg = np.multiply.outer(np.sin(half_delta), np.cos(half_offsets))
+    arg -= np.multiply.outer(np.cos(half_delta), np.sin(half_offsets))
+    arg *= arg
+    arg *= -2.0 * h
     values = np.exp(arg, out=arg)
-    return BandedBasis(_wrap(j, nfs), values, nfs)
+    offsets = np.arange(-half, half + 1)
+    return BandedBasis(_wrap(nearest.astype(np.intp), offsets, nfs), values, nfs)
 
 
-def _wrap(j: NDArray[np.intp], n: int) -> NDArray[np.intp]:
-    """``j mod n`` through a lookup table (faster than an integer modulo on every entry)."""
-    lo = int(j.min())
-    table = np.mod(np.arange(lo, int(j.max()) + 1), n)
-    return table[j - lo]
+def _wrap(nearest: NDArray[np.intp], offsets: NDArray[np.intp], n: int) -> NDArray[np.intp]:
+    """Columns ``(nearest[:, None] + offsets) mod n``, shape (T, W), through a lookup table.
+
+    The table covers the range of ``nearest`` widened by the offsets; one table lookup per entry
+    is faster than an integer modulo on every entry.
+    """
+    lo = int(nearest.min()) + int(offsets[0])
+    table = np.mod(np.arange(lo, int(nearest.max()) + int(offsets[-1]) + 1), n)
+    return table[(nearest - lo)[:, None] + offsets]
 
 
 def normalized_forcing(basis: BandedBasis, weights: NDArray[np.float64]) -> NDArray[np.float64]:
