@@ -24,7 +24,8 @@ ramp-in from rest, a slowly drifting anchor, a few percent of period jitter) in 
 
    is fitted by variable projection: for each :math:`\omega` the coefficients are linear least
    squares, and :math:`\omega` minimises the residual (a grid over :math:`\pm 10\,\%` of the
-   coarse value, then :func:`scipy.optimize.minimize_scalar`).
+   coarse value, then the minimum of the cubic through the residual's values and slopes, which
+   the variable projection gives in closed form, at the two grid points that bracket it).
 4. **Mean period.** With period jitter the cycles differ; the period returned is their mean,
    timed by crossings of the moving centre of the oscillation (the midline through the
    midpoints of neighbouring maxima and minima, so that a swaying anchor does not shift them).

@@ -14,7 +14,7 @@ from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy import ndimage, optimize, signal
+from scipy import ndimage, signal
 
 __all__ = ["FourierFit", "fit_fourier", "mean_period"]
 
@@ -26,6 +26,8 @@ ARM = 0.5
 GRID_PER_LOBE = 6.0
 #: Samples per period and harmonic kept for the frequency search (the final fit uses all).
 SEARCH_PER_HARMONIC = 8
+#: The polishing cubic's two points lie this many grid steps either side of the first estimate.
+POLISH = 0.02
 
 
 class FourierFit(NamedTuple):
@@ -48,49 +50,112 @@ class FourierFit(NamedTuple):
     wave: NDArray[np.float64]
 
 
-def _design(s: NDArray[np.float64], omega: float, harmonics: int) -> NDArray[np.float64]:
-    """Columns: linear trend, then per harmonic cos and sin.
-
-    ``s`` is the time on the active span scaled to [-0.5, 0.5]; ``omega`` is in rad per unit of s.
-    """
-    return _designs(s, np.array([omega]), harmonics)[0]
-
-
 def _designs(
     s: NDArray[np.float64], omegas: NDArray[np.float64], harmonics: int
 ) -> NDArray[np.float64]:
-    """The design matrices of several frequencies at once, shape (G, N, 2 + 2K)."""
-    phase = omegas[:, None, None] * s[None, :, None] * np.arange(1, harmonics + 1)[None, None, :]
-    out = np.empty((omegas.size, s.size, 2 + 2 * harmonics))
-    out[:, :, 0] = 1.0
-    out[:, :, 1] = s
-    out[:, :, 2::2] = np.cos(phase)
-    out[:, :, 3::2] = np.sin(phase)
+    """The transposed design matrices of several frequencies at once, shape (G, 2 + 2K, N).
+
+    Rows: the linear trend (1, s), then per harmonic k = 1..K cos(k omega s) and sin(k omega s),
+    the harmonics by the angle-addition recurrence from the first (one cosine and one sine per
+    sample and frequency). ``s`` is the time on the active span scaled to [-0.5, 0.5], shape (N,);
+    ``omegas`` are in rad per unit of s, shape (G,).
+    """
+    out = np.empty((omegas.size, 2 + 2 * harmonics, s.size))
+    out[:, 0] = 1.0
+    out[:, 1] = s
+    phase = np.multiply.outer(omegas, s)
+    cos1 = np.cos(phase, out=out[:, 2])
+    sin1 = np.sin(phase, out=out[:, 3])
+    for k in range(1, harmonics):
+        cos_k, sin_k = out[:, 2 * k], out[:, 2 * k + 1]
+        np.subtract(cos_k * cos1, sin_k * sin1, out=out[:, 2 * k + 2])
+        np.add(sin_k * cos1, cos_k * sin1, out=out[:, 2 * k + 3])
     return out
 
 
-def _residuals(designs: NDArray[np.float64], ys: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Residual sums of squares of the least-squares fits of ``ys`` by each design, shape (G,).
+def _solve(design_t: NDArray[np.float64], ys: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Least-squares coefficients of each design, shape (G, 2 + 2K): normal equations, batched.
 
-    From the normal equations, batched: ``||y||^2 - b^T c`` with ``A^T A c = b = A^T y``; the
-    columns are O(1) on [-0.5, 0.5], so the systems are well conditioned.
+    The rows are O(1) on [-0.5, 0.5], so the systems are well conditioned; a singular one (too
+    few samples for the harmonics) is solved by ``lstsq``.
     """
-    gram = np.einsum("gni,gnj->gij", designs, designs)
-    rhs = np.einsum("gni,n->gi", designs, ys)
+    gram = design_t @ design_t.transpose(0, 2, 1)
+    rhs = design_t @ ys
     try:
-        coef = np.linalg.solve(gram, rhs[..., None])[..., 0]
+        return np.asarray(np.linalg.solve(gram, rhs[..., None])[..., 0], dtype=float)
     except np.linalg.LinAlgError:
-        return np.array([float(np.sum((ys - d @ _solve(d, ys)) ** 2)) for d in designs])
-    return np.maximum(float(ys @ ys) - np.einsum("gi,gi->g", rhs, coef), 0.0)
+        return np.stack([np.linalg.lstsq(d.T, ys, rcond=None)[0] for d in design_t])
 
 
-def _solve(design: NDArray[np.float64], ys: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Least-squares coefficients from the normal equations (lstsq if they are singular)."""
-    try:
-        return np.asarray(np.linalg.solve(design.T @ design, design.T @ ys), dtype=float)
-    except np.linalg.LinAlgError:
-        coef, *_ = np.linalg.lstsq(design, ys, rcond=None)
-        return np.asarray(coef, dtype=float)
+def _cost_and_slope(
+    s: NDArray[np.float64], omegas: NDArray[np.float64], harmonics: int, ys: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The residual R(omega) = ||y - A(omega) c(omega)||^2 of each frequency and dR/domega.
+
+    Variable projection: ``c(omega)`` are the least-squares coefficients, so (the gradient in c
+    being zero there) ``dR/domega = -2 r^T (dA/domega) c`` with ``r`` the residual; the
+    derivative of the harmonic-k rows is ``k s (-sin, cos)``. Both have shape (G,); ``omegas`` in
+    rad per unit of ``s``. The residual is summed explicitly (not as ``||y||^2 - b^T c``, which
+    loses its digits when the fit is nearly exact).
+    """
+    design_t = _designs(s, omegas, harmonics)
+    coef = _solve(design_t, ys)
+    resid = ys - np.einsum("gm,gmn->gn", coef, design_t)
+    k = np.arange(1, harmonics + 1)
+    slope = np.einsum("gk,gkn->gn", k * coef[:, 3::2], design_t[:, 2::2])
+    slope -= np.einsum("gk,gkn->gn", k * coef[:, 2::2], design_t[:, 3::2])
+    slope *= s
+    return np.einsum("gn,gn->g", resid, resid), -2.0 * np.einsum("gn,gn->g", resid, slope)
+
+
+def _cubic_minimum(
+    x: tuple[float, float], f: tuple[float, float], d: tuple[float, float]
+) -> float | None:
+    """The minimiser of the cubic through values ``f`` and slopes ``d`` at the two points ``x``.
+
+    Nocedal & Wright, Numerical Optimization (2006), Eq. 3.59. None if that cubic has no
+    minimum between the two points.
+    """
+    (x0, x1), (f0, f1), (d0, d1) = x, f, d
+    a = d0 + d1 - 3.0 * (f0 - f1) / (x0 - x1)
+    disc = a * a - d0 * d1
+    if not disc >= 0.0:
+        return None
+    b = float(np.sign(x1 - x0)) * float(np.sqrt(disc))
+    den = d1 - d0 + 2.0 * b
+    if den == 0.0:
+        return None
+    out = x1 - (x1 - x0) * (d1 + b - a) / den
+    return float(out) if min(x0, x1) <= out <= max(x0, x1) else None
+
+
+def _minimise_residual(
+    s: NDArray[np.float64], grid: NDArray[np.float64], harmonics: int, ys: NDArray[np.float64]
+) -> float:
+    """The frequency of least residual, searched from an evenly spaced ``grid`` (G >= 2).
+
+    The residual and its slope on the grid (one batch) bracket the minimum between the best
+    point and the neighbour its slope points to; the cubic through the values and slopes at the
+    bracket's ends locates it, and one more cubic through two points :data:`POLISH` grid steps
+    either side of that polishes it (one more batch). A minimum at the end of the grid is that
+    end.
+    """
+    f, d = _cost_and_slope(s, grid, harmonics, ys)
+    j = int(np.argmin(f))
+    if d[j] > 0.0 and j > 0:
+        a, b = j - 1, j
+    elif d[j] < 0.0 and j < grid.size - 1:
+        a, b = j, j + 1
+    else:
+        return float(grid[j])
+    omega = _cubic_minimum((grid[a], grid[b]), (f[a], f[b]), (d[a], d[b]))
+    if omega is None:
+        return float(grid[j])
+    h = POLISH * float(grid[1] - grid[0])
+    pair = np.array([omega - h, omega + h])
+    f2, d2 = _cost_and_slope(s, pair, harmonics, ys)
+    polished = _cubic_minimum((pair[0], pair[1]), (f2[0], f2[1]), (d2[0], d2[1]))
+    return omega if polished is None else polished
 
 
 def fit_fourier(
@@ -99,10 +164,11 @@ def fit_fourier(
     """Fit a linear trend plus ``harmonics`` Fourier terms with the frequency free.
 
     For each frequency the coefficients are linear least squares (normal equations); the
-    frequency minimises the residual over a grid of +-10 % of ``2 pi / coarse`` and then by a
-    bounded scalar search. The search runs on the signal decimated (every q-th sample) to about
-    :data:`SEARCH_PER_HARMONIC` samples per period and harmonic, which locates the minimum as well
-    as all samples do at a fraction of the cost; the final fit uses every sample.
+    frequency minimises the residual, searched over a grid of +-10 % of ``2 pi / coarse`` and
+    located between grid points from the residual's values and slopes
+    (:func:`_minimise_residual`). The search runs on the signal decimated (every q-th sample) to
+    about :data:`SEARCH_PER_HARMONIC` samples per period and harmonic, which locates the minimum
+    as well as all samples do at a fraction of the cost; the final fit uses every sample.
 
     Args:
         ts: time stamps of the active span, shape (N,), uniform [s].
@@ -116,31 +182,18 @@ def fit_fourier(
     span = float(ts[-1] - ts[0])
     s = ts - ts[0]
     centred = s / max(span, 1e-12) - 0.5  # time on [-0.5, 0.5], well conditioned
-
-    def fit(omega: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        design = _design(centred, omega * span, harmonics)
-        coef = _solve(design, ys)
-        return coef, ys - design @ coef
-
     # the search runs on every q-th sample: SEARCH_PER_HARMONIC samples per period and harmonic
     q = max(
         int(np.floor((coarse / (span / max(ts.size - 1, 1))) / (SEARCH_PER_HARMONIC * harmonics))),
         1,
     )
-    c_q, y_q = centred[::q], ys[::q]
-
-    def cost(omega: float) -> float:
-        return float(_residuals(_designs(c_q, np.array([omega * span]), harmonics), y_q)[0])
-
     w0 = 2.0 * np.pi / coarse
     cycles = max(span / coarse, 1.0)
     grid = w0 * (1.0 + np.arange(-0.1, 0.1 + 1e-12, 1.0 / (GRID_PER_LOBE * cycles)))
-    costs = _residuals(_designs(c_q, grid * span, harmonics), y_q)  # the grid in one batch
-    j = int(np.argmin(costs))
-    lo, hi = float(grid[max(j - 1, 0)]), float(grid[min(j + 1, grid.size - 1)])
-    res = optimize.minimize_scalar(cost, bounds=(lo, hi), method="bounded")
-    omega = float(res.x) if float(res.fun) <= costs[j] else float(grid[j])
-    coef, resid = fit(omega)
+    omega = _minimise_residual(centred[::q], grid * span, harmonics, ys[::q]) / span
+    design_t = _designs(centred, np.array([omega * span]), harmonics)
+    coef = _solve(design_t, ys)[0]
+    resid = ys - coef @ design_t[0]
     phi = np.linspace(0.0, 2.0 * np.pi, 2048, endpoint=False)
     wave = np.zeros_like(phi)
     for k in range(1, harmonics + 1):
