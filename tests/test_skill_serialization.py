@@ -313,7 +313,9 @@ def test_schema_1_file_still_loads_and_rolls_out_the_same() -> None:
         "discrete",
         "rhythmic",
     ]
-    np.testing.assert_array_equal(skill.reproduce().Y, ref.Y)
+    # the old code's rollout to rounding: the rhythmic basis is evaluated by angle addition since
+    # (measured 1.5e-14 apart; the values are up to 0.7)
+    np.testing.assert_allclose(skill.reproduce().Y, ref.Y, rtol=0.0, atol=1e-12)
     assert skill.verified
 
 

@@ -167,6 +167,9 @@ def uniform_grid(
             times longer than the median step).
     """
     steps = np.diff(t)
+    mean_step = float(t[-1] - t[0]) / (t.size - 1)
+    if np.max(np.abs(steps - mean_step)) <= 4e-4 * mean_step:
+        return t, y  # within 4e-4 of the mean step implies within 1e-3 of the median (below)
     dt = float(np.median(steps))
     if np.max(np.abs(steps - dt)) <= 1e-3 * dt:
         return t, y

@@ -13,7 +13,17 @@ from .canonical import rhythmic_phase, tau_of_period
 from .primitive import Primitive, Problem
 from .regression import RIDGE
 
-__all__ = ["RhythmicDMP", "anchor_and_amplitude"]
+__all__ = ["RhythmicDMP", "anchor_and_amplitude", "least_squares_slope"]
+
+
+def least_squares_slope(t: NDArray[np.float64], y: NDArray[np.float64]) -> float:
+    """The slope of the least-squares line through ``(t, y)``, shapes (T,) [units of y per s].
+
+    In closed form, ``sum((t - mean t) (y - mean y)) / sum((t - mean t)^2)`` (what
+    ``np.polyfit(t, y, 1)[0]`` returns, without its scaled least-squares solve).
+    """
+    dt = t - t.mean()
+    return float(dt @ (y - y.mean()) / (dt @ dt))
 
 
 def anchor_and_amplitude(
@@ -125,7 +135,7 @@ class RhythmicDMP(Primitive):
             raise ConstantSignalError("the signal does not oscillate (amplitude 0)")
         self.start_ = float(yy[0])
         self.duration_ = float(tt[-1] - tt[0])
-        self.drift_ = float(np.polyfit(tt - tt[0], yy, 1)[0])  # the anchor's drift [m/s]
+        self.drift_ = least_squares_slope(tt, yy)  # the anchor's drift [m/s]
         self._derive()
         self.v0_ = self.tau_ * float(yd[0])
         problem = self._problem(None, None, 1.0, None)
