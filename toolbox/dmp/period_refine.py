@@ -26,6 +26,8 @@ ARM = 0.5
 GRID_PER_LOBE = 6.0
 #: Samples per period and harmonic kept for the frequency search (the final fit uses all).
 SEARCH_PER_HARMONIC = 8
+#: Phases of one period on which the fitted wave is evaluated (for its extremes).
+WAVE_PHASES = 2048
 #: The polishing cubic's two points lie this many grid steps either side of the first estimate.
 POLISH = 0.02
 
@@ -194,10 +196,11 @@ def fit_fourier(
     design_t = _designs(centred, np.array([omega * span]), harmonics)
     coef = _solve(design_t, ys)[0]
     resid = ys - coef @ design_t[0]
-    phi = np.linspace(0.0, 2.0 * np.pi, 2048, endpoint=False)
-    wave = np.zeros_like(phi)
-    for k in range(1, harmonics + 1):
-        wave += coef[2 * k] * np.cos(k * phi) + coef[2 * k + 1] * np.sin(k * phi)
+    # sum_k a_k cos(k phi) + b_k sin(k phi) on WAVE_PHASES phases: an inverse real FFT of
+    # (a_k - i b_k) N / 2
+    spectrum = np.zeros(WAVE_PHASES // 2 + 1, dtype=complex)
+    spectrum[1 : harmonics + 1] = (coef[2::2] - 1j * coef[3::2]) * (WAVE_PHASES / 2)
+    wave = np.fft.irfft(spectrum, WAVE_PHASES)
     return FourierFit(omega, coef, resid, centred, wave)
 
 
