@@ -2,9 +2,10 @@
 
 Each sub-command lives in its own module of this package with two functions,
 ``add_parser(subparsers)`` and ``run(args) -> int``. Exit codes: 0 success, 1 a check that ran and
-failed (``check``), 2 bad input (one line on stderr saying why), 130 interrupted (Ctrl-C). No
-command prints a traceback: an error the toolbox did not foresee is reported on one line too (set
-``DMP_TOOLBOX_DEBUG=1`` to see its traceback).
+failed (``check``), 2 bad input (one line on stderr saying why), 130 interrupted (Ctrl-C), 141
+the reader of the output went away (``dmp-toolbox check ... | head``: the command stops quietly, as
+a program ended by SIGPIPE does). No command prints a traceback: an error the toolbox did not
+foresee is reported on one line too (set ``DMP_TOOLBOX_DEBUG=1`` to see its traceback).
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
+import select
 import sys
 import warnings
 from collections.abc import Callable, Sequence
@@ -21,6 +23,9 @@ from ..exceptions import ToolboxError
 from ._common import FOLLOW_SYMLINKS
 
 __all__ = ["main"]
+
+#: Exit code when the reader of standard output closed it: 128 + SIGPIPE, as shells report it.
+EXIT_OUTPUT_CLOSED = 141
 
 #: sub-command modules, in the order of the data flow
 COMMANDS = ("capture", "learn", "generalize", "to_joints", "check", "demo", "library")
@@ -59,7 +64,58 @@ def _warning_printer(command: str) -> Callable[..., None]:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the console script; returns the exit code."""
+    """Run the console script; returns the exit code.
+
+    When the reader of standard output goes away (``dmp-toolbox check ... | head``) the command
+    stops quietly with :data:`EXIT_OUTPUT_CLOSED`, whether its output filled the pipe while it
+    ran or was still buffered at the end.
+    """
+    try:
+        try:
+            return _run(argv)
+        finally:
+            if sys.stdout is not None:
+                sys.stdout.flush()  # buffered output meets a closed pipe here, not at exit
+    except BrokenPipeError:
+        _discard_stdout()
+        return EXIT_OUTPUT_CLOSED
+
+
+def _stdout_closed() -> bool:
+    """Whether standard output is a pipe (or socket) whose reader has gone.
+
+    ``poll`` reports POLLERR on the write end of a pipe without readers; a stream without a
+    file descriptor, or a platform without ``poll``, counts as not closed.
+    """
+    try:
+        fd = sys.stdout.fileno()
+    except (AttributeError, OSError, ValueError):
+        return False
+    if not hasattr(select, "poll"):  # pragma: no cover - Windows
+        return False
+    poller = select.poll()
+    poller.register(fd, select.POLLOUT)
+    return any(event & (select.POLLERR | select.POLLHUP) for _, event in poller.poll(0))
+
+
+def _discard_stdout() -> None:
+    """Point standard output at the null device: what is still buffered goes nowhere, quietly.
+
+    Without it the interpreter's own flush at exit meets the closed pipe again and prints
+    "Exception ignored ... BrokenPipeError".
+    """
+    try:
+        null = os.open(os.devnull, os.O_WRONLY)
+        try:
+            os.dup2(null, sys.stdout.fileno())
+        finally:
+            os.close(null)
+    except (AttributeError, OSError, ValueError):
+        pass
+
+
+def _run(argv: Sequence[str] | None) -> int:
+    """:func:`main` without the closed-output handling."""
     parser = build_parser()
     args = parser.parse_args(argv)
     if getattr(args, "run", None) is None:
@@ -81,6 +137,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         _error(args.command, "out of memory; the input is too large for this machine")
         return 2
     except Exception as exc:  # one line, never a traceback (DMP_TOOLBOX_DEBUG=1 shows it)
+        if isinstance(exc, BrokenPipeError) and _stdout_closed():
+            raise  # the reader of the output went away: main stops quietly
         if os.environ.get("DMP_TOOLBOX_DEBUG") == "1":
             raise
         _error(
