@@ -5,7 +5,9 @@ result, and ``shared/`` for what several of them use:
 
 - :func:`run_whiteboard` (:mod:`.whiteboard`): experiment 1, clean the whiteboard (Sec. III-A,
   Table II).
-- :func:`run_stacking` (:mod:`.stacking`): experiment 2, stack boxes (Sec. III-B, Table III).
+- :func:`run_stacking` (:mod:`.stacking`): experiment 2, stack boxes (Sec. III-B, Table III);
+  :func:`run_stacking_rotated`: the same with each box carried with a yaw turn and placed rotated
+  (position + orientation skills, full-pose IK).
 - :func:`run_wrong_patterns` (:mod:`.wrong_patterns`): the wrong-pattern study (Sec. IV-A,
   Fig. 10-12).
 - :func:`run_capture` (:mod:`.capture_to_robot`): the bundled video, captured, learned,
@@ -28,7 +30,14 @@ from .shared.progress import ProgressCallback
 from .shared.report_folder import Report, staged_folder
 from .shared.wipe_new_area import WipeOutcome, wipe_new_area
 from .shared.wipe_request import WipeRequest, generalize_request, wipe_request
-from .stacking import DEFAULT_ORDER, DEFAULT_POSITIONS, StackingResult, run_stacking
+from .stacking import (
+    DEFAULT_ORDER,
+    DEFAULT_POSITIONS,
+    RotatedStackingResult,
+    StackingResult,
+    run_stacking,
+    run_stacking_rotated,
+)
 from .whiteboard import DEFAULT_AREAS, MIN_COVERAGE, WhiteboardResult, run_whiteboard
 from .wrong_patterns import WrongPatternCase, WrongPatternResult, run_wrong_patterns
 
@@ -44,6 +53,7 @@ __all__ = [
     "ExperimentSettings",
     "ProgressCallback",
     "Report",
+    "RotatedStackingResult",
     "StackingResult",
     "WhiteboardResult",
     "WipeOutcome",
@@ -55,6 +65,7 @@ __all__ = [
     "run_capture",
     "run_on_board",
     "run_stacking",
+    "run_stacking_rotated",
     "run_whiteboard",
     "run_wrong_patterns",
     "stacking_demonstration",

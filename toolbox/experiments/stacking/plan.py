@@ -10,6 +10,12 @@ demonstrated.
 
 The gripper's tool centre point is the face of the gripper, held on the top face of the box: the
 TCP path is the box centre's path raised by half a box.
+
+With ``yaws`` (each box placed turned about the vertical) the skills have an orientation
+(qw..qz): each carry is generalised to the box's start orientation (upright, as it lies) and its
+goal yaw, and the plan holds the gripper's rotation from rest at every sample, turning back along
+the shortest way on the transit moves. The skill is then chosen on the turn too (the same
+distortion of the demonstrated yaw turn).
 """
 
 from __future__ import annotations
@@ -26,14 +32,17 @@ from ...exceptions import InvalidParameterError
 from ...robot import GraspEvent
 from ...skill import Skill
 from .task import BOX
+from .yaw import turn_between, yaw_of, yaw_quaternion
 
 __all__ = [
     "Clearance",
     "Move",
     "StackPlan",
     "check_stack_task",
+    "check_yaws",
     "choose_skill",
     "clearances",
+    "demonstrated_turn",
     "plan_stack",
 ]
 
@@ -48,8 +57,9 @@ class Move:
 
     Attributes:
         box: the box's name. skill: the key of the skill used. start, goal: box centre (3,) [m].
-        path: the generalised box-centre path (x, y, z) [m].
+        path: the generalised box-centre path (x, y, z [m], then qw..qz with a yaw plan).
         t0: when the carry starts in the whole plan [s] (the grasp).
+        yaw: the yaw the box is placed with [rad] (0 without a yaw plan).
     """
 
     box: str
@@ -58,6 +68,7 @@ class Move:
     goal: NDArray[np.float64]
     path: Demonstration
     t0: float
+    yaw: float = 0.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -67,6 +78,9 @@ class StackPlan:
     Attributes:
         t: time stamps (T,) [s]. tcp: TCP positions (T, 3) in the table frame [m].
         grasps: weld and release events. moves: the carries. targets: box -> final centre (3,).
+        rotations: with a yaw plan, the gripper's rotation from rest in the table frame as unit
+            quaternions (T, 4) (w, x, y, z); ``None``: the rest orientation throughout.
+        yaws: with a yaw plan, box -> its planned yaw on the stack [rad] (the bottom box: 0).
     """
 
     t: NDArray[np.float64]
@@ -74,6 +88,8 @@ class StackPlan:
     grasps: tuple[GraspEvent, ...]
     moves: tuple[Move, ...]
     targets: dict[str, NDArray[np.float64]]
+    rotations: NDArray[np.float64] | None = None
+    yaws: dict[str, float] | None = None
 
 
 def _distortion(demo_delta: NDArray[np.float64], new_delta: NDArray[np.float64]) -> float:
@@ -83,15 +99,43 @@ def _distortion(demo_delta: NDArray[np.float64], new_delta: NDArray[np.float64])
     return float(np.sum(np.abs(np.log(b / a))) + FLIP_PENALTY * flips)
 
 
+def _turn_distortion(demo_turn: float, new_turn: float) -> float:
+    a, b = max(abs(demo_turn), 1e-3), max(abs(new_turn), 1e-3)
+    flip = np.sign(demo_turn) != np.sign(new_turn) and min(abs(demo_turn), abs(new_turn)) > 1e-3
+    return float(abs(np.log(b / a)) + FLIP_PENALTY * flip)
+
+
+def demonstrated_turn(skill: Skill) -> float:
+    """The yaw turn of a skill's demonstration, from its start to its goal orientation [rad]."""
+    o = skill.orientation
+    if o is None:
+        raise InvalidParameterError("the skill has no orientation (learned without qw..qz)")
+    turn = float(yaw_of(o.goal) - yaw_of(o.start))
+    return float((turn + np.pi) % (2.0 * np.pi) - np.pi)
+
+
 def choose_skill(
-    skills: Mapping[int, Skill], start: NDArray[np.float64], goal: NDArray[np.float64]
+    skills: Mapping[int, Skill],
+    start: NDArray[np.float64],
+    goal: NDArray[np.float64],
+    turn: float | None = None,
 ) -> int:
-    """The key of the skill whose demonstrated displacement is most like ``goal - start``."""
+    """The key of the skill whose demonstrated move is most like ``goal - start`` (and ``turn``).
+
+    Args:
+        skills: the learned skills by demonstration number.
+        start: the box centre's start (3,) [m].
+        goal: the box centre's goal (3,) [m].
+        turn: the yaw turn of the move [rad]; ``None``: positions only. With a turn, its
+            distortion against the demonstrated turn is added (as for a third dimension).
+    """
     new = np.asarray(goal, float) - np.asarray(start, float)
     scores = {}
     for key, skill in skills.items():
         demo = np.array([skill[n].goal - skill[n].start for n in ("x", "y", "z")])
         scores[key] = _distortion(demo, new)
+        if turn is not None:
+            scores[key] += _turn_distortion(demonstrated_turn(skill), turn)
     return min(scores, key=lambda k: (scores[k], k))
 
 
@@ -135,39 +179,65 @@ def plan_stack(
     order: Sequence[str],
     *,
     rate_hz: float = 250.0,
+    yaws: Mapping[str, float] | None = None,
 ) -> StackPlan:
     """Plan stacking ``order`` (bottom first) from the boxes' ``positions`` (x, y on the table).
 
     Args:
-        skills: learned box-moving skills (dimensions ``x, y, z``), by demonstration number.
+        skills: learned box-moving skills (dimensions ``x, y, z``; with ``yaws`` also an
+            orientation), by demonstration number.
         positions: box name -> (x, y) of its centre on the table [m].
         order: the boxes from the bottom of the stack to the top; the first stays where it is.
         rate_hz: sampling rate of the planned path [Hz].
+        yaws: box -> the yaw it is placed with on the stack [rad] (every box but the bottom
+            one); ``None``: no turn, the gripper at rest orientation throughout.
 
     Returns:
         The :class:`StackPlan`.
 
     Raises:
-        InvalidParameterError: fewer than two boxes, a box without a position, a repeated box.
+        InvalidParameterError: fewer than two boxes, a box without a position, a repeated box; with
+            ``yaws``: a moved box without a finite yaw, a yaw beyond +-90 degrees, a skill without
+            an orientation.
     """
     check_stack_task(positions, order)
     if not skills:
         raise InvalidParameterError("no skills to stack with")
+    if yaws is not None:
+        check_yaws(yaws, order)
+        plain = [k for k, s in skills.items() if s.orientation is None]
+        if plain:
+            raise InvalidParameterError(
+                f"a yaw plan needs skills with an orientation (qw..qz); {plain} have none"
+            )
     base = np.array([*positions[order[0]][:2], BOX / 2])
     targets = {order[0]: base}
     up = _z(BOX / 2)  # box centre -> TCP on its top face
     pieces_t: list[NDArray[np.float64]] = []
     pieces_p: list[NDArray[np.float64]] = []
+    pieces_q: list[NDArray[np.float64]] = []
     grasps: list[GraspEvent] = []
     moves: list[Move] = []
     clock = 0.0
+    rest = yaw_quaternion(0.0)  # the boxes lie upright; the gripper grasps them at rest
+    held = rest  # the gripper's rotation from rest at the end of the plan so far
 
-    def add(t: NDArray[np.float64], p: NDArray[np.float64]) -> None:
-        nonlocal clock
+    def add(
+        t: NDArray[np.float64], p: NDArray[np.float64], q: NDArray[np.float64] | None = None
+    ) -> None:
+        nonlocal clock, held
         skip = 1 if pieces_t else 0  # segments share their end points
         pieces_t.append(clock + t[skip:] - t[0])
         pieces_p.append(p[skip:])
+        q = np.broadcast_to(held, (t.size, 4)) if q is None else q
+        pieces_q.append(q[skip:])
+        held = q[-1]
         clock = float(pieces_t[-1][-1]) if pieces_t[-1].size else clock
+
+    def transit(p0: NDArray[np.float64], p1: NDArray[np.float64], duration: float) -> None:
+        t, p = _min_jerk(p0, p1, duration, rate_hz)
+        s = (p - p0) @ (p1 - p0) / max(float((p1 - p0) @ (p1 - p0)), 1e-18)
+        add(t, p, turn_between(held, rest, s) if yaws is not None else None)
 
     first = np.array([*positions[order[1]][:2], BOX / 2]) + up
     here = first + _z(HOVER)
@@ -176,29 +246,60 @@ def plan_stack(
         goal = base + _z(BOX * level)
         above = start + up + _z(HOVER)
         if np.linalg.norm(here - above) > 1e-9:
-            add(*_min_jerk(here, above, TRANSIT_S, rate_hz))
+            transit(here, above, TRANSIT_S)
         add(*_min_jerk(above, start + up, DESCEND_S, rate_hz))
         grasps.append(GraspEvent(clock, box, True))
-        key = choose_skill(skills, start, goal)
-        path = (
-            skills[key]
-            .generalize(
-                start=dict(zip(("x", "y", "z"), start.tolist(), strict=True)),
-                goal=dict(zip(("x", "y", "z"), goal.tolist(), strict=True)),
-            )
-            .resample(rate_hz)
-        )
-        moves.append(Move(box, key, start, goal, path, clock))
-        carry = path.Y.copy()
+        yaw = 0.0 if yaws is None else float(yaws[box])
+        key = choose_skill(skills, start, goal, None if yaws is None else yaw)
+        begin: dict[str, object] = dict(zip(("x", "y", "z"), start.tolist(), strict=True))
+        end: dict[str, object] = dict(zip(("x", "y", "z"), goal.tolist(), strict=True))
+        if yaws is not None:
+            begin["q"], end["q"] = tuple(rest), tuple(yaw_quaternion(yaw))
+        path = _resampled(skills[key].generalize(start=begin, goal=end), rate_hz)
+        moves.append(Move(box, key, start, goal, path, clock, yaw))
+        carry = path.Y[:, :3].copy()
         carry[0] = start  # the DMP starts exactly at the start; guard against rounding
-        add(path.t, carry + up)
+        add(path.t, carry + up, path.Y[:, 3:] if yaws is not None else None)
         grasps.append(GraspEvent(clock, box, False))
         targets[box] = goal
         top = pieces_p[-1][-1]
         here = top + _z(HOVER)
         add(*_min_jerk(top, here, ASCEND_S, rate_hz))
     t = np.concatenate(pieces_t)
-    return StackPlan(t, np.concatenate(pieces_p), tuple(grasps), tuple(moves), targets)
+    rotations = None if yaws is None else np.concatenate(pieces_q)
+    placed = None if yaws is None else {order[0]: 0.0, **{m.box: m.yaw for m in moves}}
+    return StackPlan(
+        t, np.concatenate(pieces_p), tuple(grasps), tuple(moves), targets, rotations, placed
+    )
+
+
+def _resampled(path: Demonstration, rate_hz: float) -> Demonstration:
+    """``path`` on a uniform grid of ``rate_hz``; quaternion columns renormalised after."""
+    out = path.resample(rate_hz)
+    if len(out.names) <= 3:
+        return out
+    q = out.Y[:, 3:] / np.linalg.norm(out.Y[:, 3:], axis=1, keepdims=True)
+    return Demonstration(out.t, np.column_stack([out.Y[:, :3], q]), names=out.names)
+
+
+def check_yaws(yaws: Mapping[str, float], order: Sequence[str]) -> None:
+    """Check a yaw plan: every moved box of ``order`` has a finite yaw within +-90 degrees [rad].
+
+    Raises:
+        InvalidParameterError: a moved box without a yaw, or one that is not a number in
+            [-pi/2, pi/2].
+    """
+    for box in order[1:]:
+        value = yaws.get(box)
+        try:
+            ok = value is not None and bool(abs(float(value)) <= np.pi / 2)
+        except (TypeError, ValueError):
+            ok = False
+        if not ok:
+            raise InvalidParameterError(
+                f"yaw of {box!r} must be a number of radians in [-pi/2, pi/2] (a quarter turn "
+                f"either way), got {value!r}; yaws has {list(yaws)}"
+            )
 
 
 class Clearance(NamedTuple):
@@ -218,9 +319,11 @@ class Clearance(NamedTuple):
 def clearances(plan: StackPlan, positions: Mapping[str, Sequence[float]]) -> dict[str, Clearance]:
     """The :class:`Clearance` of each carry of ``plan``.
 
-    The boxes are axis-aligned cubes of edge :data:`BOX`; two are apart by
-    ``max(|dx|, |dy|, |dz|) - BOX`` (negative: they overlap). The other boxes are where they are at
-    the time of the move: the stack built so far and the boxes not yet moved.
+    The boxes are cubes of edge :data:`BOX`. Upright and unturned, two are apart by
+    ``max(|dx|, |dy|, |dz|) - BOX`` (negative: they overlap). A box turned by a yaw ``psi`` is taken
+    as its axis-aligned bounding box, half as wide as ``BOX (|cos psi| + |sin psi|)``: a gap of a
+    turned box is a lower bound. The other boxes are where they are at the time of the move: the
+    stack built so far and the boxes not yet moved.
 
     Args:
         plan: the stacking plan.
@@ -230,16 +333,31 @@ def clearances(plan: StackPlan, positions: Mapping[str, Sequence[float]]) -> dic
         Box -> the :class:`Clearance` of its carry.
     """
     where = {b: np.array([*map(float, xy[:2]), BOX / 2]) for b, xy in positions.items()}
+    turned = dict.fromkeys(where, 0.0)  # each box's yaw where it lies [rad]
     out: dict[str, Clearance] = {}
     for move in plan.moves:
         below = move.goal - _z(BOX)
-        gap = {
-            b: float(np.min(np.max(np.abs(move.path.Y - p), axis=1) - BOX))
-            for b, p in where.items()
-            if b != move.box
-        }
+        carried = move.path.Y[:, :3]
+        yaw = yaw_of(move.path.Y[:, 3:]) if move.path.Y.shape[1] > 3 else np.zeros(len(carried))
+        gap = {b: _gap(carried, yaw, p, turned[b]) for b, p in where.items() if b != move.box}
         land = [g for b, g in gap.items() if np.allclose(where[b], below, atol=1e-9)]
         rest = [g for b, g in gap.items() if not np.allclose(where[b], below, atol=1e-9)]
         out[move.box] = Clearance(min(rest, default=float("inf")), min(land, default=float("inf")))
-        where[move.box] = move.goal
+        where[move.box], turned[move.box] = move.goal, move.yaw
     return out
+
+
+def _gap(
+    path: NDArray[np.float64],
+    yaw: NDArray[np.float64],
+    other: NDArray[np.float64],
+    other_yaw: float,
+) -> float:
+    """Smallest gap [m] between a box along ``path`` (T, 3) turned by ``yaw`` (T,) and another."""
+
+    def half(a: NDArray[np.float64] | float) -> NDArray[np.float64]:
+        return 0.5 * BOX * (np.abs(np.cos(a)) + np.abs(np.sin(a)))
+
+    d = np.abs(path - other)
+    across = np.max(d[:, :2], axis=1) - half(yaw) - half(other_yaw)
+    return float(np.min(np.maximum(across, d[:, 2] - BOX)))
