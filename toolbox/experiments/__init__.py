@@ -11,7 +11,8 @@ result, and ``shared/`` for what several of them use:
 - :func:`run_wrong_patterns` (:mod:`.wrong_patterns`): the wrong-pattern study (Sec. IV-A,
   Fig. 10-12).
 - :func:`run_capture` (:mod:`.capture_to_robot`): the bundled video, captured, learned,
-  generalised and executed.
+  generalised and executed; :func:`run_capture_orientation`: the same with the eraser's
+  orientation learned from the video and kept flat on the board.
 - :mod:`.shared`: the board and its wiping task (geometry, the request, the run with its
   coverage), the report folder, the parameter tables, the figures, progress.
 
@@ -20,7 +21,12 @@ demonstrations, rendering), writes the report folder (Markdown page, CSV, JSON, 
 trajectories) and returns a frozen dataclass with the measured numbers.
 """
 
-from .capture_to_robot import CaptureRunResult, run_capture
+from .capture_to_robot import (
+    CaptureRunResult,
+    OrientedCaptureResult,
+    run_capture,
+    run_capture_orientation,
+)
 from .exceptions import ExperimentError
 from .settings import ExperimentSettings
 from .shared.board_geometry import MODES, WordsArea
@@ -51,6 +57,7 @@ __all__ = [
     "CaptureRunResult",
     "ExperimentError",
     "ExperimentSettings",
+    "OrientedCaptureResult",
     "ProgressCallback",
     "Report",
     "RotatedStackingResult",
@@ -63,6 +70,7 @@ __all__ = [
     "WrongPatternResult",
     "generalize_request",
     "run_capture",
+    "run_capture_orientation",
     "run_on_board",
     "run_stacking",
     "run_stacking_rotated",
