@@ -49,7 +49,13 @@ from ..exceptions import ExperimentError
 from ..settings import ExperimentSettings
 from ..shared.board_figure import plot_board
 from ..shared.board_geometry import MODES, WordsArea
-from ..shared.orientation_errors import angle_deg, norm_error, quaternions_of, reproduction_rms_deg
+from ..shared.orientation_errors import (
+    angle_deg,
+    norm_error,
+    quaternions_of,
+    raw_reproduction_rms_deg,
+    reproduction_rms_deg,
+)
 from ..shared.parameter_tables import cell, pattern_rows
 from ..shared.progress import ProgressCallback, Stages
 from ..shared.report_folder import Report, check_destination, staged_folder
@@ -390,8 +396,11 @@ def _write(
     o = result.skill.orientation
     assert o is not None
     report.text(
-        f"Orientation: {o.analysis} Reproduced within **{result.reproduction_deg:.3f} deg RMS** "
-        "of the demonstration as it was learned (smoothed and resampled)."
+        f"Orientation: {o.analysis.rstrip('.')}. Reproduced within "
+        f"**{result.reproduction_deg:.3f} deg RMS** "
+        "of the demonstration as it was learned (smoothed and resampled), "
+        f"{raw_reproduction_rms_deg(result.skill, result.demonstration):.2f} deg RMS from the raw "
+        "capture (the tag's tilt is poorly observed by the camera: a degree or two of noise)."
     )
     report.heading("Generalised to a new words area with a turned eraser, run on the UR5")
     report.text(

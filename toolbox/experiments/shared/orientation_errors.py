@@ -19,7 +19,13 @@ from ...learning.preprocessing import Preprocessing, preprocess
 from ...skill import Skill
 from ..exceptions import ExperimentError
 
-__all__ = ["angle_deg", "norm_error", "quaternions_of", "reproduction_rms_deg"]
+__all__ = [
+    "angle_deg",
+    "norm_error",
+    "quaternions_of",
+    "raw_reproduction_rms_deg",
+    "reproduction_rms_deg",
+]
 
 
 def quaternions_of(path: Demonstration) -> np.ndarray:
@@ -67,3 +73,22 @@ def reproduction_rms_deg(skill: Skill, demo: Demonstration) -> float:
             f"({q_demo.shape[0]}) are not on one time base"
         )
     return math.sqrt(float(np.mean(angle_deg(q_rep, q_demo) ** 2)))
+
+
+def raw_reproduction_rms_deg(skill: Skill, demo: Demonstration) -> float:
+    """Angle RMS of ``skill.reproduce()`` from the raw recording [deg] (noise included).
+
+    The recording's quaternions are interpolated (component-wise, then renormalised) onto the
+    reproduction's time base; the figure includes the recording's noise, which ``learn`` smooths
+    away (:func:`reproduction_rms_deg` is the figure against what was learned).
+
+    Raises:
+        ExperimentError: the skill or the recording has no orientation.
+    """
+    if skill.orientation is None:
+        raise ExperimentError("the skill has no orientation (learned without qw..qz)")
+    rep = skill.reproduce()
+    raw = quaternions_of(demo)
+    on_grid = np.column_stack([np.interp(rep.t, demo.t, raw[:, i]) for i in range(4)])
+    on_grid /= np.linalg.norm(on_grid, axis=1, keepdims=True)
+    return math.sqrt(float(np.mean(angle_deg(quaternions_of(rep), on_grid) ** 2)))

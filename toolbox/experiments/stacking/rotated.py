@@ -34,7 +34,13 @@ from ...robot import CheckReport, write_joint_csv, write_joint_json
 from ...robot.video import video_frame_count
 from ...skill import Skill
 from ..settings import ExperimentSettings
-from ..shared.orientation_errors import angle_deg, norm_error, quaternions_of, reproduction_rms_deg
+from ..shared.orientation_errors import (
+    angle_deg,
+    norm_error,
+    quaternions_of,
+    raw_reproduction_rms_deg,
+    reproduction_rms_deg,
+)
 from ..shared.parameter_tables import cell, pattern_rows
 from ..shared.progress import ProgressCallback, Stages
 from ..shared.report_folder import Report, check_destination, staged_folder
@@ -376,10 +382,18 @@ def _write(
     report.table(
         "reproduction",
         [
-            {"demonstration": k, "orientation RMS [deg]": v}
+            {
+                "demonstration": k,
+                "orientation RMS, as learned [deg]": v,
+                "orientation RMS, raw recording [deg]": raw_reproduction_rms_deg(
+                    result.skills[k], demos[k]
+                ),
+            }
             for k, v in result.reproduction_deg.items()
         ],
-        caption="orientation reproduction against the demonstration as learned (smoothed)",
+        caption="orientation reproduction: against the demonstration as learned (smoothed and "
+        "resampled: the success criterion) and against the raw recording (its 0.3 degree "
+        "tracking noise included)",
     )
     report.figure("yaw", _plot_yaw(result, demos), "the box's yaw along each carry")
     report.heading("The rotated stack on the UR5 in MuJoCo")
