@@ -59,6 +59,9 @@ def test_rotated_stack_meets_its_criteria(result) -> None:
     assert max(result.goal_errors_deg.values()) <= 0.5
     assert result.norm_error <= 1e-9
     assert result.ik_orientation_error <= 0.01
+    assert result.panda is not None, result.panda_failure  # full-pose IK on the Panda too
+    assert result.panda.ik.orientation_error.max() <= 0.01
+    assert result.panda.ik.position_error.max() <= 1e-3
     assert result.report is not None and result.report.passed, result.report.summary()
     assert set(result.yaw_errors_deg) == set(DEFAULT_ORDER)
     for box, error in result.yaw_errors_deg.items():

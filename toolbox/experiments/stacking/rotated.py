@@ -11,7 +11,10 @@ yaws are compared with the plan.
 Success: every dimension and the orientation learned as discrete; each orientation reproduced
 within 1 degree RMS; every carry ends at its goal orientation within 0.5 degree with unit
 quaternions (within 1e-9); the full-pose IK within 0.01 rad; in MuJoCo no collision, every box
-within 10 mm / 5 mm of its place and within 3 degrees of its planned yaw.
+within 10 mm / 5 mm of its place and within 3 degrees of its planned yaw. The same plan is also
+solved with full-pose IK on the Panda (its flange as the TCP; slowed uniformly to its joint
+velocity limits by :func:`toolbox.robot.timing.fit_limits`), IK only: its orientation residual is
+a criterion too.
 """
 
 from __future__ import annotations
@@ -30,7 +33,9 @@ from ..._resources import data_file
 from ...demonstration import Demonstration
 from ...exceptions import InvalidParameterError
 from ...learning import learn
-from ...robot import CheckReport, write_joint_csv, write_joint_json
+from ...robot import CheckReport, Robot, write_joint_csv, write_joint_json
+from ...robot.timing import TimedPath, TimingError, fit_limits
+from ...robot.transforms import matrix_from_rpy, quaternion_matrices
 from ...robot.video import video_frame_count
 from ...skill import Skill
 from ..settings import ExperimentSettings
@@ -111,6 +116,9 @@ class RotatedStackingResult:
         errors: box -> (horizontal, vertical) distance of its final centre from its target [m].
         yaw_errors_deg: box -> its final yaw minus its planned yaw, modulo 90 degrees [deg].
         clear: no carried box comes near another on the way (lower bound of the gap > 0).
+        panda: the plan's full-pose IK on the Panda at the timing its limits allow, ``None`` if
+            none works (``panda_failure`` says why).
+        panda_failure: why the Panda's IK failed, else ``""``.
     """
 
     out_dir: Path
@@ -126,6 +134,8 @@ class RotatedStackingResult:
     errors: dict[str, tuple[float, float]]
     yaw_errors_deg: dict[str, float]
     clear: bool
+    panda: TimedPath | None = None
+    panda_failure: str = ""
 
     @property
     def discrete(self) -> int:
@@ -149,6 +159,7 @@ class RotatedStackingResult:
         worst_goal = max(self.goal_errors_deg.values())
         worst_yaw = max((abs(e) for e in self.yaw_errors_deg.values()), default=math.nan)
         ik = self.ik_orientation_error
+        panda = float(self.panda.ik.orientation_error.max()) if self.panda is not None else math.nan
         verdict = self.verdict
         return [
             {
@@ -180,6 +191,14 @@ class RotatedStackingResult:
                 "measured": f"{ik:.2e} rad" if np.isfinite(ik) else "out of reach",
                 "required": f"<= {MAX_IK_ORIENTATION_RAD:g} rad",
                 "met": bool(ik <= MAX_IK_ORIENTATION_RAD),
+            },
+            {
+                "criterion": "full-pose IK on the Panda (IK only), orientation residual (max)",
+                "measured": f"{panda:.2e} rad (time x{self.panda.stretch:.2f})"
+                if self.panda is not None
+                else f"no timing works: {self.panda_failure[:50]}",
+                "required": f"<= {MAX_IK_ORIENTATION_RAD:g} rad",
+                "met": bool(panda <= MAX_IK_ORIENTATION_RAD),
             },
             {
                 "criterion": "rotated stack built in MuJoCo, no collision",
@@ -265,7 +284,9 @@ def run_stacking_rotated(
     asked = dict(DEFAULT_YAWS_DEG if yaws_deg is None else yaws_deg)
     yaws = {b: math.radians(float(v)) for b, v in asked.items() if _is_number(v)}
     check_yaws({**asked, **yaws}, order)
-    stages = Stages([("learn", 12.0 * len(demos)), ("ik", 4.0), ("mujoco", 6.0)], progress)
+    stages = Stages(
+        [("learn", 12.0 * len(demos)), ("ik", 4.0), ("mujoco", 6.0), ("panda", 4.0)], progress
+    )
     skills: dict[int, Skill] = {}
     for i, key in enumerate(sorted(demos)):
         stages.update("learn", i, len(demos), f"demonstration {key}")
@@ -282,6 +303,8 @@ def run_stacking_rotated(
     keep = video_frame_count(float(plan.t[-1] - plan.t[0])) if settings.render else 0
     run = execute_stack(plan, where, n_frames=keep, stages=stages)
     ik_error = float(run.ik.orientation_error.max()) if run.ik is not None else math.nan
+    stages.update("panda", 0, 1)
+    panda, panda_failure = _on_the_panda(plan, stages)
     result = RotatedStackingResult(
         Path(out_dir),
         rows,
@@ -296,11 +319,29 @@ def run_stacking_rotated(
         run.errors,
         {b: math.degrees(e) for b, e in run.yaw_errors.items()},
         all(c.others > 0.0 for c in clearances(plan, where).values()),
+        panda,
+        panda_failure,
     )
     with staged_folder(out_dir) as folder:
         _write(folder, result, demos, run, settings)
     stages.done()
     return result
+
+
+def _on_the_panda(plan: StackPlan, stages: Stages) -> tuple[TimedPath | None, str]:
+    """Full-pose IK of ``plan`` on the Panda, slowed uniformly until its limits allow it."""
+    assert plan.rotations is not None
+    robot = Robot.for_task("panda", "table")
+    rest = matrix_from_rpy(robot.config.task_frame("table").tool_rpy)
+    try:
+        timed = fit_limits(
+            robot, plan.t, plan.tcp, quaternion_matrices(plan.rotations) @ rest,
+            task_frame="table", orientation_tolerance=MAX_IK_ORIENTATION_RAD,
+            progress=stages.callback("panda"),
+        )  # fmt: skip
+    except TimingError as exc:
+        return None, " ".join(str(exc).split())
+    return timed, ""
 
 
 def _is_number(value: Any) -> bool:
@@ -443,6 +484,20 @@ def _write(
         report.link("stack_joints.csv", "joint trajectory (CSV)")
         report.link("stack_joints.json", "joint trajectory (ROS JointTrajectory as JSON)")
         report.text("")
+    if result.panda is not None:
+        p = result.panda
+        why = (
+            f"set by {p.limiting_joint}'s {p.limiting_kind} limit"
+            if p.limiting_joint is not None
+            else "its own timing"
+        )
+        report.text(
+            f"On the Panda (IK only, its flange as the TCP) the same plan takes {p.stretch:.2f}x "
+            f"its time ({p.duration:.1f} s, {why}); its full-pose IK is within "
+            f"{p.ik.orientation_error.max():.2e} rad and {1e3 * p.ik.position_error.max():.3f} mm."
+        )
+    else:
+        report.text(f"On the Panda no timing of the plan works: {result.panda_failure}")
     report.criteria(result.criteria)
     report.json(
         "results",
@@ -454,6 +509,10 @@ def _write(
             "moves": moves,
             "norm_error": result.norm_error,
             "ik_orientation_error_rad": result.ik_orientation_error,
+            "panda_ik_orientation_error_rad": (
+                float(result.panda.ik.orientation_error.max()) if result.panda else None
+            ),
+            "panda_time_stretch": result.panda.stretch if result.panda else None,
             "verdict": result.verdict,
             "tolerance": {"xy_m": TOLERANCE_XY, "z_m": TOLERANCE_Z, "yaw_deg": TOLERANCE_YAW_DEG},
             "criteria": result.criteria,
