@@ -188,3 +188,15 @@ def test_a_group_is_learned_as_one_skill_from_all_its_demonstrations(tmp_path) -
     skill = tb.load_skill(tmp_path / "sweep.json")
     (dim,) = skill.dimensions
     assert dim.pattern == "discrete" and len(dim.members) == 3
+
+
+@pytest.mark.parametrize(("n", "workers"), [(1, 2), (7, 2), (16, 2), (1000, 2), (1000, 64), (5, 1)])
+def test_the_batch_is_cut_into_even_chunks_enough_for_every_worker(n, workers) -> None:
+    from toolbox.library_batch import CHUNKS_PER_WORKER, MAX_CHUNK, chunked
+
+    todo = [(f"r{i}", f"r{i}.csv") for i in range(n)]
+    chunks = chunked(todo, workers)
+    assert [item for chunk in chunks for item in chunk] == todo  # all, once, in order
+    sizes = [len(c) for c in chunks]
+    assert min(sizes) >= 1 and max(sizes) - min(sizes) <= 1 and max(sizes) <= MAX_CHUNK
+    assert len(chunks) >= min(n, workers * CHUNKS_PER_WORKER)

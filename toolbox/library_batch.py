@@ -4,16 +4,22 @@
 with :func:`toolbox.learn` and writes each skill into the library folder as soon as it is learned:
 
 * **where**: ``client=None`` starts a ``LocalCluster`` of ``workers`` single-threaded worker
-  processes (default: one per CPU); a ``distributed.Client`` or a scheduler address runs the same
+  processes (default: one per CPU), which import the learning stack as they start and run with
+  :data:`LOCAL_CLUSTER_CONFIG`; a ``distributed.Client`` or a scheduler address runs the same
   code on that cluster; ``workers=0`` learns in this process, one recording after the other (the
   serial run). Inside a worker a recording is learned on one core (``n_jobs=1``: no nested process
   pool; torch on one thread, as :func:`toolbox.tuning.optimize` always runs it; Dask's nanny sets
   ``OMP_NUM_THREADS=1`` and its kin for the BLAS), so N workers use N cores;
+* **tasks**: a task learns a chunk of recordings (:func:`chunked`: at least
+  :data:`CHUNKS_PER_WORKER` tasks per worker, at most :data:`MAX_CHUNK` recordings each) and sends
+  back, per recording, the text of its skill file or why it failed; the client process only writes
+  the files, so it leaves the cores to the workers;
 * **the same skills**: every recording is learned with the same ``budget`` and ``seed`` by the same
   function wherever it runs, so a skill does not depend on the worker, the order or the cluster;
 * **failures**: a recording that cannot be read or learned is reported (its name and why) and the
-  others go on; a worker that dies mid-recording has the recording retried on another worker (the
-  scheduler's ``allowed-failures``, 3 by default), and is reported only if it keeps killing workers;
+  others go on; a worker that dies mid-task has the task's recordings retried on another worker
+  (the scheduler's ``allowed-failures``, 3 by default), and they are reported only if the task
+  keeps killing workers;
 * **atomic, resumable**: each skill file is written atomically (a temporary file moved into place),
   so an interrupted batch leaves only whole skills; ``resume=True`` skips the recordings whose
   skill is already in the folder and learns the rest;
@@ -33,6 +39,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from ._files import atomic_write
 from .demonstration import Demonstration
 from .exceptions import InvalidParameterError, ToolboxError
 from .progress import Progress, check_progress
@@ -54,6 +61,32 @@ RECORDING_SUFFIXES = (".csv", ".npz")
 
 #: seconds to wait for a scheduler given by address before giving up
 CONNECT_TIMEOUT_S = 5.0
+
+#: the module each worker of the LocalCluster imports as it starts (the learning stack)
+WORKER_PRELOAD = "toolbox.learning"
+
+#: Dask settings of the LocalCluster a batch starts itself (not of a cluster given to it). On a
+#: machine whose cores all learn, Dask's bookkeeping is paid out of the learning: with Dask's
+#: defaults an idle 2-worker cluster takes some 9 % of a core (the client process, which also runs
+#: the scheduler and the nannies, 4-5 %; each worker 2-3 %), with these under 2 %. Off: the
+#: statistical profiler (each worker's stack sampled every 10 ms), the disk monitor and work
+#: stealing (the tasks are even chunks, queued on the scheduler until a worker is free); slower:
+#: the event-loop health check (20 ms -> 500 ms), the system monitor (0.5 -> 2 s) and the workers'
+#: memory check (0.1 -> 1 s; the memory limits still hold, checked less often).
+LOCAL_CLUSTER_CONFIG: dict[str, object] = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "500ms",
+    "distributed.admin.system-monitor.interval": "2s",
+    "distributed.admin.system-monitor.disk": False,
+    "distributed.worker.memory.monitor-interval": "1s",
+    "distributed.scheduler.work-stealing": False,
+}
+
+#: tasks per worker at least (the load balance at the end of a batch), see :func:`chunked`
+CHUNKS_PER_WORKER = 8
+
+#: recordings per task at most (a killed worker's task is retried whole), see :func:`chunked`
+MAX_CHUNK = 16
 
 Recording = Demonstration | str | tuple[Demonstration | str, ...]
 
@@ -178,9 +211,8 @@ def _read_one(recording: Demonstration | str) -> Demonstration:
 def learn_one(recording: Recording, budget: int, seed: int) -> tuple[Skill | None, str]:
     """Learn one recording on one core: ``(skill, "")``, or ``(None, why)`` if it failed.
 
-    The task a worker runs (also the serial run's step): reads the file if given a path, then
-    :func:`toolbox.learn` with ``n_jobs=1``. Bad recordings come back as a message, not an
-    exception, so that one of them never stops the batch.
+    Reads the file if given a path, then :func:`toolbox.learn` with ``n_jobs=1``. Bad recordings
+    come back as a message, not an exception, so that one of them never stops the batch.
     """
     from .learning import learn
 
@@ -190,6 +222,60 @@ def learn_one(recording: Recording, budget: int, seed: int) -> tuple[Skill | Non
         return None, " ".join(str(exc).split())
     except Exception as exc:  # a batch reports any failure of one recording and goes on
         return None, f"{type(exc).__name__}: {' '.join(str(exc).split())}"
+
+
+def learn_text(recording: Recording, budget: int, seed: int) -> tuple[str | None, str]:
+    """:func:`learn_one` with the skill as the text of its file: ``(text, "")`` or ``(None, why)``.
+
+    The step of the serial run and of every worker: the skill file's text is made where the skill
+    was learned (a worker sends some 20 kB of text, not a 200 kB pickled skill), and the library
+    writes it as it is, so serial and Dask files are the same bytes.
+    """
+    from .skill.serialization import skill_to_json
+
+    skill, why = learn_one(recording, budget, seed)
+    if skill is None:
+        return None, why
+    try:
+        return skill_to_json(skill), ""
+    except Exception as exc:  # a skill that cannot be written is that recording's failure
+        return None, f"{type(exc).__name__}: {' '.join(str(exc).split())}"
+
+
+def learn_chunk(
+    chunk: Sequence[tuple[str, Recording]], budget: int, seed: int
+) -> list[tuple[str, str | None, str]]:
+    """The task a worker runs: :func:`learn_text` for each ``(name, recording)`` of ``chunk``.
+
+    Returns:
+        ``(name, skill file text or None, why)`` per recording, in the order given.
+    """
+    return [(name, *learn_text(recording, budget, seed)) for name, recording in chunk]
+
+
+def chunked(
+    todo: Sequence[tuple[str, Recording]], workers: int
+) -> list[list[tuple[str, Recording]]]:
+    """Split the batch into tasks of even size (differing by one at most), in order.
+
+    At least :data:`CHUNKS_PER_WORKER` tasks per worker, each of at most :data:`MAX_CHUNK`
+    recordings.
+
+    Fewer, larger tasks cut the scheduler's work and the round trips (a few ms each, paid in the
+    client process, on the cores that learn); enough of them per worker keeps the workers
+    balanced at the end of the batch.
+    """
+    n_chunks = max(
+        1,
+        min(len(todo), max(workers * CHUNKS_PER_WORKER, -(-len(todo) // MAX_CHUNK))),
+    )
+    size, extra = divmod(len(todo), n_chunks)
+    out, at = [], 0
+    for i in range(n_chunks):
+        step = size + (1 if i < extra else 0)
+        out.append(list(todo[at : at + step]))
+        at += step
+    return [c for c in out if c]
 
 
 def _client(client: Any, workers: int | None) -> tuple[Any, Any]:
@@ -212,11 +298,20 @@ def _client(client: Any, workers: int | None) -> tuple[Any, Any]:
                 f"{type(client).__name__}"
             )
         return client, None
+    import dask
+
     n = workers if workers is not None else (os.cpu_count() or 1)
-    cluster = LocalCluster(
-        n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None
-    )
-    return Client(cluster), cluster
+    # The workers import the learning stack (torch, BoTorch) while they start, side by side,
+    # rather than on their first task; and the cluster runs with LOCAL_CLUSTER_CONFIG.
+    with dask.config.set(LOCAL_CLUSTER_CONFIG):
+        cluster = LocalCluster(
+            n_workers=n,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            preload=[WORKER_PRELOAD],
+        )
+        return Client(cluster), cluster
 
 
 def learn_library(
@@ -287,12 +382,13 @@ def learn_library(
     if report is not None:
         report(done, total)
 
-    def finish(name: str, skill: Skill | None, why: str) -> None:
+    def finish(name: str, text: str | None, why: str) -> None:
         nonlocal done
-        if skill is None:
+        if text is None:
             failed[name] = why
         else:
-            library.add(name, skill, overwrite=True)  # atomic: a whole file or none
+            with atomic_write(library._path(name)) as fh:  # a whole file or none
+                fh.write(text)
             learned.append(name)
         done += 1
         if report is not None:
@@ -300,9 +396,9 @@ def learn_library(
 
     if workers == 0:
         for name, recording in todo.items():
-            finish(name, *learn_one(recording, budget, seed))
+            finish(name, *learn_text(recording, budget, seed))
     elif todo:
-        _run_on_dask(todo, client, workers, budget, seed, finish)
+        _run_on_dask(list(todo.items()), client, workers, budget, seed, finish)
     order = list(named)
     return BatchResult(
         library=library,
@@ -314,7 +410,7 @@ def learn_library(
 
 
 def _run_on_dask(
-    todo: dict[str, Recording],
+    todo: list[tuple[str, Recording]],
     client: Any,
     workers: int | None,
     budget: int,
@@ -327,19 +423,21 @@ def _run_on_dask(
     dask_client, cluster = _client(client, workers)
     tag = uuid.uuid4().hex[:8]  # task keys unique per batch, even on a long-lived cluster
     try:
+        n_workers = max(1, len(dask_client.scheduler_info().get("workers", {})))
         futures = {
             dask_client.submit(
-                learn_one, rec, budget, seed, pure=False, key=f"learn-{name}-{tag}"
-            ): name
-            for name, rec in todo.items()
+                learn_chunk, chunk, budget, seed, pure=False, key=f"learn-{i}-{tag}"
+            ): chunk
+            for i, chunk in enumerate(chunked(todo, n_workers))
         }
         for future in as_completed(futures):
-            name = futures[future]
             try:
-                skill, why = future.result()
+                results = future.result()
             except KilledWorker:
-                skill, why = None, "its worker died on every try (the recording kills the worker)"
-            finish(name, skill, why)
+                why = "its worker died on every try (a recording of its task kills the worker)"
+                results = [(name, None, why) for name, _ in futures[future]]
+            for name, text, why in results:
+                finish(name, text, why)
     finally:
         if cluster is not None:
             dask_client.close()

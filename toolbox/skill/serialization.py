@@ -58,6 +58,7 @@ __all__ = [
     "save_skill",
     "skill_from_dict",
     "skill_to_dict",
+    "skill_to_json",
 ]
 
 FORMAT = "dmp-toolbox skill"
@@ -167,10 +168,18 @@ def save_skill(skill: Skill, path: str | os.PathLike[str]) -> None:
     Raises:
         FileFormatError: the folder does not exist or cannot be written.
     """
-    text = json.dumps(skill_to_dict(skill), indent=1, allow_nan=False)
+    text = skill_to_json(skill)
     with atomic_write(path) as fh:
         fh.write(text)
-        fh.write("\n")
+
+
+def skill_to_json(skill: Skill) -> str:
+    """The text of ``skill``'s file, exactly as :func:`save_skill` writes it (ends with a newline).
+
+    A batch learned on Dask sends this text (some 20 kB) from the worker instead of the pickled
+    skill (some 200 kB), and the client writes it as it is.
+    """
+    return json.dumps(skill_to_dict(skill), indent=1, allow_nan=False) + "\n"
 
 
 # --- reading ------------------------------------------------------------------------------------
