@@ -118,7 +118,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 #: demonstrations learned per set in a quick run (per wiping mode for the whiteboard)
-QUICK_DEMONSTRATIONS = {"whiteboard": 1, "stack": 4}
+QUICK_DEMONSTRATIONS = {"whiteboard": 2, "stack": 4}
 
 
 def quick_settings(experiment: str, budget: int, seed: int) -> Any:
