@@ -35,7 +35,13 @@ from numpy.typing import NDArray
 from ..demonstration import Demonstration
 from ..exceptions import InvalidParameterError, NamesMismatchError, ToolboxError
 
-__all__ = ["MAX_DURATION_RATIO", "Aligned", "align_demonstrations", "check_demonstrations"]
+__all__ = [
+    "MAX_DURATION_RATIO",
+    "Aligned",
+    "align_demonstrations",
+    "check_demonstrations",
+    "common_time",
+]
 
 #: Recordings whose durations differ by more than this factor are refused: stretched that much,
 #: they are not one task performed at one speed.
@@ -151,6 +157,17 @@ def _lag(
     return float(lags[int(np.argmax(scores))])
 
 
+def common_time(demos: Sequence[Demonstration]) -> NDArray[np.float64]:
+    """The common time base [s], shape (T,).
+
+    It starts at the first recording's start, spans the mean duration and is sampled as finely
+    as the densest recording.
+    """
+    mean_d = float(np.mean([d.t[-1] - d.t[0] for d in demos]))
+    dt = min(float(np.min(np.diff(d.t))) for d in demos)
+    return demos[0].t[0] + np.linspace(0.0, mean_d, round(mean_d / dt) + 1)
+
+
 def align_demonstrations(demos: Sequence[Demonstration], patterns: Mapping[str, str]) -> Aligned:
     """Map several recordings onto one time base, each dimension as its pattern needs.
 
@@ -165,10 +182,9 @@ def align_demonstrations(demos: Sequence[Demonstration], patterns: Mapping[str, 
     names = demos[0].names
     durations = np.array([d.t[-1] - d.t[0] for d in demos])
     mean_d = float(durations.mean())
-    dt = min(float(np.min(np.diff(d.t))) for d in demos)
-    n = round(mean_d / dt) + 1
-    rel = np.linspace(0.0, mean_d, n)
-    t = demos[0].t[0] + rel
+    t = common_time(demos)
+    rel = t - t[0]
+    n = t.size
     Y = np.empty((len(demos), n, len(names)))
     periods: list[tuple[float, ...] | None] = []
     for j, name in enumerate(names):

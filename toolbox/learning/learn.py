@@ -48,11 +48,12 @@ from ..validation import (
 )
 from ._dimension import Job
 from ._workers import run_jobs
-from .alignment import align_demonstrations, check_demonstrations
+from .alignment import align_demonstrations, check_demonstrations, common_time
 from .orientation import OrientationJob
 from .preprocessing import Preprocessing
 from .preprocessing import preprocess as preprocess_demo
 from .several import learn_dimensions_jointly, vote_patterns
+from .several_orientation import learn_orientation_jointly
 from .verification import DEFAULT_THRESHOLD
 
 __all__ = ["learn"]
@@ -101,7 +102,9 @@ def learn(
     (time normalisation if discrete, phase alignment if rhythmic), the DMP is their joint fit
     with (alpha_z, nfs) searched on epsilon summed over them, and the skill keeps one member DMP
     per recording as its spread (:meth:`~toolbox.skill.Skill.band`,
-    :meth:`~toolbox.skill.Skill.sample`); see :mod:`toolbox.learning.several`.
+    :meth:`~toolbox.skill.Skill.sample`); see :mod:`toolbox.learning.several`. An orientation
+    (qw, qx, qy, qz) is voted on likewise, aligned in time in one hemisphere, and learned from
+    the recordings' mean rotation; see :mod:`toolbox.learning.several_orientation`.
 
     Args:
         demo: the recording, shape (T, D), or a list of recordings of the same task.
@@ -141,11 +144,6 @@ def learn(
     from ..dmp.quaternion import as_quaternions, continuous, quaternion_columns
 
     demos = check_demonstrations(demo)
-    if len(demos) > 1 and quaternion_columns(demos[0].names) is not None:
-        raise InvalidParameterError(
-            "learning an orientation (qw, qx, qy, qz) from several recordings is not supported "
-            "yet; learn the position columns from several, or the orientation from one recording"
-        )
     demo = demos[0]
 
     q_cols = quaternion_columns(demo.names) if isinstance(demo, Demonstration) else None
@@ -192,28 +190,10 @@ def learn(
         "nfs_bounds": list(box.nfs_bounds),
     }
     if len(demos) > 1:
-        prepared = [preprocess_demo(d, settings) for d in demos]
-        votes = vote_patterns(demos, forced)
-        aligned = align_demonstrations(
-            [p[0] for p in prepared], {name: v[0] for name, v in votes.items()}
-        )
-        joint = learn_dimensions_jointly(
-            aligned,
-            votes,
-            budget=int(budget),
-            seed=int(seed),
-            k=kk,
-            objective=objective,
-            threshold=float(threshold),
-            forced=forced,
-            progress=report,
-        )
-        return Skill(
-            dimensions=tuple(joint),
-            t=aligned.t,
-            preprocessing=prepared[0][1].to_dict(),
-            settings={**record, "demonstrations": len(demos)},
-        )
+        return _learn_several(
+            demos, q_cols, q_forced, settings, forced, record, kk, report,
+            budget=int(budget), seed=int(seed), objective=objective, threshold=float(threshold),
+        )  # fmt: skip
     data, used = preprocess_demo(demo, settings)
     scalar = [i for i in range(len(data.names)) if q_cols is None or i not in q_cols]
     jobs: list[Job | OrientationJob] = [
@@ -262,4 +242,77 @@ def learn(
         t=data.t,
         preprocessing=used.to_dict(),
         settings={**record, "patterns": dict(forced)},
+    )
+
+
+def _learn_several(
+    demos: Sequence[Demonstration],
+    q_cols: tuple[int, int, int, int] | None,
+    q_forced: str | None,
+    settings: Preprocessing,
+    forced: dict[str, str],
+    record: dict[str, Any],
+    kk: tuple[float, float, float],
+    report: Progress | None,
+    *,
+    budget: int,
+    seed: int,
+    objective: str,
+    threshold: float,
+) -> Skill:
+    """:func:`learn` given several recordings (checked): see :mod:`toolbox.learning.several`."""
+    from ..dmp.quaternion import as_quaternions, continuous
+
+    names = demos[0].names
+    q_idx = [] if q_cols is None else list(q_cols)
+    raw_q = [continuous(as_quaternions(d.Y[:, q_idx])) for d in demos] if q_idx else []
+    if q_idx:  # the signs made continuous before the preprocessing filters them
+        fixed = []
+        for d, q in zip(demos, raw_q, strict=True):
+            Y = d.Y.copy()
+            Y[:, q_idx] = q
+            fixed.append(Demonstration(d.t, Y, names))
+        demos = fixed
+    prepared = [preprocess_demo(d, settings) for d in demos]
+    scalar = [n for i, n in enumerate(names) if i not in q_idx]
+    t = common_time([p[0] for p in prepared])
+    joint: list[DimensionSkill] = []
+    if scalar:
+        votes = vote_patterns([d.select(scalar) for d in demos], forced)
+        aligned = align_demonstrations(
+            [p[0].select(scalar) for p in prepared], {name: v[0] for name, v in votes.items()}
+        )
+        t = aligned.t
+        joint = learn_dimensions_jointly(
+            aligned,
+            votes,
+            budget=budget,
+            seed=seed,
+            k=kk,
+            objective=objective,
+            threshold=threshold,
+            forced=forced,
+            progress=report,
+        )
+    orientation = None
+    if q_idx:
+        orientation = learn_orientation_jointly(
+            [(d.t, q) for d, q in zip(demos, raw_q, strict=True)],
+            [(p[0].t, p[0].Y[:, q_idx]) for p in prepared],
+            t,
+            forced=q_forced,
+            budget=budget,
+            seed=seed,
+            k=kk,
+            objective=objective,
+            threshold=threshold,
+        )
+        if q_forced is not None:
+            forced[ORIENTATION_KEY] = q_forced
+    return Skill(
+        orientation=orientation,
+        dimensions=tuple(joint),
+        t=t,
+        preprocessing=prepared[0][1].to_dict(),
+        settings={**record, "patterns": dict(forced), "demonstrations": len(demos)},
     )
