@@ -10,8 +10,9 @@ own LocalCluster of 2 single-threaded workers (``workers=2``, as ``dmp-toolbox l
 files are compared byte for byte.
 
 Prints both wall times, their ratio, each side's own breakdown (imports, cluster start-up, batch,
-shut-down) and its CPU time, and, to size a larger cluster: Dask's overhead per task (``--noop``
-no-op tasks on a fresh 2-worker cluster), the bytes sent per recording and per learned skill.
+shut-down) and its CPU time (with its workers'), and, to size a larger cluster: Dask's overhead
+per task (``--noop`` no-op tasks on a fresh 2-worker cluster), the bytes sent per recording and
+per learned skill.
 
     .venv/bin/python bench/bench_scale.py [--n 1000] [--budget 5] [--noop 2000]
 """
@@ -22,6 +23,7 @@ import argparse
 import json
 import os
 import pickle
+import resource
 import subprocess
 import sys
 import tempfile
@@ -91,12 +93,21 @@ def run_side(n: int, budget: int, workers: int, folder: Path) -> tuple[float, di
     """Wall time of one side in a fresh process [s], and the breakdown it printed."""
     cmd = [sys.executable, __file__, "--side", str(workers), "--n", str(n),
            "--budget", str(budget), "--folder", str(folder)]  # fmt: skip
+    before = _children_cpu()
     t0 = time.perf_counter()
     done = subprocess.run(cmd, capture_output=True, text=True, check=False)
     wall = time.perf_counter() - t0
     if done.returncode != 0:
         raise SystemExit(f"{' '.join(cmd)} failed:\n{done.stderr[-3000:]}")
-    return wall, json.loads(done.stdout.strip().splitlines()[-1])
+    parts = json.loads(done.stdout.strip().splitlines()[-1])
+    parts["cpu_all"] = _children_cpu() - before  # the process and its workers
+    return wall, parts
+
+
+def _children_cpu() -> float:
+    """CPU time [s] (user + system) of the finished child processes, their own children too."""
+    use = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return use.ru_utime + use.ru_stime
 
 
 def main() -> None:
@@ -122,7 +133,8 @@ def main() -> None:
             print(f"{label}: {walls[label]:.1f} s from launch to exit ({per:.0f} ms a "
                   f"recording): imports and recordings {p['imports_and_recordings']:.1f} s, "
                   f"learn_library {p['learn_library']:.1f} s (of which the batch "
-                  f"{p['batch']:.1f} s), CPU of the process {p['cpu']:.1f} s, failed "
+                  f"{p['batch']:.1f} s), CPU {p['cpu_all']:.1f} s (of which this process "
+                  f"{p['cpu']:.1f} s), failed "
                   f"{p['failed']:.0f}; load {os.getloadavg()[0]:.1f}", flush=True)  # fmt: skip
         a, b = (Path(tmp) / k for k in walls)
         names = sorted(q.name for q in a.glob("*.json"))
@@ -135,7 +147,10 @@ def main() -> None:
     batch = list(demos(50).values())
     sent = np.mean([len(pickle.dumps(d)) for d in batch])
     ratio = walls["serial"] / walls["2 Dask workers"]
-    print(f"speed-up of 2 workers: {ratio:.2f}x; skills identical: {same} ({len(names)} files)")
+    cpu = parts["serial"]["cpu_all"] / parts["2 Dask workers"]["cpu_all"]
+    print(f"speed-up of 2 workers: {ratio:.2f}x; skills identical: {same} ({len(names)} files); "
+          f"CPU serial / CPU Dask: {cpu:.2f} (2x that is the speed-up on 2 idle cores without "
+          "waiting)")  # fmt: skip
     print(f"Dask overhead per task (no-op tasks, {args.noop}): {per_task * 1e3:.2f} ms; "
           f"bytes sent per recording (pickled Demonstration): {sent:.0f}; bytes back per "
           f"skill (its file's text): {text_bytes:.0f}")  # fmt: skip

@@ -92,3 +92,31 @@ def test_several_recordings_with_an_orientation_give_one_skill_of_the_mean_rotat
     back = tb.load_skill(tmp_path / "s.json")
     assert back.orientation is not None
     assert np.allclose(back.reproduce().Y, rep.Y, atol=1e-12)
+
+
+def _wave(seed: int, period: float) -> tb.Demonstration:
+    """A +-25 deg oscillation about a tilted axis, 4 s at 50 Hz, the phase and period per seed."""
+    rng = np.random.default_rng(seed)
+    t = np.arange(0.0, 4.0 + 1e-9, 1.0 / 50.0)
+    angle = np.radians(25.0) * np.sin(2 * np.pi * t / period + rng.uniform(0, 2 * np.pi))
+    axis = np.array([1.0, 0.3, 0.2]) / np.linalg.norm([1.0, 0.3, 0.2])
+    start = Rotation.from_euler("y", 30.0, degrees=True)
+    q = (start * Rotation.from_rotvec(angle[:, None] * axis)).as_quat(scalar_first=True)
+    return tb.Demonstration(t, q, ("qw", "qx", "qy", "qz"))
+
+
+def test_a_rhythmic_orientation_is_phase_aligned_before_it_is_averaged() -> None:
+    """Periods 0.9-1.1 s, random phases: aligned, the recordings agree to a few degrees, so
+    their mean keeps the oscillation (unaligned, random phases would average it away)."""
+    demos = [_wave(i, p) for i, p in enumerate((1.0, 0.9, 1.1))]
+    rel = np.linspace(0.0, 4.0, 201)
+    Q = align_orientations([(d.t, d.Y) for d in demos], "rhythmic", rel)
+    spread = np.degrees(np.sqrt(np.mean(_angle(Q[1:], Q[0][None]) ** 2)))
+    assert spread < 5.0, spread
+    mean = mean_rotation(Q)
+    centre = Rotation.from_quat(mean, scalar_first=True).mean()
+    swing = np.degrees(_angle(mean, centre.as_quat(scalar_first=True)[None]))
+    assert swing.max() > 20.0, swing.max()  # the mean still swings +-25 deg
+    skill = tb.learn(demos, budget=5, seed=0)
+    assert skill.orientation is not None and skill.orientation.pattern == "rhythmic"
+    assert skill.dimensions == ()
