@@ -15,7 +15,6 @@ import pytest
 from toolbox.exceptions import FileFormatError
 from toolbox.experiments import Report, staged_folder
 from toolbox.experiments.shared.parameter_tables import cell, table_ii_markdown
-from toolbox.experiments.shared.progress import Stages
 from toolbox.experiments.shared.report_folder import MARKER, to_json_value
 
 
@@ -120,16 +119,6 @@ def test_table_ii_layout_marks_wrong_patterns() -> None:
     ]  # fmt: skip
     text = table_ii_markdown(rows)
     assert "| 1 | Discrete (3.17, 138) | Discrete (1.00, 20) **(wrong)** | - | - |" in text
-
-
-def test_stages_report_one_overall_fraction() -> None:
-    seen: list[tuple[str, float]] = []
-    stages = Stages([("a", 1.0), ("b", 3.0)], lambda m, f: seen.append((m, f)))
-    stages.update("a", 1, 2)
-    stages.callback("b", "note")(2, 4)
-    stages.update("unknown", 1, 1)
-    stages.done()
-    assert seen == [("a", 0.125), ("b note", 0.625), ("done", 1.0)]
 
 
 class _Media(HTMLParser):

@@ -11,12 +11,13 @@ from __future__ import annotations
 import contextvars
 import os
 import sys
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
 from .._files import check_input_file, check_writable
 from ..exceptions import FileFormatError
+from ..progress import MessageProgress
 
 __all__ = ["FOLLOW_SYMLINKS", "check_input", "check_output", "progress_bar"]
 
@@ -65,28 +66,43 @@ def check_input(path: str | os.PathLike[str], what: str = "input file") -> Path:
 
 @contextmanager
 def progress_bar(
-    quiet: bool, *, desc: str, unit: str, total: int | None = None
-) -> Iterator[Callable[[int, int], None]]:
+    quiet: bool, *, desc: str, unit: str, total: int | None = None, percent: bool = False
+) -> Iterator[MessageProgress]:
     """A tqdm bar on stderr, removed at the end, and the ``progress(done, total)`` that moves it.
+
+    The callback is a :class:`~toolbox.progress.MessageProgress`: it moves the bar to ``done`` of
+    ``total`` and shows ``message``, if one is given, after it (the experiments' stage).
 
     Args:
         quiet: no bar; the callback does nothing.
         desc: the bar's label.
         unit: what is counted (``"frame"``, ``"step"``, ...).
         total: the count at the start, until the first call gives it (``None``: unknown).
+        percent: show the percentage done instead of ``done/total`` (for work in abstract units).
 
     Yields:
-        ``progress(done, total)``: ``done`` of ``total`` units are finished.
+        ``progress(done, total, message="")``: ``done`` of ``total`` units are finished.
     """
     if quiet:
-        yield lambda done, total: None
+
+        def silent(done: int, total: int, /, message: str = "") -> None:
+            return None
+
+        yield silent
         return
     from tqdm import tqdm
 
-    bar = tqdm(total=total, unit=unit, desc=desc, file=sys.stderr, leave=False)
+    fmt = "{desc}: {percentage:3.0f}%|{bar}| {elapsed} {postfix}" if percent else None
+    bar = tqdm(total=total, unit=unit, desc=desc, file=sys.stderr, leave=False, bar_format=fmt)
+    shown = [""]
 
-    def progress(done: int, total: int) -> None:
+    def progress(done: int, total: int, /, message: str = "") -> None:
         bar.total = total
+        if message[:50] != shown[0]:
+            shown[0] = message[:50]
+            bar.set_postfix_str(shown[0], refresh=False)
+            if done == bar.n:
+                bar.refresh()
         bar.update(done - bar.n)
 
     try:

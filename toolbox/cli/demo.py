@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import argparse
 import os
-import sys
 import time
 from typing import Any
+
+from ._common import progress_bar
 
 __all__ = ["EXPERIMENTS", "QUICK_DEMONSTRATIONS", "add_parser", "quick_settings", "run"]
 
@@ -80,35 +81,9 @@ def run(args: argparse.Namespace) -> int:
         else experiments.ExperimentSettings(budget=args.budget, seed=args.seed)
     )
     function = getattr(experiments, EXPERIMENTS[args.experiment][0])
-    bar = None
-    if not args.quiet:
-        from tqdm import tqdm
-
-        bar = tqdm(
-            total=100,
-            unit="%",
-            desc=args.experiment,
-            file=sys.stderr,
-            leave=False,
-            bar_format="{desc}: {percentage:3.0f}%|{bar}| {elapsed} {postfix}",
-        )
-
-    shown: list[Any] = [None]
-
-    def progress(message: str, fraction: float) -> None:
-        state = (round(100 * fraction), message[:50])
-        if bar is not None and state != shown[0]:  # redraw only when something changed
-            shown[0] = state
-            bar.n = state[0]
-            bar.set_postfix_str(state[1], refresh=False)
-            bar.refresh()
-
     start = time.perf_counter()
-    try:
+    with progress_bar(args.quiet, desc=args.experiment, unit="%", percent=True) as progress:
         result = function(args.output, settings, progress=progress)
-    finally:
-        if bar is not None:
-            bar.close()
     elapsed = time.perf_counter() - start
     print(_summary(args.experiment, result))
     page = os.path.join(args.output, "report.html")

@@ -24,7 +24,6 @@ from .settings import ExperimentSettings
 from .shared.board_geometry import MODES, WordsArea
 from .shared.board_run import BoardRun, run_on_board
 from .shared.demonstrations import stacking_demonstration, whiteboard_demonstration
-from .shared.progress import ProgressCallback
 from .shared.report_folder import Report, staged_folder
 from .shared.wipe_new_area import WipeOutcome, wipe_new_area
 from .shared.wipe_request import WipeRequest, generalize_request, wipe_request
@@ -42,7 +41,6 @@ __all__ = [
     "CaptureRunResult",
     "ExperimentError",
     "ExperimentSettings",
-    "ProgressCallback",
     "Report",
     "StackingResult",
     "WhiteboardResult",

@@ -16,13 +16,14 @@ from pathlib import Path
 from ..._resources import data_file
 from ...demonstration import Demonstration
 from ...learning import learn
+from ...progress import MessageProgress
 from ...robot import Robot, Scene
 from ...skill import Skill
 from ..exceptions import ExperimentError
 from ..settings import ExperimentSettings
 from ..shared.board_geometry import MODES, WordsArea
 from ..shared.parameter_tables import pattern_rows
-from ..shared.progress import ProgressCallback, Stages
+from ..shared.progress import Stages
 from ..shared.report_folder import Report, check_destination, staged_folder
 from ..shared.skill_figures import CONVERGENCE_TITLE, plot_convergence
 from ..shared.wipe_new_area import WipeOutcome, wipe_new_area
@@ -77,7 +78,7 @@ def run_capture(
     settings: ExperimentSettings | None = None,
     *,
     area: WordsArea | None = None,
-    progress: ProgressCallback | None = None,
+    progress: MessageProgress | None = None,
 ) -> CaptureRunResult:
     """Capture the bundled video, learn, generalise to ``area``, run on the UR5, write the report.
 
@@ -85,7 +86,8 @@ def run_capture(
         out_dir: the report folder (replaced if it exists; written only if the run succeeds).
         settings: budget, seed, rendering; default :class:`ExperimentSettings` () (the full run).
         area: the new words area; default the whiteboard experiment's area of the captured mode.
-        progress: ``progress(message, fraction)``.
+        progress: ``progress(done, total, message=...)``, thousandths of the whole run and
+            the stage running (:class:`toolbox.progress.MessageProgress`).
 
     Returns:
         The :class:`CaptureRunResult`; the report is ``out_dir/report.md``.

@@ -26,6 +26,7 @@ import numpy as np
 from ...demonstration import Demonstration
 from ...exceptions import InvalidParameterError
 from ...learning import learn
+from ...progress import MessageProgress
 from ...robot import (
     CheckReport,
     Scene,
@@ -37,7 +38,7 @@ from ...skill import Skill
 from ..settings import ExperimentSettings
 from ..shared.demonstrations import stacking_demonstration
 from ..shared.parameter_tables import pattern_rows, table_iii_markdown
-from ..shared.progress import ProgressCallback, Stages
+from ..shared.progress import Stages
 from ..shared.report_folder import Report, check_destination, staged_folder
 from ..shared.run_media import write_run_media
 from ..shared.several import (
@@ -130,7 +131,7 @@ def run_stacking(
     demonstrations: Mapping[int, Demonstration] | None = None,
     positions: Mapping[str, Sequence[float]] | None = None,
     order: Sequence[str] = DEFAULT_ORDER,
-    progress: ProgressCallback | None = None,
+    progress: MessageProgress | None = None,
 ) -> StackingResult:
     """Run experiment 2 and write its report folder (see the module docstring).
 
@@ -143,7 +144,8 @@ def run_stacking(
             of eight.
         positions: box -> (x, y) of its new position; default :data:`DEFAULT_POSITIONS`.
         order: the stack from the bottom up; default :data:`DEFAULT_ORDER`.
-        progress: ``progress(message, fraction)``.
+        progress: ``progress(done, total, message=...)``, thousandths of the whole run and
+            the stage running (:class:`toolbox.progress.MessageProgress`).
 
     Returns:
         The :class:`StackingResult`; the report is ``out_dir/report.md``.

@@ -23,6 +23,7 @@ from typing import Any
 from ...demonstration import Demonstration
 from ...exceptions import InvalidParameterError
 from ...learning import learn
+from ...progress import MessageProgress
 from ...robot import Robot, Scene
 from ...skill import Skill
 from ..settings import ExperimentSettings
@@ -30,7 +31,7 @@ from ..shared.board_geometry import MODE_YAW, MODES, WordsArea
 from ..shared.board_run import run_on_board
 from ..shared.demonstrations import whiteboard_demonstration
 from ..shared.parameter_tables import pattern_rows, table_ii_markdown
-from ..shared.progress import ProgressCallback, Stages
+from ..shared.progress import Stages
 from ..shared.report_folder import Report, check_destination, staged_folder
 from ..shared.several import (
     SeveralOutcome,
@@ -109,7 +110,7 @@ def run_whiteboard(
     *,
     demonstrations: Mapping[tuple[int, int], Demonstration] | None = None,
     areas: Mapping[int, WordsArea] | None = None,
-    progress: ProgressCallback | None = None,
+    progress: MessageProgress | None = None,
 ) -> WhiteboardResult:
     """Run experiment 1 and write its report folder (see the module docstring).
 
@@ -120,7 +121,8 @@ def run_whiteboard(
         demonstrations: ``(mode, number)`` -> demonstration (``x``, ``y``), number from 1; default
             the project's synthetic set (the first ``settings.demonstrations`` of each mode).
         areas: mode -> new words area; default :data:`DEFAULT_AREAS`.
-        progress: ``progress(message, fraction)``.
+        progress: ``progress(done, total, message=...)``, thousandths of the whole run and
+            the stage running (:class:`toolbox.progress.MessageProgress`).
 
     Returns:
         The :class:`WhiteboardResult`; the report is ``out_dir/report.md``.

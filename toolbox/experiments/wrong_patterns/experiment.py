@@ -28,13 +28,14 @@ from typing import Any
 from ...demonstration import Demonstration
 from ...exceptions import InvalidParameterError
 from ...learning import learn
+from ...progress import MessageProgress
 from ...robot import Robot, Scene
 from ...skill import Skill
 from ..settings import ExperimentSettings
 from ..shared.board_figure import plot_board
 from ..shared.board_geometry import MODES, WordsArea
 from ..shared.demonstrations import whiteboard_demonstration
-from ..shared.progress import ProgressCallback, Stages
+from ..shared.progress import Stages
 from ..shared.report_folder import Report, check_destination, staged_folder
 from ..shared.wipe_new_area import WipeOutcome, wipe_new_area
 from ..shared.wipe_request import wipe_request
@@ -129,7 +130,7 @@ def run_wrong_patterns(
     *,
     demonstrations: Mapping[int, Demonstration] | None = None,
     areas: Mapping[int, WordsArea] | None = None,
-    progress: ProgressCallback | None = None,
+    progress: MessageProgress | None = None,
 ) -> WrongPatternResult:
     """Run the wrong-pattern study and write its report folder (see the module docstring).
 
@@ -138,7 +139,8 @@ def run_wrong_patterns(
         settings: budget, seed, rendering; default :class:`ExperimentSettings` () (the full run).
         demonstrations: mode -> demonstration (``x``, ``y``); default the first of each mode.
         areas: mode -> new words area; default the whiteboard experiment's.
-        progress: ``progress(message, fraction)``.
+        progress: ``progress(done, total, message=...)``, thousandths of the whole run and
+            the stage running (:class:`toolbox.progress.MessageProgress`).
 
     Returns:
         The :class:`WrongPatternResult`; the report is ``out_dir/report.md``.
