@@ -21,6 +21,7 @@ __all__ = [
     "check_alpha_z",
     "check_factor",
     "check_fit_data",
+    "check_goal_tolerance",
     "check_grid_size",
     "check_nfs",
     "check_positive",
@@ -48,6 +49,14 @@ POSITIVE_RANGES = {"duration": (MIN_SECONDS, MAX_SECONDS), "period": (MIN_SECOND
 def check_alpha_z(alpha_z: Any) -> float:
     """alpha_z as a float; raises InvalidParameterError unless in [MIN_ALPHA_Z, MAX_ALPHA_Z]."""
     return check_number(alpha_z, "alpha_z", lo=MIN_ALPHA_Z, hi=MAX_ALPHA_Z)
+
+
+def check_goal_tolerance(goal_tolerance: Any) -> float:
+    """``goal_tolerance`` of a discrete DMP; raises InvalidParameterError unless in [0, 1)."""
+    tol = check_factor(goal_tolerance, "goal_tolerance")
+    if not 0.0 <= tol < 1.0:
+        raise InvalidParameterError(f"goal_tolerance must lie in [0, 1), got {goal_tolerance!r}")
+    return tol
 
 
 def check_nfs(nfs: Any) -> int:

@@ -3,11 +3,10 @@ r"""The discrete (point-to-point) DMP, Eq. 1-5."""
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
-from ._checks import check_factor
-from .basis import BandedBasis, discrete_basis
-from .canonical import discrete_phase
+from ._checks import check_goal_tolerance
+from .forcing_shape import DiscreteForcing
 from .primitive import Primitive, Problem
 from .regression import RIDGE
 from .rollout import Rollout
@@ -18,7 +17,7 @@ __all__ = ["GOAL_TOLERANCE", "DiscreteDMP"]
 GOAL_TOLERANCE = 0.1
 
 
-class DiscreteDMP(Primitive):
+class DiscreteDMP(DiscreteForcing, Primitive):
     r"""Discrete DMP: a critically damped spring to the goal g, shaped by a forcing term.
 
     .. math::
@@ -59,8 +58,6 @@ class DiscreteDMP(Primitive):
         range_: the demonstration's peak-to-peak.
     """
 
-    pattern = "discrete"
-
     def __init__(
         self,
         alpha_z: float = 25.0,
@@ -72,22 +69,7 @@ class DiscreteDMP(Primitive):
         goal_tolerance: float = GOAL_TOLERANCE,
     ) -> None:
         super().__init__(alpha_z, nfs, regression=regression, ridge=ridge, substeps=substeps)
-        tol = check_factor(goal_tolerance, "goal_tolerance")
-        if not 0.0 <= tol < 1.0:
-            from ..exceptions import InvalidParameterError
-
-            raise InvalidParameterError(
-                f"goal_tolerance must lie in [0, 1), got {goal_tolerance!r}"
-            )
-        self.goal_tolerance = tol
-
-    def basis(self, t_rel: NDArray[np.float64], tau: float, alpha_z: float) -> BandedBasis:
-        """Gaussian basis (Eq. 4) at times ``t_rel`` [s] since the start."""
-        return discrete_basis(t_rel / tau, self.nfs, alpha_z)
-
-    def xi(self, t_rel: NDArray[np.float64], tau: float, alpha_z: float) -> NDArray[np.float64]:
-        """The phase s (Eq. 5), which fades the forcing term out."""
-        return discrete_phase(t_rel, tau, alpha_z)
+        self.goal_tolerance = check_goal_tolerance(goal_tolerance)
 
     def fit(self, t: ArrayLike, y: ArrayLike, *, name: str | None = None) -> DiscreteDMP:
         """Learn the weights from one demonstrated dimension.

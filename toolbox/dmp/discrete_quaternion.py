@@ -11,11 +11,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial.transform import Rotation
 
-from ..exceptions import InvalidParameterError
-from ._checks import check_factor, check_positive
-from .basis import BandedBasis, discrete_basis
-from .canonical import discrete_phase
+from ._checks import check_factor, check_goal_tolerance, check_positive
 from .discrete import GOAL_TOLERANCE
+from .forcing_shape import DiscreteForcing
 from .orientation_primitive import OrientationPrimitive, OrientationProblem, log_error
 from .quaternion import as_rotation
 from .regression import RIDGE
@@ -41,7 +39,7 @@ def spatial_scaling(d_from: NDArray[np.float64], d_to: NDArray[np.float64]) -> N
     return (n_to / n_from) * rot
 
 
-class DiscreteQuaternionDMP(OrientationPrimitive):
+class DiscreteQuaternionDMP(DiscreteForcing, OrientationPrimitive):
     r"""Discrete orientation DMP: the tool turns from its start q0 to the goal g.
 
     .. math::
@@ -84,8 +82,6 @@ class DiscreteQuaternionDMP(OrientationPrimitive):
         z0_: the initial ``tau de/dt`` (3,) [rad].
     """
 
-    pattern = "discrete"
-
     def __init__(
         self,
         alpha_z: float = 25.0,
@@ -97,20 +93,7 @@ class DiscreteQuaternionDMP(OrientationPrimitive):
         goal_tolerance: float = GOAL_TOLERANCE,
     ) -> None:
         super().__init__(alpha_z, nfs, regression=regression, ridge=ridge, substeps=substeps)
-        tol = check_factor(goal_tolerance, "goal_tolerance")
-        if not 0.0 <= tol < 1.0:
-            raise InvalidParameterError(
-                f"goal_tolerance must lie in [0, 1), got {goal_tolerance!r}"
-            )
-        self.goal_tolerance = tol
-
-    def basis(self, t_rel: NDArray[np.float64], tau: float, alpha_z: float) -> BandedBasis:
-        """Gaussian basis (Eq. 4) at times ``t_rel`` [s] since the start."""
-        return discrete_basis(t_rel / tau, self.nfs, alpha_z)
-
-    def xi(self, t_rel: NDArray[np.float64], tau: float, alpha_z: float) -> NDArray[np.float64]:
-        """The phase s (Eq. 5), which fades the forcing term out."""
-        return discrete_phase(t_rel, tau, alpha_z)
+        self.goal_tolerance = check_goal_tolerance(goal_tolerance)
 
     def fit(self, t: ArrayLike, q: ArrayLike) -> DiscreteQuaternionDMP:
         """Learn the weights from a demonstrated orientation.

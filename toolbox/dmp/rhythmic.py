@@ -7,8 +7,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..exceptions import ConstantSignalError
 from ._checks import check_factor, check_positive
-from .basis import BandedBasis, rhythmic_basis
-from .canonical import rhythmic_phase, tau_of_period
+from .canonical import tau_of_period
+from .forcing_shape import RhythmicForcing
 from .primitive import Primitive, Problem
 from .regression import RIDGE
 from .rollout import Rollout
@@ -31,7 +31,7 @@ def anchor_and_amplitude(
     return float(window.mean()), float(np.ptp(window) / 2.0)
 
 
-class RhythmicDMP(Primitive):
+class RhythmicDMP(RhythmicForcing, Primitive):
     r"""Rhythmic DMP: a spring to the anchor g, driven periodically by the phase angle.
 
     .. math::
@@ -66,8 +66,6 @@ class RhythmicDMP(Primitive):
             its anchor wanders (evidence; the model itself keeps a fixed anchor).
     """
 
-    pattern = "rhythmic"
-
     def __init__(
         self,
         alpha_z: float = 25.0,
@@ -84,14 +82,6 @@ class RhythmicDMP(Primitive):
         self.period = None if period is None else check_positive(period, "period")
         self.anchor = None if anchor is None else check_factor(anchor, "anchor")
         self.amplitude = None if amplitude is None else check_positive(amplitude, "amplitude")
-
-    def basis(self, t_rel: NDArray[np.float64], tau: float, alpha_z: float) -> BandedBasis:
-        """Von Mises basis (Eq. 7) at times ``t_rel`` [s] since the start."""
-        return rhythmic_basis(rhythmic_phase(t_rel, tau), self.nfs)
-
-    def xi(self, t_rel: NDArray[np.float64], tau: float, alpha_z: float) -> NDArray[np.float64]:
-        """Ones: the rhythmic forcing term has no phase factor (r is the scale)."""
-        return np.ones_like(t_rel)
 
     def fit(self, t: ArrayLike, y: ArrayLike, *, name: str | None = None) -> RhythmicDMP:
         """Learn period, anchor, amplitude and weights from one demonstrated dimension.

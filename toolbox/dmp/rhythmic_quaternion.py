@@ -13,8 +13,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..exceptions import ConstantSignalError
 from ._checks import check_factor, check_positive
-from .basis import BandedBasis, rhythmic_basis
-from .canonical import rhythmic_phase, tau_of_period
+from .canonical import tau_of_period
+from .forcing_shape import RhythmicForcing
 from .orientation_primitive import OrientationPrimitive, OrientationProblem, log_error
 from .quaternion import as_rotation, mean_rotation
 from .regression import RIDGE
@@ -39,7 +39,7 @@ def principal_angle(e: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArra
     return angle, axis
 
 
-class RhythmicQuaternionDMP(OrientationPrimitive):
+class RhythmicQuaternionDMP(RhythmicForcing, OrientationPrimitive):
     r"""Rhythmic orientation DMP: the tool turns back and forth about an anchor orientation g.
 
     .. math::
@@ -76,8 +76,6 @@ class RhythmicQuaternionDMP(OrientationPrimitive):
         axis_: the principal direction of the oscillation (3,).
     """
 
-    pattern = "rhythmic"
-
     def __init__(
         self,
         alpha_z: float = 25.0,
@@ -99,14 +97,6 @@ class RhythmicQuaternionDMP(OrientationPrimitive):
     def anchor_(self) -> NDArray[np.float64]:
         """The anchor orientation g (4,) (the same array as ``goal_``)."""
         return self.goal_
-
-    def basis(self, t_rel: NDArray[np.float64], tau: float, alpha_z: float) -> BandedBasis:
-        """Von Mises basis (Eq. 7) at times ``t_rel`` [s] since the start."""
-        return rhythmic_basis(rhythmic_phase(t_rel, tau), self.nfs)
-
-    def xi(self, t_rel: NDArray[np.float64], tau: float, alpha_z: float) -> NDArray[np.float64]:
-        """Ones: the rhythmic forcing term has no phase factor (r is in M)."""
-        return np.ones_like(t_rel)
 
     def fit(self, t: ArrayLike, q: ArrayLike) -> RhythmicQuaternionDMP:
         """Learn period, anchor, amplitude and weights from a demonstrated orientation.
