@@ -31,11 +31,11 @@ from scipy.spatial.transform import Rotation, Slerp
 from ..exceptions import PatternAmbiguityWarning, ToolboxError
 from ..skill.dimension_skill import Verification
 from ..skill.orientation_skill import OrientationSkill
-from .verification import (  # _cosine: Eq. 13 with the same zero rules as for positions
+from .verification import (  # verdict: Eq. 13 with the same zero rules as for positions
     DEFAULT_AMPLITUDE_FACTORS,
     DEFAULT_GOAL_OFFSETS,
     DEFAULT_THRESHOLD,
-    _cosine,
+    verdict,
 )
 
 __all__ = ["OrientationJob", "learn_orientation", "new_goals", "orientation_verification"]
@@ -149,26 +149,24 @@ def orientation_verification(
 
         raw = Rotation.from_quat(continuous(q_raw), scalar_first=True)
         noise = _at(t, q, t_raw).inv() * raw  # what the preprocessing removed, in the tool frame
-    sims, learned, pats = [], [], []
+    refits, pats = [], []
     for run in runs:
         if recording is None or noise is None:
             pats.append(_analysed(run.t, run.y))
         else:
             seen = (_at(run.t, run.y, recording[0]) * noise).as_quat(scalar_first=True)
             pats.append(_analysed(recording[0], seen))
-        w_g = _weights(pattern, dmp, run.t, run.y)
-        sims.append(_cosine(w_o, w_g))
-        learned.append(_cosine(w_a, w_g))
+        refits.append(_weights(pattern, dmp, run.t, run.y))
     if demo_pattern is None:
         demo_pattern = _analysed(*((t, q) if recording is None else recording))
-    return Verification(
-        settings=settings,
-        similarities=tuple(sims),
-        learned_similarities=tuple(learned),
-        threshold=float(threshold),
-        similarity_passed=all(abs(1.0 - r) < threshold for r in sims),
-        generalized_patterns=tuple(pats),
-        pattern_kept=all(p == pattern for p in pats),
+    return verdict(
+        pattern,
+        settings,
+        w_o,
+        w_a,
+        refits,
+        pats,
+        threshold=threshold,
         demo_pattern=demo_pattern,
         forced=forced,
     )

@@ -57,6 +57,7 @@ __all__ = [
     "DEFAULT_AMPLITUDE_FACTORS",
     "DEFAULT_GOAL_OFFSETS",
     "DEFAULT_THRESHOLD",
+    "verdict",
     "virtual_generalization",
 ]
 
@@ -107,6 +108,45 @@ def _cosine(a: NDArray[np.float64] | None, b: NDArray[np.float64] | None) -> flo
     except ToolboxError:
         return 0.0
     return r if np.isfinite(r) else 0.0
+
+
+def verdict(
+    pattern: str,
+    settings: tuple[float, ...],
+    demo_weights: NDArray[np.float64] | None,
+    learned_weights: NDArray[np.float64],
+    refits: list[NDArray[np.float64] | None],
+    generalized_patterns: list[str],
+    *,
+    threshold: float,
+    demo_pattern: str,
+    forced: bool,
+) -> Verification:
+    r"""The :class:`~toolbox.skill.Verification` of one virtual generalisation (Eq. 13 per run).
+
+    Args:
+        pattern: the model's pattern.
+        settings: the new goals or amplitude factors, one per run.
+        demo_weights: the weights refitted to the reproduction (w_o of Eq. 13).
+        learned_weights: the model's own weights (w_a).
+        refits: the weights refitted to each generalised run (w_g), ``None`` where it failed.
+        generalized_patterns: the re-analysis of each run.
+        threshold: :math:`\text{threshold}_4`.
+        demo_pattern: the analysis of the demonstration.
+        forced: whether ``pattern`` was forced.
+    """
+    sims = tuple(_cosine(demo_weights, w) for w in refits)
+    return Verification(
+        settings=settings,
+        similarities=sims,
+        learned_similarities=tuple(_cosine(learned_weights, w) for w in refits),
+        threshold=float(threshold),
+        similarity_passed=all(abs(1.0 - r) < threshold for r in sims),
+        generalized_patterns=tuple(generalized_patterns),
+        pattern_kept=all(p == pattern for p in generalized_patterns),
+        demo_pattern=demo_pattern,
+        forced=forced,
+    )
 
 
 def _analysed(t: NDArray[np.float64], y: NDArray[np.float64]) -> str:
@@ -179,8 +219,7 @@ def virtual_generalization(
     w_a = np.asarray(dmp.weights_, dtype=np.float64)
     rep = dmp.rollout()
     w_o = _weights(pattern, dmp, rep.t, rep.y)
-    sims: list[float] = []
-    learned: list[float] = []
+    refits: list[NDArray[np.float64] | None] = []
     pats: list[str] = []
     if recording is not None:
         t_raw = np.asarray(recording[0], dtype=np.float64).reshape(-1)
@@ -192,19 +231,17 @@ def virtual_generalization(
             pats.append(_analysed(tg, yg))
         else:
             pats.append(_analysed(t_raw, np.interp(t_raw, tg, yg) + residual))
-        w_g = _weights(pattern, dmp, tg, yg)
-        sims.append(_cosine(w_o, w_g))
-        learned.append(_cosine(w_a, w_g))
-    return Verification(
-        settings=settings,
-        similarities=tuple(sims),
-        learned_similarities=tuple(learned),
-        threshold=float(threshold),
-        similarity_passed=all(abs(1.0 - r) < threshold for r in sims),
-        generalized_patterns=tuple(pats),
-        pattern_kept=all(p == pattern for p in pats),
-        demo_pattern=demo_pattern
-        if demo_pattern is not None
-        else _analysed(*((t, y) if recording is None else recording)),
+        refits.append(_weights(pattern, dmp, tg, yg))
+    if demo_pattern is None:
+        demo_pattern = _analysed(*((t, y) if recording is None else recording))
+    return verdict(
+        pattern,
+        settings,
+        w_o,
+        w_a,
+        refits,
+        pats,
+        threshold=threshold,
+        demo_pattern=demo_pattern,
         forced=forced,
     )
