@@ -32,7 +32,6 @@ from .settings import ExperimentSettings
 from .shared.board_geometry import MODES, WordsArea
 from .shared.board_run import BoardRun, run_on_board
 from .shared.demonstrations import stacking_demonstration, whiteboard_demonstration
-from .shared.progress import ProgressCallback
 from .shared.report_folder import Report, staged_folder
 from .shared.wipe_new_area import WipeOutcome, wipe_new_area
 from .shared.wipe_request import WipeRequest, generalize_request, wipe_request
@@ -58,7 +57,6 @@ __all__ = [
     "ExperimentError",
     "ExperimentSettings",
     "OrientedCaptureResult",
-    "ProgressCallback",
     "Report",
     "RotatedStackingResult",
     "StackingResult",

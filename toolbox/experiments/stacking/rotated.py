@@ -33,6 +33,7 @@ from ..._resources import data_file
 from ...demonstration import Demonstration
 from ...exceptions import InvalidParameterError
 from ...learning import learn
+from ...progress import MessageProgress
 from ...robot import CheckReport, Robot, write_joint_csv, write_joint_json
 from ...robot.timing import TimedPath, TimingError, fit_limits
 from ...robot.transforms import matrix_from_rpy, quaternion_matrices
@@ -47,7 +48,7 @@ from ..shared.orientation_errors import (
     reproduction_rms_deg,
 )
 from ..shared.parameter_tables import cell, pattern_rows
-from ..shared.progress import ProgressCallback, Stages
+from ..shared.progress import Stages
 from ..shared.report_folder import Report, check_destination, staged_folder
 from ..shared.run_media import write_run_media
 from ..shared.skill_figures import new_figure
@@ -235,7 +236,7 @@ def run_stacking_rotated(
     positions: Mapping[str, Sequence[float]] | None = None,
     order: Sequence[str] = DEFAULT_ORDER,
     yaws_deg: Mapping[str, float] | None = None,
-    progress: ProgressCallback | None = None,
+    progress: MessageProgress | None = None,
 ) -> RotatedStackingResult:
     """Run the rotated stacking experiment and write its report folder (see the module docstring).
 
@@ -250,7 +251,7 @@ def run_stacking_rotated(
         order: the stack from the bottom up; default :data:`DEFAULT_ORDER`.
         yaws_deg: box -> the yaw it is placed with [deg], every box but the bottom one, within
             +-90; default :data:`DEFAULT_YAWS_DEG`.
-        progress: ``progress(message, fraction)``.
+        progress: ``progress(done, total, message=...)``.
 
     Returns:
         The :class:`RotatedStackingResult`; the report is ``out_dir/report.md``.
