@@ -16,10 +16,10 @@ from toolbox.robot import RobotConfigError, UnknownNameError, available_robots, 
 PACKAGE = Path(toolbox.__file__).resolve().parent
 
 
-def test_bundled_folders_are_inside_the_package() -> None:
+def test_bundled_folders_are_found() -> None:
     robots = _resources.bundled_robots_dir()
-    # a symlink into the checkout in a source tree, a copy in a wheel: both are under toolbox/_data
-    assert Path(str(robots)).parent == PACKAGE / "_data"
+    # the wheel's copy under toolbox/_data, or the checkout's own top-level robots/
+    assert robots in (PACKAGE / "_data" / "robots", PACKAGE.parent / "robots")
     for name in ("ur5", "panda", "xarm7"):
         assert (robots / name / "config.json").is_file()
         assert (robots / name / "LICENSE").is_file()
@@ -32,14 +32,6 @@ def test_bundled_folders_are_inside_the_package() -> None:
 def test_missing_data_file_is_a_toolbox_error() -> None:
     with pytest.raises(ToolboxError, match=r"data/samples/nothing.csv is missing"):
         _resources.data_file("samples", "nothing.csv")
-
-
-def test_wheel_lists_the_data_as_package_data() -> None:
-    import tomllib
-
-    pyproject = tomllib.loads((PACKAGE.parent / "pyproject.toml").read_text(encoding="utf-8"))
-    patterns = pyproject["tool"]["setuptools"]["package-data"]["toolbox"]
-    assert {"_data/robots/**/*", "_data/data/**/*"} <= set(patterns)
 
 
 def _user_robot(folder: Path, name: str, **changes: object) -> Path:

@@ -1,9 +1,10 @@
 """Files that ship inside the package: robot configurations, MuJoCo scenes and sample recordings.
 
-The repository keeps them at its top level, ``robots/`` and ``data/``; ``toolbox/_data/robots`` and
-``toolbox/_data/data`` link to those folders, so the wheel carries copies of them (package data,
-``pyproject.toml``) and a checkout, an editable install and an installed wheel all read them here,
-with :mod:`importlib.resources`.
+The repository keeps them at its top level, ``robots/`` and ``data/``. Building the wheel copies
+them to ``toolbox/_data/robots`` and ``toolbox/_data/data`` (``setup.py``; the sdist carries both
+folders, ``MANIFEST.in``), so an installed wheel reads them inside the package, with
+:mod:`importlib.resources`. A source checkout or an editable install has no ``toolbox/_data``: it
+reads the checkout's own ``robots/`` and ``data/``, beside the ``toolbox`` folder.
 
 A user's own robot configurations live in folders named by the environment variable
 ``DMP_TOOLBOX_ROBOTS`` (several separated by ``os.pathsep``, ``:`` on Linux); they are searched
@@ -36,25 +37,32 @@ class PackageDataError(ToolboxError, FileNotFoundError):
     """A file that should ship with the package is missing (a broken or partial install)."""
 
 
-def _package_dir(*parts: str) -> Path:
-    """The folder ``toolbox/_data/<parts>`` on disk."""
-    root = files("toolbox").joinpath("_data", *parts)
-    if not isinstance(root, Path):  # a zipped install: the robot models need real files
+def _shipped_folder(name: str) -> Path:
+    """The shipped folder ``name`` (``"robots"`` or ``"data"``) on disk.
+
+    The wheel's copy ``toolbox/_data/<name>``, else, in a source checkout, ``<name>/`` beside the
+    ``toolbox`` folder (the checkout is recognised by its ``pyproject.toml``).
+    """
+    installed = files("toolbox").joinpath("_data", name)
+    if not isinstance(installed, Path):  # a zipped install: the robot models need real files
         raise PackageDataError(
-            f"the package data folder _data/{'/'.join(parts)} is not on disk ({root!r}); "
+            f"the package data folder _data/{name} is not on disk ({installed!r}); "
             "install dmp-toolbox unzipped (pip install does)"
         )
-    if not root.is_dir():
-        raise PackageDataError(
-            f"the package data folder {root} is missing; reinstall dmp-toolbox "
-            "(pip install dmp-toolbox) or, in a checkout, restore toolbox/_data/"
-        )
-    return root
+    if installed.is_dir():
+        return installed
+    checkout = Path(__file__).resolve().parent.parent
+    if (checkout / "pyproject.toml").is_file() and (checkout / name).is_dir():
+        return checkout / name
+    raise PackageDataError(
+        f"the package data folder {installed} is missing; reinstall dmp-toolbox "
+        f"(pip install dmp-toolbox) or, in a checkout, restore its top-level {name}/ folder"
+    )
 
 
 def bundled_robots_dir() -> Path:
     """The bundled robots: one ``<name>/config.json`` per robot, MJCF scenes in ``scenes/``."""
-    return _package_dir("robots")
+    return _shipped_folder("robots")
 
 
 def scenes_dir() -> Path:
@@ -74,7 +82,7 @@ def robot_dirs() -> list[Path]:
 
 def data_dir(*parts: str) -> Path:
     """Where the bundled folder ``data/<parts>`` of the repository is installed (not checked)."""
-    return Path(str(files("toolbox").joinpath("_data", "data", *parts)))
+    return _shipped_folder("data").joinpath(*parts)
 
 
 def data_file(*parts: str) -> Path:
