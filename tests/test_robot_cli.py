@@ -118,3 +118,54 @@ def test_check_renders_frames(tmp_path):
     assert main(argv) == 0
     pngs = sorted(frames.glob("*.png"))
     assert len(pngs) == 2 and pngs[0].read_bytes()[:4] == b"\x89PNG"
+
+
+def test_csv_joint_file_records_its_setup_beside_it(tmp_path, capsys):
+    import csv
+    import json
+    import warnings
+
+    from toolbox.robot import JointTrajectory, write_joint_csv
+    from toolbox.robot.export import StaleSetupWarning, setup_path
+
+    t, P = board_path(duration=1.0, rate=100.0, depth=0.002)
+    traj = tmp_path / "wipe.csv"
+    _write(traj, t, P)
+    out = tmp_path / "joints.csv"
+    argv = ["to-joints", str(traj), "--robot", "ur5", "--task-frame", "whiteboard", "-o", str(out)]
+    assert main([*argv, "--quiet"]) == 0
+    side = tmp_path / "joints.setup.json"
+    assert setup_path(out) == side and "joints.setup.json" in capsys.readouterr().out
+    setup = read_joint_setup(out)
+    assert setup == {
+        "robot": "ur5",
+        "tool_frame": "eraser_tcp",
+        "task_frame": "whiteboard",
+        "scene": "whiteboard",
+    }
+    # the CSV is still a plain table: a header row and numbers
+    table = np.loadtxt(out, delimiter=",", skiprows=1)
+    assert table.shape == (t.size, 7) and np.allclose(table[:, 0], t, atol=1e-12)
+    with out.open(newline="") as fh:
+        assert next(csv.reader(fh))[:2] == ["t", "shoulder_pan_joint"]
+    # check takes the recorded robot and scene; no warning about an empty world
+    assert main(["check", str(out), "--quiet"]) == 0
+    printed = capsys.readouterr()
+    assert "scene: whiteboard (recorded in joints.setup.json" in printed.out
+    assert "warning" not in printed.err
+    # a CSV rewritten after its set-up file: the stale set-up is ignored, with a warning
+    joints = read_joint_csv(out)
+    write_joint_csv(JointTrajectory(joints.t, joints.q * 1.0001, joints.joint_names), out)
+    with pytest.warns(StaleSetupWarning, match="joints.setup.json does not describe joints.csv"):
+        assert read_joint_setup(out) == {}
+    assert main(["check", str(out), "--quiet"]) in (0, 1)
+    err = capsys.readouterr().err
+    assert "does not describe joints.csv" in err and "no --scene" in err
+    # a set-up file that is not one is refused with what it should hold
+    side.write_text(json.dumps({"robot": "ur5"}))
+    assert main(["check", str(out), "--quiet"]) == 2
+    assert "not a joint set-up file" in capsys.readouterr().err
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        side.unlink()
+        assert read_joint_setup(out) == {}

@@ -28,14 +28,15 @@ def add_parser(subparsers: Any) -> None:
     p.add_argument(
         "--robot",
         default=None,
-        help="robot name; default the one a .json joint file records, else ur5",
+        help="robot name; default the one the joint file records, else ur5",
     )
     p.add_argument(
         "--scene",
         default=None,
         help=(
-            "scene of the robot config (whiteboard, table); default the one a .json joint file "
-            "records, else none: the robot alone, with nothing to touch or collide with"
+            "scene of the robot config (whiteboard, table); default the one the joint file records "
+            "(a .json file in itself, a .csv file in <name>.setup.json beside it), else none: the "
+            "robot alone, with nothing to touch or collide with"
         ),
     )
     p.add_argument(
@@ -69,7 +70,7 @@ def run(args: argparse.Namespace) -> int:
         render_frames,
     )
     from ..robot.exceptions import TrajectoryFileError
-    from ..robot.export import read_joint_setup
+    from ..robot.export import read_joint_setup, setup_path
 
     suffix = args.joints.suffix.lower()
     if suffix not in (".csv", ".json"):
@@ -84,12 +85,13 @@ def run(args: argparse.Namespace) -> int:
     if args.target is not None:
         check_input(args.target, "target trajectory")
     trajectory = read_joint_json(args.joints) if suffix == ".json" else read_joint_csv(args.joints)
-    setup = read_joint_setup(args.joints) if suffix == ".json" else {}
+    setup = read_joint_setup(args.joints)
     robot_name = args.robot or setup.get("robot") or "ur5"
     scene_name = args.scene
     if scene_name is None and setup.get("scene") and robot_name == setup.get("robot"):
         scene_name = setup["scene"]
-        print(f"scene: {scene_name} (recorded in {args.joints.name}; --scene NAME overrides it)")
+        source = args.joints.name if suffix == ".json" else setup_path(args.joints).name
+        print(f"scene: {scene_name} (recorded in {source}; --scene NAME overrides it)")
     task_frame = None
     if scene_name is not None:
         task_frame = load_config(robot_name).scene(scene_name).task_frame

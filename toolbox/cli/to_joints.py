@@ -28,12 +28,13 @@ def add_parser(subparsers: Any) -> None:
         description=(
             "Read a Cartesian TCP trajectory (CSV with columns t,x,y,z in metres; base frame, "
             "or the task frame named by --task-frame, where a missing z column means z = 0, on "
-            "the surface) and write the joint trajectory: CSV (t,<joint names>, radians) or, "
-            "for a .json output, a ROS JointTrajectory message. With the columns qw,qx,qy,qz "
-            "(a unit quaternion, scalar first: the tool's rotation from its rest orientation, "
-            "expressed in the same frame; 1,0,0,0 is the rest orientation, the task frame's tool "
-            "orientation or, without --task-frame, the home TCP orientation) the IK follows the "
-            "full pose; without them the tool keeps its rest orientation."
+            "the surface) and write the joint trajectory: CSV (t,<joint names>, radians; the "
+            "robot, tool frame, task frame and scene go into <name>.setup.json beside it) or, "
+            "for a .json output, a ROS JointTrajectory message (that records them). With the "
+            "columns qw,qx,qy,qz (a unit quaternion, scalar first: the tool's rotation from its "
+            "rest orientation, expressed in the same frame; 1,0,0,0 is the rest orientation, the "
+            "task frame's tool orientation or, without --task-frame, the home TCP orientation) "
+            "the IK follows the full pose; without them the tool keeps its rest orientation."
         ),
     )
     p.add_argument(
@@ -154,6 +155,10 @@ def run(args: argparse.Namespace) -> int:
     if suffix not in (".csv", ".json"):
         raise TrajectoryFileError(f"output {args.output} must end in .csv or .json")
     out = check_output(args.output, "the joint trajectory", inputs=(args.trajectory,))
+    if suffix == ".csv":  # its set-up file is written too: refuse a bad one before the IK
+        from ..robot.export import setup_path
+
+        check_output(setup_path(out), "the joint set-up", inputs=(args.trajectory,))
     t, positions, rotations = cartesian_pose(args.trajectory, args.task_frame)
     robot = Robot.for_task(args.robot, args.task_frame)
     if rotations is not None:
@@ -198,7 +203,11 @@ def run(args: argparse.Namespace) -> int:
     if suffix == ".json":
         write_joint_json(result.trajectory, out, setup=joint_setup(robot, args.task_frame))
     else:
-        write_joint_csv(result.trajectory, out)
+        write_joint_csv(result.trajectory, out, setup=joint_setup(robot, args.task_frame))
+    if suffix == ".csv":
+        from ..robot.export import setup_path
+
+        print(f"{setup_path(args.output)}: its robot, tool frame, task frame and scene")
     print(
         f"{args.output}: {t.size} samples, {robot.nq} joints "
         f"({robot.config.name}, TCP {robot.tcp_frame}, "
