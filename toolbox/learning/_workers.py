@@ -1,10 +1,18 @@
-"""Run the per-dimension jobs of :func:`toolbox.learn` in worker processes, with progress."""
+"""Run the per-dimension jobs of :func:`toolbox.learn` in worker processes, with progress.
+
+The worker processes are started once, on the first :func:`toolbox.learn` that needs them, and
+reused by every later call in the same process (they stop when it exits): a new pool per call
+made each worker import torch and BoTorch again, a few seconds that hid the search itself.
+"""
 
 from __future__ import annotations
 
 import concurrent.futures as cf
+import itertools
 import multiprocessing
+import os
 import signal
+import threading
 import warnings
 from collections.abc import Callable
 from queue import Empty
@@ -16,12 +24,66 @@ from ..skill.orientation_skill import OrientationSkill
 from ._dimension import Job, learn_dimension
 from .orientation import OrientationJob, learn_orientation
 
-__all__ = ["run_jobs"]
+__all__ = ["run_jobs", "shutdown_workers"]
 
 #: in a worker process: the queue its progress ticks go to (set by :func:`_worker_init`)
 _QUEUE: Any = None
 #: in a worker process: the BLAS thread limit, kept alive for the worker's lifetime
 _LIMITS: Any = None
+
+#: numbers the calls of :func:`run_jobs`, so that a progress tick is counted by its own call
+_CALLS = itertools.count(1)
+_LOCK = threading.Lock()
+
+
+class _Workers:
+    """The persistent pool: its executor, the queue of progress ticks, its size and owner."""
+
+    def __init__(self, size: int) -> None:
+        ctx = multiprocessing.get_context(
+            "fork" if "fork" in multiprocessing.get_all_start_methods() else None
+        )
+        self.size = size
+        self.pid = os.getpid()  # a forked child must not reuse its parent's pool
+        self.queue = ctx.Queue()
+        self.executor = cf.ProcessPoolExecutor(
+            max_workers=size, mp_context=ctx, initializer=_worker_init, initargs=(self.queue,)
+        )
+
+    def usable(self, size: int) -> bool:
+        broken = bool(getattr(self.executor, "_broken", False))  # no public flag
+        return self.size == size and self.pid == os.getpid() and not broken
+
+    def stop(self, *, now: bool) -> None:
+        """Stop the workers: at once (``now``: a failed call or Ctrl-C) or after their jobs."""
+        if now:
+            processes = list((getattr(self.executor, "_processes", None) or {}).values())
+            for process in processes:  # no public handle on the processes
+                process.terminate()
+        self.executor.shutdown(wait=not now, cancel_futures=True)
+
+
+_POOL: _Workers | None = None
+
+
+def _workers(size: int) -> _Workers:
+    """The pool of ``size`` processes, started on first use (or when the size changes)."""
+    global _POOL
+    with _LOCK:
+        if _POOL is None or not _POOL.usable(size):
+            if _POOL is not None and _POOL.pid == os.getpid():
+                _POOL.stop(now=False)
+            _POOL = _Workers(size)
+        return _POOL
+
+
+def shutdown_workers() -> None:
+    """Stop the worker processes of :func:`toolbox.learn` now (they are restarted when needed)."""
+    global _POOL
+    with _LOCK:
+        if _POOL is not None and _POOL.pid == os.getpid():
+            _POOL.stop(now=False)
+        _POOL = None
 
 
 def _worker_init(queue: Any = None) -> None:
@@ -38,6 +100,7 @@ def _worker_init(queue: Any = None) -> None:
     _QUEUE = queue
     torch.set_num_threads(1)
     _LIMITS = threadpool_limits(limits=1)
+    from .. import analysis, dmp, tuning  # noqa: F401  (the learning stack, imported once here)
 
 
 def _learn(
@@ -50,13 +113,17 @@ def _learn(
 
 
 def _worker_learn(
-    job: Job | OrientationJob,
+    job: Job | OrientationJob, call: int, report: bool
 ) -> tuple[DimensionSkill | OrientationSkill, list[tuple[str, type[Warning]]]]:
-    """Learn in a worker; its toolbox warnings go back to the caller, who re-issues them."""
+    """Learn in a worker; its toolbox warnings go back to the caller, who re-issues them.
+
+    With ``report``, each evaluation puts the number of its :func:`run_jobs` call on the queue.
+    """
     queue = _QUEUE
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", ToolboxWarning)
-        dim = _learn(job, None if queue is None else (lambda: queue.put(1)))
+        tick = None if queue is None or not report else (lambda: queue.put(call))
+        dim = _learn(job, tick)
     kept: list[tuple[str, type[Warning]]] = [
         (str(w.message), w.category) for w in caught if issubclass(w.category, ToolboxWarning)
     ]
@@ -68,6 +135,8 @@ def run_jobs(
 ) -> list[DimensionSkill | OrientationSkill]:
     """Learn every job, in ``workers`` processes (fork where available) or here if 1.
 
+    The processes are kept for the next call (see the module's note).
+
     Args:
         jobs: one per dimension (and one for the orientation group, if any).
         workers: number of worker processes; 1 (or a single job) runs in this process.
@@ -76,6 +145,7 @@ def run_jobs(
     Returns:
         The learned dimensions, in the order of ``jobs``.
     """
+    global _POOL
     total = sum(j.budget for j in jobs)
     done = [0]
 
@@ -86,36 +156,40 @@ def run_jobs(
 
     if workers <= 1 or len(jobs) == 1:
         return [_learn(job, tick if progress is not None else None) for job in jobs]
-    ctx = multiprocessing.get_context(
-        "fork" if "fork" in multiprocessing.get_all_start_methods() else None
-    )
-    queue = ctx.Queue() if progress is not None else None
+    pool = _workers(workers)
+    call = next(_CALLS)
     results: dict[int, DimensionSkill | OrientationSkill] = {}
-    pool = cf.ProcessPoolExecutor(
-        max_workers=workers, mp_context=ctx, initializer=_worker_init, initargs=(queue,)
-    )
+
+    def drain() -> None:
+        while True:
+            try:
+                tag = pool.queue.get_nowait()
+            except Empty:
+                return
+            if tag == call:  # a late tick of an earlier, failed call is dropped
+                tick()
+
     try:
-        futures = {pool.submit(_worker_learn, job): i for i, job in enumerate(jobs)}
+        futures = {
+            pool.executor.submit(_worker_learn, job, call, progress is not None): i
+            for i, job in enumerate(jobs)
+        }
         pending = set(futures)
         while pending:
             finished, pending = cf.wait(pending, timeout=0.2)
-            while queue is not None and not queue.empty():
-                try:
-                    queue.get_nowait()
-                except Empty:  # a race with empty()
-                    break
-                tick()
+            if progress is not None:
+                drain()
             for fut in finished:
                 results[futures[fut]], caught = fut.result()
                 for message, category in caught:
                     warnings.warn(message, category, stacklevel=3)
     except BaseException:  # Ctrl-C or a failed job: stop the workers now, not after their jobs
-        processes = list((getattr(pool, "_processes", None) or {}).values())  # no public handle
-        for process in processes:
-            process.terminate()
-        pool.shutdown(wait=False, cancel_futures=True)
+        with _LOCK:
+            pool.stop(now=True)
+            if _POOL is pool:
+                _POOL = None
         raise
-    pool.shutdown(wait=True)
     if progress is not None:
+        drain()
         progress(total, total)
     return [results[i] for i in range(len(jobs))]
