@@ -27,7 +27,8 @@ def model_and_best() -> tuple[object, float]:
 def test_mean_and_sigma_match_the_botorch_posterior(model_and_best) -> None:
     model, _ = model_and_best
     x = torch.rand(300, 2, dtype=torch.float64, generator=torch.Generator().manual_seed(0))
-    mean, sigma = BatchedPosterior(model).mean_and_sigma(x)
+    mean, sigma = BatchedPosterior.from_model(model).mean_and_sigma(x.numpy())
+    mean, sigma = torch.from_numpy(mean), torch.from_numpy(sigma)
     post = model.posterior(x.unsqueeze(-2))  # one-point posteriors, as LogEI asks
     torch.testing.assert_close(mean, post.mean.reshape(-1), rtol=0, atol=1e-9)
     torch.testing.assert_close(sigma, post.variance.reshape(-1).sqrt(), rtol=1e-7, atol=1e-10)
@@ -38,7 +39,7 @@ def test_log_ei_matches_botorch_on_a_grid(model_and_best) -> None:
     grid = torch.stack(
         torch.meshgrid(*(torch.linspace(0, 1, 25, dtype=torch.float64),) * 2, indexing="xy"), -1
     )  # (25, 25, 2): the shape maximize_acquisition gives
-    ours = BatchedPosterior(model).log_expected_improvement(grid, best)
+    ours = torch.from_numpy(BatchedPosterior.from_model(model).log_expected_improvement(grid, best))
     # best_f as a float64 tensor: LogExpectedImprovement(best_f=<float>) rounds it to float32
     acq = LogExpectedImprovement(model, best_f=torch.tensor(best, dtype=torch.float64))
     with torch.no_grad():
@@ -58,4 +59,28 @@ def test_a_model_with_a_transform_is_refused() -> None:
     x = torch.rand(5, 2, dtype=torch.float64)
     gp = SingleTaskGP(x, x.sum(-1, keepdim=True), outcome_transform=Standardize(1))
     with pytest.raises(TuningError, match="transforms"):
-        BatchedPosterior(gp)
+        BatchedPosterior.from_model(gp)
+
+
+def test_the_surrogate_posterior_between_refits_is_the_model_with_the_new_data() -> None:
+    """Between refits the NumPy posterior uses the last fit's hyperparameters on all the data."""
+    space = SearchSpace()
+    rng = np.random.default_rng(5)
+    alpha = np.exp(rng.uniform(np.log(0.01), np.log(50.0), 12))
+    nfs = rng.integers(2, 201, 12)
+    x, (y, _) = space.to_unit(alpha, nfs), gp_target(np.log(alpha) ** 2 + 30.0 / nfs + 1.0)
+    surrogate = Surrogate(refit_every=4, seed=0)
+    surrogate.posterior(x[:10], y[:10])  # fits
+    reused = surrogate.posterior(x, y)  # 2 more points: no refit
+    assert surrogate.n_fits == 1
+    reference = Surrogate(refit_every=4, seed=0)
+    reference.model(x[:10], y[:10])
+    model = reference.model(x, y)  # the old route: a BoTorch model with the stored state
+    assert reference.n_fits == 1
+    grid = np.random.default_rng(0).random((200, 2))
+    post = model.posterior(torch.from_numpy(grid).unsqueeze(-2))
+    mean, sigma = reused.mean_and_sigma(grid)
+    np.testing.assert_allclose(mean, post.mean.detach().reshape(-1).numpy(), rtol=0, atol=1e-9)
+    np.testing.assert_allclose(
+        sigma, post.variance.detach().reshape(-1).sqrt().numpy(), rtol=1e-7, atol=1e-10
+    )

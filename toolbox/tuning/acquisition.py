@@ -4,7 +4,7 @@ nfs has at most a few hundred admissible values, so the integer dimension is sea
 the analytic log expected improvement (BoTorch's ``LogExpectedImprovement`` formula; with one
 candidate per step and a noise-free objective it is qLogEI without Monte-Carlo error) is evaluated
 on every nfs times a grid of alpha_z in one batched posterior call (:mod:`.posterior`: the GP
-factored once per step, 5x cheaper than BoTorch's per-point batch), the best few nfs are kept,
+factored once per step, in float64 NumPy), the best few nfs are kept,
 and at each of them alpha_z is refined continuously by a batched zoom (successively finer 1-D
 grids around the best point, to about 1e-4 of the log range; L-BFGS-B through the GP with
 autograd cost three times as much here). No rounding of a relaxed integer ever happens: each
@@ -17,16 +17,12 @@ from collections.abc import Callable
 from typing import NamedTuple
 
 import numpy as np
-import torch
-from botorch.models import SingleTaskGP
 from numpy.typing import NDArray
 
 from .posterior import BatchedPosterior
 from .space import SearchSpace
 
 __all__ = ["Candidate", "maximize_acquisition"]
-
-DTYPE = torch.float64
 
 #: points per zoom level and levels of the continuous refinement of x_alpha
 _ZOOM_POINTS = 17
@@ -48,7 +44,7 @@ class Candidate(NamedTuple):
 
 
 def maximize_acquisition(
-    model: SingleTaskGP,
+    posterior: BatchedPosterior,
     best_f: float,
     space: SearchSpace,
     evaluated: NDArray[np.float64],
@@ -59,7 +55,7 @@ def maximize_acquisition(
     """The admissible (alpha_z, nfs) of largest log EI that was not evaluated yet.
 
     Args:
-        model: the GP on the unit square (see :mod:`.gp`).
+        posterior: the GP's posterior on the unit square (see :mod:`.gp`).
         best_f: the best standardised target so far.
         space: the search space.
         evaluated: points already evaluated, in the unit square, shape (n, 2).
@@ -69,43 +65,59 @@ def maximize_acquisition(
     Returns:
         The candidate (never a point of ``evaluated``).
     """
-    posterior = BatchedPosterior(model)
 
-    def acq(x: torch.Tensor) -> torch.Tensor:
+    def acq(x: NDArray[np.float64]) -> NDArray[np.float64]:
         return posterior.log_expected_improvement(x, best_f)
 
-    nfs_values = space.nfs_values
-    x_nfs = torch.as_tensor(space.nfs_to_unit(nfs_values), dtype=DTYPE)
-    x_alpha = torch.linspace(0.0, 1.0, n_alpha_grid, dtype=DTYPE)
-    grid = torch.stack(torch.meshgrid(x_alpha, x_nfs, indexing="xy"), dim=-1)  # (N, M, 2)
-    values = acq(grid)  # (N, M)
-    values = _mask_evaluated(values, grid, evaluated)
-    per_nfs, arg_alpha = values.max(dim=1)
-    order = torch.argsort(per_nfs, descending=True)[: max(1, n_refine)]
+    x_nfs = np.asarray(space.nfs_to_unit(space.nfs_values), dtype=np.float64)
+    x_alpha = np.linspace(0.0, 1.0, n_alpha_grid)
+    grid = np.stack(np.meshgrid(x_alpha, x_nfs, indexing="xy"), axis=-1)  # (M, N, 2)
+    values = _mask_evaluated(acq(grid), x_alpha, x_nfs, evaluated)  # (M, N): one row per nfs
+    arg_alpha = values.argmax(axis=1)
+    per_nfs = values[np.arange(len(values)), arg_alpha]
+    order = np.argsort(-per_nfs, kind="stable")[: max(1, n_refine)]
     starts = grid[order, arg_alpha[order]]  # (K, 2)
     refined, refined_values = _refine_alpha(acq, starts, 1.0 / (n_alpha_grid - 1))
-    candidates = torch.cat([refined, starts])
-    scores = torch.cat([refined_values, per_nfs[order]])
-    for i in torch.argsort(scores, descending=True).tolist():
-        x = candidates[i].numpy()
+    candidates = np.concatenate([refined, starts])
+    scores = np.concatenate([refined_values, per_nfs[order]])
+    for i in np.argsort(-scores, kind="stable"):
+        x = candidates[i]
         if not _is_evaluated(x, evaluated):
             nfs = int(space.unit_to_nfs(x[1]))
             return Candidate(float(space.unit_to_alpha(x[0])), nfs, float(scores[i]))
     # every refined point and grid maximum repeats an evaluation: take the best unseen grid point
-    flat = int(torch.argmax(values.reshape(-1)))
-    x = grid.reshape(-1, 2)[flat].numpy()
+    flat = int(np.argmax(values.reshape(-1)))
+    x = grid.reshape(-1, 2)[flat]
     nfs = int(space.unit_to_nfs(x[1]))
     return Candidate(float(space.unit_to_alpha(x[0])), nfs, float(values.reshape(-1)[flat]))
 
 
 def _mask_evaluated(
-    values: torch.Tensor, grid: torch.Tensor, evaluated: NDArray[np.float64]
-) -> torch.Tensor:
-    if len(evaluated) == 0:
-        return values
-    ev = torch.as_tensor(evaluated, dtype=DTYPE)
-    same = (torch.abs(grid[..., None, :] - ev) < 1e-9).all(dim=-1).any(dim=-1)
-    return values.masked_fill(same, -torch.inf)
+    values: NDArray[np.float64],
+    x_alpha: NDArray[np.float64],
+    x_nfs: NDArray[np.float64],
+    evaluated: NDArray[np.float64],
+) -> NDArray[np.float64]:
+    """``values`` on the grid of rows ``x_nfs`` by columns ``x_alpha``, -inf where evaluated.
+
+    Both axes increase; a point counts as evaluated when both its coordinates are within 1e-9.
+    """
+    values = values.copy()
+    ev = np.asarray(evaluated, dtype=np.float64).reshape(-1, 2)
+    cols = _nearest(x_alpha, ev[:, 0])
+    rows = _nearest(x_nfs, ev[:, 1])
+    on_grid = (np.abs(x_alpha[cols] - ev[:, 0]) < 1e-9) & (np.abs(x_nfs[rows] - ev[:, 1]) < 1e-9)
+    values[rows[on_grid], cols[on_grid]] = -np.inf
+    return values
+
+
+def _nearest(grid: NDArray[np.float64], x: NDArray[np.float64]) -> NDArray[np.intp]:
+    """The index of the value of the increasing ``grid`` nearest to each ``x``."""
+    if len(grid) == 1:
+        return np.zeros(len(x), dtype=np.intp)
+    right = np.clip(np.searchsorted(grid, x), 1, len(grid) - 1)
+    left = right - 1
+    return np.where(np.abs(grid[right] - x) < np.abs(grid[left] - x), right, left)
 
 
 def _is_evaluated(x: NDArray[np.float64], evaluated: NDArray[np.float64]) -> bool:
@@ -116,8 +128,10 @@ def _is_evaluated(x: NDArray[np.float64], evaluated: NDArray[np.float64]) -> boo
 
 
 def _refine_alpha(
-    acq: Callable[[torch.Tensor], torch.Tensor], starts: torch.Tensor, spacing: float
-) -> tuple[torch.Tensor, torch.Tensor]:
+    acq: Callable[[NDArray[np.float64]], NDArray[np.float64]],
+    starts: NDArray[np.float64],
+    spacing: float,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Zoom in on x_alpha around each start, x_nfs fixed; returns points (K, 2), values (K,).
 
     Each level evaluates ``_ZOOM_POINTS`` points across one grid spacing either side of the
@@ -125,18 +139,19 @@ def _refine_alpha(
     x_alpha is resolved to about 1e-4 of the log range. Batched and derivative-free: four
     posterior calls in all (L-BFGS-B through the GP made 7 to 9 forward-backward passes).
     """
-    best = starts.clone()
+    best = starts.copy()
     best_values = acq(best)
     half = float(spacing)
-    offsets = torch.linspace(-1.0, 1.0, _ZOOM_POINTS, dtype=DTYPE)
+    offsets = np.linspace(-1.0, 1.0, _ZOOM_POINTS)
+    rows = np.arange(len(best))
     for _ in range(_ZOOM_LEVELS):
-        x_alpha = (best[:, :1] + half * offsets).clamp(0.0, 1.0)  # (K, P)
-        trial = torch.stack([x_alpha, best[:, 1:2].expand_as(x_alpha)], dim=-1)  # (K, P, 2)
+        x_alpha = np.clip(best[:, :1] + half * offsets, 0.0, 1.0)  # (K, P)
+        trial = np.stack([x_alpha, np.broadcast_to(best[:, 1:2], x_alpha.shape)], axis=-1)
         values = acq(trial)  # (K, P)
-        top, arg = values.max(dim=1)
+        arg = values.argmax(axis=1)
+        top = values[rows, arg]
         better = top > best_values
-        rows = torch.arange(len(best))
         best[better] = trial[rows, arg][better]
-        best_values = torch.where(better, top, best_values)
+        best_values = np.where(better, top, best_values)
         half /= _ZOOM_POINTS // 2
     return best, best_values

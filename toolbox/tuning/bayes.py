@@ -97,8 +97,8 @@ def bayes_search(
             if not np.isfinite(history.epsilon).any():
                 recorder.best()  # raises ObjectiveError: nothing to model
             y, best_f = gp_target(history.epsilon)
-            model = surrogate.model(x, y)
-            candidate = maximize_acquisition(model, best_f, space, x)
+            posterior = surrogate.posterior(x, y)
+            candidate = maximize_acquisition(posterior, best_f, space, x)
             before = len(recorder)
             step(candidate.alpha_z, candidate.nfs, "bayes")
             if len(recorder) == before:  # a repeat (cannot happen unless the space is exhausted)

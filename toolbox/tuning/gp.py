@@ -28,6 +28,8 @@ from botorch.models import SingleTaskGP
 from gpytorch.mlls import ExactMarginalLogLikelihood
 from numpy.typing import NDArray
 
+from .posterior import BatchedPosterior, GPHyperparameters
+
 __all__ = ["Surrogate", "gp_target"]
 
 DTYPE = torch.float64
@@ -75,8 +77,24 @@ class Surrogate:
         self.refit_every = max(1, int(refit_every))
         self.seed = int(seed)
         self._state: dict[str, Any] | None = None
+        self._hyper: GPHyperparameters | None = None
         self._n_at_fit = -math.inf
         self.n_fits = 0
+
+    def due(self, n: int) -> bool:
+        """Whether a surrogate of ``n`` points refits the hyperparameters."""
+        return self._state is None or n - self._n_at_fit >= self.refit_every
+
+    def posterior(self, x: NDArray[np.float64], y: NDArray[np.float64]) -> BatchedPosterior:
+        """The GP's posterior on ``x`` (n, 2) and ``y`` (n,), with the current hyperparameters.
+
+        A BoTorch model is built (and its hyperparameters fitted) only when a refit is due;
+        between refits the last hyperparameters are used with the new data, in NumPy.
+        """
+        if self._hyper is None or self.due(len(y)):
+            self.model(x, y)
+        assert self._hyper is not None
+        return BatchedPosterior(x, y, self._hyper)
 
     def model(self, x: NDArray[np.float64], y: NDArray[np.float64]) -> SingleTaskGP:
         """The GP on inputs ``x`` (n, 2) in the unit square and standardised targets ``y`` (n,)."""
@@ -86,7 +104,7 @@ class Surrogate:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", InputDataWarning)
             gp = SingleTaskGP(train_x, train_y, train_Yvar=noise, outcome_transform=None)
-        refit = self._state is None or len(y) - self._n_at_fit >= self.refit_every
+        refit = self.due(len(y))
         if self._state is not None:
             gp.load_state_dict(self._state)  # warm start (and the whole state between refits)
         if refit:
@@ -108,4 +126,5 @@ class Surrogate:
             self.n_fits += 1
             self._state = {k: v.detach().clone() for k, v in gp.state_dict().items()}
         gp.eval()
+        self._hyper = GPHyperparameters.of(gp)
         return gp

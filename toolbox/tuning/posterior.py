@@ -1,4 +1,4 @@
-r"""The GP's log expected improvement at many points in one batched call.
+r"""The GP's log expected improvement at many points in one batched call, in float64 NumPy.
 
 BoTorch's ``LogExpectedImprovement`` evaluates the posterior of a batch ``b x 1 x 2`` as ``b``
 separate one-point posteriors (GPyTorch broadcasts the prediction over the batch); asking for the
@@ -11,10 +11,12 @@ per acquisition maximisation. The marginal posterior of an exact GP needs neithe
     \mu(x) = m + k(x, X) K^{-1} (y - m), \qquad
     \sigma^2(x) = k(x, x) - \lVert L^{-1} k(X, x) \rVert^2, \qquad K = k(X, X) + \Sigma = L L^T,
 
-with the model's own kernel (its fitted hyperparameters, through GPyTorch), constant mean and
-fixed observation noise :math:`\Sigma`. :class:`BatchedPosterior` factors :math:`K` once per model
-and then evaluates :math:`\mu, \sigma` for any number of points with one kernel matrix and one
-triangular solve (about 4 ms for the whole grid); the log EI is BoTorch's own
+with the fitted hyperparameters (:class:`GPHyperparameters`: the RBF lengthscales of BoTorch's
+``SingleTaskGP``, its constant mean and the fixed observation noise :math:`\Sigma`).
+:class:`BatchedPosterior` factors :math:`K` once and then evaluates :math:`\mu, \sigma` for any
+number of points with one kernel matrix and two matrix products, in NumPy: the kernel of a
+30-point GP on the whole grid is a few hundred thousand numbers, where GPyTorch's dispatch on
+such small tensors cost more than the arithmetic. The log EI is BoTorch's own
 (``_log_ei_helper``, the numerically safe form of ``LogExpectedImprovement``).
 ``tests/test_tuning_posterior.py`` checks it against ``model.posterior`` and
 ``LogExpectedImprovement`` to 1e-9.
@@ -22,69 +24,123 @@ triangular solve (about 4 ms for the whole grid); the log EI is BoTorch's own
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
+import numpy as np
+import scipy.linalg
 import torch
 from botorch.acquisition.analytic import _log_ei_helper
 from botorch.models import SingleTaskGP
+from gpytorch.kernels import RBFKernel
+from numpy.typing import ArrayLike, NDArray
 
 from .exceptions import TuningError
 
-__all__ = ["BatchedPosterior"]
+__all__ = ["BatchedPosterior", "GPHyperparameters"]
 
 #: smallest posterior variance used (standardised units): keeps log sigma finite at data points
 MIN_VARIANCE = 1e-12
 
 
-class BatchedPosterior:
-    """The marginal posterior of a fitted exact GP, factored once, evaluated in batches.
+class GPHyperparameters(NamedTuple):
+    """The fitted hyperparameters of the search's GP (an RBF kernel of unit output scale).
 
-    Args:
-        model: a ``SingleTaskGP`` in eval mode with fixed observation noise, a constant mean and
-            neither input nor outcome transform (as :class:`toolbox.tuning.gp.Surrogate` makes).
-
-    Raises:
-        TuningError: the model has an input or outcome transform (not modelled here).
+    Attributes:
+        lengthscale: one per input, shape (d,), in unit-square units.
+        mean: the constant prior mean, in standardised target units.
+        noise: the observation noise variance, in standardised target units squared.
     """
 
-    def __init__(self, model: SingleTaskGP) -> None:
+    lengthscale: NDArray[np.float64]
+    mean: float
+    noise: float
+
+    @classmethod
+    def of(cls, model: SingleTaskGP) -> GPHyperparameters:
+        """The hyperparameters of a BoTorch ``SingleTaskGP`` as :mod:`.gp` makes it.
+
+        Raises:
+            TuningError: the model has an input or outcome transform, or a kernel other than
+                BoTorch's RBF (not modelled here).
+        """
         if getattr(model, "input_transform", None) is not None or (
             getattr(model, "outcome_transform", None) is not None
         ):
             raise TuningError("BatchedPosterior supports models without input/outcome transforms")
-        self.model = model
+        if not isinstance(model.covar_module, RBFKernel):
+            raise TuningError(
+                "BatchedPosterior supports an RBF kernel of unit output scale (BoTorch's "
+                f"SingleTaskGP default), got {type(model.covar_module).__name__}"
+            )
         with torch.no_grad():
-            train_x = model.train_inputs[0]
-            self._train_x = train_x
-            self._mean = model.mean_module(train_x[:1]).reshape(())
-            noise = model.likelihood.noise.reshape(-1).expand(train_x.shape[0])
-            gram = model.covar_module(train_x).to_dense() + torch.diag(noise)
-            self._chol = torch.linalg.cholesky(gram)
-            resid = (model.train_targets - self._mean).unsqueeze(-1)
-            self._weights = torch.cholesky_solve(resid, self._chol).squeeze(-1)
+            lengthscale = model.covar_module.lengthscale.reshape(-1).double().numpy().copy()
+            mean = float(model.mean_module.constant.reshape(()))
+            noise = float(model.likelihood.noise.reshape(-1)[0])
+        return cls(lengthscale, mean, noise)
 
-    def mean_and_sigma(self, x: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+
+class BatchedPosterior:
+    """The marginal posterior of an exact RBF GP, factored once, evaluated in batches.
+
+    Args:
+        train_x: the inputs, shape (n, d), in the unit square.
+        train_y: the standardised targets, shape (n,).
+        hyper: the kernel's lengthscales, the constant mean and the noise.
+    """
+
+    def __init__(self, train_x: ArrayLike, train_y: ArrayLike, hyper: GPHyperparameters) -> None:
+        self._scale = 1.0 / np.asarray(hyper.lengthscale, dtype=np.float64)
+        self._x = np.asarray(train_x, dtype=np.float64) * self._scale
+        self._mean = float(hyper.mean)
+        gram = self._kernel(self._x)
+        gram[np.diag_indices_from(gram)] += float(hyper.noise)
+        chol = scipy.linalg.cholesky(gram, lower=True)
+        resid = np.asarray(train_y, dtype=np.float64) - self._mean
+        self._weights = scipy.linalg.cho_solve((chol, True), resid)
+        # L^-T, so that L^-1 k(X, x) for a batch is one matrix product (a solve per batch with
+        # thousands of right-hand sides cost ten times as much)
+        self._inv_chol_t = scipy.linalg.solve_triangular(chol, np.eye(len(chol)), lower=True).T
+
+    @classmethod
+    def from_model(cls, model: SingleTaskGP) -> BatchedPosterior:
+        """The posterior of a BoTorch ``SingleTaskGP`` (see :meth:`GPHyperparameters.of`)."""
+        hyper = GPHyperparameters.of(model)
+        x = model.train_inputs[0].detach().double().numpy()
+        y = model.train_targets.detach().double().numpy()
+        return cls(x, y, hyper)
+
+    def _kernel(self, scaled: NDArray[np.float64]) -> NDArray[np.float64]:
+        """k(scaled, X) for inputs already divided by the lengthscales: shape (N, n)."""
+        sq = (
+            (scaled * scaled).sum(axis=1)[:, None]
+            + (self._x * self._x).sum(axis=1)[None, :]
+            - 2.0 * scaled @ self._x.T
+        )
+        return np.exp(-0.5 * np.maximum(sq, 0.0))
+
+    def mean_and_sigma(self, x: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """Posterior mean and standard deviation (no observation noise) at ``x``.
 
         Args:
-            x: points in the unit square, shape (..., 2).
+            x: points in the unit square, shape (..., d).
 
         Returns:
             ``(mean, sigma)``, each of shape ``x.shape[:-1]``, in the model's (standardised) units.
         """
-        flat = x.reshape(-1, x.shape[-1])
-        with torch.no_grad():
-            cross = self.model.covar_module(flat, self._train_x).to_dense()  # (N, n)
-            mean = self._mean + cross @ self._weights
-            prior = self.model.covar_module(flat, flat, diag=True)
-            v = torch.linalg.solve_triangular(self._chol, cross.T, upper=False)  # (n, N)
-            var = (prior - (v * v).sum(dim=0)).clamp_min(MIN_VARIANCE)
-        shape = x.shape[:-1]
-        return mean.reshape(shape), var.sqrt().reshape(shape)
+        points = np.asarray(x, dtype=np.float64)
+        flat = points.reshape(-1, points.shape[-1]) * self._scale
+        cross = self._kernel(flat)  # (N, n)
+        mean = self._mean + cross @ self._weights
+        v = cross @ self._inv_chol_t  # (N, n): rows L^-1 k(X, x)
+        var = np.maximum(1.0 - (v * v).sum(axis=1), MIN_VARIANCE)  # k(x, x) = 1 for the RBF
+        shape = points.shape[:-1]
+        return mean.reshape(shape), np.sqrt(var).reshape(shape)
 
-    def log_expected_improvement(self, x: torch.Tensor, best_f: float) -> torch.Tensor:
-        """Analytic log EI over ``best_f`` (maximisation) at ``x`` (..., 2); shape ``x.shape[:-1]``.
+    def log_expected_improvement(self, x: ArrayLike, best_f: float) -> NDArray[np.float64]:
+        """Analytic log EI over ``best_f`` (maximisation) at ``x`` (..., d); shape ``x.shape[:-1]``.
 
         The same value as BoTorch's ``LogExpectedImprovement(model, best_f)(x[..., None, :])``.
         """
         mean, sigma = self.mean_and_sigma(x)
-        with torch.no_grad():
-            return _log_ei_helper((mean - best_f) / sigma) + sigma.log()
+        u = torch.from_numpy((mean - best_f) / sigma)
+        return _log_ei_helper(u).numpy() + np.log(sigma)
