@@ -9,7 +9,7 @@ from botorch.acquisition import LogExpectedImprovement
 
 from toolbox.tuning.exceptions import TuningError
 from toolbox.tuning.gp import Surrogate, gp_target
-from toolbox.tuning.posterior import BatchedPosterior
+from toolbox.tuning.posterior import BatchedPosterior, log_h
 from toolbox.tuning.space import SearchSpace
 
 
@@ -84,3 +84,19 @@ def test_the_surrogate_posterior_between_refits_is_the_model_with_the_new_data()
     np.testing.assert_allclose(
         sigma, post.variance.detach().reshape(-1).sqrt().numpy(), rtol=1e-7, atol=1e-10
     )
+
+
+def test_log_h_is_botorchs_log_ei_helper_over_the_whole_range() -> None:
+    from botorch.acquisition.analytic import _log_ei_helper
+
+    z = np.concatenate(
+        [
+            -np.logspace(-8, 12, 400),
+            np.linspace(-40.0, 40.0, 801),
+            np.logspace(-8, 3, 200),
+            [-1.0, -1e6, 0.0],
+        ]
+    )
+    theirs = _log_ei_helper(torch.from_numpy(z)).numpy()
+    assert np.all(np.isfinite(theirs))
+    np.testing.assert_allclose(log_h(z), theirs, rtol=1e-12, atol=1e-12)

@@ -9,6 +9,7 @@ from collections.abc import Callable, Iterator
 import numpy as np
 import torch
 from botorch.utils.sampling import manual_seed
+from threadpoolctl import threadpool_limits
 
 from .acquisition import maximize_acquisition
 from .gp import Surrogate, gp_target
@@ -26,11 +27,16 @@ REFIT_EVERY = 4
 
 @contextlib.contextmanager
 def single_thread() -> Iterator[None]:
-    """Run torch on one thread (the search is many small solves; threads only contend)."""
+    """Run torch and BLAS on one thread (the search is many small solves; threads only contend).
+
+    OpenBLAS threads spin while they wait: on a busy machine two of them made the search's
+    30 x 30 factorisations and products several times slower than one.
+    """
     previous = torch.get_num_threads()
     torch.set_num_threads(1)
     try:
-        yield
+        with threadpool_limits(limits=1):
+            yield
     finally:
         torch.set_num_threads(previous)
 

@@ -18,7 +18,7 @@ from ..validation import (
     check_pattern,
     check_seed,
 )
-from .bayes import bayes_search
+from .bayes import bayes_search, single_thread
 from .exceptions import InvalidBudgetError, ObjectiveError
 from .objective import Recorder, TuningObjective
 from .parsimony import smallest_within_tolerance
@@ -156,33 +156,35 @@ def optimize(
 
     recorder = Recorder(target)
     tick = None if report_to is None else (lambda i, n, _best: report_to(i, n))
-    start = time.perf_counter()
-    fits = bayes_search(
-        recorder, space, budget=budget, n_initial=n_initial, seed=seed, progress=tick
-    )
-    searched = time.perf_counter()
-    alpha, nfs, eps = recorder.best()
-    if polish:
-        report = scan_and_polish(recorder, space, alpha_z=alpha, nfs=nfs, epsilon=eps)
-    else:
-        report = _not_polished(alpha, nfs, eps)
-    best_alpha, best_nfs, best_eps = report.alpha_after, report.nfs, report.epsilon_after
-
-    if objective == "parsimonious":
-        choice = smallest_within_tolerance(
-            recorder, space, best_epsilon=best_eps, tolerance=tol, polish=polish
+    # the search and the polish are many small solves: one torch and BLAS thread
+    with single_thread():
+        start = time.perf_counter()
+        fits = bayes_search(
+            recorder, space, budget=budget, n_initial=n_initial, seed=seed, progress=tick
         )
-        if choice.nfs != best_nfs:
-            alpha, nfs, eps = choice.alpha_z, choice.nfs, choice.epsilon
-            if polish:
-                report = polish_alpha(recorder, space, alpha_z=alpha, nfs=nfs, epsilon=eps)
-                alpha, eps = report.alpha_after, report.epsilon_after
+        searched = time.perf_counter()
+        alpha, nfs, eps = recorder.best()
+        if polish:
+            report = scan_and_polish(recorder, space, alpha_z=alpha, nfs=nfs, epsilon=eps)
+        else:
+            report = _not_polished(alpha, nfs, eps)
+        best_alpha, best_nfs, best_eps = report.alpha_after, report.nfs, report.epsilon_after
+
+        if objective == "parsimonious":
+            choice = smallest_within_tolerance(
+                recorder, space, best_epsilon=best_eps, tolerance=tol, polish=polish
+            )
+            if choice.nfs != best_nfs:
+                alpha, nfs, eps = choice.alpha_z, choice.nfs, choice.epsilon
+                if polish:
+                    report = polish_alpha(recorder, space, alpha_z=alpha, nfs=nfs, epsilon=eps)
+                    alpha, eps = report.alpha_after, report.epsilon_after
+                else:
+                    report = _not_polished(alpha, nfs, eps)
             else:
-                report = _not_polished(alpha, nfs, eps)
+                alpha, nfs, eps = best_alpha, best_nfs, best_eps
         else:
             alpha, nfs, eps = best_alpha, best_nfs, best_eps
-    else:
-        alpha, nfs, eps = best_alpha, best_nfs, best_eps
 
     history = recorder.history()
     timings = Timings.from_history(

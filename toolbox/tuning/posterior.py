@@ -16,30 +16,69 @@ with the fitted hyperparameters (:class:`GPHyperparameters`: the RBF lengthscale
 :class:`BatchedPosterior` factors :math:`K` once and then evaluates :math:`\mu, \sigma` for any
 number of points with one kernel matrix and two matrix products, in NumPy: the kernel of a
 30-point GP on the whole grid is a few hundred thousand numbers, where GPyTorch's dispatch on
-such small tensors cost more than the arithmetic. The log EI is BoTorch's own
-(``_log_ei_helper``, the numerically safe form of ``LogExpectedImprovement``).
-``tests/test_tuning_posterior.py`` checks it against ``model.posterior`` and
+such small tensors cost more than the arithmetic. The log EI is BoTorch's numerically safe form
+(``botorch.acquisition.analytic._log_ei_helper``, the formula of ``LogExpectedImprovement``)
+written with SciPy's ``erfc`` and ``erfcx`` (:func:`log_h`; torch's dispatch on the search's
+small batches cost more than the formula). ``tests/test_tuning_posterior.py`` checks
+:func:`log_h` against BoTorch's helper and the log EI against ``model.posterior`` and
 ``LogExpectedImprovement`` to 1e-9.
 """
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
 import numpy as np
 import scipy.linalg
+import scipy.special
 import torch
-from botorch.acquisition.analytic import _log_ei_helper
 from botorch.models import SingleTaskGP
 from gpytorch.kernels import RBFKernel
 from numpy.typing import ArrayLike, NDArray
 
 from .exceptions import TuningError
 
-__all__ = ["BatchedPosterior", "GPHyperparameters"]
+__all__ = ["BatchedPosterior", "GPHyperparameters", "log_h"]
 
 #: smallest posterior variance used (standardised units): keeps log sigma finite at data points
 MIN_VARIANCE = 1e-12
+
+_LOG_SQRT_2PI = 0.5 * math.log(2.0 * math.pi)
+_LOG_SQRT_PI_DIV_2 = 0.5 * math.log(math.pi / 2.0)
+_INV_SQRT_2PI = 1.0 / math.sqrt(2.0 * math.pi)
+#: below this z the last factor of log h is its leading order (BoTorch's float64 branch point)
+_NEG_INV_SQRT_EPS = -1e6
+
+
+def log_h(z: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``log(phi(z) + z Phi(z))``, accurate for any float64 z: log EI is ``log_h(z) + log sigma``.
+
+    BoTorch's ``_log_ei_helper``, in NumPy: for ``z > -1`` the direct form; below, ``log phi(z) +
+    log(1 - exp(w))`` with ``w = log(|z| Phi(z) / phi(z))`` from the scaled complementary error
+    function, and the leading order ``-2 log|z|`` of the last term below -1e6.
+
+    Args:
+        z: standardised improvement ``(mean - best_f) / sigma``, any shape.
+
+    Returns:
+        ``log h(z)``, the shape of ``z``.
+    """
+    z = np.asarray(z, dtype=np.float64)
+    upper = np.maximum(z, -1.0)
+    log_upper = np.log(
+        _INV_SQRT_2PI * np.exp(-0.5 * upper * upper)
+        + upper * 0.5 * scipy.special.erfc(-upper / math.sqrt(2.0))
+    )
+    lower = np.minimum(z, -1.0)
+    lower_eps = np.maximum(lower, _NEG_INV_SQRT_EPS)
+    w = np.log(scipy.special.erfcx(-lower_eps / math.sqrt(2.0)) * np.abs(lower_eps))
+    w += _LOG_SQRT_PI_DIV_2
+    # log(1 - exp(w)) for w < 0 (Maechler's two branches)
+    log1mexp = np.where(w > -math.log(2.0), np.log(-np.expm1(w)), np.log1p(-np.exp(w)))
+    tail = np.where(z > _NEG_INV_SQRT_EPS, log1mexp, -2.0 * np.log(np.abs(lower)))
+    log_lower = -0.5 * z * z - _LOG_SQRT_2PI + tail
+    return np.where(z > -1.0, log_upper, log_lower)
 
 
 class GPHyperparameters(NamedTuple):
@@ -142,5 +181,5 @@ class BatchedPosterior:
         The same value as BoTorch's ``LogExpectedImprovement(model, best_f)(x[..., None, :])``.
         """
         mean, sigma = self.mean_and_sigma(x)
-        u = torch.from_numpy((mean - best_f) / sigma)
-        return _log_ei_helper(u).numpy() + np.log(sigma)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            return log_h((mean - best_f) / sigma) + np.log(sigma)
