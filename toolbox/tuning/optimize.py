@@ -155,12 +155,11 @@ def optimize(
     space = SearchSpace(alpha_bounds=alpha_bounds, nfs_bounds=nfs_bounds)
 
     recorder = Recorder(target)
-    tick = None if report_to is None else (lambda i, n, _best: report_to(i, n))
     # the search and the polish are many small solves: one torch and BLAS thread
     with single_thread():
         start = time.perf_counter()
         fits = bayes_search(
-            recorder, space, budget=budget, n_initial=n_initial, seed=seed, progress=tick
+            recorder, space, budget=budget, n_initial=n_initial, seed=seed, progress=report_to
         )
         searched = time.perf_counter()
         alpha, nfs, eps = recorder.best()
