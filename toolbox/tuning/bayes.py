@@ -8,6 +8,7 @@ from collections.abc import Iterator
 import numpy as np
 import torch
 from botorch.utils.sampling import manual_seed
+from threadpoolctl import threadpool_limits
 
 from ..progress import Progress
 from .acquisition import maximize_acquisition
@@ -23,11 +24,16 @@ REFIT_EVERY = 4
 
 @contextlib.contextmanager
 def single_thread() -> Iterator[None]:
-    """Run torch on one thread (the search is many small solves; threads only contend)."""
+    """Run torch and BLAS on one thread (the search is many small solves; threads only contend).
+
+    OpenBLAS threads spin while they wait: on a busy machine two of them made the search's
+    30 x 30 factorisations and products several times slower than one.
+    """
     previous = torch.get_num_threads()
     torch.set_num_threads(1)
     try:
-        yield
+        with threadpool_limits(limits=1):
+            yield
     finally:
         torch.set_num_threads(previous)
 
@@ -93,8 +99,8 @@ def bayes_search(
             if not np.isfinite(history.epsilon).any():
                 recorder.best()  # raises ObjectiveError: nothing to model
             y, best_f = gp_target(history.epsilon)
-            model = surrogate.model(x, y)
-            candidate = maximize_acquisition(model, best_f, space, x)
+            posterior = surrogate.posterior(x, y)
+            candidate = maximize_acquisition(posterior, best_f, space, x)
             before = len(recorder)
             step(candidate.alpha_z, candidate.nfs, "bayes")
             if len(recorder) == before:  # a repeat (cannot happen unless the space is exhausted)
