@@ -5,15 +5,25 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..demonstration import Demonstration
 from ..exceptions import ConstantSignalError
 from ._checks import check_factor, check_positive
-from .basis import BandedBasis, rhythmic_basis
-from .canonical import rhythmic_phase, tau_of_period
+from .canonical import tau_of_period
+from .forcing_shape import RhythmicForcing
 from .primitive import Primitive, Problem
 from .regression import RIDGE
+from .rollout import Rollout
 
-__all__ = ["RhythmicDMP", "anchor_and_amplitude"]
+__all__ = ["RhythmicDMP", "anchor_and_amplitude", "least_squares_slope"]
+
+
+def least_squares_slope(t: NDArray[np.float64], y: NDArray[np.float64]) -> float:
+    """The slope of the least-squares line through ``(t, y)``, shapes (T,) [units of y per s].
+
+    In closed form, ``sum((t - mean t) (y - mean y)) / sum((t - mean t)^2)`` (what
+    ``np.polyfit(t, y, 1)[0]`` returns, without its scaled least-squares solve).
+    """
+    dt = t - t.mean()
+    return float(dt @ (y - y.mean()) / (dt @ dt))
 
 
 def anchor_and_amplitude(
@@ -31,7 +41,7 @@ def anchor_and_amplitude(
     return float(window.mean()), float(np.ptp(window) / 2.0)
 
 
-class RhythmicDMP(Primitive):
+class RhythmicDMP(RhythmicForcing, Primitive):
     r"""Rhythmic DMP: a spring to the anchor g, driven periodically by the phase angle.
 
     .. math::
@@ -66,8 +76,6 @@ class RhythmicDMP(Primitive):
             its anchor wanders (evidence; the model itself keeps a fixed anchor).
     """
 
-    pattern = "rhythmic"
-
     def __init__(
         self,
         alpha_z: float = 25.0,
@@ -84,14 +92,6 @@ class RhythmicDMP(Primitive):
         self.period = None if period is None else check_positive(period, "period")
         self.anchor = None if anchor is None else check_factor(anchor, "anchor")
         self.amplitude = None if amplitude is None else check_positive(amplitude, "amplitude")
-
-    def basis(self, t_rel: NDArray[np.float64], tau: float, alpha_z: float) -> BandedBasis:
-        """Von Mises basis (Eq. 7) at times ``t_rel`` [s] since the start."""
-        return rhythmic_basis(rhythmic_phase(t_rel, tau), self.nfs)
-
-    def xi(self, t_rel: NDArray[np.float64], tau: float, alpha_z: float) -> NDArray[np.float64]:
-        """Ones: the rhythmic forcing term has no phase factor (r is the scale)."""
-        return np.ones_like(t_rel)
 
     def fit(self, t: ArrayLike, y: ArrayLike, *, name: str | None = None) -> RhythmicDMP:
         """Learn period, anchor, amplitude and weights from one demonstrated dimension.
@@ -125,7 +125,7 @@ class RhythmicDMP(Primitive):
             raise ConstantSignalError("the signal does not oscillate (amplitude 0)")
         self.start_ = float(yy[0])
         self.duration_ = float(tt[-1] - tt[0])
-        self.drift_ = float(np.polyfit(tt - tt[0], yy, 1)[0])  # the anchor's drift [m/s]
+        self.drift_ = least_squares_slope(tt, yy)  # the anchor's drift [m/s]
         self._derive()
         self.v0_ = self.tau_ * float(yd[0])
         problem = self._problem(None, None, 1.0, None)
@@ -152,7 +152,7 @@ class RhythmicDMP(Primitive):
         duration: float | None = None,
         *,
         t: ArrayLike | None = None,
-    ) -> Demonstration:
+    ) -> Rollout:
         """Integrate the DMP, by default on the demonstration's time base.
 
         Args:
@@ -164,7 +164,8 @@ class RhythmicDMP(Primitive):
             t: explicit time stamps, shape (T,) [s]; the movement starts at ``t[0]``.
 
         Returns:
-            A one-dimensional :class:`~toolbox.demonstration.Demonstration` with the integrator's
-            exact velocity and acceleration.
+            A :class:`~toolbox.dmp.rollout.Rollout`: ``t`` (T,) [s], ``y`` (T,) in the
+            demonstration's units, and the integrator's exact velocity ``yd`` and acceleration
+            ``ydd``; :meth:`~toolbox.dmp.rollout.Rollout.to_demonstration` makes it a recording.
         """
         return self._simulate(t, self.problem(goal, start, amplitude, duration), self.tau_)

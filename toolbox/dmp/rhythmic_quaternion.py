@@ -11,15 +11,15 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..demonstration import Demonstration
 from ..exceptions import ConstantSignalError
 from ._checks import check_factor, check_positive
-from .basis import BandedBasis, rhythmic_basis
-from .canonical import rhythmic_phase, tau_of_period
+from .canonical import tau_of_period
+from .forcing_shape import RhythmicForcing
 from .orientation_primitive import OrientationPrimitive, OrientationProblem, log_error
 from .quaternion import as_rotation, mean_rotation
 from .regression import RIDGE
 from .rhythmic import anchor_and_amplitude
+from .rollout import Rollout
 
 __all__ = ["RhythmicQuaternionDMP", "principal_angle"]
 
@@ -39,7 +39,7 @@ def principal_angle(e: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArra
     return angle, axis
 
 
-class RhythmicQuaternionDMP(OrientationPrimitive):
+class RhythmicQuaternionDMP(RhythmicForcing, OrientationPrimitive):
     r"""Rhythmic orientation DMP: the tool turns back and forth about an anchor orientation g.
 
     .. math::
@@ -76,8 +76,6 @@ class RhythmicQuaternionDMP(OrientationPrimitive):
         axis_: the principal direction of the oscillation (3,).
     """
 
-    pattern = "rhythmic"
-
     def __init__(
         self,
         alpha_z: float = 25.0,
@@ -99,14 +97,6 @@ class RhythmicQuaternionDMP(OrientationPrimitive):
     def anchor_(self) -> NDArray[np.float64]:
         """The anchor orientation g (4,) (the same array as ``goal_``)."""
         return self.goal_
-
-    def basis(self, t_rel: NDArray[np.float64], tau: float, alpha_z: float) -> BandedBasis:
-        """Von Mises basis (Eq. 7) at times ``t_rel`` [s] since the start."""
-        return rhythmic_basis(rhythmic_phase(t_rel, tau), self.nfs)
-
-    def xi(self, t_rel: NDArray[np.float64], tau: float, alpha_z: float) -> NDArray[np.float64]:
-        """Ones: the rhythmic forcing term has no phase factor (r is in M)."""
-        return np.ones_like(t_rel)
 
     def fit(self, t: ArrayLike, q: ArrayLike) -> RhythmicQuaternionDMP:
         """Learn period, anchor, amplitude and weights from a demonstrated orientation.
@@ -192,7 +182,7 @@ class RhythmicQuaternionDMP(OrientationPrimitive):
         duration: float | None = None,
         *,
         t: ArrayLike | None = None,
-    ) -> Demonstration:
+    ) -> Rollout:
         """Integrate the DMP, by default on the demonstration's time base.
 
         Args:
@@ -204,7 +194,8 @@ class RhythmicQuaternionDMP(OrientationPrimitive):
             t: explicit time stamps, shape (T,) [s]; the movement starts at ``t[0]``.
 
         Returns:
-            A :class:`~toolbox.demonstration.Demonstration` with columns qw, qx, qy, qz, of unit
-            norm to rounding, and the exact quaternion derivatives as ``Yd`` and ``Ydd``.
+            A :class:`~toolbox.dmp.rollout.Rollout`: ``t`` (T,) [s], ``y`` (T, 4) the unit
+            quaternions (w, x, y, z) (norm 1 to rounding), ``yd`` and ``ydd`` their exact
+            derivatives; ``names`` are qw, qx, qy, qz.
         """
         return super().rollout(goal, start, amplitude, duration, t=t)
