@@ -22,7 +22,7 @@ Single strokes whose path wiggles (sine-, snake- and W-shaped, discrete). And th
 
 Prints per-case accuracy, period error statistics and time per call (CPU time). Usage::
 
-    .venv/bin/python bench/bench_pattern.py [--n 600] [--quick] [--real DIR]
+    .venv/bin/python bench/bench_pattern.py [--n 600] [--quick] [--real DIR] [--misses]
 """
 
 from __future__ import annotations
@@ -156,8 +156,11 @@ def bench_period(n: int) -> None:
 REAL = Path(__file__).resolve().parents[1] / "data" / "real"
 
 
-def bench_real(folder: Path) -> None:
-    """Share right per source and split: the default (cycles), the paper's test, naive Alg. 1."""
+def bench_real(folder: Path, *, misses: bool = False) -> None:
+    """Share right per source and split: the default (cycles), the paper's test, naive Alg. 1.
+
+    With ``misses``, each signal the default calls wrong is printed with its call's reason.
+    """
     with (folder / "manifest.csv").open() as fh:
         rows = list(csv.DictReader(fh))
     settings = {
@@ -179,6 +182,9 @@ def bench_real(folder: Path) -> None:
             call = fn(demo.t, y)
             cpu[name] += time.process_time() - start
             hits[(r["source"], r.get("split", "dev"), name)].append(call == r["pattern"])
+            if misses and name == "cycles" and call != r["pattern"]:
+                pa = analyze_pattern(demo.t, y)
+                print(f"  miss: {r['file']} {r['column']} ({r['pattern']}): {pa.reason}")
     truth = {r["source"]: r["pattern"] for r in rows}
     groups = sorted(
         {(r["source"], r.get("split", "dev")) for r in rows}, key=lambda g: (truth[g[0]], g)
@@ -275,10 +281,13 @@ def main() -> None:
     parser.add_argument("--n", type=int, default=600)
     parser.add_argument("--quick", action="store_true", help="60 signals (a smoke run)")
     parser.add_argument("--real", type=Path, default=REAL, help="folder with a manifest.csv")
+    parser.add_argument(
+        "--misses", action="store_true", help="print each real recording called wrong, and why"
+    )
     args = parser.parse_args()
     n = 60 if args.quick else args.n
     warnings.simplefilter("ignore", PatternAmbiguityWarning)
-    bench_real(args.real)
+    bench_real(args.real, misses=args.misses)
     bench_wiggly(240)
     bench_experiments()
     bench_pattern(n)
