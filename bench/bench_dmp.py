@@ -9,7 +9,9 @@ rhythmic DMP: on the rhythmic demonstration it runs its discrete DMP (the only o
 The rhythmic fit is timed twice: with the period given, and with the period estimated from the
 demonstration by :func:`toolbox.dmp.period.estimate_period` (what :class:`RhythmicDMP` does by
 default, and what a user gets); neither peer estimates a period (pydmps takes the whole
-demonstration as one period). ``estimate_period`` is also timed alone.
+demonstration as one period). ``estimate_period`` is also timed alone. The period-estimated fit
+and the two peers are then timed again in more interleaved rounds, in wall and in CPU time, and
+the ratio (faster peer over toolbox) is given per round: its median, lowest and highest.
 """
 
 from __future__ import annotations
@@ -84,18 +86,34 @@ def mp_discrete(t: np.ndarray, y: np.ndarray) -> np.ndarray:
     return dmp.open_loop()[1]
 
 
-def median_ms(
+def timed_rounds(
     jobs: dict[str, Callable[[], object]],
     repeats: int,
     clock: Callable[[], float] = time.perf_counter,
-) -> dict[str, float]:
+) -> dict[str, list[float]]:
+    """Each job's time [ms] in each of ``repeats`` rounds; a round runs every job once."""
     times: dict[str, list[float]] = {k: [] for k in jobs}
     for _ in range(repeats):  # interleaved: every library once per round
         for name, job in jobs.items():
             start = clock()
             job()
-            times[name].append(clock() - start)
-    return {k: 1e3 * statistics.median(v) for k, v in times.items()}
+            times[name].append(1e3 * (clock() - start))
+    return times
+
+
+def median_ms(
+    jobs: dict[str, Callable[[], object]],
+    repeats: int,
+    clock: Callable[[], float] = time.perf_counter,
+) -> dict[str, float]:
+    """Each job's median time over ``repeats`` interleaved rounds [ms]."""
+    return {k: statistics.median(v) for k, v in timed_rounds(jobs, repeats, clock).items()}
+
+
+def round_ratios(times: dict[str, list[float]], peers: tuple[str, str], ours: str) -> list[float]:
+    """Per round, the faster peer's time over ours (the load changes less within a round)."""
+    a, b, o = times[peers[0]], times[peers[1]], times[ours]
+    return [min(x, y) / z for x, y, z in zip(a, b, o, strict=True)]
 
 
 def main() -> None:
@@ -142,20 +160,24 @@ def main() -> None:
     )
     ours_e = ms["toolbox rhythmic, period estimated (fit+rollout+epsilon)"]
     print(f"rhythmic, period estimated: faster of the other two / toolbox = {best_r / ours_e:.1f}x")
-    # the same comparison in CPU time (a loaded machine inflates short wall times the most)
-    rhythmic_jobs = {
-        k: jobs[k]
-        for k in (
-            "pydmps rhythmic (imitate+rollout)",
-            "movement_primitives on the rhythmic demo (imitate+open_loop)",
-            "toolbox rhythmic, period estimated (fit+rollout+epsilon)",
+    # the same comparison in CPU time (a loaded machine inflates short wall times the most), and
+    # per round: the faster peer over the toolbox in each round, then the median of those ratios
+    peers = (
+        "pydmps rhythmic (imitate+rollout)",
+        "movement_primitives on the rhythmic demo (imitate+open_loop)",
+    )
+    ours_name = "toolbox rhythmic, period estimated (fit+rollout+epsilon)"
+    rhythmic_jobs = {k: jobs[k] for k in (*peers, ours_name)}
+    for label, clock in (("wall", time.perf_counter), ("CPU", time.process_time)):
+        times = timed_rounds(rhythmic_jobs, args.repeats, clock)
+        ratios = round_ratios(times, peers, ours_name)
+        med = {k: statistics.median(v) for k, v in times.items()}
+        listed = ", ".join(f"{k.split(' (')[0]} {med[k]:.1f} ms" for k in rhythmic_jobs)
+        print(
+            f"rhythmic, period estimated, {label} time, {args.repeats} more rounds: {listed}; "
+            f"faster peer / toolbox per round: median {statistics.median(ratios):.1f}x, "
+            f"lowest {min(ratios):.1f}x, highest {max(ratios):.1f}x"
         )
-    }
-    cpu = median_ms(rhythmic_jobs, args.repeats, clock=time.process_time)
-    names = list(cpu)
-    ratio = min(cpu[names[0]], cpu[names[1]]) / cpu[names[2]]
-    listed = ", ".join(f"{k.split(' (')[0]} {cpu[k]:.1f} ms" for k in names)
-    print(f"CPU time: {listed}; faster of the other two / toolbox = {ratio:.1f}x")
     period = estimate_period(t, yr).period
     cpu = time.process_time()
     for _ in range(20):
