@@ -5,13 +5,13 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..demonstration import Demonstration
 from ..exceptions import ConstantSignalError
 from ._checks import check_factor, check_positive
-from .basis import BandedBasis, rhythmic_basis
-from .canonical import rhythmic_phase, tau_of_period
+from .canonical import tau_of_period
+from .forcing_shape import RhythmicForcing
 from .primitive import Primitive, Problem
 from .regression import RIDGE
+from .rollout import Rollout
 
 __all__ = ["RhythmicDMP", "anchor_and_amplitude", "least_squares_slope"]
 
@@ -41,7 +41,7 @@ def anchor_and_amplitude(
     return float(window.mean()), float(np.ptp(window) / 2.0)
 
 
-class RhythmicDMP(Primitive):
+class RhythmicDMP(RhythmicForcing, Primitive):
     r"""Rhythmic DMP: a spring to the anchor g, driven periodically by the phase angle.
 
     .. math::
@@ -76,8 +76,6 @@ class RhythmicDMP(Primitive):
             its anchor wanders (evidence; the model itself keeps a fixed anchor).
     """
 
-    pattern = "rhythmic"
-
     def __init__(
         self,
         alpha_z: float = 25.0,
@@ -94,14 +92,6 @@ class RhythmicDMP(Primitive):
         self.period = None if period is None else check_positive(period, "period")
         self.anchor = None if anchor is None else check_factor(anchor, "anchor")
         self.amplitude = None if amplitude is None else check_positive(amplitude, "amplitude")
-
-    def basis(self, t_rel: NDArray[np.float64], tau: float, alpha_z: float) -> BandedBasis:
-        """Von Mises basis (Eq. 7) at times ``t_rel`` [s] since the start."""
-        return rhythmic_basis(rhythmic_phase(t_rel, tau), self.nfs)
-
-    def xi(self, t_rel: NDArray[np.float64], tau: float, alpha_z: float) -> NDArray[np.float64]:
-        """Ones: the rhythmic forcing term has no phase factor (r is the scale)."""
-        return np.ones_like(t_rel)
 
     def fit(self, t: ArrayLike, y: ArrayLike, *, name: str | None = None) -> RhythmicDMP:
         """Learn period, anchor, amplitude and weights from one demonstrated dimension.
@@ -162,7 +152,7 @@ class RhythmicDMP(Primitive):
         duration: float | None = None,
         *,
         t: ArrayLike | None = None,
-    ) -> Demonstration:
+    ) -> Rollout:
         """Integrate the DMP, by default on the demonstration's time base.
 
         Args:
@@ -174,7 +164,8 @@ class RhythmicDMP(Primitive):
             t: explicit time stamps, shape (T,) [s]; the movement starts at ``t[0]``.
 
         Returns:
-            A one-dimensional :class:`~toolbox.demonstration.Demonstration` with the integrator's
-            exact velocity and acceleration.
+            A :class:`~toolbox.dmp.rollout.Rollout`: ``t`` (T,) [s], ``y`` (T,) in the
+            demonstration's units, and the integrator's exact velocity ``yd`` and acceleration
+            ``ydd``; :meth:`~toolbox.dmp.rollout.Rollout.to_demonstration` makes it a recording.
         """
         return self._simulate(t, self.problem(goal, start, amplitude, duration), self.tau_)
