@@ -31,6 +31,7 @@ from ..._resources import data_file
 from ...demonstration import Demonstration
 from ...exceptions import UnreachableError
 from ...learning import learn
+from ...progress import MessageProgress
 from ...robot import (
     CheckReport,
     IKResult,
@@ -57,7 +58,7 @@ from ..shared.orientation_errors import (
     reproduction_rms_deg,
 )
 from ..shared.parameter_tables import cell, pattern_rows
-from ..shared.progress import ProgressCallback, Stages
+from ..shared.progress import Stages
 from ..shared.report_folder import Report, check_destination, staged_folder
 from ..shared.run_media import write_run_media
 from ..shared.skill_figures import new_figure
@@ -190,7 +191,7 @@ def run_capture_orientation(
     *,
     area: WordsArea | None = None,
     turn_deg: float = DEFAULT_TURN_DEG,
-    progress: ProgressCallback | None = None,
+    progress: MessageProgress | None = None,
 ) -> OrientedCaptureResult:
     """Capture the bundled video with orientation, learn, generalise, wipe on the UR5, report.
 
@@ -200,7 +201,7 @@ def run_capture_orientation(
         area: the new words area; default the whiteboard experiment's area of the captured mode.
         turn_deg: the generalised anchor orientation's turn about the board's normal [deg], in
             [-45, 45].
-        progress: ``progress(message, fraction)``.
+        progress: ``progress(done, total, message=...)``.
 
     Returns:
         The :class:`OrientedCaptureResult`; the report is ``out_dir/report.md``.
