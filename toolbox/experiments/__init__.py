@@ -5,11 +5,14 @@ result, and ``shared/`` for what several of them use:
 
 - :func:`run_whiteboard` (:mod:`.whiteboard`): experiment 1, clean the whiteboard (Sec. III-A,
   Table II).
-- :func:`run_stacking` (:mod:`.stacking`): experiment 2, stack boxes (Sec. III-B, Table III).
+- :func:`run_stacking` (:mod:`.stacking`): experiment 2, stack boxes (Sec. III-B, Table III);
+  :func:`run_stacking_rotated`: the same with each box carried with a yaw turn and placed rotated
+  (position + orientation skills, full-pose IK).
 - :func:`run_wrong_patterns` (:mod:`.wrong_patterns`): the wrong-pattern study (Sec. IV-A,
   Fig. 10-12).
 - :func:`run_capture` (:mod:`.capture_to_robot`): the bundled video, captured, learned,
-  generalised and executed.
+  generalised and executed; :func:`run_capture_orientation`: the same with the eraser's
+  orientation learned from the video and kept flat on the board.
 - :mod:`.shared`: the board and its wiping task (geometry, the request, the run with its
   coverage), the report folder, the parameter tables, the figures, progress.
 
@@ -18,17 +21,28 @@ demonstrations, rendering), writes the report folder (Markdown page, CSV, JSON, 
 trajectories) and returns a frozen dataclass with the measured numbers.
 """
 
-from .capture_to_robot import CaptureRunResult, run_capture
+from .capture_to_robot import (
+    CaptureRunResult,
+    OrientedCaptureResult,
+    run_capture,
+    run_capture_orientation,
+)
 from .exceptions import ExperimentError
 from .settings import ExperimentSettings
 from .shared.board_geometry import MODES, WordsArea
 from .shared.board_run import BoardRun, run_on_board
 from .shared.demonstrations import stacking_demonstration, whiteboard_demonstration
-from .shared.progress import ProgressCallback
 from .shared.report_folder import Report, staged_folder
 from .shared.wipe_new_area import WipeOutcome, wipe_new_area
 from .shared.wipe_request import WipeRequest, generalize_request, wipe_request
-from .stacking import DEFAULT_ORDER, DEFAULT_POSITIONS, StackingResult, run_stacking
+from .stacking import (
+    DEFAULT_ORDER,
+    DEFAULT_POSITIONS,
+    RotatedStackingResult,
+    StackingResult,
+    run_stacking,
+    run_stacking_rotated,
+)
 from .whiteboard import DEFAULT_AREAS, MIN_COVERAGE, WhiteboardResult, run_whiteboard
 from .wrong_patterns import WrongPatternCase, WrongPatternResult, run_wrong_patterns
 
@@ -42,8 +56,9 @@ __all__ = [
     "CaptureRunResult",
     "ExperimentError",
     "ExperimentSettings",
-    "ProgressCallback",
+    "OrientedCaptureResult",
     "Report",
+    "RotatedStackingResult",
     "StackingResult",
     "WhiteboardResult",
     "WipeOutcome",
@@ -53,8 +68,10 @@ __all__ = [
     "WrongPatternResult",
     "generalize_request",
     "run_capture",
+    "run_capture_orientation",
     "run_on_board",
     "run_stacking",
+    "run_stacking_rotated",
     "run_whiteboard",
     "run_wrong_patterns",
     "stacking_demonstration",
