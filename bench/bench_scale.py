@@ -12,9 +12,10 @@ files are compared byte for byte.
 Prints both wall times, their ratio, each side's own breakdown (imports, cluster start-up, batch,
 shut-down) and its CPU time (with its workers'), and, to size a larger cluster: Dask's overhead
 per task (``--noop`` no-op tasks on a fresh 2-worker cluster), the bytes sent per recording and
-per learned skill.
+per learned skill, and what an idle 2-worker cluster costs in CPU with Dask's defaults and with
+the batch's settings (``LOCAL_CLUSTER_CONFIG``).
 
-    .venv/bin/python bench/bench_scale.py [--n 1000] [--budget 5] [--noop 2000]
+    .venv/bin/python bench/bench_scale.py [--n 1000] [--budget 5] [--noop 2000] [--idle 20]
 """
 
 from __future__ import annotations
@@ -89,6 +90,26 @@ def noop_overhead(count: int) -> float:
                 return (time.perf_counter() - t0) / count
 
 
+def _cpu_now() -> float:
+    use = resource.getrusage(resource.RUSAGE_SELF)
+    return use.ru_utime + use.ru_stime
+
+
+def idle_cost(seconds: float, config: dict[str, object]) -> tuple[float, float]:
+    """Share of a core [-] an idle 2-worker LocalCluster takes: (client process, both workers)."""
+    import dask
+    from distributed import Client, LocalCluster
+
+    with dask.config.set(config):
+        with LocalCluster(n_workers=2, threads_per_worker=1, dashboard_address=None) as cluster:
+            with Client(cluster) as client:
+                time.sleep(2.0)  # past the start-up
+                c0, w0 = time.process_time(), client.run(_cpu_now)
+                time.sleep(seconds)
+                c1, w1 = time.process_time(), client.run(_cpu_now)
+    return (c1 - c0) / seconds, sum(w1[k] - w0[k] for k in w1) / seconds
+
+
 def run_side(n: int, budget: int, workers: int, folder: Path) -> tuple[float, dict[str, float]]:
     """Wall time of one side in a fresh process [s], and the breakdown it printed."""
     cmd = [sys.executable, __file__, "--side", str(workers), "--n", str(n),
@@ -115,6 +136,7 @@ def main() -> None:
     parser.add_argument("--n", type=int, default=1000)
     parser.add_argument("--budget", type=int, default=5)
     parser.add_argument("--noop", type=int, default=2000)
+    parser.add_argument("--idle", type=float, default=20.0, help="seconds of the idle-cost probe")
     parser.add_argument("--side", type=int, default=None, help=argparse.SUPPRESS)
     parser.add_argument("--folder", default=None, help=argparse.SUPPRESS)
     args = parser.parse_args()
@@ -144,6 +166,11 @@ def main() -> None:
         sample = sorted(a.glob("*.json"))[:50]
         text_bytes = np.mean([len(q.read_bytes()) for q in sample])
     per_task = noop_overhead(args.noop)
+    from toolbox.library_batch import LOCAL_CLUSTER_CONFIG
+
+    idle = {
+        k: idle_cost(args.idle, c) for k, c in (("defaults", {}), ("batch", LOCAL_CLUSTER_CONFIG))
+    }
     batch = list(demos(50).values())
     sent = np.mean([len(pickle.dumps(d)) for d in batch])
     ratio = walls["serial"] / walls["2 Dask workers"]
@@ -154,6 +181,9 @@ def main() -> None:
     print(f"Dask overhead per task (no-op tasks, {args.noop}): {per_task * 1e3:.2f} ms; "
           f"bytes sent per recording (pickled Demonstration): {sent:.0f}; bytes back per "
           f"skill (its file's text): {text_bytes:.0f}")  # fmt: skip
+    for k, (c, w) in idle.items():
+        print(f"idle 2-worker cluster over {args.idle:g} s, Dask's {k} settings: client process "
+              f"{c * 100:.1f} % of a core, the two workers {w * 100:.1f} %")  # fmt: skip
 
 
 if __name__ == "__main__":
