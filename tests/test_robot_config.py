@@ -104,3 +104,25 @@ def test_panda_whiteboard_corners_and_mujoco_agree():
     mujoco.mj_kinematics(scene.model, scene.data)
     pos, _ = r.tcp_path(res.trajectory.q[-1:])
     assert np.abs(scene.data.site_xpos[scene.tcp_site] - pos[0]).max() < 1e-6
+
+
+def _wipe(mode: int, duration: float = 3.6, rate: float = 250.0):
+    """A wiping path like the demonstrations' at their speed: strokes of 1.2 s, +-8 cm, 0.42 m/s."""
+    t = np.arange(round(duration * rate) + 1) / rate
+    sweep = 0.22 + 0.3 * (t / duration)  # across the area, as the discrete dimension does
+    stroke = 0.08 * np.sin(2 * np.pi * t / 1.2)
+    x, y = (sweep, 0.32 + stroke) if mode == 1 else (0.22 + stroke, 0.38 - 0.3 * (t / duration))
+    return t, np.column_stack([x, y, np.full_like(t, -0.002)])
+
+
+@pytest.mark.parametrize("mode", [1, 2])
+def test_panda_wipes_the_board_inside_its_limits_with_margin(mode):
+    # the board lies flat in front of the Panda: the wiping strokes keep every joint at least
+    # 0.3 rad from its position limits and below 95 % of its velocity limit
+    r = robot("panda", "whiteboard")
+    t, P = _wipe(mode)
+    q = solve_ik(r, t, P, task_frame="whiteboard").trajectory.q
+    margin = np.minimum(q - r.lower, r.upper - q).min()
+    speed = (np.abs(np.diff(q, axis=0)) / np.diff(t)[:, None] / r.velocity_limit).max()
+    assert margin >= 0.3, margin
+    assert speed <= 0.95, speed
