@@ -11,9 +11,9 @@ Three demonstrations of online execution (:mod:`toolbox.execution`), each in clo
   avoidance gains are chosen by the toolbox's optimiser for a clearance
   (:func:`toolbox.execution.choose_gains`), and the clearance is measured on MuJoCo's tool.
 
-Each takes fitted DMPs (one per dimension, e.g. a learned skill's) and reports what the bar of
-online execution asks: position continuous and the velocity change per step within what the
-acceleration allows (``velocity_jump_ratio <= 1``), the moved goal reached (the measured tool,
+Each takes fitted DMPs (one per dimension, e.g. a learned skill's) and reports what the success
+criteria of online execution ask: position continuous and the velocity change per step within what
+the acceleration allows (``velocity_jump_ratio <= 1``), the moved goal reached (the measured tool,
 in metres), the clearance kept.
 """
 
