@@ -3,22 +3,20 @@
 from __future__ import annotations
 
 import contextlib
-import math
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 
 import numpy as np
 import torch
 from botorch.utils.sampling import manual_seed
+from threadpoolctl import threadpool_limits
 
+from ..progress import Progress
 from .acquisition import maximize_acquisition
 from .gp import Surrogate, gp_target
 from .objective import Recorder
 from .space import SearchSpace
 
-__all__ = ["ProgressCallback", "bayes_search", "initial_design", "single_thread"]
-
-#: progress(iteration, budget, best epsilon so far), called after each evaluation of the search
-ProgressCallback = Callable[[int, int, float], None]
+__all__ = ["bayes_search", "initial_design", "single_thread"]
 
 #: refit the GP hyperparameters when this many points were added since the last fit
 REFIT_EVERY = 4
@@ -26,11 +24,16 @@ REFIT_EVERY = 4
 
 @contextlib.contextmanager
 def single_thread() -> Iterator[None]:
-    """Run torch on one thread (the search is many small solves; threads only contend)."""
+    """Run torch and BLAS on one thread (the search is many small solves; threads only contend).
+
+    OpenBLAS threads spin while they wait: on a busy machine two of them made the search's
+    30 x 30 factorisations and products several times slower than one.
+    """
     previous = torch.get_num_threads()
     torch.set_num_threads(1)
     try:
-        yield
+        with threadpool_limits(limits=1):
+            yield
     finally:
         torch.set_num_threads(previous)
 
@@ -64,7 +67,7 @@ def bayes_search(
     budget: int,
     n_initial: int,
     seed: int,
-    progress: ProgressCallback | None = None,
+    progress: Progress | None = None,
 ) -> int:
     """Evaluate ``budget`` points: ``n_initial`` from a Sobol design, the rest by GP-BO (log EI).
 
@@ -74,18 +77,17 @@ def bayes_search(
         budget: the number of evaluations of the search, ``>= n_initial``.
         n_initial: the size of the space-filling initial design, ``>= 1``.
         seed: seeds the Sobol scrambling and the GP fits; the search is deterministic given it.
-        progress: called as ``progress(i, budget, best_epsilon)`` after evaluation ``i``.
+        progress: called as ``progress(i, budget)`` after evaluation ``i``
+            (:class:`toolbox.progress.Progress`).
 
     Returns:
         The number of GP hyperparameter fits made.
     """
-    best = math.inf
 
     def step(alpha_z: float, nfs: int, stage: str) -> None:
-        nonlocal best
-        best = min(best, recorder(alpha_z, nfs, stage))
+        recorder(alpha_z, nfs, stage)
         if progress is not None:
-            progress(len(recorder), budget, best)
+            progress(len(recorder), budget)
 
     surrogate = Surrogate(refit_every=REFIT_EVERY, seed=seed)
     with single_thread(), manual_seed(seed):
@@ -97,8 +99,8 @@ def bayes_search(
             if not np.isfinite(history.epsilon).any():
                 recorder.best()  # raises ObjectiveError: nothing to model
             y, best_f = gp_target(history.epsilon)
-            model = surrogate.model(x, y)
-            candidate = maximize_acquisition(model, best_f, space, x)
+            posterior = surrogate.posterior(x, y)
+            candidate = maximize_acquisition(posterior, best_f, space, x)
             before = len(recorder)
             step(candidate.alpha_z, candidate.nfs, "bayes")
             if len(recorder) == before:  # a repeat (cannot happen unless the space is exhausted)
