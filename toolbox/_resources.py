@@ -81,7 +81,11 @@ def robot_dirs() -> list[Path]:
 
 
 def data_dir(*parts: str) -> Path:
-    """Where the bundled folder ``data/<parts>`` of the repository is installed (not checked)."""
+    """Where the bundled folder ``data/<parts>`` of the repository is installed.
+
+    Only the shipped ``data`` folder itself is checked (:class:`PackageDataError` if it is
+    missing), not ``parts``.
+    """
     return _shipped_folder("data").joinpath(*parts)
 
 
