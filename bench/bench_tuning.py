@@ -234,6 +234,8 @@ def peers(n_demo: int, grid_from: str | None, coarse: bool, skopt_n: int | None)
     objs = np.array([r["objective"] for r in rows])
     for j, name in enumerate(names):
         ran = ~np.isnan(ratio[:, j])
+        if not ran.any():
+            continue
         ratio_j, walls_j, objs_j = ratio[ran, j], walls[ran, j], objs[ran, j]
         print(
             f"{name:>18}: within 1% of the grid {int((ratio_j <= 1.01).sum())}/{len(ratio_j)}, "
@@ -243,6 +245,8 @@ def peers(n_demo: int, grid_from: str | None, coarse: bool, skopt_n: int | None)
         )
     for j in (1, 2):
         ran = ~np.isnan(ratio[:, j])
+        if not ran.any():
+            continue
         not_worse = int((ratio[ran, 0] <= ratio[ran, j] + 1e-9).sum())
         print(
             f"toolbox vs {names[j]}: not worse on {not_worse}/{int(ran.sum())}; wall-time ratio "

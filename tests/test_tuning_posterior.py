@@ -100,3 +100,23 @@ def test_log_h_is_botorchs_log_ei_helper_over_the_whole_range() -> None:
     theirs = _log_ei_helper(torch.from_numpy(z)).numpy()
     assert np.all(np.isfinite(theirs))
     np.testing.assert_allclose(log_h(z), theirs, rtol=1e-12, atol=1e-12)
+
+
+def test_the_grid_posterior_is_the_pointwise_one(model_and_best) -> None:
+    model, best = model_and_best
+    posterior = BatchedPosterior.from_model(model)
+    x_alpha, x_nfs = np.linspace(0.0, 1.0, 7), np.linspace(0.0, 1.0, 5) ** 2
+    grid = np.stack(np.meshgrid(x_alpha, x_nfs, indexing="xy"), axis=-1)  # (5, 7, 2)
+    mean, sigma = posterior.grid_mean_and_sigma(x_alpha, x_nfs)
+    point_mean, point_sigma = posterior.mean_and_sigma(grid)
+    assert mean.shape == (5, 7)
+    np.testing.assert_allclose(mean, point_mean, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(sigma, point_sigma, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(
+        posterior.grid_log_expected_improvement(best, x_alpha, x_nfs),
+        posterior.log_expected_improvement(grid, best),
+        rtol=1e-9,
+        atol=1e-9,
+    )
+    with pytest.raises(TuningError, match="one axis per input"):
+        posterior.grid_mean_and_sigma(x_alpha)

@@ -72,7 +72,8 @@ def maximize_acquisition(
     x_nfs = np.asarray(space.nfs_to_unit(space.nfs_values), dtype=np.float64)
     x_alpha = np.linspace(0.0, 1.0, n_alpha_grid)
     grid = np.stack(np.meshgrid(x_alpha, x_nfs, indexing="xy"), axis=-1)  # (M, N, 2)
-    values = _mask_evaluated(acq(grid), x_alpha, x_nfs, evaluated)  # (M, N): one row per nfs
+    values = posterior.grid_log_expected_improvement(best_f, x_alpha, x_nfs)  # (M, N)
+    values = _mask_evaluated(values, x_alpha, x_nfs, evaluated)  # one row per nfs
     arg_alpha = values.argmax(axis=1)
     per_nfs = values[np.arange(len(values)), arg_alpha]
     order = np.argsort(-per_nfs, kind="stable")[: max(1, n_refine)]

@@ -177,8 +177,8 @@ class MarginalLikelihood:
         kf = np.exp(-0.5 * scaled.sum(axis=-1))
         chol = _cholesky(kf, self.noise)
         resid = self.y - mean
-        alpha = scipy.linalg.cho_solve((chol, True), resid)
-        inv = scipy.linalg.cho_solve((chol, True), np.eye(n))
+        inv = scipy.linalg.cho_solve((chol, True), np.eye(n), check_finite=False)
+        alpha = inv @ resid
         log_lik = (
             -0.5 * float(resid @ alpha)
             - float(np.log(np.diag(chol)).sum())

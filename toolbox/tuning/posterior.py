@@ -135,10 +135,13 @@ class BatchedPosterior:
         gram[np.diag_indices_from(gram)] += float(hyper.noise)
         chol = scipy.linalg.cholesky(gram, lower=True)
         resid = np.asarray(train_y, dtype=np.float64) - self._mean
-        self._weights = scipy.linalg.cho_solve((chol, True), resid)
+        self._weights = scipy.linalg.cho_solve((chol, True), resid, check_finite=False)
         # L^-T, so that L^-1 k(X, x) for a batch is one matrix product (a solve per batch with
         # thousands of right-hand sides cost ten times as much)
-        self._inv_chol_t = scipy.linalg.solve_triangular(chol, np.eye(len(chol)), lower=True).T
+        eye = np.eye(len(chol))
+        self._inv_chol_t = scipy.linalg.solve_triangular(
+            chol, eye, lower=True, check_finite=False
+        ).T
 
     @classmethod
     def from_model(cls, model: SingleTaskGP) -> BatchedPosterior:
@@ -168,18 +171,60 @@ class BatchedPosterior:
         """
         points = np.asarray(x, dtype=np.float64)
         flat = points.reshape(-1, points.shape[-1]) * self._scale
-        cross = self._kernel(flat)  # (N, n)
+        mean, sigma = self._from_cross(self._kernel(flat))
+        shape = points.shape[:-1]
+        return mean.reshape(shape), sigma.reshape(shape)
+
+    def grid_mean_and_sigma(
+        self, *axes: ArrayLike
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """As :meth:`mean_and_sigma` on the grid of every combination of the ``axes``' values.
+
+        The RBF kernel is a product over inputs, so ``k(x, X)`` on the grid is the product of
+        one small kernel matrix per axis (no distance or exponential per grid point).
+
+        Args:
+            axes: the grid's values along each input, ``d`` arrays of shapes (N_1,) ... (N_d,).
+
+        Returns:
+            ``(mean, sigma)``, each of shape (N_d, ..., N_1): the last axis varies first, as
+            ``np.meshgrid(*axes, indexing="xy")`` for two axes.
+        """
+        if len(axes) != self._x.shape[1]:
+            raise TuningError(f"give one axis per input ({self._x.shape[1]}), got {len(axes)}")
+        cross: NDArray[np.float64] = np.ones((1, len(self._x)))
+        shape: tuple[int, ...] = ()
+        for j, values in enumerate(axes):
+            scaled = np.asarray(values, dtype=np.float64).reshape(-1) * self._scale[j]
+            factor = np.exp(-0.5 * (scaled[:, None] - self._x[None, :, j]) ** 2)  # (N_j, n)
+            cross = (factor[:, None, :] * cross[None, :, :]).reshape(-1, len(self._x))
+            shape = (len(scaled), *shape)
+        mean, sigma = self._from_cross(cross)
+        return mean.reshape(shape), sigma.reshape(shape)
+
+    def _from_cross(
+        self, cross: NDArray[np.float64]
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Mean and sigma, shapes (N,), from ``k(x, X)``, shape (N, n)."""
         mean = self._mean + cross @ self._weights
         v = cross @ self._inv_chol_t  # (N, n): rows L^-1 k(X, x)
         var = np.maximum(1.0 - (v * v).sum(axis=1), MIN_VARIANCE)  # k(x, x) = 1 for the RBF
-        shape = points.shape[:-1]
-        return mean.reshape(shape), np.sqrt(var).reshape(shape)
+        return mean, np.sqrt(var)
 
     def log_expected_improvement(self, x: ArrayLike, best_f: float) -> NDArray[np.float64]:
         """Analytic log EI over ``best_f`` (maximisation) at ``x`` (..., d); shape ``x.shape[:-1]``.
 
         The same value as BoTorch's ``LogExpectedImprovement(model, best_f)(x[..., None, :])``.
         """
-        mean, sigma = self.mean_and_sigma(x)
-        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            return log_h((mean - best_f) / sigma) + np.log(sigma)
+        return _log_ei(*self.mean_and_sigma(x), best_f)
+
+    def grid_log_expected_improvement(self, best_f: float, *axes: ArrayLike) -> NDArray[np.float64]:
+        """:meth:`log_expected_improvement` on a grid, shaped as :meth:`grid_mean_and_sigma`."""
+        return _log_ei(*self.grid_mean_and_sigma(*axes), best_f)
+
+
+def _log_ei(
+    mean: NDArray[np.float64], sigma: NDArray[np.float64], best_f: float
+) -> NDArray[np.float64]:
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        return log_h((mean - best_f) / sigma) + np.log(sigma)
