@@ -8,6 +8,7 @@ made each worker import torch and BoTorch again, a few seconds that hid the sear
 from __future__ import annotations
 
 import concurrent.futures as cf
+import importlib
 import itertools
 import multiprocessing
 import os
@@ -100,7 +101,8 @@ def _worker_init(queue: Any = None) -> None:
     _QUEUE = queue
     torch.set_num_threads(1)
     _LIMITS = threadpool_limits(limits=1)
-    from .. import analysis, dmp, tuning  # noqa: F401  (the learning stack, imported once here)
+    for module in ("analysis", "dmp", "tuning"):  # the learning stack, imported once here
+        importlib.import_module(f"toolbox.{module}")
 
 
 def _learn(
