@@ -1,4 +1,4 @@
-"""``dmp-toolbox demo whiteboard|stack|wrong-pattern|capture -o DIR``: the paper's experiments."""
+"""``dmp-toolbox demo whiteboard|stack|wrong-pattern|capture|... -o DIR``: the experiments."""
 
 from __future__ import annotations
 
@@ -9,7 +9,14 @@ from typing import Any
 
 from ._common import progress_bar
 
-__all__ = ["EXPERIMENTS", "QUICK_DEMONSTRATIONS", "add_parser", "quick_settings", "run"]
+__all__ = [
+    "EXPERIMENTS",
+    "QUICK_DEMONSTRATIONS",
+    "add_parser",
+    "criteria_lines",
+    "quick_settings",
+    "run",
+]
 
 #: experiment name -> (function in toolbox.experiments, one-line description)
 EXPERIMENTS: dict[str, tuple[str, str]] = {
@@ -28,6 +35,16 @@ EXPERIMENTS: dict[str, tuple[str, str]] = {
     "capture": (
         "run_capture",
         "experiment 1 from the bundled video: capture, learn, generalise, run on the UR5",
+    ),
+    "stack-rotated": (
+        "run_stacking_rotated",
+        "experiment 2 with orientation: the 8 carries turn the box, learned with its orientation; "
+        "four boxes stacked each placed rotated (full-pose IK)",
+    ),
+    "capture-orientation": (
+        "run_capture_orientation",
+        "the bundled video with the eraser's orientation: learned, turned, wiped on the UR5 with "
+        "the eraser kept flat on the board",
     ),
 }
 
@@ -93,7 +110,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 #: demonstrations learned per set in a quick run (per wiping mode for the whiteboard)
-QUICK_DEMONSTRATIONS = {"whiteboard": 2, "stack": 4}
+QUICK_DEMONSTRATIONS = {"whiteboard": 2, "stack": 4, "stack-rotated": 2}
 
 
 def quick_settings(experiment: str, budget: int, seed: int) -> Any:
@@ -109,6 +126,15 @@ def quick_settings(experiment: str, budget: int, seed: int) -> Any:
         seed=seed,
         demonstrations=QUICK_DEMONSTRATIONS.get(experiment),
         render=False,
+    )
+
+
+def criteria_lines(criteria: list[dict[str, Any]]) -> str:
+    """One line per success criterion: ``criterion: measured (required ...) met|NOT met``."""
+    return "\n".join(
+        f"{c['criterion']}: {c['measured']} (required {c['required']}) "
+        + ("met" if c["met"] else "NOT met")
+        for c in criteria
     )
 
 
@@ -135,6 +161,8 @@ def _summary(name: str, result: Any) -> str:
             + f"\ndiscrete: {result.discrete}/{len(result.rows)}; stack built: {result.stacked}; "
             f"MuJoCo: {verdict}"
         )
+    if name in ("stack-rotated", "capture-orientation"):
+        return criteria_lines(result.criteria)
     if name == "wrong-pattern":
         return "; ".join(
             f"mode {m}: words area wiped with the right patterns {100 * c.right.coverage:.1f}%, "
