@@ -159,17 +159,7 @@ def orientation_verification(
         refits.append(_weights(pattern, dmp, run.t, run.y))
     if demo_pattern is None:
         demo_pattern = _analysed(*((t, q) if recording is None else recording))
-    return verdict(
-        pattern,
-        settings,
-        w_o,
-        w_a,
-        refits,
-        pats,
-        threshold=threshold,
-        demo_pattern=demo_pattern,
-        forced=forced,
-    )
+    return verdict(pattern, settings, w_o, w_a, refits, pats, threshold, demo_pattern, forced)
 
 
 def _objective(pattern: str, job: OrientationJob) -> tuple[str, Any]:

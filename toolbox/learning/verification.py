@@ -117,7 +117,6 @@ def verdict(
     learned_weights: NDArray[np.float64],
     refits: list[NDArray[np.float64] | None],
     generalized_patterns: list[str],
-    *,
     threshold: float,
     demo_pattern: str,
     forced: bool,
@@ -234,14 +233,4 @@ def virtual_generalization(
         refits.append(_weights(pattern, dmp, tg, yg))
     if demo_pattern is None:
         demo_pattern = _analysed(*((t, y) if recording is None else recording))
-    return verdict(
-        pattern,
-        settings,
-        w_o,
-        w_a,
-        refits,
-        pats,
-        threshold=threshold,
-        demo_pattern=demo_pattern,
-        forced=forced,
-    )
+    return verdict(pattern, settings, w_o, w_a, refits, pats, threshold, demo_pattern, forced)
