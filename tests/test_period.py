@@ -144,3 +144,18 @@ def test_a_pause_does_not_turn_the_period_into_a_multiple() -> None:
     est = estimate_period(t, y)
     assert est.coarse_period == pytest.approx(1.5, rel=0.02)
     assert est.period == pytest.approx(1.5, rel=0.01)
+
+
+@pytest.mark.parametrize("coarse", [1.17, 1.25, 1.38])
+def test_refinement_finds_the_frequency_between_grid_points(coarse: float) -> None:
+    # a trend and two harmonics, the coarse period 4-10 % off: the cubic through the residual's
+    # values and slopes lands on the true frequency (measured 1e-9 relative or better), not on a
+    # grid point (the grid step is 1/48 of the frequency here)
+    from toolbox.dmp.period_refine import fit_fourier
+
+    t = np.arange(0.0, 8.0, 1.0 / 30.0)
+    w = 2 * np.pi / 1.3
+    y = 0.2 + 0.01 * t + 0.05 * np.sin(w * t + 0.4) + 0.015 * np.cos(2 * w * t)
+    fit = fit_fourier(t, y, coarse, 4)
+    assert fit.omega == pytest.approx(w, rel=1e-7)
+    assert np.max(np.abs(fit.resid)) < 1e-7  # [m], the fit is exact at that frequency
