@@ -7,6 +7,7 @@ made each worker import torch and BoTorch again, a few seconds that hid the sear
 
 from __future__ import annotations
 
+import atexit
 import concurrent.futures as cf
 import itertools
 import multiprocessing
@@ -84,6 +85,11 @@ def shutdown_workers() -> None:
         if _POOL is not None and _POOL.pid == os.getpid():
             _POOL.stop(now=False)
         _POOL = None
+
+
+# stop the workers while the interpreter is whole: an executor left to be collected at teardown
+# found multiprocessing already gone and printed a traceback (seen at the end of a docs build)
+atexit.register(shutdown_workers)
 
 
 def _worker_init(queue: Any = None) -> None:
