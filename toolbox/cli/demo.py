@@ -1,14 +1,22 @@
-"""``dmp-toolbox demo whiteboard|stack|wrong-pattern|capture -o DIR``: the paper's experiments."""
+"""``dmp-toolbox demo whiteboard|stack|wrong-pattern|capture|... -o DIR``: the experiments."""
 
 from __future__ import annotations
 
 import argparse
 import os
-import sys
 import time
 from typing import Any
 
-__all__ = ["EXPERIMENTS", "QUICK_DEMONSTRATIONS", "add_parser", "quick_settings", "run"]
+from ._common import progress_bar
+
+__all__ = [
+    "EXPERIMENTS",
+    "QUICK_DEMONSTRATIONS",
+    "add_parser",
+    "criteria_lines",
+    "quick_settings",
+    "run",
+]
 
 #: experiment name -> (function in toolbox.experiments, one-line description)
 EXPERIMENTS: dict[str, tuple[str, str]] = {
@@ -27,6 +35,16 @@ EXPERIMENTS: dict[str, tuple[str, str]] = {
     "capture": (
         "run_capture",
         "experiment 1 from the bundled video: capture, learn, generalise, run on the UR5",
+    ),
+    "stack-rotated": (
+        "run_stacking_rotated",
+        "experiment 2 with orientation: the 8 carries turn the box, learned with its orientation; "
+        "four boxes stacked each placed rotated (full-pose IK)",
+    ),
+    "capture-orientation": (
+        "run_capture_orientation",
+        "the bundled video with the eraser's orientation: learned, turned, wiped on the UR5 with "
+        "the eraser kept flat on the board",
     ),
 }
 
@@ -80,35 +98,9 @@ def run(args: argparse.Namespace) -> int:
         else experiments.ExperimentSettings(budget=args.budget, seed=args.seed)
     )
     function = getattr(experiments, EXPERIMENTS[args.experiment][0])
-    bar = None
-    if not args.quiet:
-        from tqdm import tqdm
-
-        bar = tqdm(
-            total=100,
-            unit="%",
-            desc=args.experiment,
-            file=sys.stderr,
-            leave=False,
-            bar_format="{desc}: {percentage:3.0f}%|{bar}| {elapsed} {postfix}",
-        )
-
-    shown: list[Any] = [None]
-
-    def progress(message: str, fraction: float) -> None:
-        state = (round(100 * fraction), message[:50])
-        if bar is not None and state != shown[0]:  # redraw only when something changed
-            shown[0] = state
-            bar.n = state[0]
-            bar.set_postfix_str(state[1], refresh=False)
-            bar.refresh()
-
     start = time.perf_counter()
-    try:
+    with progress_bar(args.quiet, desc=args.experiment, unit="%", percent=True) as progress:
         result = function(args.output, settings, progress=progress)
-    finally:
-        if bar is not None:
-            bar.close()
     elapsed = time.perf_counter() - start
     print(_summary(args.experiment, result))
     page = os.path.join(args.output, "report.html")
@@ -118,7 +110,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 #: demonstrations learned per set in a quick run (per wiping mode for the whiteboard)
-QUICK_DEMONSTRATIONS = {"whiteboard": 1, "stack": 4}
+QUICK_DEMONSTRATIONS = {"whiteboard": 2, "stack": 4, "stack-rotated": 2}
 
 
 def quick_settings(experiment: str, budget: int, seed: int) -> Any:
@@ -134,6 +126,15 @@ def quick_settings(experiment: str, budget: int, seed: int) -> Any:
         seed=seed,
         demonstrations=QUICK_DEMONSTRATIONS.get(experiment),
         render=False,
+    )
+
+
+def criteria_lines(criteria: list[dict[str, Any]]) -> str:
+    """One line per success criterion: ``criterion: measured (required ...) met|NOT met``."""
+    return "\n".join(
+        f"{c['criterion']}: {c['measured']} (required {c['required']}) "
+        + ("met" if c["met"] else "NOT met")
+        for c in criteria
     )
 
 
@@ -160,6 +161,8 @@ def _summary(name: str, result: Any) -> str:
             + f"\ndiscrete: {result.discrete}/{len(result.rows)}; stack built: {result.stacked}; "
             f"MuJoCo: {verdict}"
         )
+    if name in ("stack-rotated", "capture-orientation"):
+        return criteria_lines(result.criteria)
     if name == "wrong-pattern":
         return "; ".join(
             f"mode {m}: words area wiped with the right patterns {100 * c.right.coverage:.1f}%, "

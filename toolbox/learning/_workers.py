@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import atexit
 import concurrent.futures as cf
+import importlib
 import itertools
 import multiprocessing
 import os
@@ -106,7 +107,8 @@ def _worker_init(queue: Any = None) -> None:
     _QUEUE = queue
     torch.set_num_threads(1)
     _LIMITS = threadpool_limits(limits=1)
-    from .. import analysis, dmp, tuning  # noqa: F401  (the learning stack, imported once here)
+    for module in ("analysis", "dmp", "tuning"):  # the learning stack, imported once here
+        importlib.import_module(f"toolbox.{module}")
 
 
 def _learn(
