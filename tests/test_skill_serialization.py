@@ -169,7 +169,7 @@ HOSTILE = {
     "dmp with t": lambda d: d["dimensions"][0]["dmp"].update(t=[0.0, 1.0]),
     "dmp not object": lambda d: d["dimensions"][0].update(dmp=[1, 2]),
     "weights 1e299": lambda d: d["dimensions"][0]["dmp"]["weights"].__setitem__(0, 1e299),
-    "weights 1e12": lambda d: d["dimensions"][0]["dmp"]["weights"].__setitem__(0, 1e12),
+    "weights 1e13": lambda d: d["dimensions"][0]["dmp"]["weights"].__setitem__(0, 1e13),
     "amplitude zero": lambda d: d["dimensions"][1]["dmp"].update(amplitude=0.0),
     "amplitude negative": lambda d: d["dimensions"][1]["dmp"].update(amplitude=-0.1),
     "start huge": lambda d: d["dimensions"][0]["dmp"].update(start=1e200),

@@ -38,6 +38,7 @@ from .basis import BandedBasis, normalized_forcing
 from .quaternion import QUATERNION_NAMES, as_quaternions, continuous, exp_map, log_map, multiply
 from .regression import RIDGE, fit_weights
 from .rollout import Rollout
+from .state import check_weights
 
 __all__ = ["QUATERNION_NAMES", "OrientationMotion", "OrientationPrimitive", "OrientationProblem"]
 
@@ -172,13 +173,15 @@ class OrientationPrimitive(ModelParameters):
         a, tau = self.alpha_z, problem.tau
         target = tau**2 * edd - a * (-(a / 4.0) * e - tau * ed)
         t_rel = tt - tt[0]
-        self.weights_ = fit_weights(
+        weights = fit_weights(
             self.basis(t_rel, tau, a),
             self.xi(t_rel, tau, a) * scale,
             target,
             regression=self.regression,
             ridge=self.ridge,
         )
+        # the loader's bound, so that the state of every fit loads (toolbox.dmp.state)
+        self.weights_ = check_weights(weights, self.pattern, a, "orientation DMP fit: 'weights'")
 
     def _fitted_problem(
         self, e0: NDArray[np.float64], ed0: NDArray[np.float64]
@@ -296,7 +299,9 @@ class OrientationPrimitive(ModelParameters):
         """
         from .orientation_state import check_orientation_state
 
-        for key, value in check_orientation_state(state, self.pattern, self.nfs).items():
+        for key, value in check_orientation_state(
+            state, self.pattern, self.nfs, self.alpha_z
+        ).items():
             setattr(self, key, value)
         assert self.t_ is not None
         self._derive()

@@ -20,10 +20,10 @@ from .state import (
     MAX_DURATION,
     MAX_NFS,
     MAX_POSITION,
-    MAX_WEIGHT,
     MIN_DURATION,
     Field,
     check_time,
+    check_weights,
 )
 
 __all__ = ["ORIENTATION_FIELDS", "check_orientation_state", "quaternion_dmp_from_state"]
@@ -58,7 +58,7 @@ def _array(value: Any, key: str, shape: tuple[int, ...]) -> NDArray[np.float64]:
     return arr
 
 
-def check_orientation_state(state: Any, pattern: str, nfs: int) -> dict[str, Any]:
+def check_orientation_state(state: Any, pattern: str, nfs: int, alpha_z: float) -> dict[str, Any]:
     """Validate a state made by ``state()``; return the fitted attributes to set.
 
     Raises:
@@ -95,11 +95,11 @@ def check_orientation_state(state: Any, pattern: str, nfs: int) -> dict[str, Any
         out[f"{key}_"] = q / np.linalg.norm(q)
     z0 = _array(state.get("z0"), "z0", (3,))
     w = _array(state.get("weights"), "weights", (nfs, 3))
-    for key, arr, bound in (("z0", z0, MAX_POSITION), ("weights", w, MAX_WEIGHT)):
-        if np.any(np.abs(arr) > bound):
-            raise InvalidParameterError(
-                f"orientation DMP state: {key!r} must lie within +-{bound:g}"
-            )
+    if np.any(np.abs(z0) > MAX_POSITION):
+        raise InvalidParameterError(
+            f"orientation DMP state: 'z0' must lie within +-{MAX_POSITION:g}"
+        )
+    check_weights(w, pattern, alpha_z, "orientation DMP state: 'weights'")
     out["z0_"], out["weights_"] = z0, w
     if "t" not in state:
         raise InvalidParameterError("orientation DMP state lacks the key 't' (the time base)")

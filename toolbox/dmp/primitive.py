@@ -19,6 +19,7 @@ from ._parameters import ModelParameters
 from .basis import BandedBasis, normalized_forcing
 from .regression import RIDGE, fit_weights
 from .rollout import Rollout
+from .state import check_weights
 
 __all__ = ["Primitive", "Problem"]
 
@@ -136,9 +137,11 @@ class Primitive(ModelParameters):
         t_rel = t - t[0]
         xi = self.xi(t_rel, problem.tau, a) * problem.scale
         basis = self.cached_basis(t_rel, problem.tau, a)
-        return fit_weights(
+        weights = fit_weights(
             basis, xi, f0 + a * f1 + a * a * f2, regression=self.regression, ridge=self.ridge
         )
+        # the loader's bound, so that the state of every fit loads (toolbox.dmp.state)
+        return check_weights(weights, self.pattern, a, f"DMP fit of {self.name_!r}: 'weights'")
 
     # --- state ---------------------------------------------------------------------------------
     def _derive(self) -> None:

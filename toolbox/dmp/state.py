@@ -34,7 +34,9 @@ __all__ = [
     "Field",
     "check_state",
     "check_time",
+    "check_weights",
     "dmp_from_state",
+    "weight_limits",
 ]
 
 #: Largest absolute position (start, goal, anchor, range, amplitude, scaled start velocity) [m].
@@ -42,8 +44,17 @@ MAX_POSITION = 1e6
 #: Durations and periods accepted [s]: from 1 ms to one hour (a rollout integrates in steps of
 #: at most 2 ms, so the time base bounds the memory a rollout takes).
 MIN_DURATION, MAX_DURATION = 1e-3, 3600.0
-#: Largest absolute weight accepted (weights are relative to the scale: a sane fit stays far below).
-MAX_WEIGHT = 1e9
+#: Largest absolute phase-scaled weight :math:`|c_i w_i|` accepted, with :math:`c_i` the phase at
+#: basis function i's centre (1 for a rhythmic DMP). A discrete DMP's forcing term is
+#: :math:`s S \bar w(s)`, so its weights grow as 1 / s towards the end of the movement: a fit
+#: with alpha_z = 50 has s = 6e-8 there and weights of 1e9 and more, legitimately; the
+#: phase-scaled weight is the forcing term per unit scale S near the centre (hundreds on the
+#: bundled recordings). Both the fit (:func:`check_weights` in ``fit``) and the loader
+#: (:func:`check_state`) use it, so a fitted model's state always loads.
+MAX_WEIGHT = 1e12
+#: Smallest phase centre :func:`weight_limits` divides by (alpha_z near :data:`MAX_ALPHA_Z` puts
+#: the last centres below 1e-300): the largest weight accepted is ``MAX_WEIGHT / PHASE_FLOOR``.
+PHASE_FLOOR = 1e-200
 #: Largest alpha_z accepted (the paper's search stops at 50) [-].
 MAX_ALPHA_Z = 1e4
 #: Largest number of basis functions accepted.
@@ -152,18 +163,51 @@ def check_time(value: Any, where: str = "t") -> NDArray[np.float64]:
     return t
 
 
-def _weights(value: Any, nfs: int) -> NDArray[np.float64]:
+def weight_limits(pattern: str, nfs: int, alpha_z: float) -> NDArray[np.float64]:
+    """The largest absolute weight accepted per basis function, shape (nfs,).
+
+    ``MAX_WEIGHT / c_i`` with :math:`c_i` the phase at the centre of basis function i (discrete,
+    floored at :data:`PHASE_FLOOR`), or :data:`MAX_WEIGHT` (rhythmic: no phase factor).
+    """
+    if pattern != "discrete":
+        return np.full(nfs, MAX_WEIGHT)
+    from .basis import discrete_centers
+
+    c, _ = discrete_centers(nfs, alpha_z)
+    return MAX_WEIGHT / np.maximum(c, PHASE_FLOOR)
+
+
+def check_weights(
+    weights: NDArray[np.float64], pattern: str, alpha_z: float, where: str
+) -> NDArray[np.float64]:
+    """``weights`` (nfs,) or (nfs, K), if finite and within :func:`weight_limits`.
+
+    Raises:
+        InvalidParameterError: a weight that is not finite or beyond its limit (the message names
+            ``where``, the basis function and alpha_z, nfs).
+    """
+    nfs = weights.shape[0]
+    size = np.abs(weights).reshape(nfs, -1).max(axis=1)
+    over = ~(size <= weight_limits(pattern, nfs, alpha_z))  # NaN counts as over
+    if np.any(over):
+        i = int(np.argmax(over))
+        raise InvalidParameterError(
+            f"{where} must lie within +-{MAX_WEIGHT:g} divided by the phase at each basis "
+            f"function's centre: weight {i} of {nfs} is {size[i]:g}, its limit "
+            f"{weight_limits(pattern, nfs, alpha_z)[i]:g} ({pattern} DMP, alpha_z={alpha_z:g}, "
+            f"nfs={nfs}); a degenerate fit: a smaller alpha_z or nfs, or a smoothed "
+            "demonstration, is accepted"
+        )
+    return weights
+
+
+def _weights(value: Any, nfs: int, pattern: str, alpha_z: float) -> NDArray[np.float64]:
     w = _numbers(value, "DMP state: 'weights'")
     if w.ndim != 1 or w.size != nfs or not np.all(np.isfinite(w)):
         raise InvalidParameterError(
             f"DMP state: 'weights' must be {nfs} finite numbers (nfs), got shape {w.shape}"
         )
-    if np.any(np.abs(w) > MAX_WEIGHT):
-        raise InvalidParameterError(
-            f"DMP state: 'weights' must lie within +-{MAX_WEIGHT:g}, got up to "
-            f"{np.max(np.abs(w)):g} (a degenerate fit)"
-        )
-    return w
+    return check_weights(w, pattern, alpha_z, "DMP state: 'weights'")
 
 
 def check_state(
@@ -202,7 +246,11 @@ def check_state(
             f"DMP state is {state['pattern']!r:.30}; this model is {pattern!r}"
         )
     out: dict[str, Any] = {f"{f.name}_": f.check(state.get(f.name, f.default)) for f in fields}
-    out["weights_"] = _weights(state.get("weights"), nfs)
+    if alpha_z is None:  # the weights' bound depends on it
+        alpha_z = check_number(
+            state.get("alpha_z"), "DMP state: 'alpha_z'", lo=0.0, hi=MAX_ALPHA_Z, open_lo=True
+        )
+    out["weights_"] = _weights(state.get("weights"), nfs, pattern, alpha_z)
     if state.get("substeps", substeps) != substeps:
         raise InvalidParameterError(
             f"DMP state: 'substeps' is {state['substeps']!r:.30}; the model has {substeps}"
