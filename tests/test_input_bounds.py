@@ -1,11 +1,19 @@
-"""Bounds checked before work: small inputs never ask for huge work or memory."""
+"""Bounds checked before work: small inputs never ask for huge work or memory.
+
+No clock is read (a loaded machine would fail a timed bound): each test shows instead that the
+refusal comes before the work, by the memory it took (tracemalloc peak: numpy reports its arrays)
+or by the rows the reader was asked for.
+"""
 
 from __future__ import annotations
 
+import csv
 import io
-import time
+import tracemalloc
 import zipfile
+from collections.abc import Callable, Iterator
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -15,20 +23,46 @@ from toolbox.capture import load_camera
 from toolbox.capture.exceptions import CameraFileError
 from toolbox.exceptions import FileFormatError, InvalidParameterError, NamesMismatchError
 
+#: Peak memory a refused or bounded call may take [bytes]: the inputs here are a few hundred
+#: samples (kilobytes); the work the guards refuse takes 40 MB (a 5e6-point integration grid) or
+#: 240 MB (a 3e7-sample uniform grid).
+SMALL_PEAK = 4 * 1024**2
+
+
+def _peak_bytes(call: Callable[[], Any]) -> tuple[int, Any, Exception | None]:
+    """``(peak, result, error)``: the tracemalloc peak [bytes] while ``call()`` ran, above what
+    was allocated before, and its result or the exception it raised."""
+    was_tracing = tracemalloc.is_tracing()
+    if not was_tracing:
+        tracemalloc.start()
+    tracemalloc.reset_peak()
+    base = tracemalloc.get_traced_memory()[0]
+    result, error = None, None
+    try:
+        result = call()
+    except Exception as exc:  # returned to the test, which checks its type
+        error = exc
+    finally:
+        peak = tracemalloc.get_traced_memory()[1] - base
+        if not was_tracing:
+            tracemalloc.stop()
+    return peak, result, error
+
 
 def test_millisecond_time_stamps_get_a_message_that_says_so() -> None:
     t = np.arange(0.0, 10_000.0, 1000 / 30)  # 10 s at 30 Hz, in milliseconds
     y = np.sin(t / 1000.0) + t / 1000.0
     for model in (tb.DiscreteDMP(alpha_z=25.0, nfs=20), tb.RhythmicDMP(alpha_z=25.0, nfs=20)):
-        start = time.perf_counter()
-        with pytest.raises(InvalidParameterError, match="look like milliseconds"):
-            model.fit(t, y)
-        assert time.perf_counter() - start < 2.0
+        peak, _, error = _peak_bytes(lambda m=model: m.fit(t, y))  # type: ignore[misc]
+        assert isinstance(error, InvalidParameterError), error
+        assert "look like milliseconds" in str(error)
+        assert peak < SMALL_PEAK  # refused before the 5e6-point integration grid (40 MB)
     dmp = tb.DiscreteDMP(alpha_z=25.0, nfs=20).fit(t / 1000.0, y)  # in seconds: fine
-    start = time.perf_counter()
-    out = dmp.rollout(duration=1e5)  # stretched: the fitted grid and substeps, bounded work
+    # stretched: the fitted grid and substeps, not 2 ms steps over 1e5 s (5e7 points)
+    peak, out, error = _peak_bytes(lambda: dmp.rollout(duration=1e5))
+    assert error is None, error
     assert len(out) == t.size and np.isfinite(out.y).all()
-    assert time.perf_counter() - start < 2.0
+    assert peak < SMALL_PEAK
     with pytest.raises(InvalidParameterError, match="integration points"):
         tb.DiscreteDMP(alpha_z=25.0, nfs=20).fit(np.linspace(0.0, 1e5, 50), np.linspace(0, 1, 50))
 
@@ -69,14 +103,24 @@ def test_an_npz_header_declaring_1e12_samples_is_refused(tmp_path: Path) -> None
         tb.Demonstration.from_npz(path)
 
 
-def test_csv_size_and_field_bounds(tmp_path: Path) -> None:
+def test_csv_size_and_field_bounds(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     big = tmp_path / "big.csv"
-    rows = "\n".join(f"{k / 1000},{k}" for k in range(100_002))
+    rows = "\n".join(f"{k / 1000},{k}" for k in range(150_000))
     big.write_text("t,x\n" + rows + "\n")
-    start = time.perf_counter()
+    parsed = 0
+    real_reader = csv.reader
+
+    def counting_reader(*args: Any, **kwargs: Any) -> Iterator[list[str]]:
+        nonlocal parsed
+        for row in real_reader(*args, **kwargs):
+            parsed += 1
+            yield row
+
+    monkeypatch.setattr("toolbox.demonstration.files.csv.reader", counting_reader)
     with pytest.raises(FileFormatError, match="at most 100000 are read"):
         tb.Demonstration.from_csv(big)
-    assert time.perf_counter() - start < 5.0
+    assert parsed == 100_002  # the header and one row over the bound; the rest is never parsed
+    monkeypatch.undo()
     field = tmp_path / "field.csv"
     field.write_text('t,x\n0,"' + "1" * 200_000 + '"\n')
     with pytest.raises(FileFormatError, match="not a CSV file"):
@@ -96,10 +140,10 @@ Y = np.sin(2 * np.pi * T) + 0.1 * T
 def test_a_time_outlier_is_a_demonstration_error_not_an_index_error() -> None:
     t = T.copy()
     t[-1] = 1e6  # one corrupt time stamp
-    start = time.perf_counter()
-    with pytest.raises(tb.exceptions.DemonstrationError, match="outlier or a gap"):
-        tb.analyze_pattern(t, Y)
-    assert time.perf_counter() - start < 2.0
+    peak, _, error = _peak_bytes(lambda: tb.analyze_pattern(t, Y))
+    assert isinstance(error, tb.exceptions.DemonstrationError), error
+    assert "outlier or a gap" in str(error)
+    assert peak < SMALL_PEAK  # refused before the uniform grid of 3e7 samples (240 MB)
 
 
 @pytest.mark.parametrize("scale", [1e-6, 1e-9])
