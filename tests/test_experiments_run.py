@@ -16,6 +16,7 @@ import toolbox as tb
 from toolbox.cli import main
 from toolbox.datasets import whiteboard_demo
 from toolbox.experiments import ExperimentSettings, run_whiteboard, run_wrong_patterns
+from toolbox.robot.export import read_joint_setup
 
 #: the quick setting of these tests: budget 5, no rendering
 QUICK = ExperimentSettings(budget=5, render=False)
@@ -26,7 +27,9 @@ def mode1() -> tb.Demonstration:
     return whiteboard_demo(1, 0)
 
 
-def test_whiteboard_report_for_one_demonstration(tmp_path: Path) -> None:
+def test_whiteboard_report_for_one_demonstration(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     out = tmp_path / "wb"
     demos = {(1, 1): mode1(), (1, 2): whiteboard_demo(1, 1)}
     result = run_whiteboard(out, QUICK, demonstrations=demos)
@@ -57,6 +60,16 @@ def test_whiteboard_report_for_one_demonstration(tmp_path: Path) -> None:
         assert name in names, name
     back = tb.load_skill(out / "skill_mode1_several.json")
     assert all(len(d.members) == 2 for d in back.dimensions)  # the spread is stored
+    # the joint CSV carries its set-up side file, and `check` runs it in the recorded scene
+    setup = read_joint_setup(out / "mode1_joints.csv")
+    assert setup == {"robot": "ur5", "tool_frame": setup["tool_frame"], "task_frame": "whiteboard",
+                     "scene": "whiteboard"} and setup["tool_frame"], setup  # fmt: skip
+    assert read_joint_setup(out / "mode1_joints.json") == setup
+    capsys.readouterr()
+    main(["check", str(out / "mode1_joints.csv"), "--quiet"])
+    printed = capsys.readouterr()
+    assert "scene: whiteboard (recorded in mode1_joints.setup.json" in printed.out, printed
+    assert "no --scene" not in printed.err
 
 
 def test_wrong_patterns_reproduce_but_fail_the_task(tmp_path: Path) -> None:

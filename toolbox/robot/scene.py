@@ -197,6 +197,21 @@ class Scene:
             weld.active = False
 
     # --- state ------------------------------------------------------------------------------
+    def joint_setup(self) -> dict[str, str | None]:
+        """What a joint trajectory run in this scene records beside it.
+
+        Returns:
+            ``{"robot", "tool_frame", "task_frame", "scene"}`` (the last two ``None`` without a
+            scene), the ``setup`` of :func:`~toolbox.robot.export.write_joint_csv` and
+            :func:`~toolbox.robot.export.write_joint_json`, which ``dmp-toolbox check`` reads.
+        """
+        return {
+            "robot": self.robot.config.name,
+            "tool_frame": self.robot.tcp_frame,
+            "task_frame": None if self.scene is None else self.scene.task_frame,
+            "scene": None if self.scene is None else self.scene.name,
+        }
+
     def reset(self, q: ArrayLike | None = None) -> None:
         """Reset the simulation, the driven joints at ``q`` (nq,) [rad] (default home), at rest.
 

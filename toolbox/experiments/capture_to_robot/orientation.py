@@ -437,8 +437,10 @@ def _write(
         if result.report.frames:
             write_run_media(scene, result.report.frames, report, label="wipe", title="Wipe")
     if result.ik is not None:
-        write_joint_csv(result.ik.trajectory, folder / "wipe_joints.csv")
-        write_joint_json(result.ik.trajectory, folder / "wipe_joints.json")
+        write_joint_csv(result.ik.trajectory, folder / "wipe_joints.csv", setup=scene.joint_setup())
+        write_joint_json(
+            result.ik.trajectory, folder / "wipe_joints.json", setup=scene.joint_setup()
+        )
         report.link("wipe_joints.csv", "joint trajectory (CSV)")
         report.link("wipe_joints.json", "joint trajectory (ROS JointTrajectory as JSON)")
         report.text("")

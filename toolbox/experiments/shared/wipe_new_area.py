@@ -173,8 +173,12 @@ def wipe_new_area(
     generalized.to_csv(folder / f"{label}_path.csv")
     files.append(f"{label}_path.csv")
     if run.ik is not None:
-        write_joint_csv(run.ik.trajectory, folder / f"{label}_joints.csv")
-        write_joint_json(run.ik.trajectory, folder / f"{label}_joints.json")
+        write_joint_csv(
+            run.ik.trajectory, folder / f"{label}_joints.csv", setup=scene.joint_setup()
+        )
+        write_joint_json(
+            run.ik.trajectory, folder / f"{label}_joints.json", setup=scene.joint_setup()
+        )
         files += [f"{label}_joints.csv", f"{label}_joints.json"]
         report.link(f"{label}_joints.csv", "joint trajectory (CSV: t and one column per joint)")
         report.link(f"{label}_joints.json", "joint trajectory (ROS JointTrajectory as JSON)")

@@ -300,8 +300,8 @@ def _write(
                 scene, result.report.frames, report, label="stack", title="Stacking", stills=5
             )
     if ik is not None:
-        write_joint_csv(ik.trajectory, folder / "stack_joints.csv")
-        write_joint_json(ik.trajectory, folder / "stack_joints.json")
+        write_joint_csv(ik.trajectory, folder / "stack_joints.csv", setup=scene.joint_setup())
+        write_joint_json(ik.trajectory, folder / "stack_joints.json", setup=scene.joint_setup())
         report.link("stack_joints.csv", "joint trajectory (CSV)")
         report.link("stack_joints.json", "joint trajectory (ROS JointTrajectory as JSON)")
         report.text("")

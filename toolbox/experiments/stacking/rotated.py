@@ -480,8 +480,12 @@ def _write(
                 stills=5,
             )  # fmt: skip
     if run.ik is not None:
-        write_joint_csv(run.ik.trajectory, folder / "stack_joints.csv")
-        write_joint_json(run.ik.trajectory, folder / "stack_joints.json")
+        write_joint_csv(
+            run.ik.trajectory, folder / "stack_joints.csv", setup=run.scene.joint_setup()
+        )
+        write_joint_json(
+            run.ik.trajectory, folder / "stack_joints.json", setup=run.scene.joint_setup()
+        )
         report.link("stack_joints.csv", "joint trajectory (CSV)")
         report.link("stack_joints.json", "joint trajectory (ROS JointTrajectory as JSON)")
         report.text("")
