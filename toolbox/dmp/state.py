@@ -31,6 +31,7 @@ __all__ = [
     "MAX_SAMPLES",
     "MAX_WEIGHT",
     "MIN_DURATION",
+    "PHASE_FLOOR",
     "Field",
     "check_state",
     "check_time",
