@@ -120,3 +120,138 @@ def test_a_rhythmic_orientation_is_phase_aligned_before_it_is_averaged() -> None
     skill = tb.learn(demos, budget=5, seed=0)
     assert skill.orientation is not None and skill.orientation.pattern == "rhythmic"
     assert skill.dimensions == ()
+
+
+# --- the spread of the orientation: member quaternion DMPs, band and samples ----------------------
+_AXES = np.array([[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, -1.0, 0.0]])
+
+
+def _offset_turns(spread_deg: float) -> list[tb.Demonstration]:
+    """Four 60 deg (+-3) turns, each turned as a whole by ``spread_deg`` about +-x or +-y (world
+    frame); random sign flips, 30 Hz."""
+    out = []
+    for i, axis in enumerate(_AXES):
+        d = _turn(10 + i, 2.0)
+        offset = Rotation.from_rotvec(np.radians(spread_deg) * axis)
+        q = (offset * Rotation.from_quat(d.Y[:, 1:], scalar_first=True)).as_quat(scalar_first=True)
+        q *= np.where(np.random.default_rng(i).random(d.t.size) < 0.1, -1.0, 1.0)[:, None]
+        out.append(tb.Demonstration(d.t, np.column_stack([d.Y[:, :1], q]), d.names))
+    return out
+
+
+def _recorded_spread(demos: list[tb.Demonstration], rel: np.ndarray) -> np.ndarray:
+    """The recordings' RMS angle about their chordal mean per sample (ddof 1) [rad]."""
+    Q = align_orientations([(d.t, d.Y[:, 1:]) for d in demos], "discrete", rel)
+    mean = mean_rotation(Q)
+    return np.sqrt(np.sum(_angle(Q, mean[None]) ** 2, axis=0) / (len(demos) - 1))
+
+
+@pytest.fixture(scope="module")
+def spreads() -> dict[float, tuple[list[tb.Demonstration], tb.Skill]]:
+    out = {}
+    for spread in (5.0, 10.0):
+        demos = _offset_turns(spread)
+        out[spread] = (demos, tb.learn(demos, budget=5, seed=0))
+    return out
+
+
+def _q(d: tb.Demonstration) -> np.ndarray:
+    return d.Y[:, [d.index(n) for n in ("qw", "qx", "qy", "qz")]]
+
+
+def test_the_orientation_band_is_as_wide_as_the_recordings_spread(spreads) -> None:
+    """Band half-width in angle = 2 x the recordings' RMS angle about their mean, within a factor
+    1.25 either way (the members are DMP fits of the aligned recordings, not the recordings)."""
+    halves = {}
+    for spread, (demos, skill) in spreads.items():
+        o = skill.orientation
+        assert o is not None and len(o.members) == 4
+        assert all(m.nfs == o.nfs and m.alpha_z == o.alpha_z for m in o.members)
+        low, high = skill.band()
+        half = _angle(_q(low), _q(high)) / 2.0
+        recorded = 2.0 * _recorded_spread(demos, skill.t - skill.t[0])
+        ratio = half / recorded
+        assert np.all((ratio > 0.8) & (ratio < 1.25)), (spread, ratio.min(), ratio.max())
+        assert np.degrees(half.min()) > 0.5 * spread  # 4 recordings +-a: about 2.3 a
+        halves[spread] = float(np.median(half))
+        # the reproduction (the mean model) lies inside: within the half-width of both bounds
+        rep = _q(skill.reproduce())
+        assert np.all(_angle(rep, _q(low)) < 1.25 * half + 1e-3)
+        # a new goal orientation: every member turns to it, so the band keeps its width at the
+        # start (each recording's own start) and closes on the goal (0.1 deg)
+        goal = Rotation.from_rotvec([0.0, 0.0, 0.2]) * Rotation.from_quat(o.goal, scalar_first=True)
+        g = goal.as_quat(scalar_first=True)
+        low_g, high_g = skill.band(goal={"q": g})
+        width_g = np.degrees(_angle(_q(low_g), _q(high_g)))
+        assert width_g[0] > spread and width_g[-1] < 0.1, (width_g[0], width_g[-1])
+        assert np.degrees(_angle(_q(low_g)[-1], g)) < 0.1
+        for b in (low, high, low_g, high_g):
+            assert np.abs(np.linalg.norm(_q(b), axis=1) - 1.0).max() < 1e-9
+    assert 1.6 < halves[10.0] / halves[5.0] < 2.4, halves
+
+
+def test_orientation_samples_are_unit_seeded_and_spread(spreads) -> None:
+    _, skill = spreads[10.0]
+    rep = _q(skill.reproduce())
+    draws = skill.sample(4, seed=7)
+    again = skill.sample(4, seed=7)
+    other = skill.sample(4, seed=8)
+    for a, b in zip(draws, again, strict=True):
+        assert np.array_equal(a.Y, b.Y)
+    assert not np.array_equal(draws[0].Y, other[0].Y)
+    off = [float(np.degrees(_angle(_q(s), rep).max())) for s in draws]
+    # the weights' spread (the turns' shapes, rotated +-10 deg) moves the samples, by less than
+    # the band's half-width (the samples keep the mean's start and goal)
+    assert max(off) > 0.5 and max(off) < 25.0, off
+    for s in draws:
+        assert np.abs(np.linalg.norm(_q(s), axis=1) - 1.0).max() < 1e-9
+        assert s.names == skill.names
+
+
+def test_orientation_members_round_trip_and_older_files_load_without(spreads, tmp_path) -> None:
+    import json
+
+    _, skill = spreads[5.0]
+    skill.save(tmp_path / "s.json")
+    back = tb.load_skill(tmp_path / "s.json")
+    assert back.orientation is not None and len(back.orientation.members) == 4
+    assert back.to_dict() == skill.to_dict()
+    for a, b in zip(back.band(), skill.band(), strict=True):
+        assert np.array_equal(a.Y, b.Y)
+    for a, b in zip(back.sample(2, seed=3), skill.sample(2, seed=3), strict=True):
+        assert np.array_equal(a.Y, b.Y)
+    # a file written before the orientation kept members: loads with none, a band of zero width
+    data = json.loads((tmp_path / "s.json").read_text())
+    del data["orientation"]["members"]
+    (tmp_path / "old.json").write_text(json.dumps(data))
+    old = tb.load_skill(tmp_path / "old.json")
+    assert old.orientation is not None and old.orientation.members == ()
+    low, high = old.band()
+    assert np.array_equal(_q(low), _q(high))
+    assert np.array_equal(_q(low), _q(old.reproduce()))
+    # members that do not match the mean model are refused, naming the field
+    data = json.loads((tmp_path / "s.json").read_text())
+    data["orientation"]["members"][1]["nfs"] += 1
+    (tmp_path / "bad.json").write_text(json.dumps(data))
+    with pytest.raises(tb.exceptions.SkillFileError, match=r"orientation\.members\[1\]"):
+        tb.load_skill(tmp_path / "bad.json")
+
+
+def test_an_orientation_member_of_another_kind_is_refused(spreads) -> None:
+    from dataclasses import replace
+
+    _, skill = spreads[5.0]
+    o = skill.orientation
+    assert o is not None
+    with pytest.raises(tb.exceptions.InvalidParameterError, match="every member"):
+        replace(o, members=(skill["x"].dmp,))
+
+
+def test_a_one_recording_orientation_skill_is_unchanged() -> None:
+    demo = _offset_turns(5.0)[0]
+    skill = tb.learn(demo, budget=5, seed=0)
+    assert skill.orientation is not None and skill.orientation.members == ()
+    rep = skill.reproduce()
+    low, high = skill.band()
+    assert np.array_equal(low.Y, rep.Y) and np.array_equal(high.Y, rep.Y)
+    assert all(np.array_equal(s.Y, rep.Y) for s in skill.sample(2, seed=1))

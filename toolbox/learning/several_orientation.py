@@ -25,6 +25,13 @@ The orientation is one group, learned by one quaternion DMP as for one recording
    continuous along time.
 5. **The quaternion DMP** is fitted to that mean rotation, (alpha_z, nfs) searched on its epsilon
    for orientation, and verified (Alg. 1 lines 15-28) on it.
+6. **Spread.** Each aligned recording is also fitted with the chosen (alpha_z, nfs) (a rhythmic
+   one with the mean's period, a discrete one with the mean's scale rule, so that their weights
+   are comparable): these ``members`` of :class:`~toolbox.skill.OrientationSkill` keep the
+   variation of the orientation as the positions' members do (:mod:`toolbox.learning.several`):
+   :meth:`toolbox.skill.Skill.band` rolls them out and gives the mean rotation turned by plus or
+   minus a multiple of their standard deviation (rotation vectors about the mean), and
+   :meth:`toolbox.skill.Skill.sample` draws weights from their mean and covariance.
 """
 
 from __future__ import annotations
@@ -40,12 +47,13 @@ from numpy.typing import NDArray
 from scipy.spatial.transform import Rotation
 
 from ..exceptions import PatternAmbiguityWarning, PatternVoteError, ToolboxError
-from ..skill.orientation_skill import OrientationSkill
+from ..skill.orientation_skill import OrientationSkill, chordal_mean
 from .alignment import _period, _phase_reader
 from .orientation import OrientationJob, learn_orientation
 
 __all__ = [
     "align_orientations",
+    "fit_members",
     "learn_orientation_jointly",
     "mean_rotation",
     "vote_orientation",
@@ -122,10 +130,7 @@ def mean_rotation(Q: NDArray[np.float64]) -> NDArray[np.float64]:
     """
     from ..dmp.quaternion import continuous
 
-    M = np.einsum("nti,ntj->tij", Q, Q)  # (T, 4, 4), symmetric
-    _, vectors = np.linalg.eigh(M)  # eigenvalues ascending
-    mean = vectors[:, :, -1]
-    return continuous(mean / np.linalg.norm(mean, axis=1, keepdims=True))
+    return continuous(chordal_mean(Q))
 
 
 def _chart(
@@ -191,6 +196,43 @@ def align_orientations(
     return np.stack([(ref * Rotation.from_rotvec(o)).as_quat(scalar_first=True) for o in out])
 
 
+def fit_members(dmp: Any, t: NDArray[np.float64], Q: NDArray[np.float64]) -> tuple[Any, ...]:
+    """Step 6: each aligned recording fitted with the mean model's (alpha_z, nfs).
+
+    Args:
+        dmp: the fitted mean :class:`~toolbox.dmp.DiscreteQuaternionDMP` or
+            :class:`~toolbox.dmp.RhythmicQuaternionDMP`.
+        t: the skill's time base (T,) [s].
+        Q: the aligned unit quaternions (N, T, 4).
+
+    Returns:
+        One fitted quaternion DMP per recording, of the mean's class and nfs (a rhythmic one with
+        the mean's period, a discrete one with its scale rule, ``scaling_``).
+
+    Raises:
+        ToolboxError: (its subclass) a recording that cannot be fitted, named by its index.
+    """
+    from ..dmp import DiscreteQuaternionDMP, RhythmicQuaternionDMP
+
+    a, n = float(dmp.alpha_z), int(dmp.nfs)
+    opts = {"regression": dmp.regression, "ridge": dmp.ridge, "substeps": dmp.substeps}
+    members = []
+    for i, q in enumerate(Q):
+        try:
+            if isinstance(dmp, RhythmicQuaternionDMP):
+                m: Any = RhythmicQuaternionDMP(a, n, period=float(dmp.period_), **opts)
+            else:
+                rule = 0.0 if dmp.scaling_ == "goal" else 1.0 - 1e-12  # the mean's scale rule
+                m = DiscreteQuaternionDMP(a, n, goal_tolerance=rule, **opts)
+            members.append(m.fit(t, q))
+        except ToolboxError as exc:
+            raise type(exc)(
+                f"recording {i}, the orientation (qw, qx, qy, qz), fitted with the skill's "
+                f"(alpha_z {a:.3g}, nfs {n}): {exc}"
+            ) from exc
+    return tuple(members)
+
+
 def learn_orientation_jointly(
     raw: Sequence[tuple[NDArray[np.float64], NDArray[np.float64]]],
     prepared: Sequence[tuple[NDArray[np.float64], NDArray[np.float64]]],
@@ -217,14 +259,16 @@ def learn_orientation_jointly(
         threshold: :math:`\text{threshold}_4` of Eq. 13.
 
     Returns:
-        The :class:`~toolbox.skill.OrientationSkill` of the mean rotation; its ``analysis``
-        names every recording's call.
+        The :class:`~toolbox.skill.OrientationSkill` of the mean rotation, with one member per
+        recording (step 6); its ``analysis`` names every recording's call.
     """
     pattern, calls, line = vote_orientation(raw, forced)
     unit = [(tt, q / np.linalg.norm(q, axis=1, keepdims=True)) for tt, q in prepared]
-    mean_q = mean_rotation(align_orientations(unit, pattern, t - t[0]))
+    Q = align_orientations(unit, pattern, t - t[0])
+    mean_q = mean_rotation(Q)
     job = OrientationJob(t, mean_q, pattern, budget, seed, k, objective, threshold)
     learned = learn_orientation(job)
     majority = Counter(calls).most_common(1)[0][0]
     verification = replace(learned.verification, forced=forced is not None, demo_pattern=majority)
-    return replace(learned, verification=verification, analysis=line)
+    members = fit_members(learned.dmp, t, Q)
+    return replace(learned, verification=verification, analysis=line, members=members)

@@ -13,9 +13,11 @@ A skill file is one JSON object::
      "orientation": null}                # or the orientation group qw..qz, see below
 
 ``"orientation"`` (schema 3) is ``null`` or ``{"dmp": ..., "cost", "polished", "history",
-"verification", "analysis"}``: the quaternion DMP's own
+"verification", "analysis", "members"}``: the quaternion DMP's own
 :meth:`~toolbox.dmp.DiscreteQuaternionDMP.state` (fields and bounds in
-:mod:`toolbox.dmp.orientation_state`) beside the same evidence as a dimension's.
+:mod:`toolbox.dmp.orientation_state`) beside the same evidence as a dimension's, and (schema 4,
+optional) its ``"members"``: one quaternion DMP state per recording for a skill learned from
+several (an orientation written without them loads with none).
 
 The ``"dmp"`` object is the DMP's own :meth:`~toolbox.dmp.DiscreteDMP.state` (its fields and
 bounds are declared once, in :mod:`toolbox.dmp.state`), validated by the same
@@ -64,7 +66,8 @@ __all__ = [
 FORMAT = "dmp-toolbox skill"
 #: The schema written. 4: as 3, plus, per dimension of a skill learned from several recordings,
 #: one member DMP per recording (``"members"``, its spread) and each recording's pattern call
-#: (``"votes"``). 3: as 2, plus ``"orientation"`` (the qw..qz group, or null).
+#: (``"votes"``); the orientation's member quaternion DMPs (``"members"``, optional).
+#: 3: as 2, plus ``"orientation"`` (the qw..qz group, or null).
 #: 2: each dimension stores its DMP's state (``"dmp"``, the dict of
 #: :meth:`toolbox.dmp.DiscreteDMP.state` without ``t`` and ``name``) beside the evidence.
 #: 1: the fitted numbers beside the evidence (still read).
@@ -136,16 +139,21 @@ def _dimension_to_dict(d: DimensionSkill) -> dict[str, Any]:
 def _orientation_to_dict(o: OrientationSkill | None) -> dict[str, Any] | None:
     if o is None:
         return None
-    state = o.dmp.state()
-    del state["t"]  # the skill stores the time base once
     return {
-        "dmp": state,
+        "dmp": _quaternion_state_to_dict(o.dmp),
         "cost": float(o.cost),
         "polished": bool(o.polished),
         "history": _history_to_dict(o.history),
         "verification": _verification_to_dict(o.verification),
         "analysis": o.analysis,
+        "members": [_quaternion_state_to_dict(m) for m in o.members],
     }
+
+
+def _quaternion_state_to_dict(dmp: Any) -> dict[str, Any]:
+    state = dmp.state()
+    del state["t"]  # the skill stores the time base once
+    return dict(state)
 
 
 def skill_to_dict(skill: Skill) -> dict[str, Any]:
@@ -353,27 +361,43 @@ def _history_from(obj: Any, where: str) -> np.ndarray:
     return np.column_stack(cols) if cols[0].size else np.zeros((0, 3))
 
 
-def _orientation_from(obj: Any, t: np.ndarray) -> OrientationSkill | None:
-    """The orientation group of a schema-3 file (or None)."""
+def _quaternion_dmp_from(state: Any, where: str, t: np.ndarray) -> Any:
+    """A quaternion DMP state of the file (no ``t``), through the one validator."""
     from ..dmp.orientation_state import quaternion_dmp_from_state
 
+    if not isinstance(state, dict):
+        raise SkillFileError(f"{where} must be a JSON object")
+    weights = state.get("weights")
+    if isinstance(weights, list) and len(weights) > MAX_NFS:
+        raise SkillFileError(f"{where}.weights has more than {MAX_NFS} rows")
+    if "t" in state:
+        raise SkillFileError(f"{where} holds no 't' (the skill stores it)")
+    try:
+        return quaternion_dmp_from_state(state, t)
+    except ToolboxError as exc:
+        raise SkillFileError(f"{where}: {exc}") from exc
+
+
+def _orientation_from(obj: Any, t: np.ndarray, schema: int) -> OrientationSkill | None:
+    """The orientation group of a schema-3 or -4 file (or None)."""
     if obj is None:
         return None
     where = "orientation"
     keys = {"dmp", "cost", "polished", "history", "verification", "analysis"}
-    c = Checker(obj, where, keys)
-    state = obj["dmp"]
-    if not isinstance(state, dict):
-        raise SkillFileError(f"{where}.dmp must be a JSON object")
-    weights = state.get("weights")
-    if isinstance(weights, list) and len(weights) > MAX_NFS:
-        raise SkillFileError(f"{where}.dmp.weights has more than {MAX_NFS} rows")
-    if "t" in state:
-        raise SkillFileError(f"{where}.dmp holds no 't' (the skill stores it)")
-    try:
-        dmp = quaternion_dmp_from_state(state, t)
-    except ToolboxError as exc:
-        raise SkillFileError(f"{where}.dmp: {exc}") from exc
+    c = Checker(obj, where, keys, {"members"} if schema >= 4 else set())
+    dmp = _quaternion_dmp_from(obj["dmp"], f"{where}.dmp", t)
+    members_raw = obj.get("members", [])
+    if not isinstance(members_raw, list) or len(members_raw) > MAX_MEMBERS:
+        raise SkillFileError(
+            f"{where}.members must be a list of at most {MAX_MEMBERS} quaternion DMP states"
+        )
+    members = tuple(
+        _quaternion_dmp_from(m, f"{where}.members[{k}]", t) for k, m in enumerate(members_raw)
+    )
+    if any(m.pattern != dmp.pattern or m.nfs != dmp.nfs for m in members):
+        raise SkillFileError(
+            f"{where}.members must be {dmp.pattern} quaternion DMPs with nfs {dmp.nfs}"
+        )
     return OrientationSkill(
         dmp,
         cost=c.real("cost"),
@@ -381,6 +405,7 @@ def _orientation_from(obj: Any, t: np.ndarray) -> OrientationSkill | None:
         history=_history_from(obj["history"], f"{where}.history"),
         verification=_verification_from(obj["verification"], f"{where}.verification", dmp.pattern),
         analysis=c.string("analysis"),
+        members=members,
     )
 
 
@@ -436,8 +461,11 @@ def skill_from_dict(data: Any) -> Skill:
         )
     t = _time_from(data["time"])
     try:
+        orientation = None
+        if schema in (3, 4):
+            orientation = _orientation_from(data["orientation"], t, int(schema))
         return Skill(
-            orientation=_orientation_from(data["orientation"], t) if schema in (3, 4) else None,
+            orientation=orientation,
             dimensions=tuple(_dimension_from(d, i, t, int(schema)) for i, d in enumerate(dims)),
             t=t,
             preprocessing=_preprocessing_from(data["preprocessing"]),

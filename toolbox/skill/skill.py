@@ -16,7 +16,7 @@ from ..dmp.state import MAX_DURATION
 from ..exceptions import InvalidParameterError, NamesMismatchError, ToolboxError
 from ..validation import check_count, check_number, check_seed
 from .dimension_skill import DimensionSkill
-from .orientation_skill import ORIENTATION_KEY, OrientationSkill
+from .orientation_skill import ORIENTATION_KEY, OrientationSkill, rotation_band
 
 if TYPE_CHECKING:
     from ..dmp.rollout import Rollout
@@ -199,7 +199,12 @@ class Skill:
         Every member (one DMP per recording, :attr:`DimensionSkill.members`) is generalised as
         :meth:`generalize` would; the band is their mean minus and plus ``width`` standard
         deviations, sample by sample. A dimension without members has a band of zero width
-        around :meth:`generalize`.
+        around :meth:`generalize`. The orientation's members
+        (:attr:`OrientationSkill.members`) give its columns qw..qz: the chordal mean rotation of
+        their rollouts turned by minus and plus ``width`` times the per-axis standard deviation
+        of their rotation vectors about it (:func:`~toolbox.skill.orientation_skill.rotation_band`;
+        each bound turned from the mean by ``width`` times the members' RMS angle about it), unit
+        quaternions.
 
         Args:
             goal: as :meth:`generalize`.
@@ -219,9 +224,12 @@ class Skill:
         Y = np.stack([r.Y for r in runs])
         mid, sd = Y.mean(axis=0), (Y.std(axis=0, ddof=1) if len(runs) > 1 else 0.0 * Y[0])
         t = runs[0].t
-        return Demonstration(t, mid - k * sd, self.names), Demonstration(
-            t, mid + k * sd, self.names
-        )
+        lower, upper = mid - k * sd, mid + k * sd
+        if self.orientation is not None and self.orientation.members:
+            runs_q = self._orientation_rollouts(goal, start, amplitude, duration)
+            Q = np.stack([r.y for r in runs_q])
+            _, lower[:, -4:], upper[:, -4:] = rotation_band(Q, k)
+        return Demonstration(t, lower, self.names), Demonstration(t, upper, self.names)
 
     def sample(
         self,
@@ -238,7 +246,10 @@ class Skill:
         Per dimension, weight vectors are drawn from the normal distribution of the members'
         weights (their mean and covariance, as a ProMP keeps them) and rolled out with the skill's
         fitted start, goal, scale and period, generalised as :meth:`generalize` says. Same seed,
-        same samples. A dimension without members always rolls out its mean model.
+        same samples. A dimension without members always rolls out its mean model. The
+        orientation's weights (nfs, 3) are drawn so too, flattened, from its members' (after the
+        dimensions', so that the dimensions' draws do not depend on it), and rolled out with the
+        mean quaternion DMP's start, goal (anchor), scale and period.
 
         Args:
             n: number of samples, >= 1.
@@ -265,8 +276,24 @@ class Skill:
             ws = mean + rng.standard_normal((count, len(W))) @ root
             state = d.dmp.state()
             draws.append([type(d.dmp).from_state({**state, "weights": w}) for w in ws])
+        o = self.orientation
+        q_draws: list[Any] = [None] * count
+        if o is not None and o.members:
+            from ..dmp.orientation_state import quaternion_dmp_from_state
+
+            W = np.stack([np.asarray(m.weights_).ravel() for m in o.members])  # (N, 3 nfs)
+            mean = W.mean(axis=0)
+            root = (W - mean) / np.sqrt(max(len(W) - 1, 1))
+            ws = mean + rng.standard_normal((count, len(W))) @ root
+            state = o.dmp.state()
+            q_draws = [
+                quaternion_dmp_from_state({**state, "weights": w.reshape(-1, 3).tolist()})
+                for w in ws
+            ]
         return [
-            self._generalize_with([col[i] for col in draws], goal, start, amplitude, duration)
+            self._generalize_with(
+                [col[i] for col in draws], goal, start, amplitude, duration, q_model=q_draws[i]
+            )
             for i in range(count)
         ]
 
@@ -287,6 +314,31 @@ class Skill:
             for i in range(n)
         ]
 
+    def _orientation_rollouts(
+        self,
+        goal: Mapping[str, Any] | None,
+        start: Mapping[str, Any] | None,
+        amplitude: Mapping[str, float] | None,
+        duration: float | None,
+    ) -> list[Rollout]:
+        """Every orientation member rolled out as :meth:`generalize` rolls out the mean."""
+        q_goal, _ = self._orientation_value(goal, "goal")
+        q_start, _ = self._orientation_value(start, "start")
+        q_amp, _ = self._orientation_value(amplitude, "amplitude")
+        assert self.orientation is not None
+        return [
+            _guarded(
+                "q",
+                lambda m=m: m.rollout(  # type: ignore[misc]
+                    goal=q_goal,
+                    start=q_start,
+                    amplitude=q_amp,
+                    duration=None if duration is None else float(duration),
+                ),
+            )
+            for m in self.orientation.members
+        ]
+
     def _generalize_with(
         self,
         models: Sequence[Any],
@@ -294,8 +346,12 @@ class Skill:
         start: Mapping[str, Any] | None,
         amplitude: Mapping[str, float] | None,
         duration: float | None,
+        q_model: Any = None,
     ) -> Demonstration:
-        """:meth:`generalize` with ``models[i]`` rolled out for dimension ``i``."""
+        """:meth:`generalize`, ``models[i]`` rolled out for dimension ``i``, ``q_model`` for q.
+
+        ``q_model`` ``None`` rolls out the orientation's mean model.
+        """
         q_goal, goal = self._orientation_value(goal, "goal")
         q_start, start = self._orientation_value(start, "start")
         q_amp, amplitude = self._orientation_value(amplitude, "amplitude")
@@ -320,9 +376,10 @@ class Skill:
                     "amplitude applies to a rhythmic orientation only; this one is discrete: "
                     "give it a new goal orientation instead"
                 )
+            q_dmp = o.dmp if q_model is None else q_model
             rot = _guarded(
                 "q",
-                lambda: o.dmp.rollout(
+                lambda: q_dmp.rollout(
                     goal=q_goal,
                     start=q_start,
                     amplitude=q_amp,
