@@ -127,7 +127,7 @@ _AXES = np.array([[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, -1.0
 
 
 def _offset_turns(spread_deg: float) -> list[tb.Demonstration]:
-    """Four 60 deg (+-3) turns, each turned as a whole by ``spread_deg`` about +-x or +-y (world
+    """Four 60 deg (+-5) turns, each turned as a whole by ``spread_deg`` about +-x or +-y (world
     frame); random sign flips, 30 Hz."""
     out = []
     for i, axis in enumerate(_AXES):
