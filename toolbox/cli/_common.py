@@ -92,7 +92,7 @@ def progress_bar(
         return
     from tqdm import tqdm
 
-    fmt = "{desc}: {percentage:3.0f}%|{bar}| {elapsed} {postfix}" if percent else None
+    fmt = "{desc}: {percentage:3.0f}%|{bar}| {elapsed}{postfix}" if percent else None
     bar = tqdm(total=total, unit=unit, desc=desc, file=sys.stderr, leave=False, bar_format=fmt)
     shown = [""]
 
