@@ -74,8 +74,9 @@ def polish_alpha(
         nfs: the fixed number of basis functions.
         epsilon: epsilon at the start.
         max_evaluations: value-and-gradient evaluations at most. L-BFGS-B stops earlier when
-            epsilon changes by less than 1e-7 relative or the gradient in log alpha_z is below
-            1e-6 relative (the search has usually placed alpha_z close already).
+            epsilon changes by less than 1e-12 relative or the gradient in log alpha_z is below
+            1e-10 relative (the search has usually placed alpha_z close already; a looser stop
+            left epsilon up to 2e-6 relative above the minimum along alpha_z).
         stage: the label of the evaluations in the history.
 
     Returns:
@@ -132,8 +133,8 @@ def polish_alpha(
         options={
             "maxiter": int(max_evaluations),
             "maxfun": int(max_evaluations),
-            "ftol": 1e-7,
-            "gtol": 1e-6,
+            "ftol": 1e-12,
+            "gtol": 1e-10,
         },
     )
     return PolishReport(
