@@ -57,7 +57,7 @@ from ..shared.orientation_errors import (
     raw_reproduction_rms_deg,
     reproduction_rms_deg,
 )
-from ..shared.parameter_tables import cell, pattern_rows
+from ..shared.parameter_tables import pattern_rows
 from ..shared.progress import Stages
 from ..shared.report_folder import Report, check_destination, staged_folder
 from ..shared.run_media import write_run_media
@@ -270,24 +270,10 @@ def run_capture_orientation(
 
 
 def _rows(skill: Skill, mode: int) -> list[dict[str, Any]]:
-    rows = pattern_rows({(mode, 1): skill}, MODES)
-    o = skill.orientation
-    assert o is not None
-    rows.append(
-        {
-            "mode": mode,
-            "demonstration": 1,
-            "dimension": "q",
-            "expected": "rhythmic",  # the hand turns the eraser back and forth while wiping
-            "pattern": o.pattern,
-            "alpha_z": round(float(o.alpha_z), 4),
-            "nfs": int(o.nfs),
-            "epsilon": float(o.cost),
-            "verified": bool(o.verified),
-            "cell": cell(o.pattern, o.alpha_z, o.nfs),
-        }
-    )
-    return rows
+    assert skill.orientation is not None
+    # the hand turns the eraser back and forth while wiping: the orientation is rhythmic
+    expected = {mode: {**MODES[mode], "q": "rhythmic"}}
+    return pattern_rows({(mode, 1): skill}, expected)
 
 
 def _resampled(path: Demonstration) -> Demonstration:

@@ -27,17 +27,21 @@ def pattern_rows(
 
     Returns:
         Rows with keys ``mode, demonstration, dimension, expected, pattern, alpha_z, nfs,
-        epsilon, verified, cell``.
+        epsilon, verified, cell``; a skill with an orientation adds one row after its
+        dimensions, dimension ``q`` (its expected pattern is ``expected[group]["q"]``).
     """
     rows = []
     for (group, number), skill in sorted(skills.items()):
-        for d in skill.dimensions:
+        parts = [(d.name, d) for d in skill.dimensions]
+        if skill.orientation is not None:
+            parts.append(("q", skill.orientation))
+        for name, d in parts:
             rows.append(
                 {
                     "mode": group,
                     "demonstration": number,
-                    "dimension": d.name,
-                    "expected": expected.get(group, {}).get(d.name, ""),
+                    "dimension": name,
+                    "expected": expected.get(group, {}).get(name, ""),
                     "pattern": d.pattern,
                     "alpha_z": round(float(d.alpha_z), 4),
                     "nfs": int(d.nfs),

@@ -47,7 +47,7 @@ from ..shared.orientation_errors import (
     raw_reproduction_rms_deg,
     reproduction_rms_deg,
 )
-from ..shared.parameter_tables import cell, pattern_rows
+from ..shared.parameter_tables import pattern_rows
 from ..shared.progress import Stages
 from ..shared.report_folder import Report, check_destination, staged_folder
 from ..shared.run_media import write_run_media
@@ -354,26 +354,9 @@ def _is_number(value: Any) -> bool:
 
 def _rows(skills: Mapping[int, Skill]) -> list[dict[str, Any]]:
     """Table III's rows per dimension, and one for the orientation (dimension ``q``)."""
-    expected = {"x": "discrete", "y": "discrete", "z": "discrete"}
-    rows = pattern_rows({(0, k): s for k, s in skills.items()}, {0: expected})
-    for key, skill in sorted(skills.items()):
-        o = skill.orientation
-        assert o is not None  # checked: every demonstration has qw..qz
-        rows.append(
-            {
-                "mode": 0,
-                "demonstration": key,
-                "dimension": "q",
-                "expected": "discrete",
-                "pattern": o.pattern,
-                "alpha_z": round(float(o.alpha_z), 4),
-                "nfs": int(o.nfs),
-                "epsilon": float(o.cost),
-                "verified": bool(o.verified),
-                "cell": cell(o.pattern, o.alpha_z, o.nfs),
-            }
-        )
-    return sorted(rows, key=lambda r: (r["demonstration"], r["dimension"] == "q"))
+    assert all(s.orientation is not None for s in skills.values())  # every one has qw..qz
+    expected = {"x": "discrete", "y": "discrete", "z": "discrete", "q": "discrete"}
+    return pattern_rows({(0, k): s for k, s in skills.items()}, {0: expected})
 
 
 def _plot_yaw(result: RotatedStackingResult, demos: Mapping[int, Demonstration]) -> Any:
