@@ -5,7 +5,8 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-from ...skill import Skill
+from ...skill import DimensionSkill, Skill
+from ...skill.orientation_skill import OrientationSkill
 
 __all__ = ["cell", "pattern_rows", "table_ii_markdown", "table_iii_markdown"]
 
@@ -32,6 +33,7 @@ def pattern_rows(
     """
     rows = []
     for (group, number), skill in sorted(skills.items()):
+        parts: list[tuple[str, DimensionSkill | OrientationSkill]]
         parts = [(d.name, d) for d in skill.dimensions]
         if skill.orientation is not None:
             parts.append(("q", skill.orientation))
