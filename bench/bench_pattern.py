@@ -46,6 +46,7 @@ from toolbox.datasets import (
     stacking_demo,
     whiteboard_demo,
 )
+from toolbox.datasets.family import MIN_CYCLES
 from toolbox.dmp import period as period_module
 from toolbox.dmp.period import estimate_period
 from toolbox.exceptions import PatternAmbiguityWarning
@@ -87,7 +88,10 @@ def autocorrelation_period(t: np.ndarray, y: np.ndarray) -> float:
 
 
 def bench_pattern(n: int) -> None:
-    print(f"== pattern: {n} signals per setting ({n // len(CASES)} per case), 30 Hz, 1 mm noise")
+    print(
+        f"== pattern: {n} signals per setting ({n // len(CASES)} per case), 30 Hz, 1 mm noise, "
+        f"rhythmic cases >= {MIN_CYCLES:g} periods"
+    )
     signals = pattern_family(n, seed=1)
     settings: dict[str, object] = {
         "analyze_pattern": lambda s: analyze_pattern(s.t, s.y).pattern,
@@ -125,6 +129,32 @@ def bench_pattern(n: int) -> None:
         )
 
 
+def bench_family_few_cycles(n: int) -> None:
+    """The cost of the repetitions rule: the family with rhythmic cases of 2.2 periods and more."""
+    print(
+        f"== pattern: {n} signals, rhythmic cases >= 2.2 periods (the families before), "
+        "30 Hz, 1 mm noise"
+    )
+    signals = pattern_family(n, seed=1, min_cycles=2.2)
+    for method in ("cycles", "paper"):
+        hits: dict[str, list[bool]] = collections.defaultdict(list)
+        wrong_warned = wrong = 0
+        for s in signals:
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always", PatternAmbiguityWarning)
+                pa = analyze_pattern(s.t, s.y, method=method)
+            hits[s.case].append(pa.pattern == s.pattern)
+            if pa.pattern != s.pattern:
+                wrong += 1
+                wrong_warned += bool(caught)
+        total = sum(sum(v) for v in hits.values())
+        cases = "  ".join(f"{c} {np.mean(hits[c]) * 100:5.1f}" for c in CASES)
+        print(
+            f"method={method!r:9s} {total}/{n} = {total / n * 100:5.1f} %   {cases}   "
+            f"({wrong_warned} of the {wrong} wrong calls warn)"
+        )
+
+
 def bench_period(n: int) -> None:
     estimators = {
         "estimate_period": lambda t, y: estimate_period(t, y).period,
@@ -156,19 +186,20 @@ def bench_period(n: int) -> None:
 REAL = Path(__file__).resolve().parents[1] / "data" / "real"
 
 
-def bench_real(folder: Path, *, misses: bool = False) -> None:
+def bench_real(folder: Path, *, misses: bool = False, split: str = "all") -> None:
     """Share right per source and split: the default (cycles), the paper's test, naive Alg. 1.
 
     With ``misses``, each signal the default calls wrong is printed with its call's reason.
+    ``split`` keeps the signals of one split only (``dev`` while designing), or ``all``.
     """
     with (folder / "manifest.csv").open() as fh:
-        rows = list(csv.DictReader(fh))
+        rows = [r for r in csv.DictReader(fh) if split in ("all", r.get("split", "dev"))]
     settings = {
         "cycles": lambda t, y: analyze_pattern(t, y).pattern,
         "paper": lambda t, y: analyze_pattern(t, y, method="paper").pattern,
         "naive": lambda t, y: naive_pattern(y),
     }
-    print(f"== real recordings: {len(rows)} signals from {folder}")
+    print(f"== real recordings: {len(rows)} signals from {folder} (split: {split})")
     hits: dict[tuple[str, str, str], list[bool]] = collections.defaultdict(list)
     cpu: dict[str, float] = collections.defaultdict(float)
     demos: dict[str, Demonstration] = {}
@@ -214,12 +245,26 @@ def bench_real(folder: Path, *, misses: bool = False) -> None:
     print(f"CPU ms per call: {per_call}")
 
 
-def wiggly_strokes(n: int, seed: int = 7) -> list[tuple[str, np.ndarray, np.ndarray]]:
-    """Single strokes whose path wiggles: a reach plus a sine, snake- or W-shaped; 30 Hz, 1 mm.
+#: The wiggles of the strokes of the earlier benchmark (kept: the same 240 strokes).
+WIGGLES = (1.0, 1.5, 2.0, 2.5)
+#: ... and of the strokes counted by number of wiggles, up to the three arches of an m.
+MORE_WIGGLES = (1.0, 1.5, 2.0, 2.5, 3.0)
 
-    Each is one discrete movement of 2-5 s: a smooth reach with 1 to 2.5 sine wiggles of 5-40 %
-    of it on top ("sine"), the same under a bell envelope ("snake"), or a bell-enveloped cosine
-    alone ("W": dips and peaks, no net reach).
+
+def wiggly_strokes(
+    n: int,
+    seed: int = 7,
+    *,
+    wiggles: tuple[float, ...] = WIGGLES,
+    kinds: tuple[str, ...] = ("sine", "snake", "W"),
+) -> list[tuple[str, float, np.ndarray, np.ndarray]]:
+    """Single strokes whose path wiggles: ``(kind, wiggles, t, y)``; 30 Hz, 1 mm noise.
+
+    Each is one discrete movement of 2-5 s: a smooth reach with ``k`` sine wiggles of 5-40 % of
+    it on top ("sine"), the same under a bell envelope ("snake"), a bell-enveloped cosine of
+    ``k`` periods alone ("W": dips and peaks, no net reach), or ``k`` arches from rest to rest,
+    upright or upside down ("arches": the height of a handwritten n or m, u or w; whole numbers
+    of arches only, ``k`` rounded up). ``k`` is drawn from ``wiggles``.
     """
     rng = np.random.default_rng(seed)
     out = []
@@ -227,38 +272,57 @@ def wiggly_strokes(n: int, seed: int = 7) -> list[tuple[str, np.ndarray, np.ndar
         t = np.arange(0.0, rng.uniform(2.0, 5.0), 1 / 30)
         u = t / t[-1]
         reach = u * u * (3 - 2 * u)
-        k, a = rng.choice([1.0, 1.5, 2.0, 2.5]), rng.uniform(0.05, 0.4)
-        kind = ("sine", "snake", "W")[i % 3]
+        k, a = float(rng.choice(wiggles)), rng.uniform(0.05, 0.4)
+        kind = kinds[i % len(kinds)]
         bell = np.sqrt(np.sin(np.pi * u))
         if kind == "sine":
             y = 0.2 * (reach + a * np.sin(2 * np.pi * k * u))
         elif kind == "snake":
             y = 0.2 * (reach + a * np.sin(2 * np.pi * k * u) * bell)
-        else:
+        elif kind == "W":
             y = 0.1 * rng.uniform(0.5, 1.5) * np.cos(2 * np.pi * k * u) * bell
-        out.append((kind, t, y + rng.normal(0, 0.001, t.size)))
+        else:  # arches: |sin| from rest to rest, the pen's height over the line
+            k = float(np.ceil(k))
+            y = a * np.abs(np.sin(np.pi * k * u)) * rng.choice([-1.0, 1.0])
+        out.append((kind, k, t, y + rng.normal(0, 0.001, t.size)))
     return out
+
+
+def _wiggly_line(
+    label: str, strokes: list[tuple[str, float, np.ndarray, np.ndarray]], method: str
+) -> dict[float, list[bool]]:
+    """Print the share called discrete per kind; return the calls per number of wiggles."""
+    right: dict[str, list[bool]] = collections.defaultdict(list)
+    by_k: dict[float, list[bool]] = collections.defaultdict(list)
+    warned = 0
+    for kind, k, t, y in strokes:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", PatternAmbiguityWarning)
+            pa = analyze_pattern(t, y, method=method)
+        right[kind].append(pa.pattern == "discrete")
+        by_k[k].append(pa.pattern == "discrete")
+        warned += bool(caught)
+    n = len(strokes)
+    total = sum(sum(v) for v in right.values())
+    per = "  ".join(f"{k} {np.mean(v) * 100:5.1f} %" for k, v in right.items())
+    print(
+        f"{label:14s} method={method!r:9s} {total}/{n} = {total / n * 100:5.1f} % discrete   "
+        f"{per}   ({n - total} rhythmic; {warned} of the {n} calls warn)"
+    )
+    return by_k
 
 
 def bench_wiggly(n: int) -> None:
     print(f"== single wiggly strokes (discrete): {n} signals, 30 Hz, 1 mm noise")
-    strokes = wiggly_strokes(n)
     for method in ("cycles", "paper"):
-        right: dict[str, list[bool]] = collections.defaultdict(list)
-        doubtful = 0
-        for kind, t, y in strokes:
-            with warnings.catch_warnings(record=True) as caught:
-                warnings.simplefilter("always", PatternAmbiguityWarning)
-                pa = analyze_pattern(t, y, method=method)
-            right[kind].append(pa.pattern == "discrete")
-            doubtful += pa.pattern == "rhythmic" and bool(caught)
-        total = sum(sum(v) for v in right.values())
-        per = "  ".join(f"{k} {np.mean(v) * 100:5.1f} %" for k, v in right.items())
-        wrong = n - total
-        print(
-            f"method={method!r:9s} {total}/{n} = {total / n * 100:5.1f} % discrete   {per}"
-            f"   ({doubtful} of the {wrong} rhythmic calls warn as doubtful)"
+        _wiggly_line("1-2.5 wiggles", wiggly_strokes(n), method)
+    more = wiggly_strokes(n, seed=8, wiggles=MORE_WIGGLES, kinds=("sine", "snake", "W", "arches"))
+    for method in ("cycles", "paper"):
+        by_k = _wiggly_line("1-3 wiggles", more, method)
+        cells = "  ".join(
+            f"{k:g}: {sum(v)}/{len(v)} = {np.mean(v) * 100:5.1f} %" for k, v in sorted(by_k.items())
         )
+        print(f"{'':14s} by wiggles     {cells}")
 
 
 def bench_experiments() -> None:
@@ -284,13 +348,20 @@ def main() -> None:
     parser.add_argument(
         "--misses", action="store_true", help="print each real recording called wrong, and why"
     )
+    parser.add_argument(
+        "--split",
+        choices=("all", "dev", "held-out"),
+        default="all",
+        help="the real recordings of one split only (default all)",
+    )
     args = parser.parse_args()
     n = 60 if args.quick else args.n
     warnings.simplefilter("ignore", PatternAmbiguityWarning)
-    bench_real(args.real, misses=args.misses)
+    bench_real(args.real, misses=args.misses, split=args.split)
     bench_wiggly(240)
     bench_experiments()
     bench_pattern(n)
+    bench_family_few_cycles(n)
     bench_period(max(n // 2, 30))
 
 

@@ -54,12 +54,26 @@ outcome is part of the returned evidence:
 - **Drift.** Extrema are compared after removing a straight line fitted through the midpoints of
   neighbouring maxima and minima (the drifting anchor).
 
+**Repetitions** (``method="cycles"``). The paper's premise is that a rhythmic demonstration
+lasts more than one period; a person who demonstrates a rhythmic skill (wiping, stirring,
+waving) repeats it. A single stroke whose path wiggles passes both tests on one or two cycles: a
+handwritten m, n, u or w (its height goes up and down two or three times), a W- or snake-shaped
+stroke, a crouch then a tuck. Their cycles are not less alike than real repetitions (on the
+development recordings, whole cycles of wiggling strokes correlate at 0.98 and last equally
+long, more alike than the cycles of real sensor recordings, median 0.90): the number of cycles
+is what tells them apart. A rhythmic call therefore needs at least :data:`MIN_CYCLES` (3) whole
+cycles, counted in the part that oscillates at full swing (the ramp-in from rest and a ramp-out
+count only partly: a motion of ``k`` swings from rest to rest shows ``k - 1`` or ``k``). A
+signal that passes both of the paper's tests on fewer is called discrete with a
+:class:`~toolbox.exceptions.PatternAmbiguityWarning` that says how many repetitions to
+demonstrate (:data:`ADVISED_REPETITIONS`, 4) or how to force the pattern
+(``learn(..., patterns={name: "rhythmic"})``). ``method="paper"`` keeps the paper's premise as
+it is (more than one period: three prominent extrema).
+
 A call is *doubtful* when a deciding quantity lies within 20 % of its threshold (relative to the
 threshold; for the repeat ratio within 0.1); a doubtful call warns with
 :class:`~toolbox.exceptions.PatternAmbiguityWarning` and sets ``ambiguous``. For a rhythmic call
-the period comes from :func:`toolbox.dmp.period.estimate_period`. A rhythmic call on fewer
-than three whole cycles is doubtful too: a single stroke whose path wiggles (sine-, snake- or
-W-shaped) looks like two cycles.
+the period comes from :func:`toolbox.dmp.period.estimate_period`.
 """
 
 from __future__ import annotations
@@ -98,6 +112,12 @@ WAIVE_FLOOR_RHO = 0.5
 #: ... and a typical cycle's peak-to-peak of at least this many noise sigmas is periodic, not
 #: noise, whatever its high-frequency content: the noise floor on the range is waived.
 WAIVE_FLOOR_SNR = 5.0
+#: A rhythmic call (``method="cycles"``) needs at least this many whole cycles: a person
+#: demonstrating a rhythmic skill repeats it, a single stroke that wiggles shows one or two.
+MIN_CYCLES = 3
+#: The repetitions a user is told to demonstrate after a call on too few cycles: ``k`` swings
+#: from rest to rest show ``k - 1`` or ``k`` whole cycles at full swing.
+ADVISED_REPETITIONS = 4
 
 
 @dataclass(frozen=True)
@@ -126,6 +146,9 @@ class PatternAnalysis:
         noise: estimated noise standard deviation of the raw samples [units of y].
         above_noise_floor: R >= noise_floor * noise, or a signal that repeats over at least 5
             whole cycles (see the module docstring).
+        enough_cycles: the signal shows at least :data:`MIN_CYCLES` whole cycles
+            (``method="cycles"``; always True with ``method="paper"``, whose premise is more
+            than one period).
         ambiguous: the call was close to a threshold (a PatternAmbiguityWarning was issued).
         reason: one line saying why the call was made.
         thresholds: (threshold_1, threshold_2, threshold_3) used.
@@ -156,6 +179,7 @@ class PatternAnalysis:
     method: str = "cycles"
     n_cycles: int = 0
     cycle_period: float | None = None
+    enough_cycles: bool = True
 
 
 def _check_fraction(value: float, name: str, *, low: float = 0.0, high: float = 1.0) -> float:
@@ -290,7 +314,10 @@ def analyze_pattern(
     )
     above = value_range > 0.0 and (value_range >= floor * sigma or many_cycles)
 
-    rhythmic = above and repeat_ok and extremum_ok
+    # a person demonstrating a rhythmic skill repeats it: a wiggling stroke shows one or two cycles
+    enough = method == "paper" or (cyc is not None and cyc.n_cycles >= MIN_CYCLES)
+    rhythmic = above and repeat_ok and extremum_ok and enough
+    shown = "fewer than two" if cyc is None else f"only {cyc.n_cycles}"
     per = "per cycle " if cyc is not None else ""
     if not above:
         reason = (
@@ -312,6 +339,13 @@ def analyze_pattern(
             f"extrema not alike {per}: maxima spread {max_spread:.2f}, minima spread "
             f"{min_spread:.2f} (thresholds {th2:g}, {th3:g} of {of})"
         ).replace(" :", ":")
+    elif not enough:
+        reason = (
+            "values recur and the extrema are alike, but a rhythmic demonstration shows at "
+            f"least {MIN_CYCLES} whole cycles"
+        )
+        if cyc is None:
+            reason += ", this one fewer than two"
     else:
         reason = (
             f"repeat ratio {ratio:.2f} > {th1:g}; {per}maxima spread {max_spread:.2f} < {th2:g}, "
@@ -323,9 +357,16 @@ def analyze_pattern(
     # doubtful calls: a deciding quantity close to its threshold
     # (only where flipping that one test would flip the call)
     doubts = []
-    if above and extremum_ok and abs(ratio - th1) < DOUBT_RATIO:
+    if above and repeat_ok and extremum_ok and not enough:
+        doubts.append(
+            f"the values recur and the extrema are alike, but {shown} whole cycles are shown, "
+            f"fewer than the {MIN_CYCLES} of a rhythmic demonstration: to learn it as rhythmic, "
+            f"demonstrate at least {ADVISED_REPETITIONS} repetitions in a row, or force the "
+            "pattern with learn(..., patterns={name: 'rhythmic'})"
+        )
+    if above and extremum_ok and enough and abs(ratio - th1) < DOUBT_RATIO:
         doubts.append(f"repeat ratio {ratio:.2f} is close to threshold_1 {th1:g}")
-    if above and repeat_ok:
+    if above and repeat_ok and enough:
         spreads = (
             ("maxima", max_spread, th2, min_spread < th3),
             ("minima", min_spread, th3, max_spread < th2),
@@ -333,10 +374,8 @@ def analyze_pattern(
         for name, spread, th, other_ok in spreads:
             if other_ok and np.isfinite(spread) and abs(spread - th) < DOUBT * th:
                 doubts.append(f"{name} spread {spread:.2f} is close to its threshold {th:g}")
-    if cyc is not None and rhythmic and cyc.n_cycles < 3:
-        doubts.append(f"only {cyc.n_cycles} whole cycles: a wiggling stroke looks alike")
     near_floor = abs(value_range - floor * sigma) < DOUBT * floor * sigma
-    if repeat_ok and extremum_ok and sigma > 0 and near_floor and not many_cycles:
+    if repeat_ok and extremum_ok and enough and sigma > 0 and near_floor and not many_cycles:
         doubts.append(f"range {value_range:.3g} is close to the noise floor {floor * sigma:.3g}")
 
     period: float | None = None
@@ -372,4 +411,5 @@ def analyze_pattern(
         method=method,
         n_cycles=0 if cyc is None else cyc.n_cycles,
         cycle_period=None if cyc is None else cyc.period,
+        enough_cycles=bool(enough),
     )

@@ -12,6 +12,11 @@ case                pattern   what it is
 ``still``           discrete  near-still: a tiny reach and sway buried in the noise
 ``coupled_reach``   discrete  slow reach with a small oscillation from another dimension
 ==================  ========  ==============================================================
+
+A rhythmic signal shows at least :data:`MIN_CYCLES` (3) periods at full amplitude after its
+ramp-in: the repetitions a rhythmic demonstration must show to be called rhythmic by
+:func:`~toolbox.analysis.analyze_pattern` (a single stroke that wiggles shows one or two).
+Before, the families started at 2.2 periods; ``min_cycles=2.2`` gives them back.
 """
 
 from __future__ import annotations
@@ -32,6 +37,8 @@ __all__ = ["CASES", "pattern_family", "rhythmic_family"]
 
 #: The case names of :func:`pattern_family`, in the order they cycle.
 CASES: tuple[str, ...] = ("rhythmic", "reach", "rhythmic_drift", "lift", "still", "coupled_reach")
+#: Fewest periods at full amplitude (after the ramp-in) of a rhythmic signal, by default.
+MIN_CYCLES = 3.0
 
 
 def _rhythmic(
@@ -68,11 +75,17 @@ def _rhythmic(
     return sig._replace(case="rhythmic_drift" if drift else "rhythmic")
 
 
-def _one(rng: np.random.Generator, case: str, rate_hz: float, noise_m: float) -> SyntheticSignal:
+def _one(
+    rng: np.random.Generator, case: str, rate_hz: float, noise_m: float, min_cycles: float
+) -> SyntheticSignal:
     seed = int(rng.integers(2**31))
     if case in ("rhythmic", "rhythmic_drift"):
         return _rhythmic(
-            rng, drift=case == "rhythmic_drift", rate_hz=rate_hz, noise_m=noise_m, min_cycles=2.2
+            rng,
+            drift=case == "rhythmic_drift",
+            rate_hz=rate_hz,
+            noise_m=noise_m,
+            min_cycles=min_cycles,
         )
     if case == "reach":
         start = rng.uniform(-0.3, 0.3)
@@ -133,7 +146,12 @@ def _one(rng: np.random.Generator, case: str, rate_hz: float, noise_m: float) ->
 
 
 def pattern_family(
-    n: int, *, seed: int = 0, rate_hz: float = 30.0, noise_m: float = 0.001
+    n: int,
+    *,
+    seed: int = 0,
+    rate_hz: float = 30.0,
+    noise_m: float = 0.001,
+    min_cycles: float = MIN_CYCLES,
 ) -> list[SyntheticSignal]:
     """``n`` signals cycling through :data:`CASES`, with randomised parameters.
 
@@ -142,14 +160,29 @@ def pattern_family(
         seed: seed of the random generator (same seed, same signals).
         rate_hz: sampling rate [Hz].
         noise_m: standard deviation of the noise [m].
+        min_cycles: fewest periods of the rhythmic cases after the ramp-in (at full
+            amplitude), < 8; each draws its number uniformly from [min_cycles, 8).
 
     Returns:
         The signals; ``.pattern`` holds the true label and ``.case`` the generator.
+
+    Raises:
+        InvalidParameterError: ``n`` negative or not an integer, ``min_cycles`` outside (0, 8).
     """
     if not isinstance(n, int | np.integer) or n < 0:
         raise InvalidParameterError(f"n must be a non-negative integer, got {n!r}")
+    _check_min_cycles(min_cycles)
     rng = np.random.default_rng(seed)
-    return [_one(rng, CASES[i % len(CASES)], rate_hz, noise_m) for i in range(n)]
+    return [_one(rng, CASES[i % len(CASES)], rate_hz, noise_m, min_cycles) for i in range(n)]
+
+
+def _check_min_cycles(min_cycles: float) -> None:
+    """Raise InvalidParameterError unless ``min_cycles`` is a number of periods in (0, 8)."""
+    ok = isinstance(min_cycles, int | float | np.floating) and 0.0 < float(min_cycles) < 8.0
+    if not ok:
+        raise InvalidParameterError(
+            f"min_cycles must be a number of periods in (0, 8), got {min_cycles!r}"
+        )
 
 
 def rhythmic_family(
@@ -158,7 +191,7 @@ def rhythmic_family(
     seed: int = 0,
     rate_hz: float = 30.0,
     noise_m: float = 0.001,
-    min_cycles: float = 2.2,
+    min_cycles: float = MIN_CYCLES,
     max_jitter: float = 0.03,
 ) -> list[SyntheticSignal]:
     """``n`` rhythmic signals (half with a drifting anchor), randomised like :func:`pattern_family`.
@@ -168,13 +201,17 @@ def rhythmic_family(
         seed: seed of the random generator.
         rate_hz: sampling rate [Hz].
         noise_m: standard deviation of the noise [m].
-        min_cycles: fewest periods after the ramp-in (at full amplitude).
+        min_cycles: fewest periods after the ramp-in (at full amplitude), < 8.
         max_jitter: the jitter (relative standard deviation of the cycle durations) is drawn
             uniformly from [0, max_jitter].
 
     Returns:
         The signals, each with its true mean ``period``.
+
+    Raises:
+        InvalidParameterError: ``min_cycles`` outside (0, 8).
     """
+    _check_min_cycles(min_cycles)
     rng = np.random.default_rng(seed)
     return [
         _rhythmic(
