@@ -214,3 +214,67 @@ def test_w_shaped_stroke_is_discrete_per_cycle_but_not_for_the_paper() -> None:
     assert _quiet(t, y).pattern == "discrete"
     assert "fewer than two whole cycles" in _quiet(t, y).reason
     assert _quiet(t, y, method="paper").pattern == "rhythmic"  # two alike dips and one peak
+
+
+def _arches(n_arches: int, *, upside_down: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """The height of a handwritten n, m (or u, w): arches from rest to rest, 2 s, 1 mm noise."""
+    rng = np.random.default_rng(n_arches)
+    t = np.arange(0.0, 2.0, 1.0 / 30.0)
+    y = 0.03 * np.abs(np.sin(np.pi * n_arches * t / t[-1])) * (-1.0 if upside_down else 1.0)
+    return t, y + rng.normal(0.0, 0.001, t.size)
+
+
+@pytest.mark.parametrize("upside_down", [False, True])
+def test_wiggling_stroke_is_discrete_and_says_how_many_repetitions(upside_down: bool) -> None:
+    # an m (three arches) or a w upside down: the values recur and the arches are alike, as the
+    # paper's test sees
+    t, y = _arches(3, upside_down=upside_down)
+    assert _quiet(t, y, method="paper").pattern == "rhythmic"
+    with pytest.warns(PatternAmbiguityWarning) as caught:
+        pa = analyze_pattern(t, y)
+    assert pa.pattern == "discrete" and pa.ambiguous and not pa.enough_cycles
+    assert pa.repeat_test and pa.extremum_test and pa.n_cycles < 3
+    assert "at least 3 whole cycles" in pa.reason and "\n" not in pa.reason
+    text = " ".join(str(w.message) for w in caught)
+    assert "demonstrate at least 4 repetitions" in text
+    assert "patterns={name: 'rhythmic'}" in text
+
+
+def test_two_wiggle_stroke_is_discrete() -> None:
+    # a reach with two sine wiggles of 40 % of it on top: the sine-shaped stroke
+    rng = np.random.default_rng(2)
+    t = np.arange(0.0, 3.0, 1.0 / 30.0)
+    u = t / t[-1]
+    y = 0.2 * (u * u * (3 - 2 * u) + 0.4 * np.sin(4 * np.pi * u))
+    pa = _quiet(t, y + rng.normal(0.0, 0.001, t.size))
+    assert pa.pattern == "discrete" and pa.period is None
+    # an n: two arches, fewer than two whole cycles; the paper's test calls it rhythmic
+    t, y = _arches(2)
+    assert _quiet(t, y).pattern == "discrete" and not _quiet(t, y).enough_cycles
+    assert _quiet(t, y, method="paper").pattern == "rhythmic"
+
+
+def test_many_sharp_cycles_stay_rhythmic_without_warning() -> None:
+    # 20 repetitions of a sensor-like cycle: a sharp peak, a second smaller one, a flat part
+    rng = np.random.default_rng(4)
+    t = np.arange(0.0, 24.0, 1.0 / 50.0)
+    period = 1.2 * (1 + 0.04 * np.sin(2 * np.pi * t / 9.0))  # the pace drifts by 4 %
+    phase = np.mod(np.cumsum(1.0 / period) / 50.0, 1.0)
+    y = np.exp(-(((phase - 0.2) / 0.05) ** 2)) + 0.5 * np.exp(-(((phase - 0.45) / 0.08) ** 2))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", PatternAmbiguityWarning)
+        pa = analyze_pattern(t, y + rng.normal(0.0, 0.02, t.size))
+    assert pa.pattern == "rhythmic" and pa.enough_cycles, pa.reason
+    assert pa.n_cycles >= 18
+    assert pa.period == pytest.approx(1.2, rel=0.03)
+
+
+def test_enough_repetitions_are_rhythmic() -> None:
+    # the advised 4 repetitions from rest are enough; the repetitions rule does not apply to
+    # the paper's literal test
+    for seed in range(4):
+        s = rhythmic_signal(period=1.0, cycles=4.0, rest=0.5, jitter=0.02, seed=seed)
+        pa = _quiet(s.t, s.y)
+        assert pa.pattern == "rhythmic" and pa.n_cycles >= 3, pa.reason
+    t, y = _arches(2)
+    assert _quiet(t, y, method="paper").enough_cycles
