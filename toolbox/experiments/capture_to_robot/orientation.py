@@ -9,6 +9,11 @@ with full-pose IK (position and orientation) and wiped in MuJoCo.
 The quaternion columns are the eraser's rotation from its rest orientation on the board (the task
 frame's ``tool_rpy``), as ``dmp-toolbox to-joints`` reads them: ``R_tool = R(q) R_rest``.
 
+The orientation is learned as rhythmic by request (``learn(..., patterns={"q": "rhythmic"})``):
+the hand turns the eraser back and forth at 0.3 Hz, 2.3 times in the 7.7 s video, fewer than the
+3 whole cycles :func:`~toolbox.analysis.analyze_pattern` asks of a rhythmic demonstration, so the
+analysis alone calls the turn discrete (with a warning). x and y are analysed.
+
 Success: the patterns of the captured mode, the orientation reproduced within 1 degree RMS, unit
 quaternions (within 1e-9), the full-pose IK within 0.01 rad, MuJoCo passes with the words area
 wiped (at least 95 %, the eraser's footprint turned as MuJoCo turned it) and the eraser kept
@@ -46,6 +51,7 @@ from ...robot import (
 from ...robot.transforms import matrix_from_rpy, quaternion_matrices
 from ...robot.video import video_frame_count
 from ...skill import Skill
+from ...skill.orientation_skill import ORIENTATION_KEY
 from ..exceptions import ExperimentError
 from ..settings import ExperimentSettings
 from ..shared.board_figure import plot_board
@@ -232,9 +238,12 @@ def run_capture_orientation(
     demo = captured.demonstration.select(("x", "y", "qw", "qx", "qy", "qz"))
     rmse = capture_error(demo)
     stages.update("learn", 0, 1)
+    # the hand turns the eraser back and forth at 0.3 Hz: 2.3 turns in the 7.7 s video, fewer
+    # than the 3 whole cycles the pattern analysis asks of a rhythmic demonstration (it calls
+    # the turn discrete, with a warning), so the orientation's pattern is given, as a user would
     skill = learn(
         demo, budget=settings.budget, seed=settings.seed, n_jobs=1,
-        progress=stages.callback("learn"),
+        progress=stages.callback("learn"), patterns={ORIENTATION_KEY: "rhythmic"},
     )  # fmt: skip
     if skill.orientation is None:
         raise ExperimentError("the orientation was not learned from the qw..qz columns")
