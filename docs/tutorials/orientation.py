@@ -34,6 +34,7 @@ from scipy.spatial.transform import Rotation
 import toolbox as tb
 from toolbox.capture import capture_video
 from toolbox.dmp.quaternion import angle_between
+from toolbox.exceptions import PatternAmbiguityWarning
 from toolbox.experiments.capture_to_robot import sample as capture_to_robot_sample
 from toolbox.learning.preprocessing import Preprocessing, preprocess
 from toolbox.robot import Robot, Scene, check_trajectory, solve_ik
@@ -76,12 +77,19 @@ print(f"{demo.n_samples} samples; |q| - 1 within {np.abs(np.linalg.norm(q, axis=
 # the orientation as a whole, on the log map relative to its mean rotation (three angles, turned
 # to their principal directions), with the paper's repeat test and extremum analysis on each and
 # a noise floor that keeps the camera's poorly observed tilt out of the call.
+#
+# The sample's turn goes back and forth 2.3 times in 7.7 s: it repeats, and its extrema are
+# alike, but a rhythmic demonstration must show at least 3 whole cycles (a person demonstrating a
+# rhythmic skill repeats it; a single stroke that wiggles shows one or two), so the analysis calls
+# it discrete and warns, telling how many repetitions to demonstrate or how to give the pattern.
 with warnings.catch_warnings():
     warnings.simplefilter("ignore", tb.ToolboxWarning)
-    per_column = {n: tb.analyze_pattern(demo.t, demo.column(n)).pattern for n in demo.names[2:]}
-whole = tb.analyze_orientation(demo.t, q)
-print("one column at a time:", per_column)
-print(f"as an orientation: {whole.pattern} (period {whole.period:.2f} s): {whole.reason}")
+    columns = {n: tb.analyze_pattern(demo.t, demo.column(n)) for n in demo.names[2:]}
+    whole = tb.analyze_orientation(demo.t, q)
+for name, pa in columns.items():
+    print(f"column {name}: {pa.pattern}: {pa.reason}")
+turn = whole.analyses[0]  # the first principal angle: the turn the eraser mostly makes
+print(f"as an orientation: {whole.pattern}: {whole.reason}")
 print("principal angles, peak-to-peak [deg]:", np.round(np.degrees(whole.ranges), 1))
 
 # %% learn
@@ -96,7 +104,14 @@ print("principal angles, peak-to-peak [deg]:", np.round(np.degrees(whole.ranges)
 # generalisation to new goal orientations (rhythmic: new amplitudes). The result is
 # ``skill.orientation``; ``skill.reproduce()`` returns the quaternion columns after the others,
 # unit norm to rounding (the DMP forms each sample with the exponential map).
-skill = tb.learn(demo, budget=BUDGET, seed=0)
+#
+# The turn is rhythmic (the hand wobbles the eraser while it wipes), shown 2.3 times only: its
+# pattern is given with ``patterns={"q": "rhythmic"}`` (x and y are analysed). The virtual
+# generalisation analyses each generalised turn again; those show 2.3 turns too, so the
+# orientation is reported NOT verified: its pattern was given, not found in the demonstration.
+with warnings.catch_warnings():
+    warnings.simplefilter("ignore", PatternAmbiguityWarning)  # said above
+    skill = tb.learn(demo, budget=BUDGET, seed=0, patterns={"q": "rhythmic"})
 print(skill.describe())
 o = skill.orientation
 # How closely does the quaternion DMP reproduce what it learned from? learn() smoothed the
@@ -174,8 +189,9 @@ print(report.summary())
 # %% results
 # Results
 # -------
-assert per_column != {n: whole.pattern for n in per_column}  # the columns disagree ...
-assert whole.pattern == "rhythmic" and abs(whole.period - 1 / 0.3) < 0.2  # ... the whole does not
+assert whole.pattern == turn.pattern == "discrete" and whole.ambiguous  # 2 whole cycles ...
+assert not turn.enough_cycles and turn.repeat_test and turn.extremum_test  # ... alike ones
+assert turn.cycle_period is not None and abs(turn.cycle_period - 1 / 0.3) < 0.2  # at 0.3 Hz
 assert o is not None and o.pattern == "rhythmic", skill.describe()
 assert {d.name: d.pattern for d in skill.dimensions} == {"x": "discrete", "y": "rhythmic"}
 assert rms <= 1.0, rms  # the orientation reproduced within 1 degree RMS
