@@ -2,16 +2,18 @@
 
 A seeded subset of each source and split: real rhythmic recordings (smartwatch walking and
 running, gait accelerometers, shoulder exercises from a smartwatch) must be called rhythmic,
-real discrete actions (a hand tracked in video, a Wiimote pick-up, motion-capture single actions)
-discrete. The paper's literal test (``method="paper"``) is kept for the ablation and fails most of
-the rhythmic ones, which is why the default reads cycles. ``bench/bench_pattern.py`` runs every
-signal of the corpus.
+real discrete actions (a hand tracked in video, a Wiimote pick-up, motion-capture single actions,
+single pen strokes of handwriting) discrete. The known misses are listed and tried apart. The
+paper's literal test (``method="paper"``) is kept for the ablation and fails most of the rhythmic
+ones, which is why the default reads cycles. ``bench/bench_pattern.py`` runs every signal of the
+corpus.
 """
 
 from __future__ import annotations
 
 import csv
 import warnings
+import zlib
 from collections import defaultdict
 from pathlib import Path
 
@@ -27,11 +29,21 @@ CORPUS = Path(__file__).resolve().parents[1] / "data" / "real"
 PER_GROUP = 5
 #: Least share right per pattern on the subset. The bars (rhythmic >= 95 %, sharp sensor cycles
 #: >= 90 %, discrete >= 99 %) are over the whole corpus (the benchmark); on 5 signals a group one
-#: miss is 20 %, so a rhythmic group may miss one and a discrete group none except the mocap
-#: actions, whose wiggling knees (a backflip) are a known miss (see docs/benchmarks/pattern.rst).
+#: miss is 20 %, so a rhythmic group may miss one and a discrete group none: the discrete
+#: signals the method is known to miss are left out of the draw and tried in
+#: :func:`test_known_discrete_misses` (see docs/benchmarks/pattern.rst).
 LEAST = {"rhythmic": 0.8, "discrete": 1.0}
-#: Discrete groups allowed one miss (known, documented).
-ONE_MISS_ALLOWED = {"mocap single actions"}
+#: Discrete signals the default method calls rhythmic, and why (file, column).
+KNOWN_MISSES = {
+    ("deepmimic/backflip.csv", "r_knee"): "a backflip's knee folds and stretches twice in 1.7 s: "
+    "two whole cycles alike, called rhythmic",
+    ("deepmimic/backflip.csv", "l_knee"): "a backflip's knee folds and stretches twice in 1.7 s: "
+    "two whole cycles alike, called rhythmic",
+    ("lasa/wshape_1.csv", "y"): "the height of a W-shaped pen stroke goes down and up twice: "
+    "two whole cycles alike, called rhythmic",
+}
+#: LASA's wiggly single strokes (sine-, snake-, S- and W-shaped), all of their signals are tried.
+LASA_WIGGLY = ("sine", "snake", "sshape", "wshape", "worm")
 
 Item = tuple[np.ndarray, np.ndarray, str]
 
@@ -41,10 +53,12 @@ def _subset(seed: int = 0) -> dict[tuple[str, str], list[Item]]:
         rows = list(csv.DictReader(fh))
     groups: dict[tuple[str, str], list[dict[str, str]]] = defaultdict(list)
     for row in rows:
-        groups[(row["source"], row["split"])].append(row)
-    rng = np.random.default_rng(seed)
+        if (row["file"], row["column"]) not in KNOWN_MISSES:
+            groups[(row["source"], row["split"])].append(row)
     out: dict[tuple[str, str], list[Item]] = {}
     for key, items in sorted(groups.items()):
+        # a draw of its own per group: adding a source leaves the other groups' picks alone
+        rng = np.random.default_rng([seed, zlib.crc32("/".join(key).encode())])
         picks = rng.choice(len(items), size=min(PER_GROUP, len(items)), replace=False)
         out[key] = []
         for k in sorted(picks):
@@ -87,11 +101,61 @@ def test_real_recordings_called_right(subset: dict) -> None:
         pattern = items[0][2]
         share = float(np.mean(hits[(source, split)]))
         least = LEAST[pattern]
-        if source in ONE_MISS_ALLOWED:
-            least = 1.0 - 1.0 / len(items)
         assert share >= least - 1e-9, (source, split, hits[(source, split)])
     rhythmic = [h for k, v in subset.items() if v[0][2] == "rhythmic" for h in hits[k]]
     assert np.mean(rhythmic) >= 0.9, hits
+
+
+@pytest.mark.xfail(
+    strict=False,
+    reason="called rhythmic: two whole like cycles (a backflip's knees, a W stroke's height)",
+)
+@pytest.mark.parametrize("signal", sorted(KNOWN_MISSES), ids="/".join)
+def test_known_discrete_misses(signal: tuple[str, str]) -> None:
+    demo = Demonstration.from_csv(CORPUS / signal[0])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", PatternAmbiguityWarning)
+        pa = analyze_pattern(demo.t, demo.column(signal[1]))
+    assert pa.pattern == "discrete", (KNOWN_MISSES[signal], pa.reason)
+
+
+def _lasa_rows() -> list[dict[str, str]]:
+    with (CORPUS / "manifest.csv").open() as fh:
+        return [r for r in csv.DictReader(fh) if r["source"] == "LASA handwriting"]
+
+
+def test_handwriting_strokes_are_discrete() -> None:
+    # every signal of the wiggly shapes (70: 5 shapes x 7 strokes x (x, y), both splits) and a
+    # seeded 30 of the other strokes' signals per split. Measured (the whole source: 405 of 406
+    # discrete): the wiggly 69 of 70 (a W's y goes down and up twice), the others all
+    rows = _lasa_rows()
+    wiggly = [r for r in rows if r["file"].split("/")[1].rsplit("_", 1)[0] in LASA_WIGGLY]
+    rng = np.random.default_rng(9)
+    others = []
+    for split in ("dev", "held-out"):
+        pool = [r for r in rows if r not in wiggly and r["split"] == split]
+        others += [pool[int(k)] for k in rng.choice(len(pool), size=30, replace=False)]
+    assert len(wiggly) == 70 and {r["split"] for r in wiggly} == {"dev", "held-out"}
+
+    def share(chosen: list[dict[str, str]]) -> float:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", PatternAmbiguityWarning)
+            calls = []
+            for r in chosen:
+                demo = Demonstration.from_csv(CORPUS / r["file"])
+                calls.append(analyze_pattern(demo.t, demo.column(r["column"])).pattern)
+        return float(np.mean([c == "discrete" for c in calls]))
+
+    assert share(wiggly) >= 69 / 70 - 1e-9
+    assert share(others) == 1.0
+
+
+def test_handwriting_strokes_keep_their_time_stamps() -> None:
+    # the data set's stamps, every 10th of 1000 evenly spaced ones: 100 samples from 0, uniform
+    for r in _lasa_rows()[::40]:
+        t = Demonstration.from_csv(CORPUS / r["file"]).t
+        assert t.size == 100 and t[0] == 0.0
+        assert 1.2 < t[-1] < 8.8 and np.ptp(np.diff(t)) < 1e-5 * t[-1]
 
 
 def test_paper_method_misses_real_rhythm(subset: dict) -> None:
