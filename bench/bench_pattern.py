@@ -262,9 +262,10 @@ def wiggly_strokes(
 
     Each is one discrete movement of 2-5 s: a smooth reach with ``k`` sine wiggles of 5-40 % of
     it on top ("sine"), the same under a bell envelope ("snake"), a bell-enveloped cosine of
-    ``k`` periods alone ("W": dips and peaks, no net reach), or ``k`` arches from rest to rest,
-    upright or upside down ("arches": the height of a handwritten n or m, u or w; whole numbers
-    of arches only, ``k`` rounded up). ``k`` is drawn from ``wiggles``.
+    ``k`` periods alone ("W": dips and peaks, no net reach), or ``k`` arches from rest, upright
+    or upside down, every other one with a stroke that leads out to 30-70 % of the height
+    ("arches": the height of a handwritten n or m, u or w, as minimum-jerk strokes of 80-120 %
+    of the mean length; ``k`` rounded up to whole arches). ``k`` is drawn from ``wiggles``.
     """
     rng = np.random.default_rng(seed)
     out = []
@@ -281,11 +282,26 @@ def wiggly_strokes(
             y = 0.2 * (reach + a * np.sin(2 * np.pi * k * u) * bell)
         elif kind == "W":
             y = 0.1 * rng.uniform(0.5, 1.5) * np.cos(2 * np.pi * k * u) * bell
-        else:  # arches: |sin| from rest to rest, the pen's height over the line
+        else:  # arches: the pen's height over the line, minimum-jerk strokes between via points
             k = float(np.ceil(k))
-            y = a * np.abs(np.sin(np.pi * k * u)) * rng.choice([-1.0, 1.0])
+            via = (
+                [0.0, 1.0] * int(k)
+                + [0.0]
+                + ([rng.uniform(0.3, 0.7)] if (i // len(kinds)) % 2 else [])
+            )
+            y = a * rng.choice([-1.0, 1.0]) * _through(np.asarray(via), t.size, rng)
         out.append((kind, k, t, y + rng.normal(0, 0.001, t.size)))
     return out
+
+
+def _through(via: np.ndarray, n: int, rng: np.random.Generator) -> np.ndarray:
+    """``n`` samples of minimum-jerk strokes through ``via``, each 80-120 % of the mean length."""
+    lengths = rng.uniform(0.8, 1.2, via.size - 1)
+    edges = np.concatenate(([0.0], np.cumsum(lengths) / lengths.sum())) * (n - 1)
+    x = np.arange(n, dtype=float)
+    k = np.clip(np.searchsorted(edges, x, side="right") - 1, 0, via.size - 2)
+    u = (x - edges[k]) / (edges[k + 1] - edges[k])
+    return via[k] + (via[k + 1] - via[k]) * (10 * u**3 - 15 * u**4 + 6 * u**5)
 
 
 def _wiggly_line(

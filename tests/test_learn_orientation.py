@@ -102,7 +102,7 @@ def test_schema_2_files_without_orientation_still_load(tmp_path):
 
 
 def test_a_wrist_oscillation_is_learned_as_a_rhythmic_orientation():
-    t, q = wrist(seconds=5.0)
+    t, q = wrist(seconds=8.0)  # 5 periods: a rhythmic demonstration shows 4 whole cycles or more
     skill = tb.learn(_demo(t, q), budget=5, seed=0, preprocess=FAST, n_jobs=1)
     o = skill.orientation
     assert o is not None and o.pattern == "rhythmic", skill.describe()

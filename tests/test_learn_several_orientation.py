@@ -95,9 +95,12 @@ def test_several_recordings_with_an_orientation_give_one_skill_of_the_mean_rotat
 
 
 def _wave(seed: int, period: float) -> tb.Demonstration:
-    """A +-25 deg oscillation about a tilted axis, 4 s at 50 Hz, the phase and period per seed."""
+    """A +-25 deg oscillation about a tilted axis, 6 s at 50 Hz, the phase and period per seed.
+
+    5.5 to 6.7 periods: a rhythmic demonstration shows at least 4 whole cycles.
+    """
     rng = np.random.default_rng(seed)
-    t = np.arange(0.0, 4.0 + 1e-9, 1.0 / 50.0)
+    t = np.arange(0.0, 6.0 + 1e-9, 1.0 / 50.0)
     angle = np.radians(25.0) * np.sin(2 * np.pi * t / period + rng.uniform(0, 2 * np.pi))
     axis = np.array([1.0, 0.3, 0.2]) / np.linalg.norm([1.0, 0.3, 0.2])
     start = Rotation.from_euler("y", 30.0, degrees=True)

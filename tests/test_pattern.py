@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import collections
+import itertools
 import warnings
 
 import numpy as np
@@ -155,6 +156,15 @@ def test_constant_signal_is_discrete() -> None:
     assert pa.pattern == "discrete" and pa.repeat_ratio == 0.0
 
 
+def test_rounding_level_oscillation_is_constant() -> None:
+    # the second principal angle of a turn about one axis: a copy of the turn at 1e-17 rad
+    t = np.arange(0.0, 6.0, 1.0 / 50.0)
+    y = 1e-17 * np.sin(2 * np.pi * t)
+    pa = analyze_pattern(t, y)
+    assert pa.pattern == "discrete" and not pa.above_noise_floor and pa.period is None
+    assert "does not move" in pa.reason
+
+
 def test_bad_inputs() -> None:
     t = np.arange(0.0, 3.0, 1.0 / 30.0)
     y = np.sin(t)
@@ -234,9 +244,9 @@ def test_wiggling_stroke_is_discrete_and_says_how_many_repetitions(upside_down: 
         pa = analyze_pattern(t, y)
     assert pa.pattern == "discrete" and pa.ambiguous and not pa.enough_cycles
     assert pa.repeat_test and pa.extremum_test and pa.n_cycles < 3
-    assert "at least 3 whole cycles" in pa.reason and "\n" not in pa.reason
+    assert "at least 4 whole cycles" in pa.reason and "\n" not in pa.reason
     text = " ".join(str(w.message) for w in caught)
-    assert "demonstrate at least 4 repetitions" in text
+    assert "demonstrate at least 5 repetitions" in text
     assert "patterns={name: 'rhythmic'}" in text
 
 
@@ -269,12 +279,32 @@ def test_many_sharp_cycles_stay_rhythmic_without_warning() -> None:
     assert pa.period == pytest.approx(1.2, rel=0.03)
 
 
+def _cursive_m(seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """The height of a cursive m: three arches and the stroke that leads out, 100 Hz."""
+    rng = np.random.default_rng(seed)
+    via = 0.03 * np.array([0.0, 1.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.6]) + rng.normal(0, 1e-3, 8)
+    parts = []
+    for a, b in itertools.pairwise(via):  # minimum-jerk strokes of 0.2-0.3 s
+        u = np.linspace(0.0, 1.0, int(rng.uniform(20, 30)), endpoint=False)
+        parts.append(a + (b - a) * (10 * u**3 - 15 * u**4 + 6 * u**5))
+    y = np.concatenate(parts)
+    return np.arange(y.size) / 100.0, y + rng.normal(0.0, 3e-4, y.size)
+
+
+def test_cursive_m_with_its_lead_out_is_discrete() -> None:
+    # 3.5 swings show up to 3 whole cycles, one fewer than a rhythmic demonstration's 4
+    for seed in range(5):
+        t, y = _cursive_m(seed)
+        pa = _quiet(t, y)
+        assert pa.pattern == "discrete" and pa.n_cycles <= 3 and not pa.enough_cycles, pa.reason
+
+
 def test_enough_repetitions_are_rhythmic() -> None:
-    # the advised 4 repetitions from rest are enough; the repetitions rule does not apply to
+    # the advised 5 repetitions from rest are enough; the repetitions rule does not apply to
     # the paper's literal test
     for seed in range(4):
-        s = rhythmic_signal(period=1.0, cycles=4.0, rest=0.5, jitter=0.02, seed=seed)
+        s = rhythmic_signal(period=1.0, cycles=5.0, rest=0.5, jitter=0.02, seed=seed)
         pa = _quiet(s.t, s.y)
-        assert pa.pattern == "rhythmic" and pa.n_cycles >= 3, pa.reason
+        assert pa.pattern == "rhythmic" and pa.n_cycles >= 4, pa.reason
     t, y = _arches(2)
     assert _quiet(t, y, method="paper").enough_cycles

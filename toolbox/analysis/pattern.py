@@ -56,17 +56,19 @@ outcome is part of the returned evidence:
 
 **Repetitions** (``method="cycles"``). The paper's premise is that a rhythmic demonstration
 lasts more than one period; a person who demonstrates a rhythmic skill (wiping, stirring,
-waving) repeats it. A single stroke whose path wiggles passes both tests on one or two cycles: a
-handwritten m, n, u or w (its height goes up and down two or three times), a W- or snake-shaped
-stroke, a crouch then a tuck. Their cycles are not less alike than real repetitions (on the
-development recordings, whole cycles of wiggling strokes correlate at 0.98 and last equally
-long, more alike than the cycles of real sensor recordings, median 0.90): the number of cycles
-is what tells them apart. A rhythmic call therefore needs at least :data:`MIN_CYCLES` (3) whole
-cycles, counted in the part that oscillates at full swing (the ramp-in from rest and a ramp-out
-count only partly: a motion of ``k`` swings from rest to rest shows ``k - 1`` or ``k``). A
-signal that passes both of the paper's tests on fewer is called discrete with a
-:class:`~toolbox.exceptions.PatternAmbiguityWarning` that says how many repetitions to
-demonstrate (:data:`ADVISED_REPETITIONS`, 4) or how to force the pattern
+waving) repeats it. A single stroke whose path wiggles passes both tests on a few cycles: a
+handwritten n, m, u or w (its height goes up and down two or three times, plus the strokes
+that lead in and out), a W- or snake-shaped stroke, a crouch then a tuck. Their cycles are not
+less alike than real repetitions (whole cycles of wiggling strokes correlate at 0.98 and last
+equally long, more alike than the cycles of the real sensor recordings, median 0.90): the number
+of cycles is what tells them apart. Whole cycles are counted in the part that oscillates at full
+swing (a ramp-in from rest and a ramp-out count only partly): ``k`` swings from rest to rest show
+``k - 1`` or ``k``, so the three arches of an m with its lead-out stroke (3.5 swings) show up to
+3. A rhythmic call therefore needs at least :data:`MIN_CYCLES` (4) whole cycles, one more than
+the most a single letter shows; the paper's whiteboard demonstrations show 4 to 8, the real
+recordings of ``data/real`` 4 to 66. A signal that passes both of the paper's tests on fewer is
+called discrete with a :class:`~toolbox.exceptions.PatternAmbiguityWarning` that says how many
+repetitions to demonstrate (:data:`ADVISED_REPETITIONS`, 5) or how to give the pattern
 (``learn(..., patterns={name: "rhythmic"})``). ``method="paper"`` keeps the paper's premise as
 it is (more than one period: three prominent extrema).
 
@@ -112,12 +114,15 @@ WAIVE_FLOOR_RHO = 0.5
 #: ... and a typical cycle's peak-to-peak of at least this many noise sigmas is periodic, not
 #: noise, whatever its high-frequency content: the noise floor on the range is waived.
 WAIVE_FLOOR_SNR = 5.0
+#: A signal whose range is at most this fraction of max(1, its largest magnitude) is constant.
+CONSTANT_RANGE = 1e-12
 #: A rhythmic call (``method="cycles"``) needs at least this many whole cycles: a person
-#: demonstrating a rhythmic skill repeats it, a single stroke that wiggles shows one or two.
-MIN_CYCLES = 3
+#: demonstrating a rhythmic skill repeats it, a single stroke that wiggles (a handwritten m with
+#: its lead-out stroke) shows up to three.
+MIN_CYCLES = 4
 #: The repetitions a user is told to demonstrate after a call on too few cycles: ``k`` swings
 #: from rest to rest show ``k - 1`` or ``k`` whole cycles at full swing.
-ADVISED_REPETITIONS = 4
+ADVISED_REPETITIONS = MIN_CYCLES + 1
 
 
 @dataclass(frozen=True)
@@ -145,7 +150,8 @@ class PatternAnalysis:
         value_range: peak-to-peak of the smoothed signal R [units of y].
         noise: estimated noise standard deviation of the raw samples [units of y].
         above_noise_floor: R >= noise_floor * noise, or a signal that repeats over at least 5
-            whole cycles (see the module docstring).
+            whole cycles (see the module docstring); False for a range at rounding level
+            (at most 1e-12 of max(1, the largest magnitude): constant).
         enough_cycles: the signal shows at least :data:`MIN_CYCLES` whole cycles
             (``method="cycles"``; always True with ``method="paper"``, whose premise is more
             than one period).
@@ -268,21 +274,22 @@ def analyze_pattern(
     dt = float(tu[1] - tu[0])
     ys = smooth(yu, dt, cutoff)
     value_range = float(np.ptp(ys))
+    # a range at rounding level (a principal angle of a turn about one axis) does not move: the
+    # tolerance of estimate_period's constant signal
+    moves = value_range > CONSTANT_RANGE * max(1.0, float(np.max(np.abs(ys))))
 
     # 1. repeat test (Alg. 1 lines 1-7)
     rng = np.random.default_rng(seed)
     picks = np.sort(rng.choice(ys.size, size=min(int(m), ys.size), replace=False))
     tol = max(tol_f * value_range, 2.0 * sigma)
-    ratio = repeat_ratio(ys, picks, tol, exc_f * value_range) if value_range > 0 else 0.0
+    ratio = repeat_ratio(ys, picks, tol, exc_f * value_range) if moves else 0.0
     repeat_ok = ratio > th1
 
     # 2. extremum analysis (lines 29-37): per cycle, or over all prominent extrema (the paper)
     idx, is_max = (
-        extrema(ys, prom_f * value_range)
-        if value_range > 0
-        else (np.zeros(0, np.intp), np.zeros(0, bool))
+        extrema(ys, prom_f * value_range) if moves else (np.zeros(0, np.intp), np.zeros(0, bool))
     )
-    cyc = cycles(tu, ys) if method == "cycles" and value_range > 0 else None
+    cyc = cycles(tu, ys) if method == "cycles" and moves else None
     max_spread = min_spread = float("inf")
     extremum_ok = False
     if cyc is not None:
@@ -312,14 +319,16 @@ def analyze_pattern(
         and cyc.correlation >= WAIVE_FLOOR_RHO
         and cyc.amplitude >= WAIVE_FLOOR_SNR * cycle_sigma
     )
-    above = value_range > 0.0 and (value_range >= floor * sigma or many_cycles)
+    above = moves and (value_range >= floor * sigma or many_cycles)
 
     # a person demonstrating a rhythmic skill repeats it: a wiggling stroke shows one or two cycles
     enough = method == "paper" or (cyc is not None and cyc.n_cycles >= MIN_CYCLES)
     rhythmic = above and repeat_ok and extremum_ok and enough
     shown = "fewer than two" if cyc is None else f"only {cyc.n_cycles}"
     per = "per cycle " if cyc is not None else ""
-    if not above:
+    if not moves:
+        reason = f"range {value_range:.3g}: the signal does not move (constant to rounding)"
+    elif not above:
         reason = (
             f"range {value_range:.3g} is below the noise floor {floor:g} x sigma "
             f"({sigma:.2g}): the motion is mostly noise"

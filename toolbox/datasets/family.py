@@ -13,9 +13,9 @@ case                pattern   what it is
 ``coupled_reach``   discrete  slow reach with a small oscillation from another dimension
 ==================  ========  ==============================================================
 
-A rhythmic signal shows at least :data:`MIN_CYCLES` (3) periods at full amplitude after its
-ramp-in: the repetitions a rhythmic demonstration must show to be called rhythmic by
-:func:`~toolbox.analysis.analyze_pattern` (a single stroke that wiggles shows one or two).
+A rhythmic signal shows at least :data:`MIN_CYCLES` (4) periods at full amplitude after its
+ramp-in: the whole cycles a rhythmic demonstration must show to be called rhythmic by
+:func:`~toolbox.analysis.analyze_pattern` (a single stroke that wiggles shows up to three).
 Before, the families started at 2.2 periods; ``min_cycles=2.2`` gives them back.
 """
 
@@ -38,7 +38,7 @@ __all__ = ["CASES", "pattern_family", "rhythmic_family"]
 #: The case names of :func:`pattern_family`, in the order they cycle.
 CASES: tuple[str, ...] = ("rhythmic", "reach", "rhythmic_drift", "lift", "still", "coupled_reach")
 #: Fewest periods at full amplitude (after the ramp-in) of a rhythmic signal, by default.
-MIN_CYCLES = 3.0
+MIN_CYCLES = 4.0
 
 
 def _rhythmic(
