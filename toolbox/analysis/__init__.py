@@ -2,7 +2,8 @@
 
 - :func:`analyze_pattern` decides, for one dimension, whether a demonstration is a discrete
   (point-to-point) or a rhythmic (periodic) movement: the paper's repeat test and extremum
-  analysis (Algorithm 1, lines 1-12 and 29-37), made robust to raw recordings.
+  analysis (Algorithm 1, lines 1-12 and 29-37), made robust to raw recordings; a rhythmic call
+  needs at least 4 whole cycles (a single stroke that wiggles shows up to three).
 - :func:`analyze_orientation` makes the same decision for an orientation (qw, qx, qy, qz) as a
   whole, on the log map relative to its mean rotation.
 - :func:`estimate_noise` measures the noise of a raw recording, for :func:`analyze_pattern` on a
