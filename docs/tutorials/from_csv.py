@@ -40,9 +40,11 @@ OUT.mkdir(parents=True, exist_ok=True)
 
 # A recording as a camera would give it: 30 Hz, millimetre noise. x reaches from 0.10 m to 0.50 m
 # (a minimum-jerk point-to-point motion: discrete); y wipes up and down around 0.30 m with a period
-# of 1.5 s (rhythmic), starting from rest.
+# of 1.5 s (rhythmic), starting from rest, 5.3 times: a rhythmic demonstration must show at least 4
+# whole cycles (a person demonstrating a rhythmic skill repeats it; a single stroke that wiggles
+# shows up to three), so wipe at least 5 times.
 rng = np.random.default_rng(0)
-t = np.arange(0.0, 6.0, 1.0 / 30.0)
+t = np.arange(0.0, 8.0, 1.0 / 30.0)
 u = t / t[-1]
 x = 0.10 + 0.40 * (10 * u**3 - 15 * u**4 + 6 * u**5)
 ramp = np.minimum(t / 0.75, 1.0)
@@ -132,9 +134,9 @@ for d in skill.dimensions:
 # ``generalize`` takes new goals (discrete dimensions), amplitude factors (rhythmic dimensions) and
 # a new duration, keyed by dimension name, and returns a new demonstration on one time base.
 #
-# What to expect: in one run here the reproduction was within 0.5 mm RMS for ``x`` and 6.4 mm for
-# ``y``. Most of the rhythmic error sits in the first strokes: a rhythmic DMP is a limit cycle and
-# does not reproduce the ramp-in from rest (about 10 mm RMS over the first 1.5 s, 4 mm after).
+# What to expect: in one run here (``DMP_TOOLBOX_SMOKE=1``) the reproduction was within 0.56 mm
+# RMS for ``x`` and 5.6 mm for ``y``. Most of the rhythmic error sits in the first strokes: a
+# rhythmic DMP is a limit cycle and does not reproduce the ramp-in from rest.
 
 # The skill lives on the preprocessed time base (1 kHz); compare it with the recording there.
 reproduction = skill.reproduce()
@@ -144,8 +146,8 @@ print("reproduction RMSE [mm]:", np.round(1000 * rmse, 2))
 
 # %% generalize
 # A new goal for the discrete x (0.40 m instead of 0.50 m), a larger wipe for the rhythmic y, and a
-# slower execution (8 s instead of 6 s).
-new = skill.generalize(goal={"x": 0.40}, amplitude={"y": 1.5}, duration=8.0)
+# slower execution (10 s instead of 8 s).
+new = skill.generalize(goal={"x": 0.40}, amplitude={"y": 1.5}, duration=10.0)
 new.to_csv(OUT / "generalized.csv")
 span_demo = np.ptp(demo.Y[demo.t > 1.0, 1])
 span_new = np.ptp(new.Y[new.t > 1.0, 1])
@@ -172,7 +174,7 @@ patterns = {d.name: d.pattern for d in skill.dimensions}
 assert patterns == {"x": "discrete", "y": "rhythmic"}, patterns
 assert rmse_hand < 0.01 * np.ptp(x1k), rmse_hand  # nfs = 50 reproduces within 1% of the range
 assert np.all(rmse < 0.05 * np.ptp(demo.Y, axis=0)), rmse  # within 5% of each range
-assert abs(new.t[-1] - new.t[0] - 8.0) < 0.05, new.t[-1]
+assert abs(new.t[-1] - new.t[0] - 10.0) < 0.05, new.t[-1]
 assert abs(new.Y[-1, 0] - 0.40) < 0.005, new.Y[-1, 0]  # the new goal, within 5 mm
 assert 1.3 < span_new / span_demo < 1.7, span_new / span_demo  # amplitude factor 1.5
 assert np.allclose(same.Y, reproduction.Y, atol=1e-9)  # the saved skill is the same skill
