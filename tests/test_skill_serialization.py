@@ -348,3 +348,25 @@ def test_a_long_time_base_fails_fast(tmp_path: Path) -> None:
     with pytest.raises(SkillFileError, match="one hour"):
         load_skill(path)
     assert time.perf_counter() - t0 < 1.0
+
+
+def test_an_orientation_built_without_an_analysis_line_saves_and_loads(tmp_path: Path) -> None:
+    """``OrientationSkill.analysis`` defaults to "": the file keeps it, the loader accepts it."""
+    from scipy.spatial.transform import Rotation
+
+    from toolbox.dmp import DiscreteQuaternionDMP
+    from toolbox.skill.orientation_skill import OrientationSkill
+
+    t = np.linspace(0.0, 2.0, 101)
+    q = Rotation.from_rotvec(np.outer(t / 2.0, [0.0, 0.0, 0.6])).as_quat(scalar_first=True)
+    o = OrientationSkill(
+        DiscreteQuaternionDMP(10.0, 10).fit(t, q), cost=0.0, verification=_verification("discrete")
+    )
+    assert o.analysis == ""
+    Skill((), t, orientation=o).save(tmp_path / "q.json")
+    back = load_skill(tmp_path / "q.json")
+    assert back.orientation is not None and back.orientation.analysis == ""
+    data = json.loads((tmp_path / "q.json").read_text())
+    data["orientation"]["analysis"] = "x" * 201  # a line too long is still refused
+    with pytest.raises(SkillFileError, match=r"orientation\.analysis must be a string of 0 to 200"):
+        load_skill(_write(tmp_path, data))

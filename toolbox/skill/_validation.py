@@ -71,10 +71,15 @@ class Checker:
             raise SkillFileError(f"{self._at(key)} must be true or false, got {value!r:.60}")
         return value
 
-    def string(self, key: str, choices: tuple[str, ...] | None = None) -> str:
+    def string(
+        self, key: str, choices: tuple[str, ...] | None = None, *, empty: bool = False
+    ) -> str:
         value = self.obj.get(key)
-        if not isinstance(value, str) or not 0 < len(value) <= MAX_NAME:
-            raise SkillFileError(f"{self._at(key)} must be a string of 1 to {MAX_NAME} characters")
+        shortest = 0 if empty else 1
+        if not isinstance(value, str) or not shortest <= len(value) <= MAX_NAME:
+            raise SkillFileError(
+                f"{self._at(key)} must be a string of {shortest} to {MAX_NAME} characters"
+            )
         if choices is not None and value not in choices:
             raise SkillFileError(f"{self._at(key)} must be one of {list(choices)}, got {value!r}")
         return value

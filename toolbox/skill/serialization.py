@@ -404,7 +404,7 @@ def _orientation_from(obj: Any, t: np.ndarray, schema: int) -> OrientationSkill 
         polished=c.boolean("polished"),
         history=_history_from(obj["history"], f"{where}.history"),
         verification=_verification_from(obj["verification"], f"{where}.verification", dmp.pattern),
-        analysis=c.string("analysis"),
+        analysis=c.string("analysis", empty=True),  # "" when built by hand
         members=members,
     )
 
