@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import sys
+import warnings
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
@@ -12,11 +13,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..demonstration import Demonstration
-from ..dmp.state import MAX_DURATION
+from ..dmp.state import MAX_DURATION, MAX_WEIGHT
 from ..exceptions import InvalidParameterError, NamesMismatchError, ToolboxError
 from ..validation import check_count, check_number, check_seed
 from .dimension_skill import DimensionSkill
 from .orientation_skill import ORIENTATION_KEY, OrientationSkill, rotation_band
+from .sampling import SampleClippedWarning, draw_weights
 
 if TYPE_CHECKING:
     from ..dmp.rollout import Rollout
@@ -241,7 +243,7 @@ class Skill:
         amplitude: Mapping[str, float] | None = None,
         duration: float | None = None,
     ) -> list[Demonstration]:
-        """Draw ``n`` motions from the skill's weight distribution (several recordings).
+        r"""Draw ``n`` motions from the skill's weight distribution (several recordings).
 
         Per dimension, weight vectors are drawn from the normal distribution of the members'
         weights (their mean and covariance, as a ProMP keeps them) and rolled out with the skill's
@@ -250,6 +252,15 @@ class Skill:
         orientation's weights (nfs, 3) are drawn so too, flattened, from its members' (after the
         dimensions', so that the dimensions' draws do not depend on it), and rolled out with the
         mean quaternion DMP's start, goal (anchor), scale and period.
+
+        Every drawn weight is clipped to the bound every fitted model keeps,
+        :math:`|c_i w_i| \le 10^{12}` with :math:`c_i` the phase at basis function i's centre
+        (:func:`toolbox.dmp.state.weight_limits`), so that each drawn model is one the toolbox
+        saves and loads; a draw that had to be clipped is reported by a
+        :class:`~toolbox.skill.sampling.SampleClippedWarning`. Fitted members lie far inside
+        the bound (phase-scaled weights of hundreds on the bundled recordings), so only a spread
+        of members fitted at extreme alpha_z or nfs reaches it. Clipping, not redrawing, keeps
+        the draws of a seed the same whatever the bound does to other draws.
 
         Args:
             n: number of samples, >= 1.
@@ -263,39 +274,47 @@ class Skill:
             InvalidParameterError: a bad ``n`` or ``seed``, or as :meth:`generalize`.
         """
         count = check_count(n, "n", minimum=1)
-        rng = np.random.default_rng(check_seed(seed))
-        draws: list[list[Any]] = []
+        draws = self._drawn_models(count, check_seed(seed))
+        return [
+            self._generalize_with(models, goal, start, amplitude, duration, q_model=q_model)
+            for models, q_model in draws
+        ]
+
+    def _drawn_models(self, count: int, seed: int) -> list[tuple[list[Any], Any]]:
+        """:meth:`sample`'s fitted models: per draw, one per dimension and the orientation's.
+
+        The orientation's is ``None`` for a skill without orientation members (its mean model
+        rolls out). Warns :class:`~toolbox.skill.sampling.SampleClippedWarning` if a draw was
+        clipped to the weights' bound.
+        """
+        rng = np.random.default_rng(seed)
+        columns: list[list[Any]] = []
+        clipped: dict[str, int] = {}
         for d in self.dimensions:
             if not d.members:
-                draws.append([d.dmp] * count)
+                columns.append([d.dmp] * count)
                 continue
-            W = np.stack([np.asarray(m.weights_) for m in d.members])  # (N, nfs)
-            mean = W.mean(axis=0)
-            # N(mean, sample covariance) drawn through its square root (W - mean) / sqrt(N - 1)
-            root = (W - mean) / np.sqrt(max(len(W) - 1, 1))
-            ws = mean + rng.standard_normal((count, len(W))) @ root
+            ws, clipped[d.name] = draw_weights(d.members, count, rng)
             state = d.dmp.state()
-            draws.append([type(d.dmp).from_state({**state, "weights": w}) for w in ws])
+            columns.append([type(d.dmp).from_state({**state, "weights": w}) for w in ws])
         o = self.orientation
-        q_draws: list[Any] = [None] * count
+        q_models: list[Any] = [None] * count
         if o is not None and o.members:
             from ..dmp.orientation_state import quaternion_dmp_from_state
 
-            W = np.stack([np.asarray(m.weights_).ravel() for m in o.members])  # (N, 3 nfs)
-            mean = W.mean(axis=0)
-            root = (W - mean) / np.sqrt(max(len(W) - 1, 1))
-            ws = mean + rng.standard_normal((count, len(W))) @ root
+            ws, clipped[ORIENTATION_KEY] = draw_weights(o.members, count, rng)
             state = o.dmp.state()
-            q_draws = [
-                quaternion_dmp_from_state({**state, "weights": w.reshape(-1, 3).tolist()})
-                for w in ws
-            ]
-        return [
-            self._generalize_with(
-                [col[i] for col in draws], goal, start, amplitude, duration, q_model=q_draws[i]
+            q_models = [quaternion_dmp_from_state({**state, "weights": w.tolist()}) for w in ws]
+        if any(clipped.values()):
+            where = ", ".join(f"{k!r} {v} of {count}" for k, v in clipped.items() if v)
+            warnings.warn(
+                f"Skill.sample: draws clipped to the weights' bound (|c_i w_i| <= {MAX_WEIGHT:g}, "
+                f"c_i the phase at basis function i's centre): {where}; the members' weights "
+                "spread that far only when recordings were fitted at a very high alpha_z or nfs",
+                SampleClippedWarning,
+                stacklevel=3,
             )
-            for i in range(count)
-        ]
+        return [([col[i] for col in columns], q_models[i]) for i in range(count)]
 
     # --- rollouts ---------------------------------------------------------------------------------
     def _member_rollouts(
