@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import toolbox as tb
-from toolbox.learning import Preprocessing, _workers
+from toolbox.learning import Preprocessing, _workers, shutdown_workers
 
 FAST = Preprocessing(cutoff_hz=5.0, rate_hz=100.0)
 BUDGET = 5
@@ -22,14 +22,21 @@ def _demo() -> tb.Demonstration:
 
 
 def _pids() -> set[int]:
-    pool = _workers._POOL
-    assert pool is not None
-    return {p.pid for p in (pool.executor._processes or {}).values()}
+    return set(_workers.pool_pids())
+
+
+def _running(pid: int) -> bool:
+    """Whether process ``pid`` exists and has not exited (a zombie counts as exited)."""
+    try:
+        with open(f"/proc/{pid}/stat") as fh:
+            return fh.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except FileNotFoundError:
+        return False
 
 
 def test_the_workers_are_reused_and_each_call_counts_its_own_progress() -> None:
     demo = _demo()
-    _workers.shutdown_workers()
+    shutdown_workers()
     assert _workers._POOL is None
     seen: list[list[tuple[int, int]]] = [[], []]
     skills = []
@@ -51,5 +58,21 @@ def test_the_workers_are_reused_and_each_call_counts_its_own_progress() -> None:
     serial = tb.learn(demo, budget=BUDGET, preprocess=FAST, n_jobs=1)
     for a, b in zip(skills[0].dimensions, serial.dimensions, strict=True):
         np.testing.assert_allclose(a.weights, b.weights, rtol=1e-9, atol=1e-12)
-    _workers.shutdown_workers()
+    shutdown_workers()
     assert _workers._POOL is None
+
+
+@pytest.mark.skipif(not os.path.isdir("/proc/self"), reason="reads /proc")
+def test_shutdown_workers_stops_them_and_learn_starts_new_ones() -> None:
+    demo = _demo()
+    tb.learn(demo, budget=BUDGET, preprocess=FAST, n_jobs=2)
+    first = _pids()
+    assert len(first) == 2 and all(_running(p) for p in first)  # they outlive the call
+    assert shutdown_workers() is True
+    assert _pids() == set() and not any(_running(p) for p in first)
+    assert shutdown_workers() is False  # none running: nothing to do
+    tb.learn(demo, budget=BUDGET, preprocess=FAST, n_jobs=2)
+    again = _pids()
+    assert len(again) == 2 and not again & first and all(_running(p) for p in again)
+    assert shutdown_workers() is True
+    assert not any(_running(p) for p in again)

@@ -1,8 +1,10 @@
 """Run the per-dimension jobs of :func:`toolbox.learn` in worker processes, with progress.
 
 The worker processes are started once, on the first :func:`toolbox.learn` that needs them, and
-reused by every later call in the same process (they stop when it exits): a new pool per call
-made each worker import torch and BoTorch again, a few seconds that hid the search itself.
+reused by every later call in the same process: a new pool per call made each worker import
+torch and BoTorch again, a few seconds that hid the search itself. They stop when the process
+exits (:mod:`atexit`), when a call asks for another number of them, after a failed call or
+Ctrl-C, or when :func:`toolbox.learning.learn.shutdown_workers` (:func:`stop_pool`) is called.
 """
 
 from __future__ import annotations
@@ -26,7 +28,7 @@ from ..skill.orientation_skill import OrientationSkill
 from ._dimension import Job, learn_dimension
 from .orientation import OrientationJob, learn_orientation
 
-__all__ = ["run_jobs", "shutdown_workers"]
+__all__ = ["pool_pids", "run_jobs", "stop_pool"]
 
 #: in a worker process: the queue its progress ticks go to (set by :func:`_worker_init`)
 _QUEUE: Any = None
@@ -79,18 +81,35 @@ def _workers(size: int) -> _Workers:
         return _POOL
 
 
-def shutdown_workers() -> None:
-    """Stop the worker processes of :func:`toolbox.learn` now (they are restarted when needed)."""
+def stop_pool() -> bool:
+    """Stop the worker processes of :func:`toolbox.learn`, after the jobs they are running.
+
+    Returns:
+        Whether there were worker processes (of this process) to stop.
+    """
     global _POOL
     with _LOCK:
-        if _POOL is not None and _POOL.pid == os.getpid():
+        running = _POOL is not None and _POOL.pid == os.getpid()
+        if running:
+            assert _POOL is not None
             _POOL.stop(now=False)
         _POOL = None
+    return running
+
+
+def pool_pids() -> tuple[int, ...]:
+    """The process ids of the running worker processes (empty when none run)."""
+    with _LOCK:
+        pool = _POOL
+        if pool is None or pool.pid != os.getpid():
+            return ()
+        processes = getattr(pool.executor, "_processes", None) or {}  # no public handle
+        return tuple(sorted(p.pid for p in processes.values() if p.pid is not None))
 
 
 # stop the workers while the interpreter is whole: an executor left to be collected at teardown
 # found multiprocessing already gone and printed a traceback (seen at the end of a docs build)
-atexit.register(shutdown_workers)
+atexit.register(stop_pool)
 
 
 def _worker_init(queue: Any = None) -> None:

@@ -11,7 +11,9 @@ Per dimension (the paper: "the algorithm will be performed in each dimension"):
    demonstration, its re-analysis seeing the generalisations as recordings.
 
 Dimensions are independent, so with several of them they run in parallel worker processes (torch
-limited to one thread per worker); all share the preprocessed demonstration's time base.
+limited to one thread per worker); all share the preprocessed demonstration's time base. The
+worker processes persist: started by the first call that needs them, reused by the later ones,
+stopped when the Python process exits or by :func:`shutdown_workers` (see ``n_jobs`` below).
 
 **Orientation.** Columns named ``qw, qx, qy, qz`` (a unit quaternion, scalar first, as MuJoCo) are
 one orientation group, learned by one quaternion DMP (:mod:`toolbox.learning.orientation`), never
@@ -47,7 +49,7 @@ from ..validation import (
     check_seed,
 )
 from ._dimension import Job
-from ._workers import run_jobs
+from ._workers import run_jobs, stop_pool
 from .alignment import align_demonstrations, check_demonstrations, common_time
 from .orientation import OrientationJob
 from .preprocessing import Preprocessing
@@ -56,7 +58,7 @@ from .several import learn_dimensions_jointly, vote_patterns
 from .several_orientation import learn_orientation_jointly
 from .verification import DEFAULT_THRESHOLD
 
-__all__ = ["learn"]
+__all__ = ["learn", "shutdown_workers"]
 
 
 def _check_args(
@@ -123,8 +125,16 @@ def learn(
             paper's ``(0.01, 50)``.
         nfs_bounds: the search box's ``(lo, hi)`` of nfs, integers ``2 <= lo <= hi``; default the
             paper's ``(2, 200)``.
-        n_jobs: worker processes over dimensions; ``None`` is one per dimension up to the number of
-            CPUs, 1 runs in this process.
+        n_jobs: worker processes over the dimensions (and the orientation) of one recording;
+            ``None`` is one per dimension up to the number of CPUs, 1 learns in this process (no
+            worker processes). A list of recordings is learned in this process whatever
+            ``n_jobs`` says. The worker processes **persist**: the first call that needs them
+            starts them, and every later call of this Python process with as many workers reuses
+            them (starting a worker imports torch and BoTorch, a few seconds); a call with
+            another number of workers replaces them. Each holds torch and the learning stack in
+            memory, about 250 MB resident on Linux (most of it library pages shared with the
+            other processes; about 30 MB its own), until the Python process exits, a call fails
+            or is interrupted (Ctrl-C), or :func:`shutdown_workers` stops them.
         progress: called as ``progress(done, total)`` with evaluations made over all dimensions
             (:class:`toolbox.progress.Progress`); ``None`` (default) is silent.
         verbose: ``True`` writes ``learn: done/total`` to stderr at every tenth of the work (when
@@ -243,6 +253,28 @@ def learn(
         preprocessing=used.to_dict(),
         settings={**record, "patterns": dict(forced)},
     )
+
+
+def shutdown_workers() -> bool:
+    """Stop the worker processes :func:`learn` keeps, and free their memory, now.
+
+    :func:`learn` with ``n_jobs`` other than 1 keeps its worker processes for the next call
+    (see ``n_jobs`` there); they stop by themselves when the Python process exits. Call this in
+    a long-running program (a server, a notebook) that is done learning. A later :func:`learn`
+    starts new workers when it needs them. Jobs that are running finish first; calling it with
+    no workers running does nothing.
+
+    Example::
+
+        from toolbox.learning import shutdown_workers
+
+        skill = tb.learn(demo)                  # starts the workers (one per dimension)
+        shutdown_workers()                      # stops them
+
+    Returns:
+        ``True`` if worker processes were stopped, ``False`` if none were running.
+    """
+    return stop_pool()
 
 
 def _learn_several(
