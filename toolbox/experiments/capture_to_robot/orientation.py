@@ -50,6 +50,7 @@ from ..exceptions import ExperimentError
 from ..settings import ExperimentSettings
 from ..shared.board_figure import plot_board
 from ..shared.board_geometry import MODES, WordsArea
+from ..shared.mujoco_verdict import mujoco_verdict
 from ..shared.orientation_errors import (
     angle_deg,
     norm_error,
@@ -130,9 +131,7 @@ class OrientedCaptureResult:
     @property
     def verdict(self) -> str:
         """MuJoCo's verdict in words (PASS, FAIL with the reasons, or why it was not run)."""
-        if self.report is None:
-            return f"not simulated: {self.failure}"
-        return "PASS" if self.report.passed else "FAIL: " + "; ".join(self.report.reasons)
+        return mujoco_verdict(self.report, self.failure)
 
     @property
     def criteria(self) -> list[dict[str, Any]]:

@@ -15,5 +15,6 @@ The reports and the rest (used by every experiment):
 - :mod:`.several`: one skill from all the demonstrations of a task, its table and figure;
 - :mod:`.skill_figures`: demonstration / reproduction / generalisation and the search's progress;
 - :mod:`.demonstrations`: the experiments' demonstration sets;
-- :mod:`.progress`: weighted stages reported as one overall fraction.
+- :mod:`.progress`: weighted stages reported as one overall fraction;
+- :mod:`.mujoco_verdict`: MuJoCo's verdict on a run in words (PASS, FAIL and why, not simulated).
 """

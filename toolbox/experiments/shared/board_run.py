@@ -25,6 +25,7 @@ from ...demonstration import Demonstration
 from ...exceptions import UnreachableError
 from ...robot import CheckReport, IKResult, Robot, Scene, check_trajectory, coverage_mask, solve_ik
 from .board_geometry import BOARD_AREA, WordsArea, board_rotation
+from .mujoco_verdict import mujoco_verdict
 
 __all__ = ["BoardRun", "run_on_board"]
 
@@ -73,12 +74,8 @@ class BoardRun:
         return self.report is not None and self.report.passed
 
     def verdict(self) -> str:
-        """``PASS``, ``FAIL: <reasons>`` or ``not simulated: <why>``."""
-        if self.report is None:
-            return f"not simulated: {self.failure}"
-        if self.report.passed:
-            return "PASS"
-        return "FAIL: " + "; ".join(self.report.reasons)
+        """``PASS``, ``FAIL: <reasons>`` or ``not simulated: <why>`` (:func:`mujoco_verdict`)."""
+        return mujoco_verdict(self.report, self.failure)
 
 
 def run_on_board(

@@ -40,6 +40,7 @@ from ...robot.transforms import matrix_from_rpy, quaternion_matrices
 from ...robot.video import video_frame_count
 from ...skill import Skill
 from ..settings import ExperimentSettings
+from ..shared.mujoco_verdict import mujoco_verdict
 from ..shared.orientation_errors import (
     angle_deg,
     norm_error,
@@ -218,9 +219,7 @@ class RotatedStackingResult:
     @property
     def verdict(self) -> str:
         """MuJoCo's verdict in words (PASS, FAIL with the reasons, or why it was not run)."""
-        if self.report is None:
-            return f"not simulated: {self.failure}"
-        return "PASS" if self.report.passed else "FAIL: " + "; ".join(self.report.reasons)
+        return mujoco_verdict(self.report, self.failure)
 
     @property
     def passed(self) -> bool:
