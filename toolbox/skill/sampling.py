@@ -43,8 +43,8 @@ def draw_weights(
         rng: the generator the draws come from (``count * N`` standard normals are taken).
 
     Returns:
-        ``(weights, clipped)``: the draws, shape (count, *members' weights shape), and how many
-        of them had a weight clipped.
+        ``(weights, clipped)``: the draws, shape (count, nfs) or (count, nfs, 3) as the members'
+        weights, and how many of them had a weight clipped.
     """
     first = members[0]
     shape = np.shape(first.weights_)
