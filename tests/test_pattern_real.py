@@ -191,6 +191,23 @@ def test_teleoperated_arm_keeps_its_time_stamps() -> None:
         assert t[0] == 0.0 and np.allclose(np.diff(t), 0.05, atol=1e-4)
 
 
+def test_mouse_pointer_movements_are_discrete() -> None:
+    # a seeded 40 of the 300 (150 movements x (x, y)), both splits; measured: all 300 discrete
+    with (CORPUS / "manifest.csv").open() as fh:
+        rows = [r for r in csv.DictReader(fh) if r["source"] == "mouse pointer movements"]
+    assert len(rows) == 300
+    picks = np.random.default_rng(4).choice(len(rows), size=40, replace=False)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", PatternAmbiguityWarning)
+        for k in picks:
+            r = rows[int(k)]
+            demo = Demonstration.from_csv(CORPUS / r["file"])
+            # the log's own stamps: increasing, no pause over 0.2 s
+            assert 0.0 < np.diff(demo.t).min() and np.diff(demo.t).max() <= 0.2 + 1e-9
+            pa = analyze_pattern(demo.t, demo.column(r["column"]))
+            assert pa.pattern == "discrete", (r["file"], r["column"], pa.reason)
+
+
 def test_paper_method_misses_real_rhythm(subset: dict) -> None:
     hits = _calls(subset, "paper")
     rhythmic = [h for k, v in subset.items() if v[0][2] == "rhythmic" for h in hits[k]]
