@@ -46,7 +46,7 @@ KNOWN_MISSES = {
 #: tried whole in their own test, marked as expected to fail, and left out of the subset.
 BELOW_BAR = {
     "teleoperated robot arm": "a teleoperated arm's joint swings back and forth two or three "
-    "times within one pick-up or handover: called rhythmic (8 of 119 joints)",
+    "times within one pick-up, stacking or handover: called rhythmic (9 of 140 joints)",
 }
 #: LASA's wiggly single strokes (sine-, snake-, S- and W-shaped), all of their signals are tried.
 LASA_WIGGLY = ("sine", "snake", "sshape", "wshape", "worm")
@@ -178,15 +178,16 @@ def _source_share(source: str) -> tuple[float, int]:
 
 @pytest.mark.xfail(strict=False, reason=BELOW_BAR["teleoperated robot arm"])
 def test_teleoperated_arm_tasks_are_discrete() -> None:
-    # every joint of the 10 demonstrations (a pick-up, a handover); measured 111 of 119
+    # every joint of the 13 demonstrations (pick-ups, a stacking, a door, handovers); measured
+    # 131 of 140
     share, n = _source_share("teleoperated robot arm")
-    assert n == 119
+    assert n == 140
     assert share >= 0.99
 
 
 def test_teleoperated_arm_keeps_its_time_stamps() -> None:
     # the simulator's state time of every 20 Hz control step, from 0
-    for name in ("lift_demo1", "handover_demo0"):
+    for name in ("lift_demo1", "handover_demo0", "door_2020_demo1"):
         t = Demonstration.from_csv(CORPUS / "robosuite" / f"{name}.csv").t
         assert t[0] == 0.0 and np.allclose(np.diff(t), 0.05, atol=1e-4)
 
