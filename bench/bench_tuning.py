@@ -96,7 +96,8 @@ def camera_demonstrations(n: int) -> list[tuple[str, np.ndarray, np.ndarray]]:
     from toolbox.learning.preprocessing import Preprocessing, preprocess
 
     out = []
-    for sig in pattern_family(n, seed=7, rate_hz=30.0, noise_m=0.001):
+    # min_cycles=2.2: the signals of the documented runs (the family's default became 4 periods)
+    for sig in pattern_family(n, seed=7, rate_hz=30.0, noise_m=0.001, min_cycles=2.2):
         demo, _ = preprocess(Demonstration(sig.t, sig.y), Preprocessing())
         out.append((sig.pattern, demo.t, demo.Y[:, 0]))
     return out
