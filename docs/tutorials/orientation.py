@@ -79,8 +79,8 @@ print(f"{demo.n_samples} samples; |q| - 1 within {np.abs(np.linalg.norm(q, axis=
 # a noise floor that keeps the camera's poorly observed tilt out of the call.
 #
 # The sample's turn goes back and forth 2.3 times in 7.7 s: it repeats, and its extrema are
-# alike, but a rhythmic demonstration must show at least 3 whole cycles (a person demonstrating a
-# rhythmic skill repeats it; a single stroke that wiggles shows one or two), so the analysis calls
+# alike, but a rhythmic demonstration must show at least 4 whole cycles (a person demonstrating a
+# rhythmic skill repeats it; a single stroke that wiggles shows up to three), so the analysis calls
 # it discrete and warns, telling how many repetitions to demonstrate or how to give the pattern.
 with warnings.catch_warnings():
     warnings.simplefilter("ignore", tb.ToolboxWarning)

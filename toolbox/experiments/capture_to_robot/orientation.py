@@ -11,7 +11,7 @@ frame's ``tool_rpy``), as ``dmp-toolbox to-joints`` reads them: ``R_tool = R(q) 
 
 The orientation is learned as rhythmic by request (``learn(..., patterns={"q": "rhythmic"})``):
 the hand turns the eraser back and forth at 0.3 Hz, 2.3 times in the 7.7 s video, fewer than the
-3 whole cycles :func:`~toolbox.analysis.analyze_pattern` asks of a rhythmic demonstration, so the
+4 whole cycles :func:`~toolbox.analysis.analyze_pattern` asks of a rhythmic demonstration, so the
 analysis alone calls the turn discrete (with a warning). x and y are analysed.
 
 Success: the patterns of the captured mode, the orientation reproduced within 1 degree RMS, unit
@@ -238,7 +238,7 @@ def run_capture_orientation(
     rmse = capture_error(demo)
     stages.update("learn", 0, 1)
     # the hand turns the eraser back and forth at 0.3 Hz: 2.3 turns in the 7.7 s video, fewer
-    # than the 3 whole cycles the pattern analysis asks of a rhythmic demonstration (it calls
+    # than the 4 whole cycles the pattern analysis asks of a rhythmic demonstration (it calls
     # the turn discrete, with a warning), so the orientation's pattern is given, as a user would
     skill = learn(
         demo, budget=settings.budget, seed=settings.seed, n_jobs=1,
