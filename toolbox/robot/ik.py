@@ -8,9 +8,26 @@ solution stays on one branch. One iteration is
     e = \begin{bmatrix} p^* - p(q) \\ \log(R^* R(q)^\top) \end{bmatrix}, \qquad
     \Delta q = J^\top (J J^\top + \lambda^2 I)^{-1} e,
 
-with :math:`J` the TCP Jacobian in the base-aligned frame (``LOCAL_WORLD_ALIGNED``). The new
-configuration is clipped to the joint position limits and, from the second sample on, to the
-velocity limits at the trajectory's timing,
+with :math:`J` the TCP Jacobian in the base-aligned frame (``LOCAL_WORLD_ALIGNED``). An arm with
+more joints than the pose has coordinates (the 7-joint Panda and xArm7) has a null space: joint
+motions that leave the tool where it is. Damped least squares alone lets the arm drift along it
+from sample to sample, until it sweeps through a poorly conditioned configuration where a small
+tool motion needs fast joints. For such an arm each update also pulls the joints towards a
+posture :math:`q_0` (the task frame's home) within the null space,
+
+.. math::
+
+    \Delta q = z + J^\top (J J^\top + \lambda^2 I)^{-1} (e - J z), \qquad
+    z = \kappa\,(q_0 - q),
+
+which is the damped null-space projection :math:`(I - J^\top (J J^\top + \lambda^2 I)^{-1} J)\,z`
+added to the step above. Every sample then takes at least one update, and the first one is
+iterated until the arm is still (it starts the path in the posture's part of the null space).
+The posture gain :math:`\kappa` is ``posture_gain``; an arm of six joints or fewer is solved
+without it, exactly as before.
+
+The new configuration is clipped to the joint position limits and, from the second sample on, to
+the velocity limits at the trajectory's timing,
 :math:`|q_k - q_{k-1}| \le \dot q_{max} (t_k - t_{k-1})`, which also rules out branch flips.
 Samples whose residual stays above tolerance are unreachable.
 """
@@ -30,7 +47,14 @@ from ..exceptions import InvalidParameterError, UnreachableError
 from .model import Robot
 from .trajectory import JointTrajectory
 
-__all__ = ["IKResult", "solve_ik", "targets_in_base"]
+__all__ = ["POSTURE_GAIN", "IKResult", "solve_ik", "targets_in_base"]
+
+#: Default share of the posture error a redundant arm's update takes in the null space.
+POSTURE_GAIN = 0.05
+#: Coordinates of a pose target (position and orientation): an arm with more joints is redundant.
+POSE_DIMENSIONS = 6
+#: A redundant arm's first sample is solved until its update moves no joint by more [rad].
+SETTLED_STEP = 1e-7
 
 
 class IKResult(NamedTuple):
@@ -159,6 +183,8 @@ def solve_ik(
     first_iterations: int = 300,
     position_tolerance: float = 1e-3,
     orientation_tolerance: float = 1e-2,
+    posture: ArrayLike | None = None,
+    posture_gain: float = POSTURE_GAIN,
     progress: Callable[[int, int], None] | None = None,
 ) -> IKResult:
     """Joint trajectory whose TCP follows a Cartesian path (see the module docstring).
@@ -176,6 +202,10 @@ def solve_ik(
             configuration without velocity limit: the robot is assumed to move there first).
         position_tolerance: largest accepted position residual [m].
         orientation_tolerance: largest accepted orientation residual [rad].
+        posture: configuration (nq,) [rad] the null-space term pulls towards (a redundant arm
+            only, see the module docstring); default the task frame's or robot's home.
+        posture_gain: the share kappa of the posture error taken per update, in [0, 1); 0 turns
+            the null-space term off. Ignored for an arm of six joints or fewer.
         progress: called as ``progress(done, total)`` every 1,000 samples and at the end.
 
     Returns:
@@ -198,6 +228,8 @@ def solve_ik(
     for name, v in positive.items():
         if not v > 0:
             raise InvalidParameterError(f"{name} must be > 0, got {v}")
+    if not 0.0 <= posture_gain < 1.0:
+        raise InvalidParameterError(f"posture_gain must lie in [0, 1), got {posture_gain!r}")
     if max_iterations < 1 or first_iterations < 1:
         raise InvalidParameterError(
             f"max_iterations and first_iterations must be >= 1, got {max_iterations}, "
@@ -212,6 +244,12 @@ def solve_ik(
         raise InvalidParameterError(
             f"q_start must be {robot.nq} finite joint angles, got {q.shape}"
         )
+    q0 = robot.start_configuration(task_frame) if posture is None else np.asarray(posture, float)
+    if q0.shape != (robot.nq,) or not np.all(np.isfinite(q0)):
+        raise InvalidParameterError(
+            f"posture must be {robot.nq} finite joint angles, got {q0.shape}"
+        )
+    redundant = robot.nq > POSE_DIMENSIONS and posture_gain > 0
     n = tt.size
     model, data, fid = robot.model, robot.data, robot.tcp_id
     lower, upper, vmax = robot.lower, robot.upper, robot.velocity_limit
@@ -242,19 +280,25 @@ def solve_ik(
         else:
             lo, hi, budget = lower, upper, first_iterations
         pk, Rk = P[k], R[k]
-        it = 0
+        it, settled = 0, not redundant  # redundant: >= 1 update, the first sample until still
         while True:
             fk(model, data, q)
             oMf = place(model, data, fid)
             ep = pk - oMf.translation
             er = log3(Rk @ oMf.rotation.T)
             ep2, er2 = ep @ ep, er @ er
-            if (ep2 < tol_p2 and er2 < tol_r2) or it == budget:
+            if (ep2 < tol_p2 and er2 < tol_r2 and settled) or it == budget:
                 break
             J = jacobian(model, data, q, fid, LWA)
-            x = dposv(J @ J.T + lam, np.concatenate((ep, er)))[1]
-            q_new = q + J.T @ x
-            q = minimum(maximum(q_new, lo), hi)
+            e = np.concatenate((ep, er))
+            if redundant:  # the posture step z, projected on the null space (module docstring)
+                z = posture_gain * (q0 - q)
+                q_new = q + z + J.T @ dposv(J @ J.T + lam, e - J @ z)[1]
+            else:
+                q_new = q + J.T @ dposv(J @ J.T + lam, e)[1]
+            q_clipped = minimum(maximum(q_new, lo), hi)
+            settled = not redundant or k > 0 or abs(q_clipped - q).max() < SETTLED_STEP
+            q = q_clipped
             if k and not vlim[k]:
                 vlim[k] = bool(((q_new < q_prev - st) | (q_new > q_prev + st)).any())
             it += 1
