@@ -1,11 +1,15 @@
-"""Build hook: the wheel carries the repository's ``robots/`` and ``data/`` as package data.
+"""Build hook: the wheel carries what the package reads at run time from ``robots/`` and ``data/``.
 
-The repository keeps the robot configurations, MuJoCo scenes and sample recordings at its top level
-(``robots/``, ``data/``). Building the wheel copies them to ``toolbox/_data/robots`` and
-``toolbox/_data/data``, where :mod:`toolbox._resources` reads them with importlib.resources. The
-copy is made from real files at build time, so it needs no symbolic links (a Windows checkout) and
-works from an sdist as well (``MANIFEST.in`` puts both folders into it). Everything else is in
-``pyproject.toml``.
+The repository keeps the robot configurations, MuJoCo scenes and recordings at its top level
+(``robots/``, ``data/``). Building the wheel copies ``robots/`` and the two folders of ``data/``
+that the package reads (``samples/``: the bundled video, its camera and ground truth;
+``demonstrations/``: the experiments' demonstration CSVs) to ``toolbox/_data/robots`` and
+``toolbox/_data/data``, where :mod:`toolbox._resources` reads them with importlib.resources. Any
+other folder of ``data/`` stays out of the wheel, whatever it holds: ``data/real/``, the corpus of
+real recordings that only the benchmarks and tests read, from the checkout. The copy is made from
+real files at build time, so it needs no symbolic links (a Windows checkout) and works from an
+sdist as well (``MANIFEST.in`` puts all of ``robots/`` and ``data/`` into it, the corpus too: the
+sdist also carries the tests). Everything else is in ``pyproject.toml``.
 """
 
 from __future__ import annotations
@@ -16,8 +20,12 @@ from pathlib import Path
 from setuptools import setup
 from setuptools.command.build_py import build_py
 
-#: top-level folder of the repository -> where it lands inside the package
-SHIPPED = {"robots": ("toolbox", "_data", "robots"), "data": ("toolbox", "_data", "data")}
+#: folder of the repository -> where it lands inside the package (only these folders ship)
+SHIPPED = {
+    "robots": ("toolbox", "_data", "robots"),
+    "data/samples": ("toolbox", "_data", "data", "samples"),
+    "data/demonstrations": ("toolbox", "_data", "data", "demonstrations"),
+}
 #: never shipped from those folders
 SKIPPED = {"__pycache__", ".DS_Store", ".gitignore"}
 ROOT = Path(__file__).resolve().parent
@@ -38,7 +46,7 @@ def _shipped_files() -> list[tuple[Path, tuple[str, ...]]]:
 
 
 class BuildPyWithData(build_py):
-    """``build_py`` that also copies ``robots/`` and ``data/`` into ``toolbox/_data/``."""
+    """``build_py`` that also copies the ``SHIPPED`` folders into ``toolbox/_data/``."""
 
     def run(self) -> None:
         """Build the modules, then copy the shipped folders (not for an editable install)."""

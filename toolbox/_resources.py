@@ -1,10 +1,13 @@
 """Files that ship inside the package: robot configurations, MuJoCo scenes and sample recordings.
 
 The repository keeps them at its top level, ``robots/`` and ``data/``. Building the wheel copies
-them to ``toolbox/_data/robots`` and ``toolbox/_data/data`` (``setup.py``; the sdist carries both
-folders, ``MANIFEST.in``), so an installed wheel reads them inside the package, with
-:mod:`importlib.resources`. A source checkout or an editable install has no ``toolbox/_data``: it
-reads the checkout's own ``robots/`` and ``data/``, beside the ``toolbox`` folder.
+``robots/`` and the folders of ``data/`` read at run time, ``data/samples`` and
+``data/demonstrations``, to ``toolbox/_data/robots`` and ``toolbox/_data/data`` (``setup.py``; the
+sdist carries both top-level folders whole, ``MANIFEST.in``), so an installed wheel reads them
+inside the package, with :mod:`importlib.resources`. The corpus of real recordings,
+``data/real``, is not in the wheel: only the benchmarks and tests read it, from a checkout. A
+source checkout or an editable install has no ``toolbox/_data``: it reads the checkout's own
+``robots/`` and ``data/``, beside the ``toolbox`` folder.
 
 A user's own robot configurations live in folders named by the environment variable
 ``DMP_TOOLBOX_ROBOTS`` (several separated by ``os.pathsep``, ``:`` on Linux); they are searched
@@ -83,7 +86,8 @@ def robot_dirs() -> list[Path]:
 def data_dir(*parts: str) -> Path:
     """Where the bundled folder ``data/<parts>`` of the repository is installed.
 
-    Only the shipped ``data`` folder itself is checked (:class:`PackageDataError` if it is
+    An installed wheel holds ``data/samples`` and ``data/demonstrations`` only. Only the shipped
+    ``data`` folder itself is checked (:class:`PackageDataError` if it is
     missing), not ``parts``.
     """
     return _shipped_folder("data").joinpath(*parts)
