@@ -104,3 +104,50 @@ def test_per_sample_rotations_and_bad_inputs():
         solve_ik(r, t, P, 2 * np.eye(3), task_frame="whiteboard")
     with pytest.raises(InvalidParameterError, match="rows"):
         solve_ik(r, t[:-1], P, task_frame="whiteboard")
+
+
+def _repeated_stroke(cycles: int = 4) -> tuple[np.ndarray, np.ndarray]:
+    """``cycles`` times the same closed board stroke of 2 s, slowed 10x (no velocity clipping)."""
+    t, P = board_path(duration=2.0, rate=250.0)
+    T = np.concatenate([t] + [t[1:] + 2.0 * k for k in range(1, cycles)])
+    return 10.0 * T, np.vstack([P] + [P[1:]] * (cycles - 1))
+
+
+def test_redundant_arm_comes_back_to_the_same_configuration_each_cycle():
+    # the xArm7 has one joint more than the pose needs: damped least squares alone lets it drift
+    # along its self-motion, cycle after cycle; the null-space posture term holds it
+    r = robot("xarm7")
+    t, P = _repeated_stroke()
+    ends = {}
+    for gain in (0.0, 0.05):
+        res = solve_ik(r, t, P, task_frame="whiteboard", posture_gain=gain)
+        assert res.position_error.max() < 1e-3 and res.orientation_error.max() < 1e-2
+        q = res.trajectory.q[::500]  # the end of each cycle (the tool at the same point)
+        ends[gain] = np.abs(q[2:] - q[1]).max()  # [rad]
+    assert ends[0.05] < 1e-3, ends
+    assert ends[0.0] > 0.1, ends  # the drift the term removes (0.7 rad per cycle)
+
+
+def test_six_joint_arm_is_solved_without_the_posture_term():
+    r = robot()  # the UR5: no null space
+    t, P = board_path(duration=1.0, rate=200.0)
+    plain = solve_ik(r, t, P, task_frame="whiteboard", posture_gain=0.0).trajectory.q
+    for kwargs in ({}, {"posture": np.zeros(6), "posture_gain": 0.5}):
+        q = solve_ik(r, t, P, task_frame="whiteboard", **kwargs).trajectory.q
+        assert np.array_equal(q, plain)
+
+
+@pytest.mark.parametrize(
+    "kwargs,message",
+    [
+        ({"posture_gain": 1.0}, r"posture_gain must lie in \[0, 1\), got 1.0"),
+        ({"posture_gain": -0.1}, "posture_gain must lie in"),
+        ({"posture_gain": float("nan")}, "posture_gain must lie in"),
+        ({"posture": np.zeros(6)}, r"posture must be 7 finite joint angles, got \(6,\)"),
+        ({"posture": np.full(7, np.inf)}, "posture must be 7 finite joint angles"),
+    ],
+)
+def test_bad_posture_is_refused(kwargs, message):
+    t, P = board_path(duration=0.2, rate=50.0)
+    with pytest.raises(InvalidParameterError, match=message):
+        solve_ik(robot("xarm7"), t, P, task_frame="whiteboard", **kwargs)

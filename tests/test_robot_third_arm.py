@@ -53,3 +53,28 @@ def test_xarm7_table_reachable_pointing_down(x: float, y: float) -> None:
     assert res.position_error.max() < 1e-4
     _, rot = r.tcp_path(res.trajectory.q[-1:])
     assert rot[0, :, 2] @ np.array([0, 0, -1.0]) > 0.9999
+
+
+def _readme_wipe(mode: int, duration: float = 4.0, rate: float = 250.0):
+    """A wipe like the README's generalised path, at its speed: strokes of +-11.6 cm every 1.21 s
+    while the other dimension sweeps 0.3 m (mode 1: strokes up and down; mode 2: across)."""
+    t = np.arange(round(duration * rate) + 1) / rate
+    sweep = 0.3 * (0.5 - 0.5 * np.cos(np.pi * t / duration))
+    stroke = 0.116 * np.sin(2 * np.pi * t / 1.21)
+    x, y = (0.1 + sweep, 0.23 + stroke) if mode == 1 else (0.3 + stroke, 0.4 - sweep)
+    return t, np.column_stack([x, y, np.zeros_like(t)])
+
+
+@pytest.mark.parametrize("mode", [1, 2])
+def test_xarm7_wipes_at_full_speed_away_from_its_limits(mode: int) -> None:
+    # the board 0.6 m in front and the IK's null-space posture keep the wrist and shoulder away
+    # from their singular configurations: at full speed every joint stays under 80 % of its
+    # velocity limit (0.48 / 0.62 measured) and 0.5 rad from its position limits (1.0 / 0.95);
+    # before, mode 1 ran a joint at its velocity limit and mode 2 was out of reach at this speed
+    r = robot("xarm7", "whiteboard")
+    t, P = _readme_wipe(mode)
+    q = solve_ik(r, t, P, task_frame="whiteboard").trajectory.q
+    speed = (np.abs(np.diff(q, axis=0)) / np.diff(t)[:, None] / r.velocity_limit).max()
+    margin = np.minimum(q - r.lower, r.upper - q).min()
+    assert speed <= 0.8, speed
+    assert margin >= 0.5, margin
