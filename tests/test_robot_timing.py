@@ -86,3 +86,18 @@ def test_to_joints_fit_limits_on_the_command_line(tmp_path, capsys, fast_path) -
     assert read_joint_csv(out).duration > 0.25
     check = ["check", str(out), "--robot", "ur5", "--scene", "whiteboard", "--quiet"]
     assert main(check) == 0
+
+
+def test_a_path_just_too_fast_is_timed_from_its_unclipped_speeds() -> None:
+    # at its own timing the UR5 follows this stroke within tolerance only because the velocity
+    # limits clip its steps (the joints need 1.02 x their limits); speeds read off that clipped
+    # path sit at the limit, so a stretch of 1 / 0.95 from them would leave 0.97 of a limit
+    r = robot()
+    t, P = board_path(duration=0.9236, rate=500.0, depth=0.002)
+    assert solve_ik(r, t, P, task_frame="whiteboard").velocity_limited.any()
+    timed = fit_limits(r, t, P, task_frame="whiteboard")
+    traj = timed.ik.trajectory
+    assert not timed.ik.velocity_limited.any()
+    need = (np.abs(np.diff(traj.q, axis=0)) / np.diff(traj.t)[:, None] / r.velocity_limit).max()
+    assert need == pytest.approx(0.95, abs=2e-3), need
+    assert timed.stretch == pytest.approx(1.02 / 0.95, rel=5e-3)

@@ -11,7 +11,10 @@ stretch is
 
 with f the fraction of each limit allowed (``limit_fraction``, a margin for tracking), the
 derivatives taken by finite differences on the solved path, and the path then solved again at
-the new timing. The stretch is uniform (the whole path slows down, not only its fast part).
+the new timing. The derivatives come from a timing at which no velocity limit clipped the IK's
+steps (the path is slowed 4x at a time until then): speeds read off a clipped path sit at the
+limit, and stretching those by 1 / f would leave the path above f of it. The stretch is uniform
+(the whole path slows down, not only its fast part).
 
 When no duration works, :class:`TimingError` says why, telling apart: samples **out of reach**
 (no joint at a limit, the tool cannot get there), samples that need a joint beyond its
@@ -208,10 +211,11 @@ def fit_limits(
             orientation_tolerance=orientation_tolerance, progress=progress,
         )  # fmt: skip
 
-    while True:
+    while True:  # slow down until the IK follows the path without a velocity limit clipping it
         try:
             res = solve()
-            break
+            if not res.velocity_limited.any() or k >= max_stretch:
+                break  # the unclipped joint path: its speeds scale exactly with 1 / k
         except UnreachableError as err:
             if k >= max_stretch or not any(err.velocity_limited):
                 raise _diagnose(robot, err, position_tolerance, solve) from None
