@@ -13,6 +13,12 @@ Each basis function is local, so it is evaluated only where it exceeds :data:`CU
 the ``W`` functions nearest to it (:class:`BandedBasis`, columns ``cols[k]``). Dropping values below
 1e-15 changes forcing terms and weights by less than about 1e-13 relative, which is what lets the
 numeric path agree with the dense CasADi one (:mod:`toolbox.dmp.symbolic`) to 1e-9.
+
+The layout holds no (T, W) array of column indices: a sample's band is a row of a small table
+(``band``, one row per nearest centre), and consecutive samples share it (a run). The regression
+(:mod:`toolbox.dmp.regression`) sums each basis function's window run by run, and the forcing term
+(:func:`normalized_forcing`) gathers the weights of each band row once; both touch only the
+T * W values inside the band, never the T * nfs zeros outside it.
 """
 
 from __future__ import annotations
@@ -27,6 +33,7 @@ from .canonical import alpha_s_of
 __all__ = [
     "CUTOFF",
     "BandedBasis",
+    "banded",
     "discrete_basis",
     "discrete_centers",
     "discrete_layout",
@@ -41,17 +48,48 @@ _K = -np.log(CUTOFF)
 
 
 class BandedBasis(NamedTuple):
-    """Basis values at T samples, W functions per sample.
+    """Basis values at T samples, W functions per sample, in a band layout.
+
+    Sample k sees the W basis functions ``band[centre[k]]``; its values are ``values[k]``. The
+    values are stored column-major (``values.T`` is contiguous, shape (W, T)): each position of
+    the band is one contiguous row over time, so that sums over the band and per basis function
+    run over contiguous memory, and no (T, W) array of column indices is needed.
 
     Attributes:
-        cols: index of the basis function of each entry, shape (T, W), in ``[0, n)``.
-        values: its value (zero for padding), shape (T, W).
+        values: the basis values (zero for padding), shape (T, W).
+        centre: the row of ``band`` each sample uses, shape (T,).
+        band: the basis functions of each band row, shape (B, W), in ``[0, n)``.
         n: the number of basis functions (nfs).
+        starts: the first sample of each run of samples with the same ``centre``, shape (R,).
+        norm: the sum of each sample's values, shape (T,).
     """
 
-    cols: NDArray[np.intp]
     values: NDArray[np.float64]
+    centre: NDArray[np.intp]
+    band: NDArray[np.intp]
     n: int
+    starts: NDArray[np.intp]
+    norm: NDArray[np.float64]
+
+    @property
+    def cols(self) -> NDArray[np.intp]:
+        """The basis function of each entry of ``values``, shape (T, W), in ``[0, n)``."""
+        return np.asarray(self.band[self.centre])
+
+
+def banded(
+    values_t: NDArray[np.float64], centre: NDArray[np.intp], band: NDArray[np.intp], n: int
+) -> BandedBasis:
+    """A :class:`BandedBasis` from its values by band position, shape (W, T).
+
+    Args:
+        values_t: the basis values, shape (W, T), C-contiguous (the transposed layout).
+        centre: the row of ``band`` of each sample, shape (T,).
+        band: the basis functions of each band row, shape (B, W).
+        n: the number of basis functions.
+    """
+    starts = np.flatnonzero(np.diff(centre, prepend=centre[0] - 1))
+    return BandedBasis(values_t.T, centre, band, n, starts, values_t.sum(axis=0))
 
 
 def discrete_centers(nfs: int, alpha_z: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -74,16 +112,10 @@ def _band(j0: NDArray[np.intp], half: int, n: int) -> NDArray[np.intp]:
     return j0[:, None] + np.arange(-half, half + 1)
 
 
-def discrete_layout(
+def _discrete_band(
     u: NDArray[np.float64], nfs: int, alpha_z: float
-) -> tuple[NDArray[np.intp], NDArray[np.intp], NDArray[np.bool_]]:
-    """Columns (T, W) of the discrete band at normalised times u, and where it overhangs.
-
-    Returns:
-        ``(cols, rows, inside)``: near the ends the band reaches past ``[0, nfs)``; those entries
-        are clipped into range, and ``inside`` (len(rows), W) flags which entries of the listed
-        ``rows`` are real (the others must be zeroed).
-    """
+) -> tuple[NDArray[np.intp], int]:
+    """The nearest centre j0 (T,) of each normalised time u and the band's half width."""
     a_s = alpha_s_of(alpha_z)
     c, h = discrete_centers(nfs, alpha_z)
     delta = np.sqrt(_K / h)
@@ -95,6 +127,20 @@ def discrete_layout(
     reach = np.maximum(idx - u_lo * (nfs - 1), u_hi * (nfs - 1) - idx)
     half = int(np.ceil(reach.max())) + 1
     j0 = np.clip(np.rint(u * (nfs - 1)).astype(np.intp), 0, nfs - 1)
+    return j0, half
+
+
+def discrete_layout(
+    u: NDArray[np.float64], nfs: int, alpha_z: float
+) -> tuple[NDArray[np.intp], NDArray[np.intp], NDArray[np.bool_]]:
+    """Columns (T, W) of the discrete band at normalised times u, and where it overhangs.
+
+    Returns:
+        ``(cols, rows, inside)``: near the ends the band reaches past ``[0, nfs)``; those entries
+        are clipped into range, and ``inside`` (len(rows), W) flags which entries of the listed
+        ``rows`` are real (the others must be zeroed).
+    """
+    j0, half = _discrete_band(u, nfs, alpha_z)
     cols = _band(j0, half, nfs)
     if cols.shape[1] == nfs:
         return cols, np.zeros(0, np.intp), np.ones((0, nfs), bool)
@@ -106,59 +152,90 @@ def discrete_layout(
 def discrete_basis(u: NDArray[np.float64], nfs: int, alpha_z: float) -> BandedBasis:
     """Discrete basis at normalised times ``u = (t - t0) / tau``, shape (T,).
 
+    The band of sample k holds the functions ``j0 - half ... j0 + half`` around its nearest
+    centre j0 (clipped into ``[0, nfs)``, the overhang zeroed): the layout of
+    :func:`discrete_layout`, with the same values.
+
     Args:
         u: normalised time, 0 at the start and 1 at the end of the movement.
         nfs: number of basis functions, >= 2.
         alpha_z: spring gain (sets alpha_s = alpha_z / 3 and so the phase).
     """
     c, h = discrete_centers(nfs, alpha_z)
-    cols, rows, inside = discrete_layout(u, nfs, alpha_z)
-    diff = np.exp(-alpha_s_of(alpha_z) * u)[:, None] - c[cols]
+    j0, half = _discrete_band(u, nfs, alpha_z)
+    if 2 * half + 1 >= nfs:
+        centre, raw = np.zeros(u.size, np.intp), np.arange(nfs)[None, :]
+    else:
+        centre, raw = j0, np.arange(nfs)[:, None] + np.arange(-half, half + 1)
+    band = np.clip(raw, 0, nfs - 1)
+    # (W, T): band position by sample; s - c_i, squared, times -h_i, exponentiated
+    diff = np.take(c[band].T, centre, axis=1)
+    np.subtract(np.exp(-alpha_s_of(alpha_z) * u), diff, out=diff)
     diff *= diff
-    diff *= -h[cols]
-    values = np.exp(diff, out=diff)
-    values[rows] *= inside
-    return BandedBasis(cols, values, nfs)
+    diff *= np.take(-h[band].T, centre, axis=1)
+    values_t = np.exp(diff, out=diff)
+    outside: NDArray[np.bool_] = (raw < 0) | (raw >= nfs)
+    if outside.any():
+        overhangs: NDArray[np.bool_] = np.any(outside, axis=1)
+        rows = np.flatnonzero(overhangs[centre])
+        values_t[:, rows] *= ~outside[centre[rows]].T
+    return banded(values_t, centre, band, nfs)
 
 
 def rhythmic_basis(theta: NDArray[np.float64], nfs: int) -> BandedBasis:
-    """Rhythmic basis at phase angles ``theta`` [rad], shape (T,)."""
+    """Rhythmic basis at phase angles ``theta`` [rad], shape (T,).
+
+    The band of sample k holds the functions ``j0 - half ... j0 + half`` (modulo nfs) around its
+    nearest centre j0, ``half`` the fewest that keep every value of at least :data:`CUTOFF`.
+    """
     _, h = rhythmic_centers(nfs)
     step = 2.0 * np.pi / nfs
     ratio = 1.0 - _K / h
     half = nfs if ratio <= -1.0 else int(np.ceil(np.arccos(ratio) / step)) + 1
     if 2 * half + 1 >= nfs:
-        cols = np.broadcast_to(np.arange(nfs), (theta.size, nfs))
-        values = np.exp(h * (np.cos(theta[:, None] - step * cols) - 1.0))
-        return BandedBasis(cols, values, nfs)
+        centres = step * np.arange(nfs)
+        values_t = np.exp(h * (np.cos(theta[None, :] - centres[:, None]) - 1.0))
+        band = np.arange(nfs)[None, :]
+        return banded(values_t, np.zeros(theta.size, np.intp), band, nfs)
     # nearest centre j0 (any integer, unwrapped) and the offset delta in [-step/2, step/2] from
     # it; h (cos(x) - 1) = -2 h sin(x / 2)^2 with x = delta - step m, and
-    # sin(x / 2) = sin(delta / 2) cos(step m / 2) - cos(delta / 2) sin(step m / 2), so only
-    # T + W sines and cosines are taken instead of T * W cosines (and the argument of exp keeps
-    # its relative precision near the centres)
+    # sin(x / 2) = sin(delta / 2) cos(step m / 2) - cos(delta / 2) sin(step m / 2): a (W, 2) by
+    # (2, T) product of T + W sines and cosines instead of T * W cosines (and the argument of exp
+    # keeps its relative precision near the centres)
     nearest = np.floor(theta / step + 0.5)
     half_delta = 0.5 * (theta - step * nearest)
     half_offsets = 0.5 * step * np.arange(-half, half + 1)
-    arg = np.multiply.outer(np.sin(half_delta), np.cos(half_offsets))
-    arg -= np.multiply.outer(np.cos(half_delta), np.sin(half_offsets))
-    arg *= arg
-    arg *= -2.0 * h
-    values = np.exp(arg, out=arg)
-    offsets = np.arange(-half, half + 1)
-    return BandedBasis(_wrap(nearest.astype(np.intp), offsets, nfs), values, nfs)
-
-
-def _wrap(nearest: NDArray[np.intp], offsets: NDArray[np.intp], n: int) -> NDArray[np.intp]:
-    """Columns ``(nearest[:, None] + offsets) mod n``, shape (T, W), through a lookup table.
-
-    The table covers the range of ``nearest`` widened by the offsets; one table lookup per entry
-    is faster than an integer modulo on every entry.
-    """
-    lo = int(nearest.min()) + int(offsets[0])
-    table = np.mod(np.arange(lo, int(nearest.max()) + int(offsets[-1]) + 1), n)
-    return table[(nearest - lo)[:, None] + offsets]
+    per_sample = np.empty((2, theta.size))
+    np.sin(half_delta, out=per_sample[0])
+    np.cos(half_delta, out=per_sample[1])
+    per_sample *= np.sqrt(2.0 * h)
+    per_offset = np.stack([np.cos(half_offsets), -np.sin(half_offsets)], axis=1)
+    arg = per_offset @ per_sample  # (W, T): sqrt(2 h) sin(x / 2)
+    np.square(arg, out=arg)
+    np.negative(arg, out=arg)
+    values_t = np.exp(arg, out=arg)
+    centre = np.mod(nearest.astype(np.intp), nfs)
+    band = np.mod(np.arange(nfs)[:, None] + np.arange(-half, half + 1), nfs)
+    return banded(values_t, centre, band, nfs)
 
 
 def normalized_forcing(basis: BandedBasis, weights: NDArray[np.float64]) -> NDArray[np.float64]:
-    """The basis-weighted mean sum_i psi_i w_i / sum_i psi_i at each sample, shape (T,)."""
-    return np.einsum("tw,tw->t", basis.values, weights[basis.cols]) / basis.values.sum(axis=1)
+    """The basis-weighted mean sum_i psi_i w_i / sum_i psi_i at each sample.
+
+    Args:
+        basis: basis values at T samples.
+        weights: shape (n,) or (n, K).
+
+    Returns:
+        Shape (T,) or (T, K).
+    """
+    values_t = basis.values.T
+    per_band = weights[basis.band]  # (B, W) or (B, W, K)
+    columns = per_band[..., None] if weights.ndim == 1 else per_band
+    out = np.empty((basis.centre.size, columns.shape[2]))
+    for j in range(columns.shape[2]):
+        gathered = np.take(columns[:, :, j].T, basis.centre, axis=1)  # (W, T)
+        gathered *= values_t
+        np.sum(gathered, axis=0, out=out[:, j])
+    out /= basis.norm[:, None]
+    return out[:, 0] if weights.ndim == 1 else out

@@ -11,7 +11,13 @@ from numpy.typing import ArrayLike, NDArray
 from ..validation import check_pattern
 from . import integration, symbolic
 from ._checks import check_alpha_z, check_nfs
-from .basis import BandedBasis, discrete_basis, discrete_layout, rhythmic_basis
+from .basis import (
+    BandedBasis,
+    discrete_basis,
+    discrete_layout,
+    normalized_forcing,
+    rhythmic_basis,
+)
 from .canonical import rhythmic_phase
 from .cost import check_k, check_smooth, demo_states, epsilon_of
 from .discrete import DiscreteDMP
@@ -100,9 +106,7 @@ class FitObjective:
         else:
             basis_f = self._basis(self._fine_rel, alpha_z, nfs)
             xi_f = tmpl.xi(self._fine_rel, p.tau, alpha_z) * p.scale
-        norm = basis_f.values.sum(axis=1)
-        mean = np.einsum("tw,twk->tk", basis_f.values, w[basis_f.cols]) / norm[:, None]
-        return mean * xi_f[:, None]
+        return normalized_forcing(basis_f, w) * xi_f[:, None]
 
     def _forcing(self, alpha_z: float, nfs: int) -> NDArray[np.float64]:
         powers = np.array([1.0, alpha_z, alpha_z * alpha_z])

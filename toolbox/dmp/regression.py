@@ -26,7 +26,7 @@ from scipy import linalg, sparse
 from ..exceptions import InvalidParameterError
 from .basis import BandedBasis
 
-__all__ = ["REGRESSIONS", "RIDGE", "check_regression", "fit_weights"]
+__all__ = ["REGRESSIONS", "RIDGE", "check_regression", "fit_weights", "per_basis_sums"]
 
 #: The accepted values of ``regression``.
 REGRESSIONS = ("lwr", "ridge")
@@ -48,6 +48,25 @@ def check_regression(regression: str) -> str:
     return regression
 
 
+def per_basis_sums(basis: BandedBasis, x: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``sum_t psi_i(t) x(t)`` for each basis function i, shape (n,), over its window only.
+
+    The products inside the band are summed run by run (samples that share a band row,
+    :class:`~toolbox.dmp.basis.BandedBasis`), then each run's W sums are added to the W basis
+    functions of its band row: T * W products and T * W additions in all, where a dense basis
+    would take T * nfs. The entries outside the band (values below
+    :data:`~toolbox.dmp.basis.CUTOFF`) are left out, as everywhere in the numeric path.
+
+    Args:
+        basis: basis values at the T samples.
+        x: a value per sample, shape (T,).
+    """
+    values_t = basis.values.T  # (W, T), contiguous per band position
+    per_run = np.add.reduceat(values_t * x, basis.starts, axis=1)  # (W, R)
+    cols = basis.band[basis.centre[basis.starts]].T  # (W, R)
+    return np.asarray(np.bincount(cols.ravel(), per_run.ravel(), minlength=basis.n), dtype=float)
+
+
 def fit_weights(
     basis: BandedBasis,
     xi: NDArray[np.float64],
@@ -65,20 +84,18 @@ def fit_weights(
         regression: ``"lwr"`` or ``"ridge"``.
         ridge: relative regularisation of ``"ridge"``.
     """
-    cols, vals, n = basis.cols.ravel(), basis.values, basis.n
+    n = basis.n
     target2 = target.reshape(target.shape[0], -1)
     if regression == "lwr":
-        den = np.bincount(cols, (vals * (xi**2)[:, None]).ravel(), minlength=n)
-        rows = vals * xi[:, None]
-        num = np.stack(
-            [np.bincount(cols, (rows * col[:, None]).ravel(), minlength=n) for col in target2.T],
-            axis=1,
-        )
+        den = per_basis_sums(basis, xi * xi)
+        num = np.stack([per_basis_sums(basis, xi * col) for col in target2.T], axis=1)
         w = num / np.maximum(den, _TINY)[:, None]
     else:
-        feats = vals * (xi / vals.sum(axis=1))[:, None]
-        t_idx = np.repeat(np.arange(vals.shape[0]), vals.shape[1])
-        phi = sparse.csr_matrix((feats.ravel(), (t_idx, cols)), shape=(vals.shape[0], n))
+        feats = basis.values * (xi / basis.norm)[:, None]
+        t_idx = np.repeat(np.arange(feats.shape[0]), feats.shape[1])
+        phi = sparse.csr_matrix(
+            (feats.ravel(), (t_idx, basis.cols.ravel())), shape=(feats.shape[0], n)
+        )
         gram = (phi.T @ phi).toarray()
         lam = ridge * max(float(np.trace(gram)) / n, _TINY)
         rhs = np.asarray(phi.T @ target2)
