@@ -38,6 +38,7 @@ __all__ = [
     "epsilon",
     "epsilon_gradient",
     "epsilon_of",
+    "fitted_demo_states",
 ]
 
 
@@ -102,6 +103,30 @@ def demo_states(
     return tt, (yy, d.Yd[:, 0], d.Ydd[:, 0])
 
 
+def fitted_demo_states(
+    dmp: Any, t: ArrayLike, y: ArrayLike
+) -> tuple[NDArray[np.float64], tuple[NDArray[np.float64], ...]]:
+    """:func:`demo_states`, reusing those ``dmp`` was fitted to when ``t`` and ``y`` equal them.
+
+    The comparison is of the values (``t`` (T,), ``y`` (T,) or (T, 1), float), so a changed
+    array is validated and differentiated afresh; equal values give what :func:`demo_states`
+    would (the derivatives depend on ``t`` and ``y`` only).
+    """
+    known = getattr(dmp, "fit_data_", None)
+    if known is not None:
+        tt, yy, ta, ya = known[0], known[1], np.asarray(t), np.asarray(y)
+        if (
+            ta.dtype.kind == "f"
+            and ya.dtype.kind == "f"
+            and ta.shape == tt.shape
+            and ya.shape in (yy.shape, (yy.size, 1))
+            and np.array_equal(ta, tt)
+            and np.array_equal(ya.reshape(-1), yy)
+        ):
+            return tt, tuple(known[1:])
+    return demo_states(t, y)
+
+
 def epsilon(dmp: Any, t: ArrayLike, y: ArrayLike, k: Any = (1.0, 1.0, 1.0)) -> float:
     """Eq. 9-12: how far the rollout of a fitted DMP is from a demonstration.
 
@@ -120,7 +145,7 @@ def epsilon(dmp: Any, t: ArrayLike, y: ArrayLike, k: Any = (1.0, 1.0, 1.0)) -> f
     """
     require_fitted(dmp)
     kk = check_k(k)
-    tt, demo = demo_states(t, y)
+    tt, demo = fitted_demo_states(dmp, t, y)
     out = dmp.rollout(t=tt)
     return epsilon_of((out.y, out.yd, out.ydd), demo, kk)
 

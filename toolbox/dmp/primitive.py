@@ -53,6 +53,8 @@ class Primitive(ModelParameters):
         super().__init__(alpha_z, nfs, regression=regression, ridge=ridge, substeps=substeps)
         self.name_: str = "y"
         self._basis_cache: tuple[tuple[float, ...], NDArray[np.float64], BandedBasis] | None = None
+        #: The data of the last fit: t, y, dy/dt, d2y/dt2, each (T,) (epsilon on it reuses them).
+        self.fit_data_: tuple[NDArray[np.float64], ...] | None = None
 
     def __repr__(self) -> str:
         return (
@@ -112,7 +114,8 @@ class Primitive(ModelParameters):
         demo = Demonstration(tt, yy, None if name is None else (name,))
         self.name_ = demo.names[0]
         self._set_time_base(tt)
-        return tt, yy, demo.Yd[:, 0], demo.Ydd[:, 0]
+        self.fit_data_ = (tt, yy, demo.Yd[:, 0], demo.Ydd[:, 0])
+        return self.fit_data_
 
     @staticmethod
     def target_terms(
