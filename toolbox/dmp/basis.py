@@ -229,13 +229,16 @@ def normalized_forcing(basis: BandedBasis, weights: NDArray[np.float64]) -> NDAr
     Returns:
         Shape (T,) or (T, K).
     """
-    values_t = basis.values.T
+    values_t = basis.values.T  # (W, T)
     per_band = weights[basis.band]  # (B, W) or (B, W, K)
     columns = per_band[..., None] if weights.ndim == 1 else per_band
-    out = np.empty((basis.centre.size, columns.shape[2]))
+    out = np.zeros((columns.shape[2], basis.centre.size))
+    gathered = np.empty(basis.centre.size)  # one band position at a time: no (W, T) temporary
     for j in range(columns.shape[2]):
-        gathered = np.take(columns[:, :, j].T, basis.centre, axis=1)  # (W, T)
-        gathered *= values_t
-        np.sum(gathered, axis=0, out=out[:, j])
-    out /= basis.norm[:, None]
+        for m in range(values_t.shape[0]):
+            np.take(columns[:, m, j], basis.centre, out=gathered)
+            gathered *= values_t[m]
+            out[j] += gathered
+    out /= basis.norm
+    out = out.T
     return out[:, 0] if weights.ndim == 1 else out

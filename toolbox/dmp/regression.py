@@ -61,9 +61,13 @@ def per_basis_sums(basis: BandedBasis, x: NDArray[np.float64]) -> NDArray[np.flo
         basis: basis values at the T samples.
         x: a value per sample, shape (T,).
     """
-    values_t = basis.values.T  # (W, T), contiguous per band position
-    per_run = np.add.reduceat(values_t * x, basis.starts, axis=1)  # (W, R)
-    cols = basis.band[basis.centre[basis.starts]].T  # (W, R)
+    values_t, starts = basis.values.T, basis.starts  # (W, T), contiguous per band position
+    per_run = np.empty((values_t.shape[0], starts.size))  # (W, R)
+    product = np.empty(values_t.shape[1])  # one band position at a time: no (W, T) temporary
+    for m in range(values_t.shape[0]):
+        np.multiply(values_t[m], x, out=product)
+        np.add.reduceat(product, starts, out=per_run[m])
+    cols = basis.band[basis.centre[starts]].T  # (W, R)
     return np.asarray(np.bincount(cols.ravel(), per_run.ravel(), minlength=basis.n), dtype=float)
 
 
