@@ -64,10 +64,12 @@ class ModelParameters:
         assert self.t_ is not None  # set by fit; callers check require_fitted
         if t is None:
             return self.t_[0] + (self.t_ - self.t_[0]) * stretch
+        if t is self.t_:
+            return self.t_  # the fitted grid itself: checked by fit
         return as_time(t, min_samples=2)
 
     def substeps_for(self, t: ArrayLike | None) -> int:
         """Substeps of a rollout: as fitted on the (stretched) demo grid, else for grid ``t``."""
-        if t is None:
+        if t is None or t is self.t_:
             return self.substeps_
         return self.substeps or integration.default_substeps(np.asarray(t, dtype=float))

@@ -102,10 +102,17 @@ def is_uniform(t: NDArray[np.float64]) -> bool:
     return bool(np.ptp(steps) <= _UNIFORM_RTOL * steps.mean())
 
 
+#: 1 / (j + k)! for j = 0.._SERIES_TERMS, by k = 1, 2, 3 (the power series of phi_k).
+_SERIES_COEFFICIENTS = {
+    k: [1.0 / math.factorial(j + k) for j in range(_SERIES_TERMS + 1)] for k in (1, 2, 3)
+}
+
+
 def _series(z: Any, k: int) -> Any:
-    acc = 1.0 / math.factorial(_SERIES_TERMS + k)
+    coef = _SERIES_COEFFICIENTS[k]
+    acc = coef[_SERIES_TERMS]
     for j in range(_SERIES_TERMS - 1, -1, -1):
-        acc = acc * z + 1.0 / math.factorial(j + k)
+        acc = acc * z + coef[j]
     return acc
 
 

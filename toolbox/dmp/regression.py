@@ -49,26 +49,32 @@ def check_regression(regression: str) -> str:
 
 
 def per_basis_sums(basis: BandedBasis, x: NDArray[np.float64]) -> NDArray[np.float64]:
-    """``sum_t psi_i(t) x(t)`` for each basis function i, shape (n,), over its window only.
+    """``sum_t psi_i(t) x(t)`` for each basis function i over its window only.
 
     The products inside the band are summed run by run (samples that share a band row,
     :class:`~toolbox.dmp.basis.BandedBasis`), then each run's W sums are added to the W basis
-    functions of its band row: T * W products and T * W additions in all, where a dense basis
-    would take T * nfs. The entries outside the band (values below
+    functions of its band row: T * W products and T * W additions per column of ``x``, where a
+    dense basis would take T * nfs. The entries outside the band (values below
     :data:`~toolbox.dmp.basis.CUTOFF`) are left out, as everywhere in the numeric path.
 
     Args:
         basis: basis values at the T samples.
-        x: a value per sample, shape (T,).
+        x: a value per sample, shape (T,), or J of them, shape (J, T).
+
+    Returns:
+        Shape (n,), or (n, J).
     """
     values_t, starts = basis.values.T, basis.starts  # (W, T), contiguous per band position
-    per_run = np.empty((values_t.shape[0], starts.size))  # (W, R)
-    product = np.empty(values_t.shape[1])  # one band position at a time: no (W, T) temporary
+    rows = x.reshape(-1, x.shape[-1])  # (J, T)
+    per_run = np.empty((rows.shape[0], values_t.shape[0], starts.size))  # (J, W, R)
+    product = np.empty(rows.shape)  # one band position at a time: no (W, T) temporary
     for m in range(values_t.shape[0]):
-        np.multiply(values_t[m], x, out=product)
-        np.add.reduceat(product, starts, out=per_run[m])
-    cols = basis.band[basis.centre[starts]].T  # (W, R)
-    return np.asarray(np.bincount(cols.ravel(), per_run.ravel(), minlength=basis.n), dtype=float)
+        np.multiply(values_t[m], rows, out=product)
+        np.add.reduceat(product, starts, axis=1, out=per_run[:, m])
+    cols = basis.band[basis.centre[starts]].T.ravel()  # (W R,)
+    sums = [np.bincount(cols, part.ravel(), minlength=basis.n) for part in per_run]
+    out = np.asarray(np.stack(sums, axis=1), dtype=float)
+    return out[:, 0] if x.ndim == 1 else out
 
 
 def fit_weights(
@@ -91,9 +97,8 @@ def fit_weights(
     n = basis.n
     target2 = target.reshape(target.shape[0], -1)
     if regression == "lwr":
-        den = per_basis_sums(basis, xi * xi)
-        num = np.stack([per_basis_sums(basis, xi * col) for col in target2.T], axis=1)
-        w = num / np.maximum(den, _TINY)[:, None]
+        sums = per_basis_sums(basis, np.vstack([xi * target2.T, xi * xi]))  # (n, K + 1)
+        w = sums[:, :-1] / np.maximum(sums[:, -1], _TINY)[:, None]
     else:
         feats = basis.values * (xi / basis.norm)[:, None]
         t_idx = np.repeat(np.arange(feats.shape[0]), feats.shape[1])
