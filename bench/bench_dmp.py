@@ -12,6 +12,13 @@ default, and what a user gets); neither peer estimates a period (pydmps takes th
 demonstration as one period). ``estimate_period`` is also timed alone. The period-estimated fit
 and the two peers are then timed again in more interleaved rounds, in wall and in CPU time, and
 the ratio (faster peer over toolbox) is given per round: its median, lowest and highest.
+
+Agreement between two versions of the toolbox (weights, rollouts and epsilon of discrete and
+rhythmic fits, the period given and estimated, LWR and ridge, on this demonstration and five
+others of other T, nfs, period and alpha_z)::
+
+    PYTHONPATH=<old checkout> .venv/bin/python bench/bench_dmp.py --save-agreement old.npz
+    .venv/bin/python bench/bench_dmp.py --check-agreement old.npz
 """
 
 from __future__ import annotations
@@ -116,10 +123,90 @@ def round_ratios(times: dict[str, list[float]], peers: tuple[str, str], ours: st
     return [min(x, y) / z for x, y, z in zip(a, b, o, strict=True)]
 
 
+def agreement_signals() -> list[tuple[str, np.ndarray, np.ndarray, int, float]]:
+    """(name, t, y, nfs, alpha_z): the bench's rhythmic demonstration and five others."""
+    rng = np.random.default_rng(7)
+    t, _, rhythmic = demos()
+    out = [("bench", t, rhythmic, NFS, ALPHA)]
+    settings = [  # T, duration [s], period [s], nfs, alpha_z
+        (3000, 6.0, 0.8, 50, 10.0),
+        (600, 20.0, 2.7, 120, 40.0),
+        (20000, 8.0, 1.1, 300, 5.0),
+        (250, 8.3, 1.9, 25, 25.0),
+        (5000, 12.0, 3.1, 80, 0.5),
+    ]
+    for i, (size, duration, period, nfs, alpha) in enumerate(settings):
+        ti = np.linspace(0.0, duration, size) + 0.37
+        w = 2 * np.pi / period
+        yi = 0.1 + 0.3 * np.sin(w * ti) + 0.08 * np.cos(3 * w * ti + 0.2) + 0.01 * ti
+        out.append((f"signal{i}", ti, yi + 0.002 * rng.standard_normal(size), nfs, alpha))
+    return out
+
+
+def agreement_results() -> dict[str, np.ndarray]:
+    """Weights, rollouts (y, yd, ydd) and epsilon of the fits of :func:`agreement_signals`."""
+    res: dict[str, np.ndarray] = {}
+    for name, t, y, nfs, alpha in agreement_signals():
+        period = estimate_period(t, y).period
+        models: dict[str, tb.DiscreteDMP | RhythmicDMP] = {}
+        for reg in ("lwr", "ridge"):
+            models[f"{name}/{reg}/rhythmic, period estimated"] = RhythmicDMP(
+                alpha, nfs, regression=reg
+            )
+            models[f"{name}/{reg}/rhythmic, period given"] = RhythmicDMP(
+                alpha, nfs, period=1.01 * period, regression=reg
+            )
+            models[f"{name}/{reg}/discrete"] = tb.DiscreteDMP(alpha, nfs, regression=reg)
+        for key, model in models.items():
+            model.fit(t, y)
+            out = model.rollout()
+            res[f"{key}/weights"] = np.asarray(model.weights_)
+            res[f"{key}/rollout"] = np.stack([out.y, out.yd, out.ydd])
+            res[f"{key}/epsilon"] = np.array([tb.epsilon(model, t, y)])
+            other = model.rollout(t=np.linspace(t[0], 1.3 * t[-1], 777), goal=0.5, amplitude=1.2)
+            res[f"{key}/rollout, new goal and grid"] = np.stack([other.y, other.yd, other.ydd])
+    return res
+
+
+def check_agreement(path: str, rtol: float = 1e-9) -> None:
+    """Print the largest relative difference of each quantity from those saved in ``path``."""
+    saved, now = np.load(path), agreement_results()
+    worst: dict[str, float] = {}
+    for key in saved.files:
+        a, b = saved[key], now[key]
+        kind = key.rsplit("/", 1)[1]
+        finite = np.isfinite(a)
+        if not finite.all():
+            print(
+                f"  {key}: {np.count_nonzero(~finite)} saved values not finite, now "
+                f"{np.count_nonzero(~np.isfinite(b))}; compared where they are"
+            )
+        # relative to each array's (each row's: y, yd, ydd) largest finite magnitude
+        scale = np.max(np.abs(np.where(finite, a, 0.0)), axis=-1, keepdims=True)
+        diff = np.where(finite, np.abs(a - b), 0.0)
+        rel = float(np.max(diff / np.maximum(scale, 1e-300)))
+        worst[kind] = max(worst.get(kind, 0.0), rel)
+    for kind, rel in worst.items():
+        print(f"  {kind:<28} largest relative difference {rel:.2e}")
+    verdict = "agree" if max(worst.values()) <= rtol else "DIFFER"
+    print(
+        f"{len(saved.files)} arrays over {len(agreement_signals())} signals: {verdict} "
+        f"(rtol {rtol:g})"
+    )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=9)
+    parser.add_argument("--save-agreement", metavar="FILE", help="save the results to compare")
+    parser.add_argument("--check-agreement", metavar="FILE", help="compare with saved results")
     args = parser.parse_args()
+    if args.save_agreement:
+        np.savez(args.save_agreement, **agreement_results())
+        return
+    if args.check_agreement:
+        check_agreement(args.check_agreement)
+        return
     t, yd, yr = demos()
     obj_d, obj_r = FitObjective("discrete", t, yd), FitObjective("rhythmic", t, yr, period=PERIOD)
     obj_r(ALPHA, NFS)  # fills the per-nfs cache, as the BO's repeated calls do

@@ -121,3 +121,25 @@ def test_ridge_weights_match_dense():
     lam = 1e-8 * np.trace(gram) / 40
     ref = np.linalg.solve(gram + lam * np.eye(40), phi.T @ target)
     np.testing.assert_allclose(w, ref, rtol=1e-8, atol=1e-10 * np.max(np.abs(ref)))
+
+
+def test_forcing_is_zero_where_every_basis_value_underflows():
+    u = np.linspace(0.0, 1.5, 300)
+    basis = discrete_basis(u, 200, 25.0)
+    dead = basis.norm == 0.0
+    assert dead.any() and not dead[u <= 1.0].any()  # after the movement (u = 1) only
+    f = normalized_forcing(basis, np.linspace(-1.0, 2.0, 200))
+    assert np.all(np.isfinite(f)) and np.all(f[dead] == 0.0)
+
+
+def test_discrete_rollout_past_the_end_stays_finite():
+    import toolbox as tb
+
+    t = np.linspace(0.0, 2.0, 400)
+    y = 0.1 + 0.4 * (1 - np.cos(np.pi * t / 2.0)) / 2
+    dmp = tb.DiscreteDMP(25.0, 200).fit(t, y)
+    longer = np.linspace(0.0, 2.6, 521)
+    out = dmp.rollout(t=longer)
+    assert np.all(np.isfinite(out.y)) and np.all(np.isfinite(out.ydd))
+    # within 1 % of the movement's range of the goal (it was NaN once the basis underflowed)
+    assert abs(out.y[-1] - dmp.goal_) < 0.01 * 0.4

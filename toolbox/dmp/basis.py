@@ -227,7 +227,8 @@ def normalized_forcing(basis: BandedBasis, weights: NDArray[np.float64]) -> NDAr
         weights: shape (n,) or (n, K).
 
     Returns:
-        Shape (T,) or (T, K).
+        Shape (T,) or (T, K); 0 where every basis value underflows (long after a discrete
+        movement).
     """
     values_t = basis.values.T  # (W, T)
     per_band = weights[basis.band]  # (B, W) or (B, W, K)
@@ -239,6 +240,8 @@ def normalized_forcing(basis: BandedBasis, weights: NDArray[np.float64]) -> NDAr
             np.take(columns[:, m, j], basis.centre, out=gathered)
             gathered *= values_t[m]
             out[j] += gathered
-    out /= basis.norm
+    # long after a discrete movement every value of a sample's band underflows to 0: no basis
+    # function is active there, and the mean is taken as 0 (as toolbox.execution does), not 0/0
+    np.divide(out, basis.norm, out=out, where=basis.norm > 0.0)
     out = out.T
     return out[:, 0] if weights.ndim == 1 else out
