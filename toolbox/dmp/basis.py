@@ -88,7 +88,8 @@ def banded(
         band: the basis functions of each band row, shape (B, W).
         n: the number of basis functions.
     """
-    starts = np.flatnonzero(np.diff(centre, prepend=centre[0] - 1))
+    starts = np.flatnonzero(centre[1:] != centre[:-1])
+    starts = np.concatenate(([0], starts + 1))
     return BandedBasis(values_t.T, centre, band, n, starts, values_t.sum(axis=0))
 
 
@@ -202,19 +203,27 @@ def rhythmic_basis(theta: NDArray[np.float64], nfs: int) -> BandedBasis:
     # sin(x / 2) = sin(delta / 2) cos(step m / 2) - cos(delta / 2) sin(step m / 2): a (W, 2) by
     # (2, T) product of T + W sines and cosines instead of T * W cosines (and the argument of exp
     # keeps its relative precision near the centres)
-    nearest = np.floor(theta / step + 0.5)
-    half_delta = 0.5 * (theta - step * nearest)
-    half_offsets = 0.5 * step * np.arange(-half, half + 1)
+    # (in place, a few (T,) arrays at a time: what a fit allocates is fresh memory to the OS)
+    nearest = np.divide(theta, step)
+    nearest += 0.5
+    np.floor(nearest, out=nearest)
     per_sample = np.empty((2, theta.size))
+    half_delta = np.multiply(step, nearest, out=per_sample[1])
+    np.subtract(theta, half_delta, out=half_delta)
+    half_delta *= 0.5
     np.sin(half_delta, out=per_sample[0])
     np.cos(half_delta, out=per_sample[1])
     per_sample *= np.sqrt(2.0 * h)
+    centre = nearest.astype(np.intp)
+    del nearest
+    np.mod(centre, nfs, out=centre)
+    half_offsets = 0.5 * step * np.arange(-half, half + 1)
     per_offset = np.stack([np.cos(half_offsets), -np.sin(half_offsets)], axis=1)
     arg = per_offset @ per_sample  # (W, T): sqrt(2 h) sin(x / 2)
+    del per_sample
     np.square(arg, out=arg)
     np.negative(arg, out=arg)
     values_t = np.exp(arg, out=arg)
-    centre = np.mod(nearest.astype(np.intp), nfs)
     band = np.mod(np.arange(nfs)[:, None] + np.arange(-half, half + 1), nfs)
     return banded(values_t, centre, band, nfs)
 

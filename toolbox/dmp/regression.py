@@ -66,14 +66,15 @@ def per_basis_sums(basis: BandedBasis, x: NDArray[np.float64]) -> NDArray[np.flo
     """
     values_t, starts = basis.values.T, basis.starts  # (W, T), contiguous per band position
     rows = x.reshape(-1, x.shape[-1])  # (J, T)
-    per_run = np.empty((rows.shape[0], values_t.shape[0], starts.size))  # (J, W, R)
+    run_cols = basis.band[basis.centre[starts]]  # (R, W): the functions of each run's band row
+    out = np.zeros((basis.n, rows.shape[0]))
+    per_run = np.empty((rows.shape[0], starts.size))  # (J, R)
     product = np.empty(rows.shape)  # one band position at a time: no (W, T) temporary
     for m in range(values_t.shape[0]):
         np.multiply(values_t[m], rows, out=product)
-        np.add.reduceat(product, starts, axis=1, out=per_run[:, m])
-    cols = basis.band[basis.centre[starts]].T.ravel()  # (W R,)
-    sums = [np.bincount(cols, part.ravel(), minlength=basis.n) for part in per_run]
-    out = np.asarray(np.stack(sums, axis=1), dtype=float)
+        np.add.reduceat(product, starts, axis=1, out=per_run)
+        for j, part in enumerate(per_run):
+            out[:, j] += np.bincount(run_cols[:, m], part, minlength=basis.n)
     return out[:, 0] if x.ndim == 1 else out
 
 
@@ -97,7 +98,10 @@ def fit_weights(
     n = basis.n
     target2 = target.reshape(target.shape[0], -1)
     if regression == "lwr":
-        sums = per_basis_sums(basis, np.vstack([xi * target2.T, xi * xi]))  # (n, K + 1)
+        columns = np.empty((target2.shape[1] + 1, xi.size))  # xi f_k, then xi^2: (K + 1, T)
+        np.multiply(xi, target2.T, out=columns[:-1])
+        np.multiply(xi, xi, out=columns[-1])
+        sums = per_basis_sums(basis, columns)  # (n, K + 1)
         w = sums[:, :-1] / np.maximum(sums[:, -1], _TINY)[:, None]
     else:
         feats = basis.values * (xi / basis.norm)[:, None]
