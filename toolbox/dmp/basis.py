@@ -243,10 +243,10 @@ def normalized_forcing(basis: BandedBasis, weights: NDArray[np.float64]) -> NDAr
     per_band = weights[basis.band]  # (B, W) or (B, W, K)
     columns = per_band[..., None] if weights.ndim == 1 else per_band
     out = np.zeros((columns.shape[2], basis.centre.size))
-    gathered = np.empty(basis.centre.size)  # one band position at a time: no (W, T) temporary
     for j in range(columns.shape[2]):
-        for m in range(values_t.shape[0]):
-            np.take(columns[:, m, j], basis.centre, out=gathered)
+        table = np.ascontiguousarray(columns[:, :, j].T)  # (W, B)
+        for m in range(values_t.shape[0]):  # one band position at a time: (T,) temporaries
+            gathered = table[m][basis.centre]
             gathered *= values_t[m]
             out[j] += gathered
     # long after a discrete movement every value of a sample's band underflows to 0: no basis
