@@ -26,7 +26,7 @@ from scipy import linalg, sparse
 from ..exceptions import InvalidParameterError
 from .basis import BandedBasis
 
-__all__ = ["REGRESSIONS", "RIDGE", "check_regression", "fit_weights"]
+__all__ = ["REGRESSIONS", "RIDGE", "check_regression", "fit_weights", "per_basis_sums"]
 
 #: The accepted values of ``regression``.
 REGRESSIONS = ("lwr", "ridge")
@@ -48,6 +48,36 @@ def check_regression(regression: str) -> str:
     return regression
 
 
+def per_basis_sums(basis: BandedBasis, x: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``sum_t psi_i(t) x(t)`` for each basis function i over its window only.
+
+    The products inside the band are summed run by run (samples that share a band row,
+    :class:`~toolbox.dmp.basis.BandedBasis`), then each run's W sums are added to the W basis
+    functions of its band row: T * W products and T * W additions per column of ``x``, where a
+    dense basis would take T * nfs. The entries outside the band (values below
+    :data:`~toolbox.dmp.basis.CUTOFF`) are left out, as everywhere in the numeric path.
+
+    Args:
+        basis: basis values at the T samples.
+        x: a value per sample, shape (T,), or J of them, shape (J, T).
+
+    Returns:
+        Shape (n,), or (n, J).
+    """
+    values_t, starts = basis.values.T, basis.starts  # (W, T), contiguous per band position
+    rows = x.reshape(-1, x.shape[-1])  # (J, T)
+    run_cols = basis.band[basis.centre[starts]]  # (R, W): the functions of each run's band row
+    out = np.zeros((basis.n, rows.shape[0]))
+    per_run = np.empty((rows.shape[0], starts.size))  # (J, R)
+    product = np.empty(rows.shape)  # one band position at a time: no (W, T) temporary
+    for m in range(values_t.shape[0]):
+        np.multiply(values_t[m], rows, out=product)
+        np.add.reduceat(product, starts, axis=1, out=per_run)
+        for j, part in enumerate(per_run):
+            out[:, j] += np.bincount(run_cols[:, m], part, minlength=basis.n)
+    return out[:, 0] if x.ndim == 1 else out
+
+
 def fit_weights(
     basis: BandedBasis,
     xi: NDArray[np.float64],
@@ -65,20 +95,20 @@ def fit_weights(
         regression: ``"lwr"`` or ``"ridge"``.
         ridge: relative regularisation of ``"ridge"``.
     """
-    cols, vals, n = basis.cols.ravel(), basis.values, basis.n
+    n = basis.n
     target2 = target.reshape(target.shape[0], -1)
     if regression == "lwr":
-        den = np.bincount(cols, (vals * (xi**2)[:, None]).ravel(), minlength=n)
-        rows = vals * xi[:, None]
-        num = np.stack(
-            [np.bincount(cols, (rows * col[:, None]).ravel(), minlength=n) for col in target2.T],
-            axis=1,
-        )
-        w = num / np.maximum(den, _TINY)[:, None]
+        columns = np.empty((target2.shape[1] + 1, xi.size))  # xi f_k, then xi^2: (K + 1, T)
+        np.multiply(xi, target2.T, out=columns[:-1])
+        np.multiply(xi, xi, out=columns[-1])
+        sums = per_basis_sums(basis, columns)  # (n, K + 1)
+        w = sums[:, :-1] / np.maximum(sums[:, -1], _TINY)[:, None]
     else:
-        feats = vals * (xi / vals.sum(axis=1))[:, None]
-        t_idx = np.repeat(np.arange(vals.shape[0]), vals.shape[1])
-        phi = sparse.csr_matrix((feats.ravel(), (t_idx, cols)), shape=(vals.shape[0], n))
+        feats = basis.values * (xi / basis.norm)[:, None]
+        t_idx = np.repeat(np.arange(feats.shape[0]), feats.shape[1])
+        phi = sparse.csr_matrix(
+            (feats.ravel(), (t_idx, basis.cols.ravel())), shape=(feats.shape[0], n)
+        )
         gram = (phi.T @ phi).toarray()
         lam = ridge * max(float(np.trace(gram)) / n, _TINY)
         rhs = np.asarray(phi.T @ target2)
