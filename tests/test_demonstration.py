@@ -121,3 +121,17 @@ def test_smooth_and_resample():
         noisy.smooth(20.0)
     with pytest.raises(InvalidParameterError, match="rate"):
         noisy.resample(-1.0)
+
+
+def test_the_callers_arrays_stay_writeable_and_apart() -> None:
+    """A Demonstration's arrays are read-only copies: the caller's stay writeable, unchanged."""
+    t = np.linspace(0.0, 1.0, 50)
+    y = np.sin(t)[:, None]
+    yd = np.cos(t)[:, None]
+    demo = Demonstration(t, y, Yd=yd)
+    assert t.flags.writeable and y.flags.writeable and yd.flags.writeable
+    assert not (demo.t.flags.writeable or demo.Y.flags.writeable or demo.Yd.flags.writeable)
+    y[0, 0] = 5.0
+    t[-1] = 9.0
+    assert demo.Y[0, 0] == 0.0
+    assert demo.t[-1] == 1.0

@@ -35,6 +35,18 @@ MAX_FILTER_ORDER = 10
 MIN_CUTOFF_RATIO = 1e-5
 
 
+def _read_only(arr: NDArray[np.float64], source: object) -> NDArray[np.float64]:
+    """``arr`` made read-only, copied first when it is (a view of) the caller's own array.
+
+    The demonstration's arrays are read-only; the caller's array stays writeable and a later
+    change to it does not change the demonstration.
+    """
+    if isinstance(source, np.ndarray) and np.may_share_memory(arr, source):
+        arr = arr.copy()
+    arr.flags.writeable = False
+    return arr
+
+
 class Demonstration:
     r"""A demonstrated (or generated) movement: time stamps, values and dimension names.
 
@@ -67,14 +79,11 @@ class Demonstration:
         Yd: ArrayLike | None = None,
         Ydd: ArrayLike | None = None,
     ) -> None:
-        self._t = as_time(t)
-        self._Y = as_signal(Y, self._t.size, what="Y")
+        self._t = _read_only(as_time(t), t)
+        self._Y = _read_only(as_signal(Y, self._t.size, what="Y"), Y)
         self._names = check_names(names, self._Y.shape[1])
-        self._Yd = None if Yd is None else self._matching(Yd, "Yd")
-        self._Ydd = None if Ydd is None else self._matching(Ydd, "Ydd")
-        for arr in (self._t, self._Y, self._Yd, self._Ydd):
-            if arr is not None:
-                arr.flags.writeable = False
+        self._Yd = None if Yd is None else _read_only(self._matching(Yd, "Yd"), Yd)
+        self._Ydd = None if Ydd is None else _read_only(self._matching(Ydd, "Ydd"), Ydd)
 
     def _matching(self, value: ArrayLike, what: str) -> NDArray[np.float64]:
         arr = as_signal(value, self._t.size, what=what)
