@@ -3,7 +3,8 @@
 A seeded subset of each source and split: real rhythmic recordings (smartwatch walking and
 running, gait accelerometers, shoulder exercises from a smartwatch) must be called rhythmic,
 real discrete actions (a hand tracked in video, a Wiimote pick-up, motion-capture single actions,
-single pen strokes of handwriting) discrete. The known misses are listed and tried apart. The
+single pen strokes of handwriting, mouse pointer movements, teleoperated robot-arm tasks)
+discrete. The hardest discrete signals (two whole cycles alike) are tried apart. The
 paper's literal test (``method="paper"``) is kept for the ablation and fails most of the rhythmic
 ones, which is why the default reads cycles. ``bench/bench_pattern.py`` runs every signal of the
 corpus.
@@ -29,25 +30,20 @@ CORPUS = Path(__file__).resolve().parents[1] / "data" / "real"
 PER_GROUP = 5
 #: Least share right per pattern on the subset. The bars (rhythmic >= 95 %, sharp sensor cycles
 #: >= 90 %, discrete >= 99 %) are over the whole corpus (the benchmark); on 5 signals a group one
-#: miss is 20 %, so a rhythmic group may miss one and a discrete group none: the discrete
-#: signals the method is known to miss are left out of the draw and tried in
-#: :func:`test_known_discrete_misses` (see docs/benchmarks/pattern.rst).
+#: miss is 20 %, so a rhythmic group may miss one and a discrete group none. The hardest discrete
+#: signals are left out of the draw and tried in :func:`test_two_alike_cycles_are_discrete`
+#: (see docs/benchmarks/pattern.rst).
 LEAST = {"rhythmic": 0.8, "discrete": 1.0}
-#: Discrete signals the default method calls rhythmic, and why (file, column).
-KNOWN_MISSES = {
-    ("deepmimic/backflip.csv", "r_knee"): "a backflip's knee folds and stretches twice in 1.7 s: "
-    "two whole cycles alike, called rhythmic",
-    ("deepmimic/backflip.csv", "l_knee"): "a backflip's knee folds and stretches twice in 1.7 s: "
-    "two whole cycles alike, called rhythmic",
-    ("lasa/wshape_1.csv", "y"): "the height of a W-shaped pen stroke goes down and up twice: "
-    "two whole cycles alike, called rhythmic",
+#: Discrete signals that pass both of the paper's tests on two whole cycles alike (file, column),
+#: and what they are: discrete because a rhythmic call needs 4 whole cycles.
+TWO_ALIKE_CYCLES = {
+    ("deepmimic/backflip.csv", "r_knee"): "a backflip's knee folds and stretches twice in 1.7 s",
+    ("deepmimic/backflip.csv", "l_knee"): "a backflip's knee folds and stretches twice in 1.7 s",
+    ("lasa/wshape_1.csv", "y"): "the height of a W-shaped pen stroke goes down and up twice",
 }
-#: Sources on which the default method is below the bar (discrete >= 99 %), and how it misses:
-#: tried whole in their own test, marked as expected to fail, and left out of the subset.
-BELOW_BAR = {
-    "teleoperated robot arm": "a teleoperated arm's joint swings back and forth two or three "
-    "times within one pick-up, stacking or handover: called rhythmic (9 of 140 joints)",
-}
+#: Sources tried whole in their own test and left out of the subset: a teleoperated arm's joint
+#: swings back and forth two or three times within one pick-up, stacking or handover.
+WHOLE = ("teleoperated robot arm",)
 #: LASA's wiggly single strokes (sine-, snake-, S- and W-shaped), all of their signals are tried.
 LASA_WIGGLY = ("sine", "snake", "sshape", "wshape", "worm")
 
@@ -59,7 +55,7 @@ def _subset(seed: int = 0) -> dict[tuple[str, str], list[Item]]:
         rows = list(csv.DictReader(fh))
     groups: dict[tuple[str, str], list[dict[str, str]]] = defaultdict(list)
     for row in rows:
-        if (row["file"], row["column"]) not in KNOWN_MISSES and row["source"] not in BELOW_BAR:
+        if (row["file"], row["column"]) not in TWO_ALIKE_CYCLES and row["source"] not in WHOLE:
             groups[(row["source"], row["split"])].append(row)
     out: dict[tuple[str, str], list[Item]] = {}
     for key, items in sorted(groups.items()):
@@ -112,17 +108,16 @@ def test_real_recordings_called_right(subset: dict) -> None:
     assert np.mean(rhythmic) >= 0.9, hits
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason="called rhythmic: two whole like cycles (a backflip's knees, a W stroke's height)",
-)
-@pytest.mark.parametrize("signal", sorted(KNOWN_MISSES), ids="/".join)
-def test_known_discrete_misses(signal: tuple[str, str]) -> None:
+@pytest.mark.parametrize("signal", sorted(TWO_ALIKE_CYCLES), ids="/".join)
+def test_two_alike_cycles_are_discrete(signal: tuple[str, str]) -> None:
+    # both of the paper's tests pass (the values recur, the extrema are alike): the call is
+    # discrete for the number of cycles only, and it says so with a warning
     demo = Demonstration.from_csv(CORPUS / signal[0])
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", PatternAmbiguityWarning)
+    with pytest.warns(PatternAmbiguityWarning, match="at least 5 repetitions"):
         pa = analyze_pattern(demo.t, demo.column(signal[1]))
-    assert pa.pattern == "discrete", (KNOWN_MISSES[signal], pa.reason)
+    assert pa.pattern == "discrete", (TWO_ALIKE_CYCLES[signal], pa.reason)
+    assert pa.repeat_test and pa.extremum_test and not pa.enough_cycles
+    assert pa.ambiguous and pa.n_cycles < 4
 
 
 def _lasa_rows() -> list[dict[str, str]]:
@@ -132,8 +127,8 @@ def _lasa_rows() -> list[dict[str, str]]:
 
 def test_handwriting_strokes_are_discrete() -> None:
     # every signal of the wiggly shapes (70: 5 shapes x 7 strokes x (x, y), both splits) and a
-    # seeded 30 of the other strokes' signals per split. Measured (the whole source: 405 of 406
-    # discrete): the wiggly 69 of 70 (a W's y goes down and up twice), the others all
+    # seeded 30 of the other strokes' signals per split. Measured: the whole source, 406 of 406
+    # discrete (one W's y, down and up twice, is tried in test_two_alike_cycles_are_discrete)
     rows = _lasa_rows()
     wiggly = [r for r in rows if r["file"].split("/")[1].rsplit("_", 1)[0] in LASA_WIGGLY]
     rng = np.random.default_rng(9)
@@ -152,7 +147,7 @@ def test_handwriting_strokes_are_discrete() -> None:
                 calls.append(analyze_pattern(demo.t, demo.column(r["column"])).pattern)
         return float(np.mean([c == "discrete" for c in calls]))
 
-    assert share(wiggly) >= 69 / 70 - 1e-9
+    assert share(wiggly) == 1.0
     assert share(others) == 1.0
 
 
@@ -176,10 +171,9 @@ def _source_share(source: str) -> tuple[float, int]:
     return float(np.mean(hits)), len(hits)
 
 
-@pytest.mark.xfail(strict=False, reason=BELOW_BAR["teleoperated robot arm"])
 def test_teleoperated_arm_tasks_are_discrete() -> None:
     # every joint of the 13 demonstrations (pick-ups, a stacking, a door, handovers); measured
-    # 131 of 140
+    # 140 of 140 (131 before a rhythmic call needed 4 whole cycles)
     share, n = _source_share("teleoperated robot arm")
     assert n == 140
     assert share >= 0.99
