@@ -45,7 +45,9 @@ def add_parser(subparsers: Any) -> None:
         type=float,
         default=0.01,
         metavar="A",
-        help="lower bound of the alpha_z search [1/s] (default the paper's 0.01)",
+        help="lower bound of the alpha_z search [1/s] (default the paper's 0.01; a discrete "
+        "dimension that ends where it started is searched from 13.3, so that a new goal moves "
+        "its end)",
     )
     p.add_argument(
         "--nfs-max",

@@ -9,6 +9,8 @@
 - :func:`skill_from_dmps`: a skill from DMPs you fitted yourself, with the same evidence.
 - :mod:`~toolbox.learning.preprocessing`: the paper's filter and resampling.
 - :mod:`~toolbox.learning.verification`: virtual generalisation and recognition (Eq. 13).
+- :mod:`~toolbox.learning.goal_reach`: the least alpha_z of a discrete motion that returns to its
+  start, so that a new goal moves its end.
 """
 
 from .alignment import Aligned, align_demonstrations

@@ -12,6 +12,7 @@ from numpy.typing import NDArray
 
 from ..exceptions import PatternAmbiguityWarning
 from ..skill import DimensionSkill
+from .goal_reach import goal_reaching_bounds
 from .verification import virtual_generalization
 
 if TYPE_CHECKING:
@@ -74,7 +75,11 @@ def _objective(
 
 
 def learn_dimension(job: Job, progress: Callable[[], None] | None = None) -> DimensionSkill:
-    """Alg. 1 on one dimension."""
+    """Alg. 1 on one dimension.
+
+    A discrete dimension that ends where it started is searched with alpha_z of at least
+    :data:`~toolbox.learning.goal_reach.ALPHA_Z_FLOOR` (see :mod:`toolbox.learning.goal_reach`).
+    """
     from ..analysis import analyze_pattern
     from ..tuning import optimize
 
@@ -84,12 +89,15 @@ def learn_dimension(job: Job, progress: Callable[[], None] | None = None) -> Dim
     pattern, obj = _objective(
         job.forced or str(analysis.pattern), job.t, job.y, job.k, forced=job.forced is not None
     )
+    alpha_bounds = job.alpha_bounds
+    if pattern == "discrete":  # a motion back to its start needs a spring that reaches new goals
+        alpha_bounds = goal_reaching_bounds(alpha_bounds, obj.fitted, job.name, stacklevel=3)
     res = optimize(
         obj,
         budget=job.budget,
         seed=job.seed,
         objective=job.objective,
-        alpha_bounds=job.alpha_bounds,
+        alpha_bounds=alpha_bounds,
         nfs_bounds=job.nfs_bounds,
         progress=None if progress is None else (lambda _done, _total: progress()),
     )

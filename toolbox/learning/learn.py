@@ -122,7 +122,9 @@ def learn(
             :func:`toolbox.tuning.optimize`).
         threshold: :math:`\text{threshold}_4` of the Eq. 13 test.
         alpha_bounds: the search box's ``(lo, hi)`` of alpha_z, ``0 < lo < hi``; default the
-            paper's ``(0.01, 50)``.
+            paper's ``(0.01, 50)``. A discrete dimension that ends where it started is searched
+            from alpha_z = 13.3 up (``lo`` permitting), so that its end reaches a new goal (see
+            :mod:`toolbox.learning.goal_reach`).
         nfs_bounds: the search box's ``(lo, hi)`` of nfs, integers ``2 <= lo <= hi``; default the
             paper's ``(2, 200)``.
         n_jobs: worker processes over the dimensions (and the orientation) of one recording;
