@@ -69,3 +69,32 @@ def test_a_box_below_the_floor_is_kept_with_a_warning() -> None:
     texts = [str(w.message) for w in caught if issubclass(w.category, ToolboxWarning)]
     miss = [m for m in texts if "ends where it started" in m]
     assert len(miss) == 1 and "--alpha-max" in miss[0] and f"{end_miss(5.0):.0%}" in miss[0]
+
+
+def test_skill_of_several_return_motions_reaches_a_new_goal() -> None:
+    demos = [
+        tb.Demonstration.from_csv(GUNPOINT.with_name(f)) for f in ("point_32.csv", "point_39.csv")
+    ]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", PatternAmbiguityWarning)
+        skill = tb.learn(demos, budget=6)
+    (d,) = skill.dimensions
+    assert d.pattern == "discrete" and d.scaling == "range"
+    assert d.alpha_z >= ALPHA_Z_FLOOR * (1 - 1e-9)
+    shift = 0.3 * float(np.ptp(skill.reproduce().Y))
+    end = skill.generalize(goal={"hand_x": d.goal + shift}).column("hand_x")[-1]
+    assert abs(end - (d.goal + shift)) <= 1.5 * END_MISS * shift
+
+
+def test_several_recordings_are_searched_in_the_box_given() -> None:
+    """The box reached only the one-recording search before; the skill recorded it all the same."""
+    t = np.linspace(0.0, 2.0, 201)
+    demos = [
+        tb.Demonstration(t, np.column_stack([a * t**2, np.sin(np.pi * t) ** 2]), ("x", "y"))
+        for a in (1.0, 1.1, 0.9)
+    ]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ToolboxWarning)
+        skill = tb.learn(demos, budget=6, alpha_bounds=(2.0, 4.0), nfs_bounds=(5, 9))
+    for d in skill.dimensions:
+        assert 2.0 <= d.alpha_z <= 4.0 and 5 <= d.nfs <= 9, (d.name, d.alpha_z, d.nfs)

@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -57,6 +57,9 @@ from .preprocessing import preprocess as preprocess_demo
 from .several import learn_dimensions_jointly, vote_patterns
 from .several_orientation import learn_orientation_jointly
 from .verification import DEFAULT_THRESHOLD
+
+if TYPE_CHECKING:
+    from ..tuning.space import SearchSpace
 
 __all__ = ["learn", "shutdown_workers"]
 
@@ -203,7 +206,7 @@ def learn(
     }
     if len(demos) > 1:
         return _learn_several(
-            demos, q_cols, q_forced, settings, forced, record, kk, report,
+            demos, q_cols, q_forced, settings, forced, record, kk, report, box,
             budget=int(budget), seed=int(seed), objective=objective, threshold=float(threshold),
         )  # fmt: skip
     data, used = preprocess_demo(demo, settings)
@@ -288,6 +291,7 @@ def _learn_several(
     record: dict[str, Any],
     kk: tuple[float, float, float],
     report: Progress | None,
+    box: SearchSpace,
     *,
     budget: int,
     seed: int,
@@ -327,6 +331,8 @@ def _learn_several(
             threshold=threshold,
             forced=forced,
             progress=report,
+            alpha_bounds=box.alpha_bounds,
+            nfs_bounds=box.nfs_bounds,
         )
     orientation = None
     if q_idx:

@@ -41,6 +41,7 @@ from ..exceptions import PatternAmbiguityWarning, PatternVoteError, ToolboxError
 from ..progress import Progress
 from ..skill import DimensionSkill
 from .alignment import Aligned
+from .goal_reach import goal_reaching_bounds
 from .verification import virtual_generalization
 
 __all__ = ["SummedObjective", "learn_dimensions_jointly", "vote_patterns"]
@@ -150,6 +151,8 @@ def learn_dimensions_jointly(
     threshold: float,
     forced: Mapping[str, str],
     progress: Progress | None,
+    alpha_bounds: tuple[float, float] = (0.01, 50.0),
+    nfs_bounds: tuple[int, int] = (2, 200),
 ) -> list[DimensionSkill]:
     r"""Steps 3-5 of the module docstring for every dimension of ``aligned``.
 
@@ -163,6 +166,10 @@ def learn_dimensions_jointly(
         threshold: :math:`\text{threshold}_4` of Eq. 13.
         forced: the dimensions whose pattern the caller forced.
         progress: ``progress(done, total)`` over the search evaluations of all dimensions.
+        alpha_bounds: the search box's ``(lo, hi)`` of alpha_z (checked); a discrete dimension
+            that ends where it started is searched from
+            :data:`~toolbox.learning.goal_reach.ALPHA_Z_FLOOR` up.
+        nfs_bounds: the search box's ``(lo, hi)`` of nfs (checked).
     """
     from ..tuning import optimize
 
@@ -174,7 +181,18 @@ def learn_dimensions_jointly(
         target = SummedObjective(pattern, aligned.t, ys, k)
         offset = j * budget
         tick = None if progress is None else (lambda d, _n, o=offset: progress(o + d, total))
-        res = optimize(target, budget=budget, seed=seed, objective=objective, progress=tick)
+        box = alpha_bounds
+        if pattern == "discrete":  # a motion back to its start needs a spring that reaches goals
+            box = goal_reaching_bounds(alpha_bounds, target.fitted, name, stacklevel=4)
+        res = optimize(
+            target,
+            budget=budget,
+            seed=seed,
+            objective=objective,
+            alpha_bounds=box,
+            nfs_bounds=nfs_bounds,
+            progress=tick,
+        )
         dmp = res.dmp
         mean_y = ys.mean(axis=0)
         ver = virtual_generalization(
