@@ -4,6 +4,9 @@ A discrete motion that returns to its start (``"range"`` scaling) is moved to a 
 spring alone, so ``learn`` searches alpha_z from :data:`ALPHA_Z_FLOOR` up
 (:mod:`toolbox.learning.goal_reach`); before, the search picked alpha_z = 0.01 on the GunPoint
 recording below and the generalised hand ended where the demonstration did.
+
+Also: the search box given (``alpha_bounds``, ``nfs_bounds``; ``--alpha-min`` ... in the CLI)
+reaches every search, of several recordings and of an orientation too.
 """
 
 from __future__ import annotations
@@ -13,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from test_analysis_orientation import turn
 
 import toolbox as tb
 from toolbox.cli import main
@@ -98,3 +102,26 @@ def test_several_recordings_are_searched_in_the_box_given() -> None:
         skill = tb.learn(demos, budget=6, alpha_bounds=(2.0, 4.0), nfs_bounds=(5, 9))
     for d in skill.dimensions:
         assert 2.0 <= d.alpha_z <= 4.0 and 5 <= d.nfs <= 9, (d.name, d.alpha_z, d.nfs)
+
+
+@pytest.mark.parametrize("several", [False, True])
+def test_the_orientation_is_searched_in_the_box_given(several: bool) -> None:
+    """The orientation's search used the paper's box whatever was given, one recording or more."""
+    demos = []
+    for seed in (0, 1) if several else (0,):
+        t, q = turn(seconds=2.0, seed=seed)
+        x = 0.1 + 0.2 * t / t[-1]
+        demos.append(tb.Demonstration(t, np.column_stack([x, q]), ("x", "qw", "qx", "qy", "qz")))
+    fast = tb.learning.Preprocessing(rate_hz=200.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ToolboxWarning)
+        skill = tb.learn(
+            demos if several else demos[0],
+            budget=5,
+            preprocess=fast,
+            n_jobs=1,
+            alpha_bounds=(2.0, 4.0),
+            nfs_bounds=(5, 9),
+        )
+    o = skill.orientation
+    assert o is not None and 2.0 <= o.alpha_z <= 4.0 and 5 <= o.nfs <= 9, (o.alpha_z, o.nfs)

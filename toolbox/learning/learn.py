@@ -243,6 +243,8 @@ def learn(
                 float(threshold),
                 demo.t,
                 raw_q,
+                alpha_bounds=box.alpha_bounds,
+                nfs_bounds=box.nfs_bounds,
             )
         )
     workers = min(len(jobs), os.cpu_count() or 1) if n_jobs is None else min(n_jobs, len(jobs))
@@ -346,6 +348,8 @@ def _learn_several(
             k=kk,
             objective=objective,
             threshold=threshold,
+            alpha_bounds=box.alpha_bounds,
+            nfs_bounds=box.nfs_bounds,
         )
         if q_forced is not None:
             forced[ORIENTATION_KEY] = q_forced

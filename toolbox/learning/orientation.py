@@ -55,6 +55,8 @@ class OrientationJob:
     threshold: float
     raw_t: NDArray[np.float64] | None = None
     raw_q: NDArray[np.float64] | None = None
+    alpha_bounds: tuple[float, float] = (0.01, 50.0)
+    nfs_bounds: tuple[int, int] = (2, 200)
 
 
 def _refit(pattern: str, dmp: Any, t: NDArray[np.float64], q: NDArray[np.float64]) -> Any:
@@ -198,6 +200,8 @@ def learn_orientation(
         budget=job.budget,
         seed=job.seed,
         objective=job.objective,
+        alpha_bounds=job.alpha_bounds,
+        nfs_bounds=job.nfs_bounds,
         progress=None if progress is None else (lambda *_: progress()),
     )
     ver = orientation_verification(

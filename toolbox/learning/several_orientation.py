@@ -244,6 +244,8 @@ def learn_orientation_jointly(
     k: tuple[float, float, float],
     objective: str,
     threshold: float,
+    alpha_bounds: tuple[float, float] = (0.01, 50.0),
+    nfs_bounds: tuple[int, int] = (2, 200),
 ) -> OrientationSkill:
     r"""Steps 1-5 of the module docstring: the orientation of a skill learned from several.
 
@@ -257,6 +259,8 @@ def learn_orientation_jointly(
         k: (k1, k2, k3) of Eq. 9.
         objective: ``"paper"`` or ``"parsimonious"``.
         threshold: :math:`\text{threshold}_4` of Eq. 13.
+        alpha_bounds: the search box's ``(lo, hi)`` of alpha_z (checked).
+        nfs_bounds: the search box's ``(lo, hi)`` of nfs (checked).
 
     Returns:
         The :class:`~toolbox.skill.OrientationSkill` of the mean rotation, with one member per
@@ -266,7 +270,18 @@ def learn_orientation_jointly(
     unit = [(tt, q / np.linalg.norm(q, axis=1, keepdims=True)) for tt, q in prepared]
     Q = align_orientations(unit, pattern, t - t[0])
     mean_q = mean_rotation(Q)
-    job = OrientationJob(t, mean_q, pattern, budget, seed, k, objective, threshold)
+    job = OrientationJob(
+        t,
+        mean_q,
+        pattern,
+        budget,
+        seed,
+        k,
+        objective,
+        threshold,
+        alpha_bounds=alpha_bounds,
+        nfs_bounds=nfs_bounds,
+    )
     learned = learn_orientation(job)
     majority = Counter(calls).most_common(1)[0][0]
     verification = replace(learned.verification, forced=forced is not None, demo_pattern=majority)
