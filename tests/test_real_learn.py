@@ -125,3 +125,39 @@ def test_the_orientation_is_searched_in_the_box_given(several: bool) -> None:
         )
     o = skill.orientation
     assert o is not None and 2.0 <= o.alpha_z <= 4.0 and 5 <= o.nfs <= 9, (o.alpha_z, o.nfs)
+
+
+#: ankle, thigh and trunk accelerometers of a walk (64 Hz, 10 s, milli-g); the thigh's vertical
+DAPHNET = REAL / "daphnet" / "walk_00.csv"
+
+
+@pytest.fixture(scope="module")
+def thigh() -> tb.Demonstration:
+    return tb.Demonstration.from_csv(DAPHNET).select(["leg_vert"])
+
+
+def test_a_real_walk_is_verified_rhythmic(thigh: tb.Demonstration) -> None:
+    """Its reproduction drifts out of phase with the walk and the 5 Hz filter removes more than
+    it keeps: with that put back at the walk's phase beside the generalised runs, the runs read
+    as noise and the right pattern was reported as not verified."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", PatternAmbiguityWarning)
+        skill = tb.learn(thigh, budget=6, n_jobs=1)
+    (d,) = skill.dimensions
+    assert d.pattern == "rhythmic"
+    assert d.verification.generalized_patterns == ("rhythmic", "rhythmic")
+    assert d.verified
+
+
+@pytest.mark.parametrize("case", ["walk as discrete", "stroke as rhythmic"])
+def test_a_wrong_pattern_on_a_real_recording_is_not_verified(
+    case: str, thigh: tb.Demonstration
+) -> None:
+    demo = thigh if case == "walk as discrete" else tb.Demonstration.from_csv(GUNPOINT)
+    wrong = "discrete" if case == "walk as discrete" else "rhythmic"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ToolboxWarning)
+        skill = tb.learn(demo, budget=6, n_jobs=1, patterns={demo.names[0]: wrong})
+    (d,) = skill.dimensions
+    assert d.pattern == wrong
+    assert not d.verification.pattern_kept and not d.verified

@@ -31,8 +31,18 @@ which the analysis calls discrete; a discrete model forced on an oscillation gen
 scaled oscillation, which the analysis calls rhythmic. A dimension is verified only when both
 criteria hold. The analysis is made for recordings as users give them, noise included, so when
 the raw recording is known (``recording=``, as :func:`toolbox.learn` passes it) each
-generalisation is analysed as a recording of it would look: on the raw time base, with the
-measurement noise the preprocessing removed added back.
+generalisation is analysed as a recording of it would look: the raw recording, on its own time
+base, changed by what the generalisation changes in the model's reproduction,
+:math:`y_{raw} + (y_{gen} - y_{rep})`. Its noise is the recording's, and so is every part of the
+motion the model does not reproduce: a rhythmic DMP has one period, and on a real walk, whose
+stride period varies by a few per cent, it drifts out of phase with the recording; a real sensor
+signal keeps sharp content above the 5 Hz filter (in Daphnet's accelerometers the part the
+filter removes spans more than the part it keeps). Adding back only what the preprocessing removed, :math:`y_{gen} + (y_{raw} - y_{pre})`
+(the reading before), put that content at the recording's phase beside a rollout at the model's:
+the reproduction itself then read as noise ("range below the noise floor") on 28 of the 48
+Daphnet signals and 3 of 16 BasicMotions running signals, which were reported as not verified
+although their generalisations are as rhythmic as their reproductions. Where the model
+reproduces the preprocessed recording, :math:`y_{rep} = y_{pre}`, the two readings are the same.
 
 Refits of a discrete model keep its scale rule (``g - y0``, or the demonstrated range for a
 motion that ends where it started, see :class:`toolbox.dmp.DiscreteDMP`): otherwise a new goal
@@ -184,9 +194,9 @@ def virtual_generalization(
         forced: whether ``pattern`` was forced by the caller (reported).
         recording: the raw recording ``(t_raw, y_raw)`` of this dimension, shapes (T_raw,), if
             ``t, y`` were preprocessed from it. The re-analysis then looks at each generalised
-            trajectory as a recording of it would look: sampled at ``t_raw``, with what the
-            preprocessing removed from the demonstration, ``y_raw - y(t_raw)`` (the measurement
-            noise), added back. Without it, smooth rollouts of near-still dimensions (a
+            trajectory as a recording of it would look: ``y_raw`` changed by what the
+            generalisation changes in the reproduction, ``y_raw + (y_gen - y_rep)(t_raw)`` (see
+            the module docstring). Without it, smooth rollouts of near-still dimensions (a
             millimetre of sway) look rhythmic to an analysis made for noisy recordings.
 
     Returns:
@@ -222,14 +232,14 @@ def virtual_generalization(
     pats: list[str] = []
     if recording is not None:
         t_raw = np.asarray(recording[0], dtype=np.float64).reshape(-1)
-        residual = np.asarray(recording[1], dtype=np.float64).reshape(-1)
-        residual = residual - np.interp(t_raw, t, y)  # what the preprocessing removed
+        y_raw = np.asarray(recording[1], dtype=np.float64).reshape(-1)
+        y_rep = np.interp(t_raw, rep.t, rep.y)  # the reproduction at the recording's stamps
     for run in runs:
         tg, yg = run.t, run.y
         if recording is None:
             pats.append(_analysed(tg, yg))
         else:
-            pats.append(_analysed(t_raw, np.interp(t_raw, tg, yg) + residual))
+            pats.append(_analysed(t_raw, y_raw + (np.interp(t_raw, tg, yg) - y_rep)))
         refits.append(_weights(pattern, dmp, tg, yg))
     if demo_pattern is None:
         demo_pattern = _analysed(*((t, y) if recording is None else recording))
