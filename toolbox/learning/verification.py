@@ -37,12 +37,17 @@ base, changed by what the generalisation changes in the model's reproduction,
 motion the model does not reproduce: a rhythmic DMP has one period, and on a real walk, whose
 stride period varies by a few per cent, it drifts out of phase with the recording; a real sensor
 signal keeps sharp content above the 5 Hz filter (in Daphnet's accelerometers the part the
-filter removes spans more than the part it keeps). Adding back only what the preprocessing removed, :math:`y_{gen} + (y_{raw} - y_{pre})`
-(the reading before), put that content at the recording's phase beside a rollout at the model's:
-the reproduction itself then read as noise ("range below the noise floor") on 28 of the 48
-Daphnet signals and 3 of 16 BasicMotions running signals, which were reported as not verified
-although their generalisations are as rhythmic as their reproductions. Where the model
-reproduces the preprocessed recording, :math:`y_{rep} = y_{pre}`, the two readings are the same.
+filter removes spans more than the part it keeps). Adding back only what the preprocessing
+removed, :math:`y_{gen} + (y_{raw} - y_{pre})` (the reading before), put that content at the
+recording's phase beside a rollout at the model's:
+the reproduction itself could then read as noise ("range below the noise floor"), and 28 of the
+48 Daphnet signals were reported as not verified (``bench/bench_real_learn.py``, seed 0). This
+reading gives the recording itself for the reproduction (a = 1). It is not perfect either: the
+part of the motion the model does not reproduce is not scaled with a generalisation, so the
+half-amplitude run can still read as noise: 12 of those 48 signals, and 2 of 16 BasicMotions
+walking signals that the reading before verified. Where the model reproduces the preprocessed
+recording, :math:`y_{rep} = y_{pre}`, the two readings are the same (the paper's wrong-pattern
+study, ``bench/bench_learn.py --study``, gives the same table with either).
 
 Refits of a discrete model keep its scale rule (``g - y0``, or the demonstrated range for a
 motion that ends where it started, see :class:`toolbox.dmp.DiscreteDMP`): otherwise a new goal
