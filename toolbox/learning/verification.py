@@ -44,8 +44,9 @@ the reproduction itself could then read as noise ("range below the noise floor")
 48 Daphnet signals were reported as not verified (``bench/bench_real_learn.py``, seed 0). This
 reading gives the recording itself for the reproduction (a = 1). It is not perfect either: the
 part of the motion the model does not reproduce is not scaled with a generalisation, so the
-half-amplitude run can still read as noise: 12 of those 48 signals, and 2 of 16 BasicMotions
-walking signals that the reading before verified. Where the model reproduces the preprocessed
+half-amplitude run can still read as noise: 12 of those 48 signals stay not verified, and of
+the 163 signals of that run it leaves 5 unverified that the reading before verified (against 19
+the other way). Where the model reproduces the preprocessed
 recording, :math:`y_{rep} = y_{pre}`, the two readings are the same (the paper's wrong-pattern
 study, ``bench/bench_learn.py --study``, gives the same table with either).
 
