@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -57,6 +57,9 @@ from .preprocessing import preprocess as preprocess_demo
 from .several import learn_dimensions_jointly, vote_patterns
 from .several_orientation import learn_orientation_jointly
 from .verification import DEFAULT_THRESHOLD
+
+if TYPE_CHECKING:
+    from ..tuning.space import SearchSpace
 
 __all__ = ["learn", "shutdown_workers"]
 
@@ -122,7 +125,9 @@ def learn(
             :func:`toolbox.tuning.optimize`).
         threshold: :math:`\text{threshold}_4` of the Eq. 13 test.
         alpha_bounds: the search box's ``(lo, hi)`` of alpha_z, ``0 < lo < hi``; default the
-            paper's ``(0.01, 50)``.
+            paper's ``(0.01, 50)``. A discrete dimension that ends where it started is searched
+            from alpha_z = 13.3 up (``lo`` permitting), so that its end reaches a new goal (see
+            :mod:`toolbox.learning.goal_reach`).
         nfs_bounds: the search box's ``(lo, hi)`` of nfs, integers ``2 <= lo <= hi``; default the
             paper's ``(2, 200)``.
         n_jobs: worker processes over the dimensions (and the orientation) of one recording;
@@ -201,7 +206,7 @@ def learn(
     }
     if len(demos) > 1:
         return _learn_several(
-            demos, q_cols, q_forced, settings, forced, record, kk, report,
+            demos, q_cols, q_forced, settings, forced, record, kk, report, box,
             budget=int(budget), seed=int(seed), objective=objective, threshold=float(threshold),
         )  # fmt: skip
     data, used = preprocess_demo(demo, settings)
@@ -238,6 +243,8 @@ def learn(
                 float(threshold),
                 demo.t,
                 raw_q,
+                alpha_bounds=box.alpha_bounds,
+                nfs_bounds=box.nfs_bounds,
             )
         )
     workers = min(len(jobs), os.cpu_count() or 1) if n_jobs is None else min(n_jobs, len(jobs))
@@ -286,6 +293,7 @@ def _learn_several(
     record: dict[str, Any],
     kk: tuple[float, float, float],
     report: Progress | None,
+    box: SearchSpace,
     *,
     budget: int,
     seed: int,
@@ -325,6 +333,8 @@ def _learn_several(
             threshold=threshold,
             forced=forced,
             progress=report,
+            alpha_bounds=box.alpha_bounds,
+            nfs_bounds=box.nfs_bounds,
         )
     orientation = None
     if q_idx:
@@ -338,6 +348,8 @@ def _learn_several(
             k=kk,
             objective=objective,
             threshold=threshold,
+            alpha_bounds=box.alpha_bounds,
+            nfs_bounds=box.nfs_bounds,
         )
         if q_forced is not None:
             forced[ORIENTATION_KEY] = q_forced
