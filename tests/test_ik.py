@@ -1,4 +1,5 @@
 import re
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
@@ -7,6 +8,10 @@ from test_robot_helpers import board_path, robot
 
 from toolbox.exceptions import InvalidParameterError, UnreachableError
 from toolbox.robot import Scene, solve_ik
+from toolbox.robot.ik import PoseSolver
+
+#: solve_ik's outputs at b167275, before its update was factored into PoseSolver
+REFERENCE = Path(__file__).parent / "data" / "ik_reference.npz"
 
 
 def test_fk_of_solution_matches_target_under_1mm():
@@ -151,3 +156,67 @@ def test_bad_posture_is_refused(kwargs, message):
     t, P = board_path(duration=0.2, rate=50.0)
     with pytest.raises(InvalidParameterError, match=message):
         solve_ik(robot("xarm7"), t, P, task_frame="whiteboard", **kwargs)
+
+
+@pytest.mark.parametrize("case", ["ur5_fast", "panda"])
+def test_solutions_are_bit_identical_to_the_code_before_the_factoring(case):
+    # ur5_fast: a 0.9 s stroke on which 12 samples are velocity-limited; panda: the posture term
+    ref = np.load(REFERENCE)
+    name, duration = {"ur5_fast": ("ur5", 0.9), "panda": ("panda", 2.0)}[case]
+    t, P = board_path(duration=duration, rate=100.0)
+    res = solve_ik(robot(name), t, P, task_frame="whiteboard")
+    assert np.array_equal(res.trajectory.q, ref[f"{case}_q"])
+    for field in ("position_error", "orientation_error", "iterations", "velocity_limited"):
+        assert np.array_equal(getattr(res, field), ref[f"{case}_{field}"]), field
+    assert res.velocity_limited.any() == (case == "ur5_fast")  # the window's flag is exercised
+
+
+def test_unreachable_report_is_bit_identical_to_the_code_before_the_factoring():
+    ref = np.load(REFERENCE)
+    t, P = board_path(duration=1.5, rate=100.0)  # too fast for the Panda at 15 samples
+    with pytest.raises(UnreachableError) as info:
+        solve_ik(robot("panda"), t, P, task_frame="whiteboard")
+    assert str(info.value) == str(ref["panda_unreachable_message"])
+    assert np.array_equal(info.value.samples, ref["panda_unreachable_samples"])
+    assert np.array_equal(info.value.configurations, ref["panda_unreachable_configurations"])
+    assert np.array_equal(info.value.velocity_limited, ref["panda_unreachable_velocity_limited"])
+
+
+def test_pose_solver_stays_in_its_velocity_window_and_reports_the_clip():
+    r = robot("panda")
+    home = r.start_configuration("whiteboard")
+    solver = PoseSolver(r, home)
+    target = r.tcp_pose(home + 0.3)  # 0.3 rad away in every joint: reachable, far
+    step = np.full(r.nq, 0.01)  # [rad]
+    res = solver.solve(
+        home, target.translation, target.rotation, max_iterations=20,
+        position_tolerance=1e-6, orientation_tolerance=1e-5, previous=home, max_step=step,
+    )  # fmt: skip
+    assert res.velocity_limited and res.iterations == 20
+    assert np.abs(res.q - home).max() <= 0.01 + 1e-15
+    free = solver.solve(
+        home, target.translation, target.rotation, max_iterations=100,
+        position_tolerance=1e-6, orientation_tolerance=1e-5,
+    )  # fmt: skip
+    assert not free.velocity_limited
+    assert free.position_error < 1e-6 and free.orientation_error < 1e-5
+    pose = r.tcp_pose(free.q)  # the residual reported is the one at the returned configuration
+    assert np.linalg.norm(pose.translation - target.translation) == pytest.approx(
+        free.position_error, abs=1e-12
+    )
+    assert np.all(free.q >= r.lower) and np.all(free.q <= r.upper)
+
+
+@pytest.mark.parametrize(
+    "kwargs,message",
+    [
+        ({"damping": 0.0}, "damping must be > 0, got 0.0"),
+        ({"posture_gain": 1.0}, r"posture_gain must lie in \[0, 1\), got 1.0"),
+    ],
+)
+def test_pose_solver_refuses_bad_parameters(kwargs, message):
+    r = robot("panda")
+    with pytest.raises(InvalidParameterError, match=message):
+        PoseSolver(r, r.start_configuration("whiteboard"), **kwargs)
+    with pytest.raises(InvalidParameterError, match=r"posture must be 7 finite joint angles"):
+        PoseSolver(r, np.zeros(6))

@@ -30,6 +30,10 @@ The new configuration is clipped to the joint position limits and, from the seco
 the velocity limits at the trajectory's timing,
 :math:`|q_k - q_{k-1}| \le \dot q_{max} (t_k - t_{k-1})`, which also rules out branch flips.
 Samples whose residual stays above tolerance are unreachable.
+
+The iteration towards one target (the updates above, the posture step, the clip and the stop test)
+is :class:`PoseSolver`; :func:`solve_ik` runs it once per sample of a path, and the online closed
+loop (:mod:`toolbox.experiments.online.closed_loop`) once per control step.
 """
 
 from __future__ import annotations
@@ -47,7 +51,7 @@ from ..exceptions import InvalidParameterError, UnreachableError
 from .model import Robot
 from .trajectory import JointTrajectory
 
-__all__ = ["POSTURE_GAIN", "IKResult", "solve_ik", "targets_in_base"]
+__all__ = ["POSTURE_GAIN", "IKResult", "PoseSolution", "PoseSolver", "solve_ik", "targets_in_base"]
 
 #: Default share of the posture error a redundant arm's update takes in the null space.
 POSTURE_GAIN = 0.05
@@ -117,6 +121,146 @@ def targets_in_base(
         R = frame.rotation @ R
     P = P @ frame.rotation.T + frame.translation
     return np.ascontiguousarray(P), np.ascontiguousarray(R)
+
+
+class PoseSolution(NamedTuple):
+    """Result of :meth:`PoseSolver.solve`: the configuration reached and its residual.
+
+    Attributes:
+        q: the configuration (nq,) [rad], inside the bounds the updates were clipped to.
+        position_error: the TCP position residual at ``q`` [m].
+        orientation_error: the TCP orientation residual at ``q`` [rad].
+        iterations: the number of updates taken.
+        velocity_limited: an update left the velocity window (``previous +- max_step``) and was
+            clipped to it.
+    """
+
+    q: NDArray[np.float64]
+    position_error: float
+    orientation_error: float
+    iterations: int
+    velocity_limited: bool
+
+
+class PoseSolver:
+    """Damped least squares towards one TCP pose, with the posture step of a redundant arm.
+
+    The update of the module docstring: a damped least-squares step on the pose error, plus for
+    an arm of more than six joints the posture step towards ``posture`` in the damped null space;
+    each update is clipped to the joint position limits (and to a velocity window when one is
+    given). :func:`solve_ik` calls :meth:`solve` once per sample of a path, the online closed loop
+    once per control step.
+
+    Args:
+        robot: the robot (its TCP frame is the tool's when a tool is mounted).
+        posture: configuration q0 (nq,) [rad] the null-space term pulls towards.
+        damping: the damping lambda [m, rad], > 0.
+        posture_gain: the share kappa of the posture error taken per update, in [0, 1); 0 turns
+            the null-space term off. Ignored for an arm of six joints or fewer.
+
+    Attributes:
+        redundant: the posture step is taken (more than six joints and a positive gain).
+
+    Raises:
+        InvalidParameterError: a damping that is not > 0, a posture gain outside [0, 1), or a
+            posture that is not nq finite joint angles.
+    """
+
+    def __init__(
+        self,
+        robot: Robot,
+        posture: ArrayLike,
+        *,
+        damping: float = 1e-3,
+        posture_gain: float = POSTURE_GAIN,
+    ) -> None:
+        if not damping > 0:
+            raise InvalidParameterError(f"damping must be > 0, got {damping}")
+        if not 0.0 <= posture_gain < 1.0:
+            raise InvalidParameterError(f"posture_gain must lie in [0, 1), got {posture_gain!r}")
+        q0 = np.array(posture, dtype=float)
+        if q0.shape != (robot.nq,) or not np.all(np.isfinite(q0)):
+            raise InvalidParameterError(
+                f"posture must be {robot.nq} finite joint angles, got {q0.shape}"
+            )
+        self.robot = robot
+        self.posture = q0
+        self.posture_gain = float(posture_gain)
+        self.redundant = robot.nq > POSE_DIMENSIONS and posture_gain > 0
+        self._lam = damping**2 * np.eye(6)
+
+    def solve(
+        self,
+        q: NDArray[np.float64],
+        position: NDArray[np.float64],
+        rotation: NDArray[np.float64],
+        *,
+        max_iterations: int,
+        position_tolerance: float,
+        orientation_tolerance: float,
+        previous: NDArray[np.float64] | None = None,
+        max_step: NDArray[np.float64] | None = None,
+        settle: bool = False,
+    ) -> PoseSolution:
+        """Iterate the update from ``q`` towards the TCP pose (position, rotation), base frame.
+
+        The iteration stops when the residual is below both tolerances (for a redundant arm
+        after one update at least, and with ``settle`` once an update moves no joint by more
+        than ``SETTLED_STEP``), or after ``max_iterations`` updates.
+
+        Args:
+            q: the configuration to start from (nq,) [rad] (clipped into the velocity window
+                first when one is given).
+            position: the TCP position (3,) [m], base frame.
+            rotation: the TCP orientation (3, 3), base frame.
+            max_iterations: updates at most, >= 1.
+            position_tolerance: the position residual the iteration stops under [m].
+            orientation_tolerance: the orientation residual the iteration stops under [rad].
+            previous: the configuration the velocity window is centred on (nq,) [rad], or
+                ``None`` for the joint position limits only.
+            max_step: the window's half width per joint (nq,) [rad] (velocity limit x time
+                step); with ``previous``.
+            settle: a redundant arm iterates until still (a path's first sample).
+
+        Returns:
+            The :class:`PoseSolution`.
+        """
+        robot = self.robot
+        model, data, fid = robot.model, robot.data, robot.tcp_id
+        lam, redundant, gain, q0 = self._lam, self.redundant, self.posture_gain, self.posture
+        maximum, minimum, dposv = np.maximum, np.minimum, lapack.dposv
+        tol_p2, tol_r2 = position_tolerance**2, orientation_tolerance**2
+        windowed = previous is not None and max_step is not None
+        if previous is not None and max_step is not None:
+            w_lo, w_hi = previous - max_step, previous + max_step
+            lo, hi = maximum(robot.lower, w_lo), minimum(robot.upper, w_hi)
+            q = minimum(maximum(q, lo), hi)
+        else:
+            lo, hi = robot.lower, robot.upper
+        limited = False
+        it, settled = 0, not redundant  # redundant: >= 1 update (and with settle until still)
+        while True:
+            pin.forwardKinematics(model, data, q)
+            oMf = pin.updateFramePlacement(model, data, fid)
+            ep = position - oMf.translation
+            er = pin.log3(rotation @ oMf.rotation.T)
+            ep2, er2 = ep @ ep, er @ er
+            if (ep2 < tol_p2 and er2 < tol_r2 and settled) or it == max_iterations:
+                break
+            J = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED)
+            e = np.concatenate((ep, er))
+            if redundant:  # the posture step z, projected on the null space (module docstring)
+                z = gain * (q0 - q)
+                q_new = q + z + J.T @ dposv(J @ J.T + lam, e - J @ z)[1]
+            else:
+                q_new = q + J.T @ dposv(J @ J.T + lam, e)[1]
+            q_clipped = minimum(maximum(q_new, lo), hi)
+            settled = not redundant or not settle or abs(q_clipped - q).max() < SETTLED_STEP
+            q = q_clipped
+            if windowed and not limited:
+                limited = bool(((q_new < w_lo) | (q_new > w_hi)).any())
+            it += 1
+        return PoseSolution(q, float(np.sqrt(ep2)), float(np.sqrt(er2)), it, limited)
 
 
 def _limits_hit(
@@ -228,8 +372,6 @@ def solve_ik(
     for name, v in positive.items():
         if not v > 0:
             raise InvalidParameterError(f"{name} must be > 0, got {v}")
-    if not 0.0 <= posture_gain < 1.0:
-        raise InvalidParameterError(f"posture_gain must lie in [0, 1), got {posture_gain!r}")
     if max_iterations < 1 or first_iterations < 1:
         raise InvalidParameterError(
             f"max_iterations and first_iterations must be >= 1, got {max_iterations}, "
@@ -244,67 +386,47 @@ def solve_ik(
         raise InvalidParameterError(
             f"q_start must be {robot.nq} finite joint angles, got {q.shape}"
         )
-    q0 = robot.start_configuration(task_frame) if posture is None else np.asarray(posture, float)
-    if q0.shape != (robot.nq,) or not np.all(np.isfinite(q0)):
-        raise InvalidParameterError(
-            f"posture must be {robot.nq} finite joint angles, got {q0.shape}"
-        )
-    redundant = robot.nq > POSE_DIMENSIONS and posture_gain > 0
+    solver = PoseSolver(
+        robot,
+        robot.start_configuration(task_frame) if posture is None else posture,
+        damping=damping,
+        posture_gain=posture_gain,
+    )
     n = tt.size
-    model, data, fid = robot.model, robot.data, robot.tcp_id
-    lower, upper, vmax = robot.lower, robot.upper, robot.velocity_limit
-    lam = damping**2 * np.eye(6)
-    tol_p2, tol_r2 = (1e-3 * position_tolerance) ** 2, (1e-3 * orientation_tolerance) ** 2
+    # the iteration stops 1000x under the accepted residual
+    stop_p, stop_r = 1e-3 * position_tolerance, 1e-3 * orientation_tolerance
     Q = np.empty((n, robot.nq))
     perr, rerr = np.empty(n), np.empty(n)
     iters = np.zeros(n, dtype=np.int64)
     vlim = np.zeros(n, dtype=bool)
-    steps = np.vstack([np.zeros(robot.nq), vmax * np.diff(tt)[:, None]])  # velocity bounds (n, nq)
-    # the lean loop: numpy ufuncs and LAPACK directly (np.clip and np.linalg.solve cost 5x more)
-    fk, place, jacobian, LWA = (
-        pin.forwardKinematics,
-        pin.updateFramePlacement,
-        pin.computeFrameJacobian,
-        pin.LOCAL_WORLD_ALIGNED,
-    )
-    log3, dposv, maximum, minimum = pin.log3, lapack.dposv, np.maximum, np.minimum
+    steps = np.vstack([np.zeros(robot.nq), robot.velocity_limit * np.diff(tt)[:, None]])  # (n, nq)
+    solve = solver.solve
     q_prev = q.copy()
     dq_prev = np.zeros(robot.nq)
-    st = steps[0]
     for k in range(n):
-        if k:
-            st = steps[k]
-            lo, hi = maximum(lower, q_prev - st), minimum(upper, q_prev + st)
-            q = minimum(maximum(q_prev + dq_prev, lo), hi)  # constant-velocity prediction
-            budget = max_iterations
-        else:
-            lo, hi, budget = lower, upper, first_iterations
-        pk, Rk = P[k], R[k]
-        it, settled = 0, not redundant  # redundant: >= 1 update, the first sample until still
-        while True:
-            fk(model, data, q)
-            oMf = place(model, data, fid)
-            ep = pk - oMf.translation
-            er = log3(Rk @ oMf.rotation.T)
-            ep2, er2 = ep @ ep, er @ er
-            if (ep2 < tol_p2 and er2 < tol_r2 and settled) or it == budget:
-                break
-            J = jacobian(model, data, q, fid, LWA)
-            e = np.concatenate((ep, er))
-            if redundant:  # the posture step z, projected on the null space (module docstring)
-                z = posture_gain * (q0 - q)
-                q_new = q + z + J.T @ dposv(J @ J.T + lam, e - J @ z)[1]
-            else:
-                q_new = q + J.T @ dposv(J @ J.T + lam, e)[1]
-            q_clipped = minimum(maximum(q_new, lo), hi)
-            settled = not redundant or k > 0 or abs(q_clipped - q).max() < SETTLED_STEP
-            q = q_clipped
-            if k and not vlim[k]:
-                vlim[k] = bool(((q_new < q_prev - st) | (q_new > q_prev + st)).any())
-            it += 1
-        Q[k], perr[k], rerr[k], iters[k] = q, np.sqrt(ep2), np.sqrt(er2), it
-        if k:
+        if k:  # from the constant-velocity prediction, inside the velocity window
+            q, perr[k], rerr[k], iters[k], vlim[k] = solve(
+                q_prev + dq_prev,
+                P[k],
+                R[k],
+                max_iterations=max_iterations,
+                position_tolerance=stop_p,
+                orientation_tolerance=stop_r,
+                previous=q_prev,
+                max_step=steps[k],
+            )
             dq_prev = q - q_prev
+        else:  # reached from the start configuration without velocity limit
+            q, perr[k], rerr[k], iters[k], _ = solve(
+                q,
+                P[k],
+                R[k],
+                max_iterations=first_iterations,
+                position_tolerance=stop_p,
+                orientation_tolerance=stop_r,
+                settle=True,
+            )
+        Q[k] = q
         q_prev = q
         if progress is not None and ((k + 1) % 1000 == 0 or k == n - 1):
             progress(k + 1, n)
