@@ -1,8 +1,10 @@
 """A skill run online in MuJoCo: executor -> IK -> actuators -> measured tool -> executor.
 
 Every control step the executor (:class:`toolbox.execution.Executor`) gives the next TCP set
-point in the task frame; damped least squares from the last commanded configuration (the
-iteration of :mod:`toolbox.robot.ik`) maps it to joint targets; the position actuators track them
+point in the task frame; the IK update of :func:`toolbox.robot.solve_ik`
+(:class:`toolbox.robot.ik.PoseSolver`: damped least squares, the null-space posture term of an arm
+with seven joints, the joint position limits), iterated from the last commanded configuration,
+maps it to joint targets; the position actuators track them
 with velocity feed-forward (as :func:`toolbox.robot.check_trajectory` drives them) for the
 control step; the tool's measured position, read back from MuJoCo, gives the tracking error that
 slows the executor's phase (phase stopping). Events change the executor while it runs (a goal
@@ -16,16 +18,21 @@ from dataclasses import dataclass
 
 import mujoco
 import numpy as np
-import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
 
 from ...execution import Executor
-from ...robot import Robot, Scene, targets_in_base
+from ...robot import Scene, targets_in_base
+from ...robot.ik import POSTURE_GAIN, PoseSolver
 
 __all__ = ["ClosedLoopRun", "Event", "run_closed_loop"]
 
 # an event: (when [s], action); ``action(executor)`` is called before the step starting then
 Event = tuple[float, Callable[[Executor], None]]
+
+#: IK updates at most for the first set point (the robot starts there) and for each later one.
+FIRST_ITERATIONS, STEP_ITERATIONS = 300, 30
+#: The IK iteration of a control step stops under this position [m] and orientation [rad] residual.
+STOP_RESIDUAL = 1e-7
 
 
 @dataclass(frozen=True, eq=False)
@@ -75,32 +82,6 @@ class ClosedLoopRun:
         return float((dv[moving] / (a[moving] * self.dt)).max()) if moving.any() else 0.0
 
 
-def _dls(
-    robot: Robot,
-    p: NDArray[np.float64],
-    R: NDArray[np.float64],
-    q: NDArray[np.float64],
-    iterations: int,
-    damping: float = 1e-3,
-) -> NDArray[np.float64]:
-    """Damped least squares from ``q`` towards the TCP pose (p, R) in the base frame.
-
-    The iteration of :mod:`toolbox.robot.ik`, without its velocity clipping.
-    """
-    model, data, fid = robot.model, robot.data, robot.tcp_id
-    lam = damping**2 * np.eye(6)
-    q = q.copy()
-    for _ in range(iterations):
-        pin.forwardKinematics(model, data, q)
-        oMf = pin.updateFramePlacement(model, data, fid)
-        e = np.concatenate([p - oMf.translation, pin.log3(R @ oMf.rotation.T)])
-        if e @ e < 1e-14:
-            break
-        J = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED)
-        q = np.clip(q + J.T @ np.linalg.solve(J @ J.T + lam, e), robot.lower, robot.upper)
-    return q
-
-
 def run_closed_loop(
     scene: Scene,
     executor: Executor,
@@ -114,6 +95,7 @@ def run_closed_loop(
     offset: ArrayLike = (0.0, 0.0, 0.0),
     axes: Sequence[str] = ("x", "y", "z"),
     phase_stopping: bool = True,
+    posture_gain: float = POSTURE_GAIN,
 ) -> ClosedLoopRun:
     """Run ``executor`` on the robot of ``scene`` for ``duration`` [s] in closed loop.
 
@@ -133,9 +115,14 @@ def run_closed_loop(
             into a surface; a gripper holds a box half its height above the box's centre).
         axes: the executor's columns for x, y, z (z may be absent).
         phase_stopping: feed the measured tracking error back to the executor's phase.
+        posture_gain: the IK's null-space posture gain for an arm of seven joints (towards the
+            task frame's home, as :func:`toolbox.robot.solve_ik`), in [0, 1); 0 turns it off.
 
     Returns:
         The :class:`ClosedLoopRun`.
+
+    Raises:
+        InvalidParameterError: a posture gain outside [0, 1).
     """
     robot = scene.robot
     frame = robot.task_frame(task_frame)
@@ -150,9 +137,20 @@ def run_closed_loop(
     def measured() -> NDArray[np.float64]:
         return R0.T @ (scene.data.site_xpos[scene.tcp_site] - p0_frame)
 
+    solver = PoseSolver(robot, robot.start_configuration(task_frame), posture_gain=posture_gain)
+
     def ik(target: NDArray[np.float64], q_start: NDArray[np.float64]) -> NDArray[np.float64]:
         p_base, R_base = targets_in_base(robot, target[None, :], rotation, task_frame=task_frame)
-        return _dls(robot, p_base[0], R_base[0], q_start, 300 if k_step == 0 else 30)
+        first = k_step == 0  # a redundant arm settles in its posture before it starts
+        return solver.solve(
+            q_start,
+            p_base[0],
+            R_base[0],
+            max_iterations=FIRST_ITERATIONS if first else STEP_ITERATIONS,
+            position_tolerance=STOP_RESIDUAL,
+            orientation_tolerance=STOP_RESIDUAL,
+            settle=first,
+        ).q
 
     m, d = scene.model, scene.data
     sub = max(1, round(dt / float(m.opt.timestep)))
