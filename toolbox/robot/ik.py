@@ -38,6 +38,7 @@ loop (:mod:`toolbox.experiments.online.closed_loop`) once per control step.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from typing import NamedTuple
 
@@ -59,6 +60,14 @@ POSTURE_GAIN = 0.05
 POSE_DIMENSIONS = 6
 #: A redundant arm's first sample is solved until its update moves no joint by more [rad].
 SETTLED_STEP = 1e-7
+# Pinocchio's kinematics, looked up once (the IK loop calls them per update)
+_FK, _PLACE, _JACOBIAN, _LOG3 = (
+    pin.forwardKinematics,
+    pin.updateFramePlacement,
+    pin.computeFrameJacobian,
+    pin.log3,
+)
+_LWA = pin.LOCAL_WORLD_ALIGNED
 
 
 class IKResult(NamedTuple):
@@ -187,7 +196,11 @@ class PoseSolver:
         self.posture = q0
         self.posture_gain = float(posture_gain)
         self.redundant = robot.nq > POSE_DIMENSIONS and posture_gain > 0
-        self._lam = damping**2 * np.eye(6)
+        # what every solve reads, in one tuple: solve_ik calls it once per sample
+        self._fixed = (
+            robot.model, robot.data, robot.tcp_id, robot.lower, robot.upper,
+            damping**2 * np.eye(6), self.redundant, self.posture_gain, q0,
+        )  # fmt: skip
 
     def solve(
         self,
@@ -225,29 +238,27 @@ class PoseSolver:
         Returns:
             The :class:`PoseSolution`.
         """
-        robot = self.robot
-        model, data, fid = robot.model, robot.data, robot.tcp_id
-        lam, redundant, gain, q0 = self._lam, self.redundant, self.posture_gain, self.posture
+        # the lean loop: numpy ufuncs and LAPACK directly (np.clip and np.linalg.solve cost 5x more)
+        model, data, fid, lo, hi, lam, redundant, gain, q0 = self._fixed
         maximum, minimum, dposv = np.maximum, np.minimum, lapack.dposv
+        fk, place, jacobian, log3 = _FK, _PLACE, _JACOBIAN, _LOG3
         tol_p2, tol_r2 = position_tolerance**2, orientation_tolerance**2
         windowed = previous is not None and max_step is not None
         if previous is not None and max_step is not None:
             w_lo, w_hi = previous - max_step, previous + max_step
-            lo, hi = maximum(robot.lower, w_lo), minimum(robot.upper, w_hi)
+            lo, hi = maximum(lo, w_lo), minimum(hi, w_hi)
             q = minimum(maximum(q, lo), hi)
-        else:
-            lo, hi = robot.lower, robot.upper
         limited = False
         it, settled = 0, not redundant  # redundant: >= 1 update (and with settle until still)
         while True:
-            pin.forwardKinematics(model, data, q)
-            oMf = pin.updateFramePlacement(model, data, fid)
+            fk(model, data, q)
+            oMf = place(model, data, fid)
             ep = position - oMf.translation
-            er = pin.log3(rotation @ oMf.rotation.T)
+            er = log3(rotation @ oMf.rotation.T)
             ep2, er2 = ep @ ep, er @ er
             if (ep2 < tol_p2 and er2 < tol_r2 and settled) or it == max_iterations:
                 break
-            J = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED)
+            J = jacobian(model, data, q, fid, _LWA)
             e = np.concatenate((ep, er))
             if redundant:  # the posture step z, projected on the null space (module docstring)
                 z = gain * (q0 - q)
@@ -260,7 +271,7 @@ class PoseSolver:
             if windowed and not limited:
                 limited = bool(((q_new < w_lo) | (q_new > w_hi)).any())
             it += 1
-        return PoseSolution(q, float(np.sqrt(ep2)), float(np.sqrt(er2)), it, limited)
+        return PoseSolution(q, math.sqrt(ep2), math.sqrt(er2), it, limited)
 
 
 def _limits_hit(
