@@ -194,3 +194,50 @@ def test_learn_search_box_flags_and_the_warning_names_them(
     assert "--nfs-max" in capsys.readouterr().err
     assert main(["learn", str(work / "demo.csv"), "-o", str(out), "--alpha-min", "0"]) == 2
     assert "--alpha-min" in capsys.readouterr().err
+
+
+@pytest.fixture(scope="module")
+def three_cycles(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A 30 Hz demo: x a reach, y 3.3 periods of a 1.2 s sine (too few cycles for rhythmic)."""
+    path = tmp_path_factory.mktemp("cycles") / "three.csv"
+    t = np.arange(0.0, 3.3 * 1.2, 1 / 30)
+    tb.Demonstration(
+        t, np.c_[0.3 * t / t[-1], 0.1 * np.sin(2 * np.pi * t / 1.2)], names=("x", "y")
+    ).to_csv(path)
+    return path
+
+
+def test_few_cycles_warning_names_the_flag_and_the_flag_forces_it(
+    three_cycles: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    base = ["learn", str(three_cycles), "--budget", "5", "--jobs", "1", "--quiet"]
+    assert main([*base, "-o", str(tmp_path / "a.json")]) == 0
+    err = capsys.readouterr().err
+    # the analysis' advice, said with the CLI's flag and the dimension's name
+    assert "warning: y: doubtful discrete call" in err and "--pattern y=rhythmic" in err, err
+    assert "learn(" not in err and "patterns=" not in err, err
+    assert tb.load_skill(tmp_path / "a.json")["y"].pattern == "discrete"
+
+    assert main([*base, "-o", str(tmp_path / "b.json"), "--pattern", "y=rhythmic"]) == 0
+    out, err = capsys.readouterr()
+    skill = tb.load_skill(tmp_path / "b.json")
+    assert skill["y"].pattern == "rhythmic" and skill["x"].pattern == "discrete"
+    assert "doubtful" not in err, err  # the user settled it: the analysis' doubt is not repeated
+    # forced on 3 whole cycles, the generalisations keep the paper's two tests: verified
+    assert skill["y"].verification.verified, out
+
+
+def test_pattern_flag_bad_values(
+    three_cycles: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "s.json"
+    for item, words in (
+        ("y=wavy", "expected NAME=discrete or NAME=rhythmic"),
+        ("y", "expected NAME=discrete or NAME=rhythmic"),
+        ("z=rhythmic", "unknown dimension 'z'"),
+    ):
+        argv = ["learn", str(three_cycles), "-o", str(out), "--pattern", item, "--quiet"]
+        assert words in _fails(argv, capsys, out)
+    argv = ["learn", str(three_cycles), "-o", str(out), "--quiet"]
+    argv += ["--pattern", "y=rhythmic", "--pattern", "y=discrete"]
+    assert "gives 'y' twice" in _fails(argv, capsys, out)

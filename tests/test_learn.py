@@ -123,7 +123,7 @@ def test_rhythmic_label_without_a_period_falls_back_to_discrete(
     import toolbox.analysis as analysis
     from toolbox.exceptions import PatternAmbiguityWarning
 
-    def says_rhythmic(t: np.ndarray, y: np.ndarray) -> object:
+    def says_rhythmic(t: np.ndarray, y: np.ndarray, **options: object) -> object:
         return SimpleNamespace(pattern="rhythmic")
 
     monkeypatch.setattr(analysis, "analyze_pattern", says_rhythmic)

@@ -308,3 +308,19 @@ def test_enough_repetitions_are_rhythmic() -> None:
         assert pa.pattern == "rhythmic" and pa.n_cycles >= 4, pa.reason
     t, y = _arches(2)
     assert _quiet(t, y, method="paper").enough_cycles
+
+
+def test_min_cycles_sets_the_cycles_a_rhythmic_call_needs() -> None:
+    # 3.5 periods of a clean sine: 3 whole cycles, below the default 4, enough for min_cycles=3
+    t = np.arange(0.0, 3.5 * 1.2, 1 / 30)
+    y = 0.1 * np.sin(2 * np.pi * t / 1.2)
+    with pytest.warns(PatternAmbiguityWarning, match="at least 5 repetitions"):
+        assert analyze_pattern(t, y).pattern == "discrete"
+    three = analyze_pattern(t, y, min_cycles=3)
+    assert three.pattern == "rhythmic" and three.enough_cycles and three.n_cycles == 3
+    with pytest.warns(PatternAmbiguityWarning, match="the 5 of a rhythmic demonstration"):
+        assert analyze_pattern(t, y, min_cycles=5).pattern == "discrete"
+    assert analyze_pattern(t, y, min_cycles=0).pattern == "rhythmic"
+    for bad in (-1, 2.5, True, "4"):
+        with pytest.raises(InvalidParameterError, match="min_cycles"):
+            analyze_pattern(t, y, min_cycles=bad)  # type: ignore[arg-type]

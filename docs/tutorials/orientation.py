@@ -106,9 +106,10 @@ print("principal angles, peak-to-peak [deg]:", np.round(np.degrees(whole.ranges)
 # unit norm to rounding (the DMP forms each sample with the exponential map).
 #
 # The turn is rhythmic (the hand wobbles the eraser while it wipes), shown 2.3 times only: its
-# pattern is given with ``patterns={"q": "rhythmic"}`` (x and y are analysed). The virtual
-# generalisation analyses each generalised turn again; those show 2.3 turns too, so the
-# orientation is reported NOT verified: its pattern was given, not found in the demonstration.
+# pattern is given with ``patterns={"q": "rhythmic"}`` (x and y are analysed; on the command
+# line ``--pattern q=rhythmic``). The virtual generalisation analyses each generalised turn
+# again; they show the demonstration's 2.3 turns, and since the pattern was given, the paper's
+# two tests alone judge them (values recur, extrema alike): the orientation is verified.
 with warnings.catch_warnings():
     warnings.simplefilter("ignore", PatternAmbiguityWarning)  # said above
     skill = tb.learn(demo, budget=BUDGET, seed=0, patterns={"q": "rhythmic"})
@@ -193,6 +194,7 @@ assert whole.pattern == turn.pattern == "discrete" and whole.ambiguous  # 2 whol
 assert not turn.enough_cycles and turn.repeat_test and turn.extremum_test  # ... alike ones
 assert turn.cycle_period is not None and abs(turn.cycle_period - 1 / 0.3) < 0.2  # at 0.3 Hz
 assert o is not None and o.pattern == "rhythmic", skill.describe()
+assert o.verification.verified, skill.describe()  # the given pattern, judged by the two tests
 assert {d.name: d.pattern for d in skill.dimensions} == {"x": "discrete", "y": "rhythmic"}
 assert rms <= 1.0, rms  # the orientation reproduced within 1 degree RMS
 assert norm_error <= 1e-9  # unit quaternions everywhere

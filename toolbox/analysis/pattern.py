@@ -212,6 +212,7 @@ def analyze_pattern(
     noise: float | None = None,
     seed: int = 0,
     method: str = "cycles",
+    min_cycles: int = MIN_CYCLES,
 ) -> PatternAnalysis:
     """Decide whether one dimension of a demonstration is discrete or rhythmic.
 
@@ -237,6 +238,10 @@ def analyze_pattern(
         method: the extremum analysis: ``"cycles"`` (default) compares one maximum and one
             minimum per cycle with a robust spread; ``"paper"`` is the paper's literal test, the
             max - min of all prominent maxima (minima), for the ablation.
+        min_cycles: whole cycles a rhythmic call needs with ``method="cycles"`` (default
+            :data:`MIN_CYCLES`), >= 0. 0 leaves the paper's two tests alone to decide, as for a
+            trajectory whose number of cycles is set by something else (the toolbox's virtual
+            generalisation of a demonstration, which shows the demonstration's cycles).
 
     Returns:
         A :class:`PatternAnalysis` with the call and its evidence.
@@ -256,6 +261,10 @@ def analyze_pattern(
         )
     if not isinstance(m, int | np.integer) or m < 1:
         raise InvalidParameterError(f"m must be a positive integer, got {m!r}")
+    if isinstance(min_cycles, bool) or not isinstance(min_cycles, int | np.integer):
+        raise InvalidParameterError(f"min_cycles must be an integer >= 0, got {min_cycles!r}")
+    if min_cycles < 0:
+        raise InvalidParameterError(f"min_cycles must be an integer >= 0, got {min_cycles!r}")
     th1 = _check_fraction(threshold_1, "threshold_1")
     th2 = _check_fraction(threshold_2, "threshold_2")
     th3 = _check_fraction(threshold_3, "threshold_3")
@@ -322,7 +331,7 @@ def analyze_pattern(
     above = moves and (value_range >= floor * sigma or many_cycles)
 
     # a person demonstrating a rhythmic skill repeats it: a wiggling stroke shows one or two cycles
-    enough = method == "paper" or (cyc is not None and cyc.n_cycles >= MIN_CYCLES)
+    enough = method == "paper" or (0 if cyc is None else cyc.n_cycles) >= min_cycles
     rhythmic = above and repeat_ok and extremum_ok and enough
     shown = "fewer than two" if cyc is None else f"only {cyc.n_cycles}"
     per = "per cycle " if cyc is not None else ""
@@ -351,7 +360,7 @@ def analyze_pattern(
     elif not enough:
         reason = (
             "values recur and the extrema are alike, but a rhythmic demonstration shows at "
-            f"least {MIN_CYCLES} whole cycles"
+            f"least {min_cycles} whole cycles"
         )
         if cyc is None:
             reason += ", this one fewer than two"
@@ -369,8 +378,8 @@ def analyze_pattern(
     if above and repeat_ok and extremum_ok and not enough:
         doubts.append(
             f"the values recur and the extrema are alike, but {shown} whole cycles are shown, "
-            f"fewer than the {MIN_CYCLES} of a rhythmic demonstration: to learn it as rhythmic, "
-            f"demonstrate at least {ADVISED_REPETITIONS} repetitions in a row, or force the "
+            f"fewer than the {min_cycles} of a rhythmic demonstration: to learn it as rhythmic, "
+            f"demonstrate at least {min_cycles + 1} repetitions in a row, or force the "
             "pattern with learn(..., patterns={name: 'rhythmic'})"
         )
     if above and extremum_ok and enough and abs(ratio - th1) < DOUBT_RATIO:

@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
+import re
 import select
 import sys
 import warnings
@@ -53,11 +54,25 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+#: ``learn(..., patterns={'y': 'rhythmic'})`` (or ``patterns={'y': ...}``) in a warning: the
+#: Python argument, said to a CLI user as the flag ``--pattern y=rhythmic``.
+_PATTERNS_ARGUMENT = re.compile(
+    r"(?:learn\(\.\.\., )?patterns=\{'([^']+)': (?:'(discrete|rhythmic)'|[^}]*)\}\)?"
+)
+
+
+def _as_flags(text: str) -> str:
+    """``text`` with the Python ``patterns=`` argument said as the ``--pattern`` flag."""
+    return _PATTERNS_ARGUMENT.sub(
+        lambda m: f"--pattern {m.group(1)}={m.group(2) or 'discrete|rhythmic'}", text
+    )
+
+
 def _warning_printer(command: str) -> Callable[..., None]:
     """A ``warnings.showwarning`` that prints one line, ``dmp-toolbox CMD: warning: ...``."""
 
     def show(message: Warning | str, *_: object, **__: object) -> None:
-        text = " ".join(str(message).split())
+        text = _as_flags(" ".join(str(message).split()))
         print(f"dmp-toolbox {command}: warning: {text}", file=sys.stderr)
 
     return show

@@ -9,7 +9,7 @@ from typing import Any
 from ..exceptions import InvalidParameterError
 from ._common import check_output, progress_bar
 
-__all__ = ["add_parser", "bound_warnings", "dimension_line", "run", "summary"]
+__all__ = ["add_parser", "bound_warnings", "dimension_line", "parse_patterns", "run", "summary"]
 
 PLOT_FORMATS = ("png", "pdf", "svg")
 
@@ -84,8 +84,38 @@ def add_parser(subparsers: Any) -> None:
     p.add_argument(
         "--jobs", type=int, default=None, help="worker processes (default: one per dimension)"
     )
+    p.add_argument(
+        "--pattern",
+        action="append",
+        default=[],
+        metavar="NAME=PATTERN",
+        help="give a dimension's pattern instead of the analysis' call: discrete or rhythmic "
+        "(q=... for the orientation); repeat for several, e.g. --pattern y=rhythmic",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(run=run)
+
+
+def parse_patterns(items: list[str]) -> dict[str, str]:
+    """``--pattern NAME=PATTERN`` items as ``learn``'s ``patterns`` mapping.
+
+    Raises:
+        InvalidParameterError: an item that is not ``NAME=discrete`` or ``NAME=rhythmic``, or a
+            name given twice.
+    """
+    out: dict[str, str] = {}
+    for item in items:
+        name, sep, pattern = item.partition("=")
+        name, pattern = name.strip(), pattern.strip()
+        if not sep or not name or pattern not in ("discrete", "rhythmic"):
+            raise InvalidParameterError(
+                f"--pattern {item!r}: expected NAME=discrete or NAME=rhythmic, e.g. "
+                "--pattern y=rhythmic"
+            )
+        if name in out:
+            raise InvalidParameterError(f"--pattern gives {name!r} twice")
+        out[name] = pattern
+    return out
 
 
 def run(args: argparse.Namespace) -> int:
@@ -110,10 +140,12 @@ def run(args: argparse.Namespace) -> int:
             f"--alpha-min and --alpha-max must be numbers with 0 < --alpha-min < --alpha-max, "
             f"got {args.alpha_min:g} and {args.alpha_max:g}"
         )
+    patterns = parse_patterns(args.pattern)
     demo = Demonstration.from_csv(args.demo)
     with progress_bar(args.quiet, desc="learn", unit="eval") as progress:
         skill = learn(
             demo,
+            patterns=patterns or None,
             budget=args.budget,
             seed=args.seed,
             preprocess=not args.no_preprocess,

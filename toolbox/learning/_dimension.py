@@ -12,6 +12,7 @@ from numpy.typing import NDArray
 
 from ..exceptions import PatternAmbiguityWarning
 from ..skill import DimensionSkill
+from .analysis_warnings import named_analysis
 from .goal_reach import goal_reaching_bounds
 from .verification import virtual_generalization
 
@@ -85,7 +86,7 @@ def learn_dimension(job: Job, progress: Callable[[], None] | None = None) -> Dim
 
     # the analysis is made for recordings as users give them (noise included): the raw samples
     raw = (job.t, job.y) if job.raw_t is None or job.raw_y is None else (job.raw_t, job.raw_y)
-    analysis = analyze_pattern(*raw)
+    analysis = named_analysis(analyze_pattern, job.name, job.forced, *raw)
     pattern, obj = _objective(
         job.forced or str(analysis.pattern), job.t, job.y, job.k, forced=job.forced is not None
     )

@@ -30,7 +30,8 @@ from scipy.spatial.transform import Rotation, Slerp
 
 from ..exceptions import PatternAmbiguityWarning, ToolboxError
 from ..skill.dimension_skill import Verification
-from ..skill.orientation_skill import OrientationSkill
+from ..skill.orientation_skill import ORIENTATION_KEY, OrientationSkill
+from .analysis_warnings import named_analysis
 from .verification import (  # verdict: Eq. 13 with the same zero rules as for positions
     DEFAULT_AMPLITUDE_FACTORS,
     DEFAULT_GOAL_OFFSETS,
@@ -79,13 +80,15 @@ def _weights(pattern: str, dmp: Any, t: NDArray[np.float64], q: NDArray[np.float
         return None
 
 
-def _analysed(t: NDArray[np.float64], q: NDArray[np.float64]) -> str:
+def _analysed(t: NDArray[np.float64], q: NDArray[np.float64], *, forced: bool) -> str:
+    """The pattern of a generalised orientation (``min_cycles`` as for positions)."""
     from ..analysis import analyze_orientation
+    from ..analysis.pattern import MIN_CYCLES
 
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", PatternAmbiguityWarning)
-            return str(analyze_orientation(t, q).pattern)
+            return str(analyze_orientation(t, q, min_cycles=0 if forced else MIN_CYCLES).pattern)
     except ToolboxError:
         return "discrete"
 
@@ -154,13 +157,13 @@ def orientation_verification(
     refits, pats = [], []
     for run in runs:
         if recording is None or noise is None:
-            pats.append(_analysed(run.t, run.y))
+            pats.append(_analysed(run.t, run.y, forced=forced))
         else:
             seen = (_at(run.t, run.y, recording[0]) * noise).as_quat(scalar_first=True)
-            pats.append(_analysed(recording[0], seen))
+            pats.append(_analysed(recording[0], seen, forced=forced))
         refits.append(_weights(pattern, dmp, run.t, run.y))
     if demo_pattern is None:
-        demo_pattern = _analysed(*((t, q) if recording is None else recording))
+        demo_pattern = _analysed(*((t, q) if recording is None else recording), forced=forced)
     return verdict(pattern, settings, w_o, w_a, refits, pats, threshold, demo_pattern, forced)
 
 
@@ -193,7 +196,7 @@ def learn_orientation(
     from ..tuning import optimize
 
     raw = (job.t, job.q) if job.raw_t is None or job.raw_q is None else (job.raw_t, job.raw_q)
-    analysis = analyze_orientation(*raw)
+    analysis = named_analysis(analyze_orientation, ORIENTATION_KEY, job.forced, *raw)
     pattern, obj = _objective(job.forced or analysis.pattern, job)
     res = optimize(
         obj,

@@ -58,12 +58,13 @@ for a model that generalises correctly).
 
 from __future__ import annotations
 
+import warnings
 from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ..exceptions import InvalidParameterError, ToolboxError
+from ..exceptions import InvalidParameterError, PatternAmbiguityWarning, ToolboxError
 from ..skill.dimension_skill import DMP, Verification
 
 if TYPE_CHECKING:
@@ -164,11 +165,20 @@ def verdict(
     )
 
 
-def _analysed(t: NDArray[np.float64], y: NDArray[np.float64]) -> str:
+def _analysed(t: NDArray[np.float64], y: NDArray[np.float64], *, forced: bool) -> str:
+    """The pattern of a generalised trajectory; the analysis' doubts are not told again.
+
+    A generalisation shows the demonstration's cycles. When the user forced the pattern they
+    settled how many cycles make it rhythmic: the paper's two tests alone decide
+    (``min_cycles=0``); otherwise the analysis reads it as it read the demonstration.
+    """
     from ..analysis import analyze_pattern
+    from ..analysis.pattern import MIN_CYCLES
 
     try:
-        return str(analyze_pattern(t, y).pattern)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", PatternAmbiguityWarning)
+            return str(analyze_pattern(t, y, min_cycles=0 if forced else MIN_CYCLES).pattern)
     except ToolboxError:  # e.g. a generalised trajectory that is constant: no oscillation
         return "discrete"
 
@@ -243,10 +253,10 @@ def virtual_generalization(
     for run in runs:
         tg, yg = run.t, run.y
         if recording is None:
-            pats.append(_analysed(tg, yg))
+            pats.append(_analysed(tg, yg, forced=forced))
         else:
-            pats.append(_analysed(t_raw, y_raw + (np.interp(t_raw, tg, yg) - y_rep)))
+            pats.append(_analysed(t_raw, y_raw + (np.interp(t_raw, tg, yg) - y_rep), forced=forced))
         refits.append(_weights(pattern, dmp, tg, yg))
     if demo_pattern is None:
-        demo_pattern = _analysed(*((t, y) if recording is None else recording))
+        demo_pattern = _analysed(*((t, y) if recording is None else recording), forced=forced)
     return verdict(pattern, settings, w_o, w_a, refits, pats, threshold, demo_pattern, forced)
