@@ -305,6 +305,25 @@ def share(ok: int, n: int) -> str:
     return f"{ok}/{n} ({100.0 * ok / n:.0f} %)" if n else "-"
 
 
+def _table_row(source: str, split: str, rs: list[Result]) -> tuple[str, ...]:
+    """One row of the report's table: the outcomes and shares of the recordings ``rs``."""
+    dims = [d for r in rs for d in r.dims]
+    truth = [d for d in dims if d.truth is not None]
+    eps = [d.eps_per_sample for d in dims]
+    walls = [r.wall for r in rs]
+    return (
+        source, split, str(len(rs)),
+        str(sum(r.outcome == "skill" for r in rs)),
+        str(sum(r.outcome == "ToolboxError" for r in rs)),
+        str(sum(r.outcome == "unexpected" for r in rs)),
+        str(sum(bool(r.off) for r in rs)),
+        share(sum(d.pattern == d.truth for d in truth), len(truth)),
+        share(sum(d.verified for d in dims), len(dims)),
+        f"{statistics.median(eps):.3g}" if eps else "-",
+        f"{statistics.median(walls):.1f} / {max(walls):.1f}",
+    )  # fmt: skip
+
+
 def report(results: list[Result]) -> None:
     """The table per source and split, then every failure, pattern miss and unverified one."""
     groups: dict[tuple[str, str], list[Result]] = collections.defaultdict(list)
@@ -314,35 +333,8 @@ def report(results: list[Result]) -> None:
             "pattern right", "verified", "eps/sample (median)", "wall med / max [s]")  # fmt: skip
     rows = [head]
     for (source, split), rs in sorted(groups.items()):
-        dims = [d for r in rs for d in r.dims]
-        truth = [d for d in dims if d.truth is not None]
-        eps = [d.eps_per_sample for d in dims]
-        walls = [r.wall for r in rs]
-        rows.append((
-            source, split, str(len(rs)),
-            str(sum(r.outcome == "skill" for r in rs)),
-            str(sum(r.outcome == "ToolboxError" for r in rs)),
-            str(sum(r.outcome == "unexpected" for r in rs)),
-            str(sum(bool(r.off) for r in rs)),
-            share(sum(d.pattern == d.truth for d in truth), len(truth)),
-            share(sum(d.verified for d in dims), len(dims)),
-            f"{statistics.median(eps):.3g}" if eps else "-",
-            f"{statistics.median(walls):.1f} / {max(walls):.1f}",
-        ))  # fmt: skip
-    all_dims = [d for r in results for d in r.dims]
-    truth = [d for d in all_dims if d.truth is not None]
-    walls = [r.wall for r in results]
-    rows.append((
-        "all", "", str(len(results)),
-        str(sum(r.outcome == "skill" for r in results)),
-        str(sum(r.outcome == "ToolboxError" for r in results)),
-        str(sum(r.outcome == "unexpected" for r in results)),
-        str(sum(bool(r.off) for r in results)),
-        share(sum(d.pattern == d.truth for d in truth), len(truth)),
-        share(sum(d.verified for d in all_dims), len(all_dims)),
-        f"{statistics.median([d.eps_per_sample for d in all_dims]):.3g}" if all_dims else "-",
-        f"{statistics.median(walls):.1f} / {max(walls):.1f}",
-    ))  # fmt: skip
+        rows.append(_table_row(source, split, rs))
+    rows.append(_table_row("all", "", results))
     widths = [max(len(row[i]) for row in rows) for i in range(len(head))]
     for k, row in enumerate(rows):
         print("  ".join(c.ljust(w) for c, w in zip(row, widths, strict=True)).rstrip())

@@ -198,23 +198,19 @@ def _ts_rows(text: str) -> list[tuple[list[list[float]], str]]:
     return cases
 
 
-def _write(path: Path, t: np.ndarray, columns: dict[str, np.ndarray]) -> None:
+def _write(path: Path, t: np.ndarray, columns: dict[str, np.ndarray], *, digits: int = 6) -> None:
+    """One recording as ``t,<names>``: time stamps with 6 significant digits, values ``digits``."""
     path.parent.mkdir(parents=True, exist_ok=True)
     with path.open("w", newline="") as fh:
         w = csv.writer(fh, lineterminator="\n")
         w.writerow(["t", *columns])
         for k in range(t.size):
-            w.writerow([f"{t[k]:.6g}", *(f"{c[k]:.6g}" for c in columns.values())])
+            w.writerow([f"{t[k]:.6g}", *(f"{c[k]:.{digits}g}" for c in columns.values())])
 
 
 def _write4(path: Path, t: np.ndarray, columns: dict[str, np.ndarray]) -> None:
     """As :func:`_write`, the values with 4 significant digits (the time stamps with 6)."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with path.open("w", newline="") as fh:
-        w = csv.writer(fh, lineterminator="\n")
-        w.writerow(["t", *columns])
-        for k in range(t.size):
-            w.writerow([f"{t[k]:.6g}", *(f"{c[k]:.4g}" for c in columns.values())])
+    _write(path, t, columns, digits=4)
 
 
 def _dominant_signals(
