@@ -74,7 +74,10 @@ def test_missing_file_and_bad_npz(tmp_path):
 def test_csv_values_are_validated(tmp_path):
     path = tmp_path / "nan.csv"
     path.write_text("t,x\n0,1\n1,nan\n2,3\n")
-    with pytest.raises(NonFiniteError):
+    with pytest.raises(NonFiniteError, match=r"nan.csv: line 3, column 'x' is nan; every value"):
+        Demonstration.from_csv(path)
+    path.write_text("t,x,y\n0,1,2\n1,2,inf\n2,-inf,3\n")
+    with pytest.raises(NonFiniteError, match=r"line 3, column 'y' is inf \(2 such values in all\)"):
         Demonstration.from_csv(path)
     path.write_text("t,x\n0,1\n2,2\n1,3\n")
     with pytest.raises(TimeNotIncreasingError, match="increase"):

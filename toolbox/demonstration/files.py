@@ -13,7 +13,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._files import atomic_write, check_input_file, read_text
-from ..exceptions import FileFormatError
+from ..exceptions import FileFormatError, NonFiniteError
 
 __all__ = ["MAX_FILE_BYTES", "MAX_FILE_SAMPLES", "read_csv", "read_npz", "write_csv", "write_npz"]
 
@@ -45,7 +45,12 @@ def _too_many(p: Path, rows: int, cols: int) -> None:
 def read_csv(
     path: str | os.PathLike[str],
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], list[str]]:
-    """Read ``t,<name>...`` CSV; returns ``(t, Y, names)`` unvalidated beyond parsing."""
+    """Read ``t,<name>...`` CSV; returns ``(t, Y, names)`` unvalidated beyond parsing.
+
+    Raises:
+        FileFormatError: no such file, no header, ragged rows, a field that is not a number.
+        NonFiniteError: a NaN or infinite value; the message names its line and column.
+    """
     p = _existing(path)
     text = read_text(p, "demonstration file", max_bytes=MAX_FILE_BYTES, encoding="utf-8-sig")
     try:
@@ -77,6 +82,15 @@ def read_csv(
             data[i] = [float(c) for c in row]
         except ValueError:
             raise FileFormatError(f"{p}: line {i + 2} holds a non-numeric field: {row}") from None
+    bad = ~np.isfinite(data)
+    if bad.any():
+        rows_bad, cols_bad = np.nonzero(bad)
+        first = f"line {int(rows_bad[0]) + 2}, column {header[int(cols_bad[0])]!r}"
+        more = f" ({int(bad.sum())} such values in all)" if bad.sum() > 1 else ""
+        raise NonFiniteError(
+            f"{p}: {first} is {data[rows_bad[0], cols_bad[0]]:g}{more}; every value must be a "
+            "finite number (fill or cut out a gap in the recording before learning it)"
+        )
     return data[:, 0], data[:, 1:], header[1:]
 
 
