@@ -30,6 +30,17 @@ Eq. 3, a motion from one place to another) a new goal rescales the whole run, wh
 new goal for every alpha_z, and the box is left as given. When the caller's box lies wholly
 below the floor it is kept, with a warning that says how much of a goal change the skill will
 miss.
+
+**The orientation** (:class:`toolbox.dmp.DiscreteQuaternionDMP`) has the same spring. Its state
+is the log error :math:`e = \mathrm{Log}(g \bar q)` [rad] to the goal, its transformation system
+is linear in e, and a turn that ends where it started (the angle from the start to the goal,
+:math:`|\mathrm{Log}(g \bar q_0)|`, below ``GOAL_TOLERANCE`` = 0.1 of the demonstrated angular
+range, the largest peak-to-peak of a component of e: the quaternion DMP's own ``"range"`` rule)
+has the forcing term :math:`\mathrm{range}\; M = \mathrm{range}\, I`, whatever the goal. A new
+goal changes only :math:`e(0)`, so the end's angle to the new goal is m(alpha_z) times the goal
+change, the same share as above: 1.4 % to 6.4 % of a 30 degree change on turns out and back
+where the search picked alpha_z 8.9 to 12.4 (``tests/test_orientation_goal_reach.py``). Such a
+turn is searched from the same floor, with the same warning.
 """
 
 from __future__ import annotations
@@ -71,6 +82,7 @@ def goal_reaching_bounds(
     name: str,
     *,
     stacklevel: int = 2,
+    subject: str | None = None,
 ) -> tuple[float, float]:
     """The alpha_z box to search for a discrete dimension (see the module docstring).
 
@@ -81,6 +93,8 @@ def goal_reaching_bounds(
             scale rule the fit picks (``scaling_``).
         name: the dimension's name, for the warning.
         stacklevel: of the warning.
+        subject: what the warning calls the motion (default ``dimension 'name'``), e.g. ``the
+            orientation (qw, qx, qy, qz)``.
 
     Returns:
         ``(max(lo, ALPHA_Z_FLOOR), hi)`` for a ``"range"``-scaled dimension when ``hi`` is above
@@ -96,9 +110,10 @@ def goal_reaching_bounds(
         return lo, hi
     if hi <= ALPHA_Z_FLOOR:
         warnings.warn(
-            f"dimension {name!r} ends where it started, so only the spring moves its end to a "
-            f"new goal: with alpha_z at most {hi:g} (--alpha-max, alpha_bounds) the skill's end "
-            f"will miss at least {end_miss(hi):.0%} of a goal change; alpha_z of "
+            f"{subject or f'dimension {name!r}'} ends where it started, so only the spring "
+            f"moves its end to a new goal: with alpha_z at most {hi:g} (--alpha-max, "
+            f"alpha_bounds) the skill's end will miss at least {end_miss(hi):.0%} of a goal "
+            f"change; alpha_z of "
             f"{ALPHA_Z_FLOOR:.3g} or more misses {END_MISS:.0%} of it",
             ToolboxWarning,
             stacklevel=stacklevel,

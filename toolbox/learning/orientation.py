@@ -11,7 +11,10 @@ r"""Algorithm 1 on the orientation: qw, qx, qy, qz learned as one quaternion DMP
    :data:`~toolbox.learning.verification.DEFAULT_GOAL_OFFSETS` (range: the demonstrated angular
    range); a rhythmic one with new amplitude factors. Each generalised orientation is refit with the
    same (alpha_z, nfs), its three weight columns compared by Eq. 13 (flattened) with the refit of
-   the model's own reproduction, and analysed again: the pattern must be kept. When the raw
+   the model's own reproduction, and analysed again: the pattern must be kept. A discrete turn
+   that ends where it started is searched with alpha_z of at least
+   :data:`~toolbox.learning.goal_reach.ALPHA_Z_FLOOR`, as a position that does
+   (:mod:`toolbox.learning.goal_reach`). When the raw
    recording is known, each generalisation is analysed as a recording of it would look: on the
    raw time base, with the rotation the preprocessing removed, :math:`\bar q_{pre}\, q_{raw}`,
    applied again.
@@ -32,6 +35,7 @@ from ..exceptions import PatternAmbiguityWarning, ToolboxError
 from ..skill.dimension_skill import Verification
 from ..skill.orientation_skill import ORIENTATION_KEY, OrientationSkill
 from .analysis_warnings import named_analysis
+from .goal_reach import goal_reaching_bounds
 from .verification import (  # verdict: Eq. 13 with the same zero rules as for positions
     DEFAULT_AMPLITUDE_FACTORS,
     DEFAULT_GOAL_OFFSETS,
@@ -40,6 +44,9 @@ from .verification import (  # verdict: Eq. 13 with the same zero rules as for p
 )
 
 __all__ = ["OrientationJob", "learn_orientation", "new_goals", "orientation_verification"]
+
+#: What the user-facing messages call the orientation group.
+ORIENTATION_SUBJECT = "the orientation (qw, qx, qy, qz)"
 
 
 @dataclass(frozen=True)
@@ -191,19 +198,28 @@ def _objective(pattern: str, job: OrientationJob) -> tuple[str, Any]:
 def learn_orientation(
     job: OrientationJob, progress: Callable[[], None] | None = None
 ) -> OrientationSkill:
-    """Alg. 1 on the orientation (see the module docstring)."""
+    """Alg. 1 on the orientation (see the module docstring).
+
+    A discrete turn that ends where it started is searched with alpha_z of at least
+    :data:`~toolbox.learning.goal_reach.ALPHA_Z_FLOOR` (see :mod:`toolbox.learning.goal_reach`).
+    """
     from ..analysis import analyze_orientation
     from ..tuning import optimize
 
     raw = (job.t, job.q) if job.raw_t is None or job.raw_q is None else (job.raw_t, job.raw_q)
     analysis = named_analysis(analyze_orientation, ORIENTATION_KEY, job.forced, *raw)
     pattern, obj = _objective(job.forced or analysis.pattern, job)
+    alpha_bounds = job.alpha_bounds
+    if pattern == "discrete":  # a turn back to its start needs a spring that reaches new goals
+        alpha_bounds = goal_reaching_bounds(
+            alpha_bounds, obj.fitted, ORIENTATION_KEY, stacklevel=3, subject=ORIENTATION_SUBJECT
+        )
     res = optimize(
         obj,
         budget=job.budget,
         seed=job.seed,
         objective=job.objective,
-        alpha_bounds=job.alpha_bounds,
+        alpha_bounds=alpha_bounds,
         nfs_bounds=job.nfs_bounds,
         progress=None if progress is None else (lambda *_: progress()),
     )
