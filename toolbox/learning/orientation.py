@@ -14,10 +14,16 @@ r"""Algorithm 1 on the orientation: qw, qx, qy, qz learned as one quaternion DMP
    the model's own reproduction, and analysed again: the pattern must be kept. A discrete turn
    that ends where it started is searched with alpha_z of at least
    :data:`~toolbox.learning.goal_reach.ALPHA_Z_FLOOR`, as a position that does
-   (:mod:`toolbox.learning.goal_reach`). When the raw
-   recording is known, each generalisation is analysed as a recording of it would look: on the
-   raw time base, with the rotation the preprocessing removed, :math:`\bar q_{pre}\, q_{raw}`,
-   applied again.
+   (:mod:`toolbox.learning.goal_reach`). When the raw recording is known, each generalisation
+   is analysed as a recording of it would look (:func:`as_recorded`): the raw recording, on its
+   own time base, turned by what the generalisation changes in the model's reproduction,
+   :math:`q_{gen}\, \bar q_{rep}\, q_{raw}`, the rotation analogue of the positions'
+   :math:`y_{raw} + (y_{gen} - y_{rep})` (:mod:`toolbox.learning.verification` says why). The
+   reading before, :math:`q_{gen}\, \bar q_{pre}\, q_{raw}` (the rotation the preprocessing
+   removed, applied again), is the same where the model reproduces the preprocessed recording
+   (:math:`q_{rep} = q_{pre}`); where it does not (a rhythmic model of one period on a wrist
+   whose period varies drifts out of phase), it put the recording's motion at the recording's
+   phase beside the model's, and even the reproduction could read as another pattern.
 """
 
 from __future__ import annotations
@@ -43,7 +49,13 @@ from .verification import (  # verdict: Eq. 13 with the same zero rules as for p
     verdict,
 )
 
-__all__ = ["OrientationJob", "learn_orientation", "new_goals", "orientation_verification"]
+__all__ = [
+    "OrientationJob",
+    "as_recorded",
+    "learn_orientation",
+    "new_goals",
+    "orientation_verification",
+]
 
 #: What the user-facing messages call the orientation group.
 ORIENTATION_SUBJECT = "the orientation (qw, qx, qy, qz)"
@@ -106,6 +118,28 @@ def _at(t: NDArray[np.float64], q: NDArray[np.float64], t_new: NDArray[np.float6
     return slerp(np.clip(t_new, t[0], t[-1]))
 
 
+def as_recorded(
+    run: Any, rep: Any, recording: tuple[NDArray[np.float64], NDArray[np.float64]]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    r"""A generalised orientation as a recording of it would look (see the module docstring).
+
+    Args:
+        run: the generalised rollout (``t`` (T,) [s], ``y`` (T, 4) unit quaternions).
+        rep: the model's reproduction, on the same kind of time base.
+        recording: the raw recording ``(t_raw, q_raw)``, shapes (T_raw,) [s] and (T_raw, 4).
+
+    Returns:
+        ``(t_raw, q)``: :math:`q_{gen}(t_{raw})\, \bar q_{rep}(t_{raw})\, q_{raw}`, (T_raw, 4)
+        unit quaternions; ``q_raw`` itself (up to sign) when ``run`` is the reproduction.
+    """
+    from ..dmp.quaternion import continuous
+
+    t_raw, q_raw = recording
+    raw = Rotation.from_quat(continuous(q_raw), scalar_first=True)
+    change = _at(run.t, run.y, t_raw) * _at(rep.t, rep.y, t_raw).inv()  # in the world frame
+    return t_raw, np.asarray((change * raw).as_quat(scalar_first=True), dtype=np.float64)
+
+
 def new_goals(dmp: Any, offsets: tuple[float, ...]) -> tuple[tuple[float, ...], list[Any]]:
     """The discrete test's new goals: the goal turned about the turn's axis by offset * range."""
     from ..dmp.orientation_primitive import log_error
@@ -140,7 +174,8 @@ def orientation_verification(
         threshold: :math:`\text{threshold}_4` of the Eq. 13 test, in (0, 1).
         demo_pattern: the analysis of the demonstration (computed if ``None``).
         forced: whether ``pattern`` was forced (reported).
-        recording: the raw recording ``(t_raw, q_raw)`` if ``t, q`` were preprocessed from it.
+        recording: the raw recording ``(t_raw, q_raw)`` if ``t, q`` were preprocessed from it;
+            each generalisation is then analysed as :func:`as_recorded` gives it.
 
     Returns:
         The :class:`~toolbox.skill.Verification` evidence.
@@ -154,20 +189,12 @@ def orientation_verification(
     w_a = np.asarray(dmp.weights_, dtype=np.float64).ravel()
     rep = dmp.rollout()
     w_o = _weights(pattern, dmp, rep.t, rep.y)
-    noise = None
-    if recording is not None:
-        t_raw, q_raw = recording
-        from ..dmp.quaternion import continuous
-
-        raw = Rotation.from_quat(continuous(q_raw), scalar_first=True)
-        noise = _at(t, q, t_raw).inv() * raw  # what the preprocessing removed, in the tool frame
     refits, pats = [], []
     for run in runs:
-        if recording is None or noise is None:
+        if recording is None:
             pats.append(_analysed(run.t, run.y, forced=forced))
         else:
-            seen = (_at(run.t, run.y, recording[0]) * noise).as_quat(scalar_first=True)
-            pats.append(_analysed(recording[0], seen, forced=forced))
+            pats.append(_analysed(*as_recorded(run, rep, recording), forced=forced))
         refits.append(_weights(pattern, dmp, run.t, run.y))
     if demo_pattern is None:
         demo_pattern = _analysed(*((t, q) if recording is None else recording), forced=forced)
