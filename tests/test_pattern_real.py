@@ -1,10 +1,12 @@
 """The pattern analysis on real recordings made elsewhere (``data/real``, see its README).
 
 A seeded subset of each source and split: real rhythmic recordings (smartwatch walking and
-running, gait accelerometers, shoulder exercises from a smartwatch) must be called rhythmic,
-real discrete actions (a hand tracked in video, a Wiimote pick-up, motion-capture single actions,
-single pen strokes of handwriting, mouse pointer movements, teleoperated robot-arm tasks)
-discrete. The hardest discrete signals (two whole cycles alike) are tried apart. The
+running, gait accelerometers, shoulder exercises from a smartwatch, foot-worn IMUs while walking)
+must be called rhythmic, real discrete actions (a hand tracked in video, a Wiimote pick-up,
+motion-capture single actions, single pen strokes of handwriting, mouse pointer movements,
+teleoperated robot-arm tasks, a heel marker over one stride) discrete. The hardest discrete
+signals (two whole cycles alike) are tried apart; so are, whole, the three sources added after
+a blind check, with its figures and its four known misses (a lower-back IMU on short walks). The
 paper's literal test (``method="paper"``) is kept for the ablation and fails most of the rhythmic
 ones, which is why the default reads cycles. ``bench/bench_pattern.py`` runs every signal of the
 corpus.
@@ -42,8 +44,29 @@ TWO_ALIKE_CYCLES = {
     ("lasa/wshape_1.csv", "y"): "the height of a W-shaped pen stroke goes down and up twice",
 }
 #: Sources tried whole in their own test and left out of the subset: a teleoperated arm's joint
-#: swings back and forth two or three times within one pick-up, stacking or handover.
-WHOLE = ("teleoperated robot arm",)
+#: swings back and forth two or three times within one pick-up, stacking or handover; the
+#: lower-back walking of mobgap holds four known misses in ten signals (below).
+WHOLE = ("teleoperated robot arm", "mobgap lower-back walking")
+#: The held-out sources added after the blind check (docs/benchmarks/pattern.rst): their calls
+#: were first printed once with the method frozen (main 43a6b7d, 2026-12-16 09:47 UTC), and no
+#: threshold or rule was changed after. Signals per source, and how many of them are right.
+BLIND = {
+    "gaitmap foot IMU walking": (32, 32),
+    "mobgap lower-back walking": (10, 6),
+    "gaitmap heel per stride": (114, 114),
+}
+#: The blind check's misses (file, column), all rhythmic walking called discrete on too few
+#: whole cycles, with the repetitions warning; listed, not left out.
+BLIND_MISSES = {
+    ("mobgap/ha001_test5_trial2_wp1.csv", "angle_x"): "a 4.7 s straight walk, about 4 strides: "
+    "2 whole cycles of 2.26 s (about two strides each) counted",
+    ("mobgap/ms001_test5_trial1_wp1.csv", "angle_x"): "a 4.6 s straight walk, about 4 strides "
+    "of 1.1 s: 3 whole cycles counted",
+    ("mobgap/ms001_test5_trial2_wp1.csv", "angle_x"): "a 4.4 s straight walk, about 4 strides "
+    "of 1.1 s: 3 whole cycles counted",
+    ("mobgap/ha002_test11_trial1_wp2.csv", "angle_x"): "the back's angle in 18 s of the daily "
+    "activities' walking: fewer than two whole cycles counted",
+}
 #: LASA's wiggly single strokes (sine-, snake-, S- and W-shaped), all of their signals are tried.
 LASA_WIGGLY = ("sine", "snake", "sshape", "wshape", "worm")
 
@@ -177,6 +200,32 @@ def test_teleoperated_arm_tasks_are_discrete() -> None:
     share, n = _source_share("teleoperated robot arm")
     assert n == 140
     assert share >= 0.99
+
+
+@pytest.mark.parametrize("source", sorted(BLIND))
+def test_blind_check_sources(source: str) -> None:
+    # every signal of the three sources added after the blind check: the figures it printed
+    # (gaitmap foot IMU 32 / 32, heel per stride 114 / 114, mobgap 6 / 10); each miss is one of
+    # the four listed, called discrete for the number of its whole cycles only, with the warning
+    with (CORPUS / "manifest.csv").open() as fh:
+        rows = [r for r in csv.DictReader(fh) if r["source"] == source]
+    assert {r["split"] for r in rows} == {"held-out"}
+    right, misses = 0, set()
+    for r in rows:
+        demo = Demonstration.from_csv(CORPUS / r["file"])
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", PatternAmbiguityWarning)
+            pa = analyze_pattern(demo.t, demo.column(r["column"]))
+        if pa.pattern == r["pattern"]:
+            right += 1
+            continue
+        misses.add((r["file"], r["column"]))
+        assert r["pattern"] == "rhythmic" and pa.repeat_test and pa.extremum_test, pa.reason
+        assert not pa.enough_cycles and pa.n_cycles < 4 and pa.ambiguous, pa.reason
+        assert any("at least 5 repetitions" in str(w.message) for w in caught), pa.reason
+    assert (len(rows), right) == BLIND[source]
+    files = {r["file"] for r in rows}
+    assert misses == {k for k in BLIND_MISSES if k[0] in files}
 
 
 def test_teleoperated_arm_keeps_its_time_stamps() -> None:
