@@ -89,6 +89,7 @@ N_CURSORY = 150
 #: gaitmap 2.6.0's sdist ships its example data (``example_data/``, not in the wheel): foot-worn
 #: IMUs (NilsPod) of the MaD-Lab, FAU Erlangen; accelerometer [m/s^2], gyroscope [deg/s].
 GAITMAP_VERSION = "2.6.0"
+GAITMAP_WALKING = "gaitmap foot IMU walking"  # the source's name in the manifest
 #: An MS subject's "longer uninterrupted walking sequence" (``imu_sample_ms_<foot>.csv``), at
 #: 102.4 Hz (gaitmap's docstring): 10 s windows from these starts [s], 4 s margins at both ends.
 GAITMAP_MS_HZ = 102.4
@@ -103,6 +104,7 @@ GAITMAP_MOCAP_HZ = 100.0
 #: mobgap 1.2.0's sdist ships lab example data of the Mobilise-D technical validation study
 #: (``example_data/data/lab/<cohort>/<id>/data.mat``): a lower-back IMU at 100 Hz, [g], [deg/s].
 MOBGAP_VERSION = "1.2.0"
+MOBGAP_WALKING = "mobgap lower-back walking"
 MOBGAP_HZ = 100.0
 #: The trials read: Test5 "Straight Walk Comfortable", Test11 "Simulated Daily Activities".
 MOBGAP_TRIALS = (
@@ -476,6 +478,26 @@ def cursory(package: Package, out: Path, manifest: list[list[str]]) -> None:
             manifest.append([name, col, "discrete", "mouse pointer movements", split])
 
 
+def _held_out_walk(
+    out: Path,
+    name: str,
+    acc: np.ndarray,
+    gyr_deg: np.ndarray,
+    hz: float,
+    source: str,
+    manifest: list[list[str]],
+) -> None:
+    """One held-out window of walking: its two dominant IMU signals written to ``out / name``.
+
+    ``acc`` (N, 3) as recorded, ``gyr_deg`` (N, 3) [deg/s], sampled at ``hz`` [Hz].
+    """
+    t = np.arange(len(acc)) / hz
+    cols = _dominant_signals(acc, np.deg2rad(gyr_deg), t, hz)
+    _write(out / name, t, cols)
+    for col in cols:
+        manifest.append([name, col, "rhythmic", source, "held-out"])
+
+
 def gaitmap_walking(package: Package, out: Path, manifest: list[list[str]]) -> None:
     """Foot-worn IMUs while walking: an MS subject's long walk, a healthy subject's 2x20 m bouts."""
     root = "example_data"
@@ -487,12 +509,8 @@ def gaitmap_walking(package: Package, out: Path, manifest: list[list[str]]) -> N
         gyr = np.array([[float(r[f"gyr_{a}"]) for a in "xyz"] for r in rows])
         for k, start in enumerate(GAITMAP_MS_STARTS_S):
             i0, i1 = round(start * hz), round((start + GAITMAP_WINDOW_S) * hz)
-            t = np.arange(i1 - i0) / hz
-            cols = _dominant_signals(acc[i0:i1], np.deg2rad(gyr[i0:i1]), t, hz)
             name = f"gaitmap/ms_{foot}_w{k}.csv"
-            _write(out / name, t, cols)
-            for col in cols:
-                manifest.append([name, col, "rhythmic", "gaitmap foot IMU walking", "held-out"])
+            _held_out_walk(out, name, acc[i0:i1], gyr[i0:i1], hz, GAITMAP_WALKING, manifest)
     hz = GAITMAP_HEALTHY_HZ
     lines = package.read(f"{root}/imu_sample.csv").decode().splitlines()
     sensors, axes = lines[0].split(","), lines[1].split(",")  # a two-row header: sensor, axis
@@ -507,12 +525,9 @@ def gaitmap_walking(package: Package, out: Path, manifest: list[list[str]]) -> N
         acc = data[:, [index[f"acc_{a}"] for a in "xyz"]]
         gyr = data[:, [index[f"gyr_{a}"] for a in "xyz"]]
         for k, (i0, i1) in enumerate(bouts):
-            t = np.arange(i1 + 1 - i0) / hz
-            cols = _dominant_signals(acc[i0 : i1 + 1], np.deg2rad(gyr[i0 : i1 + 1]), t, hz)
             name = f"gaitmap/healthy_{sensor.split('_')[0]}_bout{k + 1}.csv"
-            _write(out / name, t, cols)
-            for col in cols:
-                manifest.append([name, col, "rhythmic", "gaitmap foot IMU walking", "held-out"])
+            bout = slice(i0, i1 + 1)
+            _held_out_walk(out, name, acc[bout], gyr[bout], hz, GAITMAP_WALKING, manifest)
 
 
 def gaitmap_strides(package: Package, out: Path, manifest: list[list[str]]) -> None:
@@ -562,12 +577,9 @@ def mobgap_walking(package: Package, out: Path, manifest: list[list[str]]) -> No
             if test == "Test11" and not (daily and np.size(period.Turn_Start) == 0):
                 continue
             i0, i1 = round(start * hz), round(end * hz)
-            t = np.arange(i1 + 1 - i0) / hz
-            cols = _dominant_signals(acc[i0 : i1 + 1], np.deg2rad(gyr[i0 : i1 + 1]), t, hz)
             name = f"mobgap/{cohort.lower()}{pid}_{test.lower()}_{trial.lower()}_wp{k + 1}.csv"
-            _write(out / name, t, cols)
-            for col in cols:
-                manifest.append([name, col, "rhythmic", "mobgap lower-back walking", "held-out"])
+            walk = slice(i0, i1 + 1)
+            _held_out_walk(out, name, acc[walk], gyr[walk], hz, MOBGAP_WALKING, manifest)
 
 
 def main() -> None:

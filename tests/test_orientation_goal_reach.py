@@ -98,8 +98,8 @@ def test_several_turns_out_and_back_are_searched_from_the_floor() -> None:
     assert _end_miss_degrees(skill) <= 1.5 * END_MISS * CHANGE
 
 
-def test_a_box_below_the_floor_is_kept_with_a_warning() -> None:
-    t, q = out_and_back(seed=0)
+def _learn_in_a_low_box(t: np.ndarray, q: np.ndarray) -> tuple[tb.Skill, list[str]]:
+    """The skill learned with alpha_z in [0.01, 5], and the messages of the warnings it gave."""
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         skill = tb.learn(
@@ -109,9 +109,13 @@ def test_a_box_below_the_floor_is_kept_with_a_warning() -> None:
             n_jobs=1,
             alpha_bounds=(0.01, 5.0),
         )
+    return skill, [str(w.message) for w in caught if issubclass(w.category, ToolboxWarning)]
+
+
+def test_a_box_below_the_floor_is_kept_with_a_warning() -> None:
+    skill, texts = _learn_in_a_low_box(*out_and_back(seed=0))
     o = skill.orientation
     assert o is not None and o.dmp.alpha_z <= 5.0
-    texts = [str(w.message) for w in caught if issubclass(w.category, ToolboxWarning)]
     miss = [m for m in texts if "ends where it started" in m]
     assert len(miss) == 1, texts
     assert miss[0].startswith("the orientation (qw, qx, qy, qz) ends where it started")
@@ -122,17 +126,8 @@ def test_a_box_below_the_floor_is_kept_with_a_warning() -> None:
 
 def test_a_turn_to_another_orientation_keeps_the_box() -> None:
     """A turn from one orientation to another (``"goal"`` scaling) reaches every new goal."""
-    t, q = turn(seconds=3.0)
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        skill = tb.learn(
-            tb.Demonstration(t, q, NAMES),
-            budget=5,
-            preprocess=FAST,
-            n_jobs=1,
-            alpha_bounds=(0.01, 5.0),
-        )
+    skill, texts = _learn_in_a_low_box(*turn(seconds=3.0))
     o = skill.orientation
     assert o is not None and o.dmp.scaling_ == "goal" and o.dmp.alpha_z <= 5.0
-    assert not [w for w in caught if "ends where it started" in str(w.message)]
+    assert not [m for m in texts if "ends where it started" in m]
     assert _end_miss_degrees(skill) <= 0.5
