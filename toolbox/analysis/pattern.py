@@ -66,9 +66,11 @@ swing (a ramp-in from rest and a ramp-out count only partly): ``k`` swings from 
 ``k - 1`` or ``k``, so the three arches of an m with its lead-out stroke (3.5 swings) show up to
 3. A rhythmic call therefore needs at least :data:`MIN_CYCLES` (4) whole cycles, one more than
 the most a single letter shows; the paper's whiteboard demonstrations show 4 to 8, the rhythmic
-real recordings of ``data/real`` 4 or more. A signal that passes both of the paper's tests on
-fewer is called discrete with a :class:`~toolbox.exceptions.PatternAmbiguityWarning` that says
-how many repetitions to demonstrate (:data:`ADVISED_REPETITIONS`, 5) or how to give the pattern
+real recordings of ``data/real`` 4 or more, but for four walks of a lower-back sensor (three
+of about 4 strides, fewer than the repetitions advised). A signal that passes both of the
+paper's tests on fewer is called discrete with a
+:class:`~toolbox.exceptions.PatternAmbiguityWarning` that says how many repetitions to
+demonstrate (:data:`ADVISED_REPETITIONS`, 5) or how to give the pattern
 (``learn(..., patterns={name: "rhythmic"})``). ``method="paper"`` keeps the paper's premise as
 it is (more than one period: three prominent extrema).
 
