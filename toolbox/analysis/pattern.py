@@ -263,9 +263,11 @@ def analyze_pattern(
         )
     if not isinstance(m, int | np.integer) or m < 1:
         raise InvalidParameterError(f"m must be a positive integer, got {m!r}")
-    if isinstance(min_cycles, bool) or not isinstance(min_cycles, int | np.integer):
-        raise InvalidParameterError(f"min_cycles must be an integer >= 0, got {min_cycles!r}")
-    if min_cycles < 0:
+    if (
+        isinstance(min_cycles, bool)
+        or not isinstance(min_cycles, int | np.integer)
+        or min_cycles < 0
+    ):
         raise InvalidParameterError(f"min_cycles must be an integer >= 0, got {min_cycles!r}")
     th1 = _check_fraction(threshold_1, "threshold_1")
     th2 = _check_fraction(threshold_2, "threshold_2")

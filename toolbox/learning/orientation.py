@@ -46,6 +46,7 @@ from .verification import (  # verdict: Eq. 13 with the same zero rules as for p
     DEFAULT_AMPLITUDE_FACTORS,
     DEFAULT_GOAL_OFFSETS,
     DEFAULT_THRESHOLD,
+    generalized_pattern,
     verdict,
 )
 
@@ -102,14 +103,8 @@ def _weights(pattern: str, dmp: Any, t: NDArray[np.float64], q: NDArray[np.float
 def _analysed(t: NDArray[np.float64], q: NDArray[np.float64], *, forced: bool) -> str:
     """The pattern of a generalised orientation (``min_cycles`` as for positions)."""
     from ..analysis import analyze_orientation
-    from ..analysis.pattern import MIN_CYCLES
 
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", PatternAmbiguityWarning)
-            return str(analyze_orientation(t, q, min_cycles=0 if forced else MIN_CYCLES).pattern)
-    except ToolboxError:
-        return "discrete"
+    return generalized_pattern(t, q, forced=forced, analyze=analyze_orientation)
 
 
 def _at(t: NDArray[np.float64], q: NDArray[np.float64], t_new: NDArray[np.float64]) -> Any:

@@ -59,7 +59,8 @@ for a model that generalises correctly).
 from __future__ import annotations
 
 import warnings
-from typing import TYPE_CHECKING
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -165,21 +166,39 @@ def verdict(
     )
 
 
-def _analysed(t: NDArray[np.float64], y: NDArray[np.float64], *, forced: bool) -> str:
+def generalized_pattern(
+    t: NDArray[np.float64],
+    y: NDArray[np.float64],
+    *,
+    forced: bool,
+    analyze: Callable[..., Any] | None = None,
+) -> str:
     """The pattern of a generalised trajectory; the analysis' doubts are not told again.
 
     A generalisation shows the demonstration's cycles. When the user forced the pattern they
     settled how many cycles make it rhythmic: the paper's two tests alone decide
     (``min_cycles=0``); otherwise the analysis reads it as it read the demonstration.
+
+    Args:
+        t: times (T,) [s].
+        y: the trajectory, (T,) for a position, (T, 4) unit quaternions for an orientation.
+        forced: whether the user forced the pattern.
+        analyze: the analysis, :func:`~toolbox.analysis.analyze_pattern` (default) or
+            :func:`~toolbox.analysis.analyze_orientation`.
+
+    Returns:
+        ``"discrete"`` or ``"rhythmic"``; ``"discrete"`` where the analysis refuses the
+        trajectory (a generalised trajectory that is constant: no oscillation).
     """
     from ..analysis import analyze_pattern
     from ..analysis.pattern import MIN_CYCLES
 
+    analysis = analyze_pattern if analyze is None else analyze
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", PatternAmbiguityWarning)
-            return str(analyze_pattern(t, y, min_cycles=0 if forced else MIN_CYCLES).pattern)
-    except ToolboxError:  # e.g. a generalised trajectory that is constant: no oscillation
+            return str(analysis(t, y, min_cycles=0 if forced else MIN_CYCLES).pattern)
+    except ToolboxError:
         return "discrete"
 
 
@@ -253,10 +272,16 @@ def virtual_generalization(
     for run in runs:
         tg, yg = run.t, run.y
         if recording is None:
-            pats.append(_analysed(tg, yg, forced=forced))
+            pats.append(generalized_pattern(tg, yg, forced=forced))
         else:
-            pats.append(_analysed(t_raw, y_raw + (np.interp(t_raw, tg, yg) - y_rep), forced=forced))
+            pats.append(
+                generalized_pattern(
+                    t_raw, y_raw + (np.interp(t_raw, tg, yg) - y_rep), forced=forced
+                )
+            )
         refits.append(_weights(pattern, dmp, tg, yg))
     if demo_pattern is None:
-        demo_pattern = _analysed(*((t, y) if recording is None else recording), forced=forced)
+        demo_pattern = generalized_pattern(
+            *((t, y) if recording is None else recording), forced=forced
+        )
     return verdict(pattern, settings, w_o, w_a, refits, pats, threshold, demo_pattern, forced)
